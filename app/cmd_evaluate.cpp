@@ -1,0 +1,72 @@
+// swingup evaluate: the switching cost f (eq. 11) of one trajectory vector.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "swingup/atomic_file.hpp"
+#include "swingup/config.hpp"
+#include "swingup/params_json.hpp"
+#include "swingup/switching_cost.hpp"
+
+namespace swingup::cli {
+
+namespace {
+struct EvaluateOptions {
+  CommonOptions common;
+  std::string params, out;
+};
+
+std::string vec_text(const double* v, int n) {
+  std::string s = "[";
+  char buf[32];
+  for (int i = 0; i < n; ++i) {
+    std::snprintf(buf, sizeof buf, "%s%.6f", i ? ", " : "", v[i]);
+    s += buf;
+  }
+  return s + "]";
+}
+
+int run_evaluate(const EvaluateOptions& o) {
+  const Config cfg = load_config(o.common.config);
+  TrajectoryParams params = o.params.empty() ? cfg.trajectory : load_params_file(o.params);
+  PassivePredictor predictor(cfg.problem, cfg.integrator);
+  const SwitchingCost c = evaluate_switching_cost(predictor, params);
+  if (c.flag != 0)
+    throw std::runtime_error("integration of eq. (10) failed before t_s = " + std::to_string(params.ts) +
+                             ": " + integrator_error(c.flag));
+  if (!o.common.quiet) {
+    const bool in = params.ts >= cfg.problem.ts_min && params.ts <= cfg.problem.ts_max;
+    std::printf("%s (%s)\n", cfg.name.empty() ? "case" : cfg.name.c_str(), cfg.path.c_str());
+    std::printf("  t_s        = %.6f s  (%s the interval [%g, %g])\n", params.ts, in ? "inside" : "OUTSIDE",
+                cfg.problem.ts_min, cfg.problem.ts_max);
+    std::printf("  f          = %.9g  (to the target q* = %s)\n", c.f, vec_text(cfg.problem.q_target.data(), 3).c_str());
+    std::printf("  f_wrapped  = %.9g  (to the nearest upright)\n", c.f_wrapped);
+    std::printf("  q(t_s)     = %s rad\n", vec_text(c.x_ts.data(), 3).c_str());
+    std::printf("  dq(t_s)    = %s rad/s\n", vec_text(c.x_ts.data() + 3, 3).c_str());
+    std::printf("  integrator = ARKODE ERK %s, rtol %g, atol %g, %ld right-hand sides\n",
+                to_string(cfg.integrator.method), cfg.integrator.rtol, cfg.integrator.atol, c.rhs_evals);
+  }
+  if (!o.out.empty()) {
+    nlohmann::json j;
+    j["f"] = c.f;
+    j["f_wrapped"] = c.f_wrapped;
+    j["ts"] = params.ts;
+    j["state_at_ts"] = std::vector<double>(c.x_ts.data(), c.x_ts.data() + 6);
+    j["params"] = params_to_json(params);
+    write_file_atomically(o.out, j.dump(2) + "\n");
+  }
+  return 0;
+}
+}  // namespace
+
+Runner register_evaluate(CLI::App& app) {
+  auto o = std::make_shared<EvaluateOptions>();
+  CLI::App* sub = app.add_subcommand("evaluate", "switching cost f (eq. 11) of one trajectory vector");
+  add_common_options(*sub, o->common);
+  sub->add_option("--params", o->params, "JSON file with a \"params\" object (overrides [trajectory])");
+  sub->add_option("--out", o->out, "write the result as JSON (atomically)");
+  return [o] { return run_evaluate(*o); };
+}
+
+}  // namespace swingup::cli

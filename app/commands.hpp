@@ -1,0 +1,27 @@
+#pragma once
+// Subcommands of the swingup program. Each registers its options on a CLI11 App and
+// returns a callback that the dispatcher runs; errors are exceptions, mapped to exit
+// codes by main (ConfigError and usage errors: 2; anything else: 1).
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace swingup::cli {
+
+/// Options every subcommand takes.
+struct CommonOptions {
+  std::string config;
+  unsigned long long seed = 1;
+  int threads = 0;  ///< 0: all cores
+  bool quiet = false;
+};
+void add_common_options(CLI::App& sub, CommonOptions& o, bool config_required = true);
+
+using Runner = std::function<int()>;
+Runner register_evaluate(CLI::App& app);
+
+/// True when stderr is a terminal: progress is shown only then.
+bool stderr_is_terminal();
+
+}  // namespace swingup::cli

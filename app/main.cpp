@@ -1,0 +1,51 @@
+// swingup: reproduce, stress and time the APP swing-up pipeline.
+#include <iostream>
+#include <vector>
+
+#include <unistd.h>
+
+#include "commands.hpp"
+#include "swingup/config_reader.hpp"
+
+namespace swingup::cli {
+
+void add_common_options(CLI::App& sub, CommonOptions& o, bool config_required) {
+  auto* c = sub.add_option("--config", o.config, "config file (TOML), e.g. configs/case2.toml");
+  if (config_required) c->required();
+  sub.add_option("--seed", o.seed, "random seed (same seed, same numbers)")->capture_default_str();
+  sub.add_option("--threads", o.threads, "OpenMP threads (0: all cores)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  sub.add_flag("--quiet", o.quiet, "no progress or summary on the terminal");
+}
+
+bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+}  // namespace swingup::cli
+
+int main(int argc, char** argv) {
+  using namespace swingup::cli;
+  CLI::App app{"swingup: swing-up and balance of the APP manipulator (trajectory optimisation, "
+               "NFTSMC/SMC tracking, LQR balance), reproduced and stressed"};
+  app.require_subcommand(1);
+  const std::vector<std::pair<std::string, Runner>> runners = {
+      {"evaluate", register_evaluate(app)},
+  };
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    for (const auto& [name, run] : runners)
+      if (app.got_subcommand(name)) return run();
+  } catch (const swingup::ConfigError& e) {
+    std::cerr << "swingup: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "swingup: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 2;
+}

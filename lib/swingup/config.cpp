@@ -1,0 +1,97 @@
+#include "swingup/config.hpp"
+
+#include <cmath>
+
+namespace swingup {
+
+namespace {
+constexpr double kTwoPi = 6.28318530717958647692;
+
+PlantParams parse_plant(TableReader t) {
+  PlantParams p;
+  p.m = t.vec3("m", Range::positive());
+  p.L = t.vec3("L", Range::positive());
+  p.l = t.vec3("l", Range::positive());
+  p.J = t.vec3("J", Range::non_negative());
+  p.g = t.number_or("g", 9.8, Range::non_negative());
+  for (int i = 0; i < 3; ++i)
+    if (p.l(i) > p.L(i))
+      t.fail("l[" + std::to_string(i) + "]", "= " + std::to_string(p.l(i)) +
+                                               " exceeds the link length L[" + std::to_string(i) +
+                                               "]; allowed: (0, L[i]]");
+  t.finish();
+  return p;
+}
+
+IntegratorOptions parse_integrator(TableReader& t, const std::string& rtol_key, double rtol_def,
+                                   const std::string& atol_key, double atol_def) {
+  IntegratorOptions o;
+  const std::string method = t.choice_or("method", "dopri5", {"dopri5", "verner6", "fehlberg8"});
+  parse_erk_method(method, o.method);
+  o.rtol = t.number_or(rtol_key, rtol_def, Range::closed(1e-14, 1e-2));
+  o.atol = t.number_or(atol_key, atol_def, Range::closed(1e-16, 1e-2));
+  o.max_steps = t.integer_or("max_steps", 500000, 100, 100000000);
+  return o;
+}
+}  // namespace
+
+TrajectoryParams parse_trajectory(TableReader& t) {
+  TrajectoryParams p;
+  p.n_gauss = static_cast<int>(t.integer_or("gaussians", kPaperGaussians, 1, kMaxGaussians));
+  p.ts = t.number("ts", Range::open_closed(0.0, 100.0));
+  for (int i = 0; i < p.n_gauss; ++i) {
+    const std::string n = std::to_string(i + 1);
+    p.A[i] = t.number("A" + n, Range::closed(-1e4, 1e4));
+    p.t[i] = t.number("t" + n, Range::closed(-100.0, 100.0));
+    p.s[i] = t.number("s" + n, Range::open_closed(0.0, 100.0));
+  }
+  p.k = t.number("k", Range::open_closed(0.0, 1000.0));
+  return p;
+}
+
+Config load_config(const std::string& path) {
+  TomlDocument doc(path);
+  TableReader root = doc.root();
+  Config c;
+  c.path = root.file();
+  {
+    TableReader t = root.table("case");
+    c.name = t.string_or("name", "");
+    const Eigen::Vector3d q0 = t.angles3("initial_q");
+    const Eigen::Vector3d dq0 = t.vec3("initial_dq", Range::closed(0.0, 0.0));  // eq. (6) starts at rest
+    c.problem.x0 << q0, dq0;
+    c.problem.q_target = t.angles3("target_q");
+    for (int i = 0; i < 3; ++i) {
+      const double n = c.problem.q_target(i) / kTwoPi;
+      if (std::abs(n - std::nearbyint(n)) > 1e-9)
+        t.fail("target_q[" + std::to_string(i) + "]",
+               "is not an upright equilibrium; allowed: multiples of 2 pi (e.g. \"-2pi\", 0, \"6pi\")");
+    }
+    const auto iv = t.numbers("ts_interval", 2, Range::open_closed(0.0, 100.0));
+    if (!(iv[0] < iv[1]))
+      t.fail("ts_interval", "= [" + std::to_string(iv[0]) + ", " + std::to_string(iv[1]) +
+                                "] is reversed or empty; allowed: [lo, hi] with 0 < lo < hi <= 100");
+    c.problem.ts_min = iv[0];
+    c.problem.ts_max = iv[1];
+    t.finish();
+  }
+  c.problem.plant = parse_plant(root.table("plant"));
+  {
+    TableReader t = root.table("integrator", true);
+    c.integrator = parse_integrator(t, "rtol", 1e-8, "atol", 1e-8);
+    c.verify_integrator = c.integrator;
+    c.verify_integrator.rtol = t.number_or("verify_rtol", 1e-12, Range::closed(1e-14, 1e-2));
+    c.verify_integrator.atol = t.number_or("verify_atol", 1e-12, Range::closed(1e-16, 1e-2));
+    c.verify_integrator.method = ErkMethod::Fehlberg78;  // an independent, higher-order check
+    t.finish();
+  }
+  {
+    TableReader t = root.table("trajectory");
+    c.trajectory = parse_trajectory(t);
+    t.finish();
+  }
+  root.finish();
+  return c;
+}
+
+}  // namespace swingup

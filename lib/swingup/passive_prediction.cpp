@@ -1,0 +1,52 @@
+#include "swingup/passive_prediction.hpp"
+
+#include <cmath>
+
+namespace swingup {
+
+PassivePredictor::PassivePredictor(const SwingUpProblem& problem, const IntegratorOptions& options)
+    : problem_(problem),
+      coef_(swingup::coefficients(problem.plant)),
+      traj_{TrajectoryParams{}, problem.x0(0), problem.q_target(0)},
+      solver_(4, options, &PassivePredictor::rhs, this) {}
+
+PassivePredictor::PassivePredictor(PassivePredictor&& o) noexcept
+    : problem_(o.problem_), coef_(o.coef_), traj_(o.traj_), solver_(std::move(o.solver_)) {
+  solver_.set_user(this);
+}
+
+int PassivePredictor::rhs(double t, const double* y, double* dy, void* self) {
+  const auto* me = static_cast<const PassivePredictor*>(self);
+  const ReferenceSample r = me->traj_(t);
+  const Vec3 q(r.q, y[0], y[1]);
+  const Vec3 dq(r.dq, y[2], y[3]);
+  const Eigen::Vector2d acc = passive_accelerations(me->coef_, q, dq, r.ddq);  // eq. (10)
+  dy[0] = y[2];
+  dy[1] = y[3];
+  dy[2] = acc(0);
+  dy[3] = acc(1);
+  return std::isfinite(acc(0)) && std::isfinite(acc(1)) ? 0 : -1;
+}
+
+Vec6 PassivePredictor::full_state(double t, const double* y) const {
+  const ReferenceSample r = traj_(t);
+  Vec6 x;
+  x << r.q, y[0], y[1], r.dq, y[2], y[3];
+  return x;
+}
+
+Prediction PassivePredictor::predict(const TrajectoryParams& params, double t_end) {
+  traj_.p = params;
+  if (t_end < 0.0) t_end = params.ts;
+  const double y0[4] = {problem_.x0(1), problem_.x0(2), problem_.x0(4), problem_.x0(5)};
+  double y[4] = {y0[0], y0[1], y0[2], y0[3]};
+  Prediction out;
+  solver_.reset(0.0, y0);  // also zeroes the counters
+  if (t_end > 0.0) out.flag = solver_.advance(t_end, y);
+  out.rhs_evals = solver_.rhs_evaluations();
+  out.x = full_state(t_end, y);
+  if (out.flag == 0 && !out.x.allFinite()) out.flag = -1;
+  return out;
+}
+
+}  // namespace swingup

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Builds Release and runs the micro-benchmarks with repetitions and aggregates,
+# writing Google Benchmark JSON.
+#   scripts/bench.sh [--out FILE.json] [--repetitions N] [-- extra benchmark flags]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+out=$root/results/bench.json
+reps=9   # compare.py's Mann-Whitney U test wants at least 9
+extra=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) out=$2; shift 2 ;;
+    --repetitions) reps=$2; shift 2 ;;
+    --) shift; extra=("$@"); break ;;
+    *) echo "bench.sh: unknown option '$1'" >&2; exit 2 ;;
+  esac
+done
+"$root/scripts/setup.sh"
+"$root/scripts/build.sh"
+mkdir -p "$(dirname "$out")"
+"${SWINGUP_BUILD_DIR:-$root/build}/bench/swingup_bench" \
+  --benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true \
+  --benchmark_out="$out.tmp" --benchmark_out_format=json "${extra[@]}"
+mv "$out.tmp" "$out"
+echo "wrote $out" >&2

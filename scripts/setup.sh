@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs exactly the Debian packages that swingup's build, tests and reports need.
+# Idempotent: when everything is present it only checks (dpkg-query) and returns.
+# Usage: scripts/setup.sh [--with-mpi] [--with-peers]
+set -euo pipefail
+
+packages=(
+  cmake g++ make            # toolchain
+  libeigen3-dev             # Eigen 3.4: fixed-size linear algebra
+  libsundials-dev           # SUNDIALS 6.4: ARKODE integrators
+  libbenchmark-dev          # Google Benchmark 1.7
+  catch2                    # Catch2 2.13 (v2 single header)
+  libtomlplusplus-dev       # toml++: config files
+  nlohmann-json3-dev        # nlohmann-json: machine-readable outputs
+  libcli11-dev              # CLI11: the swingup command line
+  librandom123-dev          # Random123: counter-based RNG (Philox) for sweeps
+  liblapack-dev             # LAPACK: ordered Schur for the Riccati equation
+  python3                   # test helpers read the JSON outputs
+)
+for arg in "$@"; do
+  case "$arg" in
+    --with-mpi) packages+=(libopenmpi-dev openmpi-bin) ;;
+    --with-peers) packages+=(python3-scipy libpagmo-dev) ;;
+    *) echo "setup.sh: unknown option '$arg' (allowed: --with-mpi, --with-peers)" >&2; exit 2 ;;
+  esac
+done
+
+missing=()
+for p in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${db:Status-Status}' "$p" 2>/dev/null || true)
+  [ "$status" = "installed" ] || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "setup.sh: installing ${missing[*]}" >&2
+if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; else SUDO=; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Fresh machine to test results: installs what is missing, builds, runs every test.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+"$root/scripts/setup.sh"
+"$root/scripts/build.sh"
+cd "${SWINGUP_BUILD_DIR:-$root/build}"
+ctest --output-on-failure -j "$(nproc)"

@@ -1,0 +1,18 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+add_executable(swingup_tests
+  main.cpp
+  test_model.cpp
+  test_trajectory.cpp
+  test_switching_cost.cpp
+  test_config.cpp
+)
+target_link_libraries(swingup_tests PRIVATE swingup_core Catch2::Catch2)
+target_compile_definitions(swingup_tests PRIVATE SWINGUP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+catch_discover_tests(swingup_tests)
+
+# The command line, end to end: bad configs fail cleanly, outputs round-trip.
+add_test(NAME cli.bad_configs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_configs.sh $<TARGET_FILE:swingup> ${CMAKE_CURRENT_SOURCE_DIR}/data/bad)
+add_test(NAME cli.evaluate_roundtrip
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/evaluate_roundtrip.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)

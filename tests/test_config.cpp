@@ -1,0 +1,91 @@
+// Config loading: the shipped configs load; malformed ones name the file, the key
+// and the allowed range.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+
+#include "swingup/config.hpp"
+#include "swingup/params_json.hpp"
+
+using namespace swingup;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+std::string src(const std::string& rel) { return std::string(SWINGUP_SOURCE_DIR) + "/" + rel; }
+}  // namespace
+
+TEST_CASE("The shipped case configs load with the paper's cases", "[config]") {
+  const Config c1 = load_config(src("configs/case1.toml"));
+  const Config c2 = load_config(src("configs/case2.toml"));
+  const Config c3 = load_config(src("configs/case3.toml"));
+  CHECK(c1.problem.q_target.isApprox(Vec3(0, -2 * kPi, 2 * kPi)));
+  CHECK(c2.problem.q_target.norm() == 0.0);
+  CHECK(c3.problem.q_target.isApprox(Vec3(0, -10 * kPi, 6 * kPi)));
+  CHECK(c1.problem.ts_min == 2.0);
+  CHECK(c2.problem.ts_max == 3.0);
+  CHECK(c3.problem.ts_min == 3.0);
+  CHECK(c2.problem.x0(0) == Approx(-kPi));
+  CHECK(c2.problem.plant.m(1) == 5.686);
+  CHECK(c2.trajectory.n_gauss == 2);
+}
+
+TEST_CASE("Every bad config in tests/data/bad is refused with its key named", "[config]") {
+  // file -> key the message must name
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"missing_key.toml", "plant.J"},       {"wrong_type.toml", "plant.m"},
+      {"unknown_key.toml", "plant.mass"},    {"negative_mass.toml", "plant.m[1]"},
+      {"reversed_ts.toml", "case.ts_interval"}, {"nonfinite.toml", "trajectory.A1"},
+      {"bad_target.toml", "case.target_q[1]"},  {"bad_method.toml", "integrator.method"},
+  };
+  for (const auto& [file, key] : cases) {
+    const std::string path = src("tests/data/bad/" + file);
+    INFO(path);
+    try {
+      load_config(path);
+      FAIL("accepted " << path);
+    } catch (const ConfigError& e) {
+      CHECK(e.file == path);
+      CHECK(e.key == key);
+      CHECK(std::string(e.what()).find(path) != std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("Angles in configs accept multiples of pi", "[config]") {
+  double v = 0;
+  CHECK(parse_angle("pi", v));
+  CHECK(v == Approx(kPi));
+  CHECK(parse_angle("-10pi", v));
+  CHECK(v == Approx(-10 * kPi));
+  CHECK(parse_angle("0.5 * pi", v));
+  CHECK(v == Approx(0.5 * kPi));
+  CHECK_FALSE(parse_angle("tau", v));
+  CHECK_FALSE(parse_angle("2x pi", v));
+}
+
+TEST_CASE("params JSON round-trips and rejects bad entries", "[config]") {
+  TrajectoryParams p;
+  p.n_gauss = 3;
+  p.ts = 2.75;
+  p.A = {1.5, -2.5, 0.25};
+  p.t = {0.1, 0.7, 1.3};
+  p.s = {0.2, 0.3, 0.4};
+  p.k = 4.25;
+  const nlohmann::json j = params_to_json(p);
+  const TrajectoryParams q = params_from_json(j, "x.json");
+  CHECK(q.n_gauss == 3);
+  CHECK(q.ts == p.ts);
+  CHECK(q.A == p.A);
+  CHECK(q.s == p.s);
+  CHECK(q.k == p.k);
+  nlohmann::json bad = j;
+  bad["s2"] = -1.0;
+  CHECK_THROWS_AS(params_from_json(bad, "x.json"), ConfigError);
+  bad = j;
+  bad.erase("k");
+  CHECK_THROWS_WITH(params_from_json(bad, "x.json"), Catch::Contains("params.k"));
+  bad = j;
+  bad["extra"] = 1.0;
+  CHECK_THROWS_WITH(params_from_json(bad, "x.json"), Catch::Contains("params.extra"));
+}

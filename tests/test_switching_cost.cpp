@@ -1,0 +1,106 @@
+// Eq. (10)-(11): the passive prediction and the switching cost f.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "swingup/config.hpp"
+#include "swingup/switching_cost.hpp"
+
+using namespace swingup;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+Config case_config(int n) { return load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case" + std::to_string(n) + ".toml"); }
+}  // namespace
+
+TEST_CASE("f to the target and f to the nearest upright", "[cost]") {
+  Vec6 x;
+  x << 0.01, -2 * kPi + 0.02, 2 * kPi - 0.03, 0.1, -0.2, 0.3;
+  CHECK(cost_to_target(x, Vec3(0, -2 * kPi, 2 * kPi)) == Approx(0.66));
+  CHECK(cost_to_nearest_upright(x) == Approx(0.66));
+  // A full extra turn of link 3 counts against the exact target only.
+  x(2) += 2 * kPi;
+  CHECK(cost_to_target(x, Vec3(0, -2 * kPi, 2 * kPi)) == Approx(0.60 + 2 * kPi));
+  CHECK(cost_to_nearest_upright(x) == Approx(0.66));
+  CHECK(wrap_to_upright(3.0) == Approx(3.0));
+  CHECK(wrap_to_upright(3.3) == Approx(3.3 - 2 * kPi));
+  CHECK(wrap_to_upright(-7.0) == Approx(-7.0 + 2 * kPi));
+}
+
+TEST_CASE("f converges as the integrator tolerance tightens", "[cost]") {
+  // On smooth vectors: moderate amplitudes where the passive links swing rather than
+  // tumble. (The paper's printed vectors spin the links at 30-40 rad/s; there the end
+  // state is sensitive enough that 1e-8 and 1e-11 differ by a few 1e-6.)
+  TrajectoryParams smooth;
+  smooth.ts = 2.7;
+  smooth.A = {-1.0, 0.5};
+  smooth.t = {0.5, 1.2};
+  smooth.s = {0.3, 0.3};
+  smooth.k = 2.0;
+  for (int n : {1, 2, 3}) {
+    Config cfg = case_config(n);
+    cfg.trajectory = smooth;
+    IntegratorOptions coarse = cfg.integrator, tight = cfg.integrator;
+    coarse.rtol = coarse.atol = 1e-8;
+    tight.rtol = tight.atol = 1e-11;
+    PassivePredictor a(cfg.problem, coarse), b(cfg.problem, tight);
+    const SwitchingCost ca = evaluate_switching_cost(a, cfg.trajectory);
+    const SwitchingCost cb = evaluate_switching_cost(b, cfg.trajectory);
+    REQUIRE(ca.flag == 0);
+    REQUIRE(cb.flag == 0);
+    CHECK(std::abs(ca.f - cb.f) < 1e-6);
+    CHECK(std::abs(ca.f_wrapped - cb.f_wrapped) < 1e-6);
+    CHECK(cb.f > 0.0);
+  }
+}
+
+TEST_CASE("A reused predictor gives bit-identical results", "[cost]") {
+  const Config cfg = case_config(2);
+  PassivePredictor p(cfg.problem, cfg.integrator);
+  TrajectoryParams other = cfg.trajectory;
+  other.A[0] = 3.0;
+  other.ts = 2.6;
+  const SwitchingCost first = evaluate_switching_cost(p, cfg.trajectory);
+  const SwitchingCost mid = evaluate_switching_cost(p, other);
+  const SwitchingCost again = evaluate_switching_cost(p, cfg.trajectory);
+  CHECK(first.f == again.f);
+  CHECK(first.x_ts == again.x_ts);
+  CHECK(mid.f != first.f);
+}
+
+namespace {
+// The full 6-state plant driven by the inverse-dynamics torque that makes ddq1 equal
+// the reference's: its passive links must follow eq. (10)'s prediction.
+struct Driven {
+  PlantCoefficients c;
+  ActiveTrajectory tr;
+};
+int driven_rhs(double t, const double* y, double* dy, void* user) {
+  const auto* d = static_cast<const Driven*>(user);
+  Eigen::Map<const Vec6> x(y);
+  const Vec3 q = x.head<3>(), dq = x.tail<3>();
+  const ReferenceSample r = d->tr(t);
+  const Eigen::Vector2d pa = passive_accelerations(d->c, q, dq, r.ddq);
+  const Vec3 ddq(r.ddq, pa(0), pa(1));
+  const double tau1 = mass_matrix(d->c, q).row(0).dot(ddq) + bias(d->c, q, dq)(0);
+  Eigen::Map<Vec6> out(dy);
+  out = state_derivative(d->c, x, tau1);
+  return 0;
+}
+}  // namespace
+
+TEST_CASE("The prediction equals the full plant under the inverse-dynamics torque", "[cost]") {
+  const Config cfg = case_config(2);
+  IntegratorOptions opt = cfg.integrator;
+  opt.rtol = opt.atol = 1e-12;
+  PassivePredictor p(cfg.problem, opt);
+  const Prediction pr = p.predict(cfg.trajectory);
+  REQUIRE(pr.ok());
+  Driven d{coefficients(cfg.problem.plant), ActiveTrajectory{cfg.trajectory, cfg.problem.x0(0), cfg.problem.q_target(0)}};
+  ErkSolver full(6, opt, driven_rhs, &d);
+  Vec6 x = cfg.problem.x0;
+  full.reset(0.0, x.data());
+  REQUIRE(full.advance(cfg.trajectory.ts, x.data()) == 0);
+  CHECK((x - pr.x).cwiseAbs().maxCoeff() < 1e-6);
+  CHECK(std::abs(pr.x(0) - d.tr(cfg.trajectory.ts).q) < 1e-12);
+}
