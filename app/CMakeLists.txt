@@ -1,2 +1,2 @@
-add_executable(swingup main.cpp cmd_evaluate.cpp)
+add_executable(swingup main.cpp cmd_evaluate.cpp cmd_optimize.cpp)
 target_link_libraries(swingup PRIVATE swingup_core CLI11::CLI11)

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   const std::vector<std::pair<std::string, Runner>> runners = {
       {"evaluate", register_evaluate(app)},
+      {"optimize", register_optimize(app)},
   };
   try {
     app.parse(argc, argv);

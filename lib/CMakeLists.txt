@@ -9,6 +9,9 @@ add_library(swingup_core
   swingup/config.cpp
   swingup/params_json.cpp
   swingup/atomic_file.cpp
+  swingup/ide.cpp
+  swingup/levenberg_marquardt.cpp
+  swingup/trajectory_optimizer.cpp
 )
 target_include_directories(swingup_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swingup_core

@@ -6,6 +6,8 @@ add_executable(swingup_tests
   test_trajectory.cpp
   test_switching_cost.cpp
   test_config.cpp
+  test_ide.cpp
+  test_lm.cpp
 )
 target_link_libraries(swingup_tests PRIVATE swingup_core Catch2::Catch2)
 target_compile_definitions(swingup_tests PRIVATE SWINGUP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -16,3 +18,5 @@ add_test(NAME cli.bad_configs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_configs.sh $<TARGET_FILE:swingup> ${CMAKE_CURRENT_SOURCE_DIR}/data/bad)
 add_test(NAME cli.evaluate_roundtrip
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/evaluate_roundtrip.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
+add_test(NAME cli.optimize_roundtrip
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/optimize_roundtrip.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)

@@ -90,6 +90,34 @@ Config load_config(const std::string& path) {
     c.trajectory = parse_trajectory(t);
     t.finish();
   }
+  {
+    TableReader t = root.table("optimizer", true);
+    OptimizerOptions& o = c.optimizer;
+    parse_optimizer_mode(t.choice_or("mode", "paper", {"paper", "hybrid"}), o.mode);
+    o.ide.np = static_cast<int>(t.integer_or("np", 50, 5, 100000));
+    o.ide.gmax = static_cast<int>(t.integer_or("gmax", 500, 1, 10000000));
+    o.ide.F0 = t.number_or("F0", 0.5, Range::open_closed(0.0, 2.0));
+    o.ide.cr0 = t.number_or("cr0", 0.75, Range::closed(0.0, 1.0));
+    o.ide.elite_fraction = t.number_or("elite_fraction", 0.1, Range::closed(0.0, 0.5));
+    o.ide.reset_period = static_cast<int>(t.integer_or("reset_period", 100, 0, 10000000));
+    o.ide.reset_fraction = t.number_or("reset_fraction", 0.2, Range::closed(0.0, 1.0));
+    o.ide.target = t.number_or("target", 1e-3, Range::positive());
+    parse_mutation(t.choice_or("mutation", "rand1", {"rand1", "best1", "current-to-best1"}), o.ide.mutation);
+    o.n_gauss = static_cast<int>(t.integer_or("gaussians", kPaperGaussians, 1, kMaxGaussians));
+    o.bounds.A_max = t.number_or("A_max", 10.0, Range::positive());
+    o.bounds.s_min = t.number_or("s_min", 0.05, Range::positive());
+    o.bounds.s_max = t.number_or("s_max", 1.0, Range::positive());
+    o.bounds.k_min = t.number_or("k_min", 1.0, Range::positive());
+    o.bounds.k_max = t.number_or("k_max", 10.0, Range::positive());
+    if (o.bounds.s_min >= o.bounds.s_max) t.fail("s_min", "must be below s_max; allowed: (0, s_max)");
+    if (o.bounds.k_min >= o.bounds.k_max) t.fail("k_min", "must be below k_max; allowed: (0, k_max)");
+    o.hybrid_generations = static_cast<int>(t.integer_or("hybrid_generations", 150, 1, 10000000));
+    o.polish_candidates = static_cast<int>(t.integer_or("polish_candidates", 8, 1, 10000));
+    o.restarts = static_cast<int>(t.integer_or("restarts", 6, 0, 100000));
+    o.lm.max_iterations = static_cast<int>(t.integer_or("lm_iterations", 100, 1, 1000000));
+    o.max_seconds = t.number_or("max_seconds", 1800.0, Range::positive());
+    t.finish();
+  }
   root.finish();
   return c;
 }

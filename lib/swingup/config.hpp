@@ -7,6 +7,7 @@
 #include "swingup/integrator.hpp"
 #include "swingup/problem.hpp"
 #include "swingup/trajectory.hpp"
+#include "swingup/trajectory_optimizer.hpp"
 
 namespace swingup {
 
@@ -17,6 +18,7 @@ struct Config {
   IntegratorOptions integrator;         ///< the optimiser's (working) tolerance
   IntegratorOptions verify_integrator;  ///< tighter tolerance that results are re-checked at
   TrajectoryParams trajectory;
+  OptimizerOptions optimizer;           ///< [optimizer], optional
 };
 
 /// Loads and validates a whole config file; every table of the format is checked,

@@ -1,0 +1,92 @@
+// swingup optimize: find t_s and eq. (6)'s parameters (Algorithm 1, or the hybrid).
+#include <omp.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "swingup/atomic_file.hpp"
+#include "swingup/config.hpp"
+#include "swingup/params_json.hpp"
+
+namespace swingup::cli {
+
+namespace {
+struct OptimizeOptions {
+  CommonOptions common;
+  std::string out, mode;
+  double target = -1;
+  int generations = -1;
+};
+
+int run_optimize(const OptimizeOptions& o) {
+  Config cfg = load_config(o.common.config);
+  OptimizerOptions opt = cfg.optimizer;
+  if (!o.mode.empty() && !parse_optimizer_mode(o.mode, opt.mode))
+    throw ConfigError("--mode", "", "= \"" + o.mode + "\" is not a mode; allowed: paper, hybrid");
+  if (o.target > 0) opt.ide.target = o.target;
+  if (o.generations > 0) opt.ide.gmax = opt.hybrid_generations = o.generations;
+  opt.ide.seed = o.common.seed;
+  opt.ide.threads = o.common.threads > 0 ? o.common.threads : omp_get_max_threads();
+  const bool show = !o.common.quiet && stderr_is_terminal();
+  OptimizerMonitor monitor;
+  if (show)
+    monitor = [](const OptimizerProgress& p) {
+      std::fprintf(stderr, "\r%-4s generation %6d  best f %-12.6g  %9ld evaluations  %8.0f eval/s ", p.stage,
+                   p.generation, p.best_f, p.evaluations, p.evaluations / std::max(p.seconds, 1e-9));
+    };
+  const OptimizationResult r =
+      optimise_trajectory(cfg.problem, cfg.integrator, cfg.verify_integrator, opt, monitor);
+  if (show) std::fprintf(stderr, "\n");
+  nlohmann::json j;
+  j["params"] = params_to_json(r.params);
+  j["f"] = r.cost.f;
+  j["f_wrapped"] = r.cost.f_wrapped;
+  j["f_verified"] = r.verified.f;
+  j["f_wrapped_verified"] = r.verified.f_wrapped;
+  j["ts"] = r.params.ts;
+  j["ts_in_interval"] = r.ts_in_interval;
+  j["success"] = r.success;
+  j["target"] = opt.ide.target;
+  j["state_at_ts"] = std::vector<double>(r.verified.x_ts.data(), r.verified.x_ts.data() + 6);
+  j["mode"] = to_string(opt.mode);
+  j["seed"] = o.common.seed;
+  j["threads"] = opt.ide.threads;
+  j["generations"] = r.generations;
+  j["evaluations"] = r.evaluations;
+  j["seconds"] = r.seconds;
+  j["restarts"] = r.restarts_used;
+  j["history"] = r.history;
+  j["log"] = r.log;
+  j["config"] = cfg.path;
+  write_file_atomically(o.out, j.dump(2) + "\n");
+  if (!o.common.quiet) {
+    std::printf("%s %s seed %llu: f = %.6g (verified %.6g, wrapped %.6g), t_s = %.4f %s, %d generations, "
+                "%ld evaluations, %.1f s -> %s\n",
+                cfg.name.c_str(), to_string(opt.mode), o.common.seed, r.cost.f, r.verified.f, r.verified.f_wrapped,
+                r.params.ts, r.ts_in_interval ? "(in interval)" : "(OUTSIDE interval)", r.generations, r.evaluations,
+                r.seconds, o.out.c_str());
+    const double drift = std::abs(r.cost.f - r.verified.f);
+    if (drift > 0.1 * std::max(r.verified.f, opt.ide.target))
+      std::printf("warning: f moves by %.3g between the working and the verify tolerance: the result holds only "
+                  "at the coarse tolerance\n", drift);
+  }
+  return 0;
+}
+}  // namespace
+
+Runner register_optimize(CLI::App& app) {
+  auto o = std::make_shared<OptimizeOptions>();
+  CLI::App* sub = app.add_subcommand("optimize", "find t_s and the trajectory parameters (IDE, Algorithm 1; or hybrid)");
+  add_common_options(*sub, o->common);
+  sub->add_option("--out", o->out, "output JSON (params, f, f_verified, history, ...)")->required();
+  sub->add_option("--mode", o->mode, "paper | hybrid (default: the config's [optimizer].mode)");
+  sub->add_option("--target", o->target, "stop at f below this (default: [optimizer].target, 0.001)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--generations", o->generations, "override Gmax (paper) / generations per restart (hybrid)")
+      ->check(CLI::PositiveNumber);
+  return [o] { return run_optimize(*o); };
+}
+
+}  // namespace swingup::cli

@@ -1,0 +1,168 @@
+#include "swingup/trajectory_optimizer.hpp"
+
+#include <omp.h>
+
+#include <cstdio>
+
+namespace swingup {
+
+const char* to_string(OptimizerMode m) { return m == OptimizerMode::Paper ? "paper" : "hybrid"; }
+
+bool parse_optimizer_mode(const std::string& s, OptimizerMode& out) {
+  if (s == "paper") out = OptimizerMode::Paper;
+  else if (s == "hybrid") out = OptimizerMode::Hybrid;
+  else return false;
+  return true;
+}
+
+Bounds make_bounds(const SwingUpProblem& pb, const OptimizerOptions& o) {
+  TrajectoryParams lo, hi;
+  lo.n_gauss = hi.n_gauss = o.n_gauss;
+  lo.ts = pb.ts_min;
+  hi.ts = pb.ts_max;
+  for (int i = 0; i < o.n_gauss; ++i) {
+    lo.A[i] = -o.bounds.A_max;
+    hi.A[i] = o.bounds.A_max;
+    lo.t[i] = 0.0;
+    hi.t[i] = pb.ts_max;
+    lo.s[i] = o.bounds.s_min;
+    hi.s[i] = o.bounds.s_max;
+  }
+  lo.k = o.bounds.k_min;
+  hi.k = o.bounds.k_max;
+  Bounds b;
+  b.lo.resize(lo.size());
+  b.hi.resize(hi.size());
+  pack(lo, b.lo.data());
+  pack(hi, b.hi.data());
+  return b;
+}
+
+SwitchingObjective::SwitchingObjective(const SwingUpProblem& problem, const IntegratorOptions& integ,
+                                       int n_gauss, int threads)
+    : n_gauss_(n_gauss) {
+  workers_.reserve(threads);
+  for (int i = 0; i < threads; ++i) workers_.emplace_back(problem, integ);
+}
+
+double SwitchingObjective::operator()(const double* x, int thread) {
+  return evaluate_switching_cost(workers_[thread], unpack(x, n_gauss_)).f;
+}
+
+bool SwitchingObjective::residual(const double* x, int thread, Eigen::VectorXd& r) {
+  PassivePredictor& w = workers_[thread];
+  const Prediction p = w.predict(unpack(x, n_gauss_));
+  if (!p.ok()) return false;
+  r.resize(6);
+  r.head<3>() = p.x.head<3>() - w.problem().q_target;
+  r.tail<3>() = p.x.tail<3>();
+  return true;
+}
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+// Seeds of restarts derived from the user's seed (splitmix64), so each restart is a
+// fresh but reproducible search.
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t k) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (k + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+std::string fmt(const char* f, double a, double b = 0, double c = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+}  // namespace
+
+OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const IntegratorOptions& integ,
+                                       const IntegratorOptions& verify, const OptimizerOptions& o,
+                                       const OptimizerMonitor& monitor) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int threads = std::max(1, o.ide.threads);
+  SwitchingObjective obj(problem, integ, o.n_gauss, threads);
+  const Bounds b = make_bounds(problem, o);
+  OptimizationResult res;
+  std::vector<double> best_x;
+  double best_f = INFINITY;
+  long gen_offset = 0;
+
+  auto run_ide = [&](IdeOptions io, const char* stage) {
+    IdeMonitor m;
+    if (monitor)
+      m = [&, stage](const IdeGeneration& g) {
+        monitor({static_cast<int>(gen_offset + g.generation), std::min(g.best_f, best_f), res.evaluations + g.evaluations,
+                 seconds_since(t0), stage});
+      };
+    IdeResult r = minimise_ide(obj, b, io, m);
+    res.evaluations += r.evaluations;
+    res.generations += r.generations;
+    gen_offset += r.generations;
+    for (size_t i = (res.history.empty() ? 0 : 1); i < r.history.size(); ++i)
+      res.history.push_back(std::min(r.history[i], best_f));
+    if (r.best_f < best_f) {
+      best_f = r.best_f;
+      best_x = r.best_x;
+    }
+    return r;
+  };
+
+  if (o.mode == OptimizerMode::Paper) {
+    IdeResult r = run_ide(o.ide, "ide");
+    res.log.push_back(fmt("ide: %g generations, best f %.6g", r.generations, r.best_f));
+  } else {
+    const Eigen::Map<const Eigen::VectorXd> lo(b.lo.data(), b.size()), hi(b.hi.data(), b.size());
+    for (int restart = 0; restart <= o.restarts; ++restart) {
+      IdeOptions io = o.ide;
+      io.gmax = o.hybrid_generations;
+      io.seed = restart == 0 ? o.ide.seed : derive_seed(o.ide.seed, restart);
+      IdeResult r = run_ide(io, "ide");
+      res.restarts_used = restart;
+      // Distinct candidates: skip individuals within 1e-3 (scaled) of one already taken.
+      std::vector<std::vector<double>> cand;
+      for (size_t i = 0; i < r.population.size() && static_cast<int>(cand.size()) < o.polish_candidates; ++i) {
+        bool distinct = true;
+        for (const auto& c : cand) {
+          double d = 0;
+          for (int j = 0; j < b.size(); ++j) d = std::max(d, std::abs(c[j] - r.population[i][j]) / (b.hi[j] - b.lo[j]));
+          distinct = distinct && d > 1e-3;
+        }
+        if (distinct) cand.push_back(r.population[i]);
+      }
+      std::vector<LmResult> polished(cand.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+      for (int i = 0; i < static_cast<int>(cand.size()); ++i) {
+        const int th = omp_get_thread_num();
+        ResidualFn fn = [&obj, th](const Eigen::VectorXd& x, Eigen::VectorXd& rr) { return obj.residual(x.data(), th, rr); };
+        polished[i] = levenberg_marquardt(fn, Eigen::Map<const Eigen::VectorXd>(cand[i].data(), b.size()), 6, lo, hi, o.lm);
+      }
+      double round_best = INFINITY;
+      for (const LmResult& p : polished) {
+        res.evaluations += p.evaluations;
+        const double f = p.r.allFinite() ? p.r.cwiseAbs().sum() : INFINITY;
+        round_best = std::min(round_best, f);
+        if (f < best_f) {
+          best_f = f;
+          best_x.assign(p.x.data(), p.x.data() + p.x.size());
+        }
+      }
+      res.history.push_back(best_f);
+      res.log.push_back(fmt("restart %g: ide best f %.6g, after LM on the best candidates %.6g", restart, r.best_f, round_best));
+      if (monitor) monitor({static_cast<int>(gen_offset), best_f, res.evaluations, seconds_since(t0), "lm"});
+      if (best_f < o.ide.target || seconds_since(t0) > o.max_seconds) break;
+    }
+  }
+  res.params = unpack(best_x.data(), o.n_gauss);
+  PassivePredictor p(problem, integ), pv(problem, verify);
+  res.cost = evaluate_switching_cost(p, res.params);
+  res.verified = evaluate_switching_cost(pv, res.params);
+  res.ts_in_interval = res.params.ts >= problem.ts_min && res.params.ts <= problem.ts_max;
+  res.success = res.verified.f < o.ide.target && res.ts_in_interval;
+  res.seconds = seconds_since(t0);
+  return res;
+}
+
+}  // namespace swingup

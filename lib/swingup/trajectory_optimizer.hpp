@@ -1,0 +1,88 @@
+#pragma once
+// Finding t_s and eq. (6)'s parameters so that all links arrive upright at rest
+// (f < target). Two modes:
+//   paper  — Algorithm 1 exactly (IDE over the box bounds, objective f of eq. 11);
+//   hybrid — IDE for the global search, then Levenberg-Marquardt on the 6 end-state
+//            residuals from the best distinct candidates, with restarts of the whole
+//            search under derived seeds until the target is met or the budget ends.
+// Every result is re-verified at the tighter verify tolerance.
+#include <chrono>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "swingup/ide.hpp"
+#include "swingup/levenberg_marquardt.hpp"
+#include "swingup/switching_cost.hpp"
+
+namespace swingup {
+
+enum class OptimizerMode { Paper, Hybrid };
+const char* to_string(OptimizerMode m);
+bool parse_optimizer_mode(const std::string& s, OptimizerMode& out);
+
+/// Box bounds of the decision vector (not printed in the paper: notes, item 8).
+struct SearchBounds {
+  double A_max = 10.0;               ///< A_i in [-A_max, A_max]
+  double s_min = 0.05, s_max = 1.0;  ///< s_i
+  double k_min = 1.0, k_max = 10.0;  ///< k
+  // t_s in the case's interval; t_i in [0, ts_max].
+};
+
+struct OptimizerOptions {
+  OptimizerMode mode = OptimizerMode::Paper;
+  IdeOptions ide;                 ///< paper: Np 50, Gmax 500, F0 0.5, cr0 0.75 (eq. 30)
+  SearchBounds bounds;
+  int n_gauss = kPaperGaussians;  ///< > 2 departs from the paper
+  // hybrid only
+  int hybrid_generations = 150;   ///< IDE generations per restart before polishing
+  int polish_candidates = 8;      ///< distinct best individuals polished by LM
+  int restarts = 6;               ///< whole-search restarts (derived seeds)
+  LmOptions lm;
+  double max_seconds = 1800.0;    ///< wall-clock budget for the hybrid mode
+};
+
+Bounds make_bounds(const SwingUpProblem& problem, const OptimizerOptions& o);
+
+/// The objective f of eq. (11) with one PassivePredictor per thread.
+class SwitchingObjective {
+ public:
+  SwitchingObjective(const SwingUpProblem& problem, const IntegratorOptions& integ, int n_gauss, int threads);
+  double operator()(const double* x, int thread);
+  /// Signed end-state residual [q - q*, dq] at t_s; false if integration failed.
+  bool residual(const double* x, int thread, Eigen::VectorXd& r);
+  int n_gauss() const { return n_gauss_; }
+
+ private:
+  std::vector<PassivePredictor> workers_;
+  int n_gauss_;
+};
+
+struct OptimizationResult {
+  TrajectoryParams params;
+  SwitchingCost cost;          ///< at the working tolerance
+  SwitchingCost verified;      ///< at the verify tolerance
+  bool ts_in_interval = false;
+  bool success = false;        ///< verified f < target and t_s in the interval
+  int generations = 0;
+  long evaluations = 0;
+  double seconds = 0.0;
+  int restarts_used = 0;
+  std::vector<double> history; ///< best f per generation (hybrid: across restarts, LM as extra points)
+  std::vector<std::string> log;  ///< one line per stage, for the record
+};
+
+struct OptimizerProgress {
+  int generation;
+  double best_f;
+  long evaluations;
+  double seconds;
+  const char* stage;
+};
+using OptimizerMonitor = std::function<void(const OptimizerProgress&)>;
+
+OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const IntegratorOptions& integ,
+                                       const IntegratorOptions& verify, const OptimizerOptions& o,
+                                       const OptimizerMonitor& monitor = {});
+
+}  // namespace swingup

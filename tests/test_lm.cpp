@@ -1,0 +1,61 @@
+// Levenberg-Marquardt: quadratic convergence on a smooth zero-residual problem, and
+// an improvement of f on a case-2 start point.
+#include <catch2/catch.hpp>
+
+#include "swingup/config.hpp"
+#include "swingup/levenberg_marquardt.hpp"
+#include "swingup/trajectory_optimizer.hpp"
+
+using namespace swingup;
+
+TEST_CASE("LM converges quadratically on a smooth zero-residual problem", "[lm]") {
+  // Rosenbrock as residuals, plus a third coupled equation: root at (1, 1, 2).
+  ResidualFn fn = [](const Eigen::VectorXd& x, Eigen::VectorXd& r) {
+    r.resize(3);
+    r << 10 * (x(1) - x(0) * x(0)), 1 - x(0), x(2) - x(0) - x(1) * x(1) * x(1) * 0.5 - 0.5;
+    return true;
+  };
+  LmOptions o;
+  o.fd_relative_step = 1e-8;
+  o.cost_tolerance = 1e-24;
+  const Eigen::VectorXd lo = Eigen::VectorXd::Constant(3, -10), hi = Eigen::VectorXd::Constant(3, 10);
+  const LmResult r = levenberg_marquardt(fn, Eigen::Vector3d(-1.2, 1.0, 0.0), 3, lo, hi, o);
+  for (double c : r.cost_history) UNSCOPED_INFO("cost " << c);
+  REQUIRE(r.cost < 1e-20);
+  CHECK((r.x - Eigen::Vector3d(1, 1, 2)).norm() < 1e-9);
+  // |r|_{k+1} <= C |r|_k^2 once |r| is small: cost ~ |r|^2 / 2.
+  int quadratic_steps = 0;
+  for (size_t k = 0; k + 1 < r.cost_history.size(); ++k) {
+    const double rk = std::sqrt(2 * r.cost_history[k]), rk1 = std::sqrt(2 * r.cost_history[k + 1]);
+    if (rk < 1e-2 && rk1 > 1e-13) {
+      CHECK(rk1 <= 50.0 * rk * rk);
+      ++quadratic_steps;
+    }
+  }
+  CHECK(quadratic_steps >= 1);
+}
+
+TEST_CASE("LM lowers f from a case-2 start point", "[lm]") {
+  const Config cfg = load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml");
+  OptimizerOptions oo;
+  const Bounds b = make_bounds(cfg.problem, oo);
+  SwitchingObjective obj(cfg.problem, cfg.integrator, 2, 1);
+  TrajectoryParams start;
+  start.ts = 2.7;
+  start.A = {-1.0, 0.5};
+  start.t = {0.5, 1.2};
+  start.s = {0.3, 0.3};
+  start.k = 2.0;
+  Eigen::VectorXd x0(8);
+  pack(start, x0.data());
+  ResidualFn fn = [&](const Eigen::VectorXd& x, Eigen::VectorXd& r) { return obj.residual(x.data(), 0, r); };
+  LmOptions o;
+  o.max_iterations = 30;
+  const LmResult r = levenberg_marquardt(fn, x0, 6, Eigen::Map<const Eigen::VectorXd>(b.lo.data(), 8),
+                                         Eigen::Map<const Eigen::VectorXd>(b.hi.data(), 8), o);
+  const double f0 = obj(x0.data(), 0);
+  const double f1 = obj(r.x.data(), 0);
+  INFO("f0 " << f0 << " f1 " << f1);
+  CHECK(f1 < 0.5 * f0);
+  for (size_t k = 1; k < r.cost_history.size(); ++k) CHECK(r.cost_history[k] < r.cost_history[k - 1]);
+}
