@@ -113,7 +113,7 @@ Config load_config(const std::string& path) {
     if (o.bounds.k_min >= o.bounds.k_max) t.fail("k_min", "must be below k_max; allowed: (0, k_max)");
     o.hybrid_generations = static_cast<int>(t.integer_or("hybrid_generations", 150, 1, 10000000));
     o.polish_candidates = static_cast<int>(t.integer_or("polish_candidates", 8, 1, 10000));
-    o.restarts = static_cast<int>(t.integer_or("restarts", 6, 0, 100000));
+    o.restarts = static_cast<int>(t.integer_or("restarts", 4, 0, 100000));
     o.lm.max_iterations = static_cast<int>(t.integer_or("lm_iterations", 100, 1, 1000000));
     o.max_seconds = t.number_or("max_seconds", 1800.0, Range::positive());
     t.finish();

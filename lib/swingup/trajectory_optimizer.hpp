@@ -37,7 +37,7 @@ struct OptimizerOptions {
   // hybrid only
   int hybrid_generations = 150;   ///< IDE generations per restart before polishing
   int polish_candidates = 8;      ///< distinct best individuals polished by LM
-  int restarts = 6;               ///< whole-search restarts (derived seeds)
+  int restarts = 4;               ///< whole-search restarts (derived seeds)
   LmOptions lm;
   double max_seconds = 1800.0;    ///< wall-clock budget for the hybrid mode
 };
