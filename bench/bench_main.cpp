@@ -62,22 +62,36 @@ static void BM_Dynamics_PassiveAccelerations(benchmark::State& st) {
 }
 BENCHMARK(BM_Dynamics_PassiveAccelerations);
 
-// One objective evaluation of case 2 at the config's (optimiser's) tolerance, per
-// integrator method; arg 0: dopri5, 1: verner6, 2: fehlberg8.
+// The paper's printed vector (32): the passive links tumble at 30-40 rad/s, the
+// expensive end of what the optimiser visits.
+TrajectoryParams paper_vector_32() {
+  TrajectoryParams p;
+  p.ts = 2.86;
+  p.A = {-6.8, 7.5151};
+  p.t = {0.0703, 0.6026};
+  p.s = {0.2320, 0.4164};
+  p.k = 4.5037;
+  return p;
+}
+
+// One objective evaluation of case 2 at the config's (optimiser's) tolerance.
+// Arg 0, integrator: 0 dopri5, 1 verner6, 2 fehlberg8. Arg 1, vector: 0 the config's
+// (the optimiser's best), 1 the paper's (32).
 static void BM_Objective_Case2(benchmark::State& st) {
   IntegratorOptions opt = case2().integrator;
   opt.method = static_cast<ErkMethod>(st.range(0));
+  const TrajectoryParams v = st.range(1) == 0 ? case2().trajectory : paper_vector_32();
   PassivePredictor p(case2().problem, opt);
   long rhs = 0;
   for (auto _ : st) {
-    SwitchingCost c = evaluate_switching_cost(p, case2().trajectory);
+    SwitchingCost c = evaluate_switching_cost(p, v);
     rhs = c.rhs_evals;
     benchmark::DoNotOptimize(c);
   }
-  st.SetLabel(to_string(opt.method));
+  st.SetLabel(std::string(to_string(opt.method)) + (st.range(1) == 0 ? " optimised-vector" : " paper-vector"));
   st.counters["rhs_per_eval"] = static_cast<double>(rhs);
   st.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Objective_Case2)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Objective_Case2)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
