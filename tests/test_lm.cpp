@@ -59,3 +59,23 @@ TEST_CASE("LM lowers f from a case-2 start point", "[lm]") {
   CHECK(f1 < 0.5 * f0);
   for (size_t k = 1; k < r.cost_history.size(); ++k) CHECK(r.cost_history[k] < r.cost_history[k - 1]);
 }
+
+TEST_CASE("Multiple shooting from a single-shooting pass has zero defects and the same end residual", "[lm][shooting]") {
+  const Config cfg = load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml");
+  SwitchingObjective obj(cfg.problem, cfg.integrator, 2, 1);
+  double x[8];
+  pack(cfg.trajectory, x);
+  Eigen::VectorXd single, z, multi;
+  REQUIRE(obj.residual(x, 0, single));
+  REQUIRE(obj.shooting_start(x, 5, 0, z));
+  REQUIRE(obj.shooting_residual(z, 5, 0, multi));
+  REQUIRE(multi.size() == 4 * 4 + 6);
+  // Restarting the integrator at the nodes changes its steps: agreement to the
+  // working tolerance's accuracy, not bit for bit.
+  CHECK(multi.head(16).cwiseAbs().maxCoeff() == 0.0);  // nodes are the pass's own states
+  CHECK((multi.tail(6) - single).cwiseAbs().maxCoeff() < 1e-5);
+  // A defect appears when a node moves.
+  z(8) += 0.1;
+  REQUIRE(obj.shooting_residual(z, 5, 0, multi));
+  CHECK(std::abs(multi(0) + 0.1) < 1e-12);
+}

@@ -114,6 +114,7 @@ Config load_config(const std::string& path) {
     o.hybrid_generations = static_cast<int>(t.integer_or("hybrid_generations", 150, 1, 10000000));
     o.polish_candidates = static_cast<int>(t.integer_or("polish_candidates", 8, 1, 10000));
     o.restarts = static_cast<int>(t.integer_or("restarts", 4, 0, 100000));
+    o.shooting_segments = static_cast<int>(t.integer_or("shooting_segments", 1, 1, 1000));
     o.lm.max_iterations = static_cast<int>(t.integer_or("lm_iterations", 100, 1, 1000000));
     o.max_seconds = t.number_or("max_seconds", 1800.0, Range::positive());
     t.finish();

@@ -35,6 +35,17 @@ Vec6 PassivePredictor::full_state(double t, const double* y) const {
   return x;
 }
 
+int PassivePredictor::segment(const TrajectoryParams& params, double t0, const double* y0, double t1, double* y1) {
+  traj_.p = params;
+  for (int i = 0; i < 4; ++i) y1[i] = y0[i];
+  solver_.reset(t0, y0);
+  if (t1 <= t0) return 0;
+  const int flag = solver_.advance(t1, y1);
+  for (int i = 0; i < 4; ++i)
+    if (!std::isfinite(y1[i])) return -1;
+  return flag;
+}
+
 Prediction PassivePredictor::predict(const TrajectoryParams& params, double t_end) {
   traj_.p = params;
   if (t_end < 0.0) t_end = params.ts;

@@ -24,6 +24,10 @@ class PassivePredictor {
   /// State at t_end (default: params.ts), from rest at the problem's initial state.
   Prediction predict(const TrajectoryParams& params, double t_end = -1.0);
 
+  /// Integrates eq. (10) from (t0, y0) to t1 for the passive sub-state
+  /// y = [q2, q3, dq2, dq3] (a multiple-shooting segment). Returns the integrator flag.
+  int segment(const TrajectoryParams& params, double t0, const double* y0, double t1, double* y1);
+
   /// Full predicted state at t given the passive sub-state y = [q2, q3, dq2, dq3].
   Vec6 full_state(double t, const double* y) const;
 

@@ -59,6 +59,40 @@ bool SwitchingObjective::residual(const double* x, int thread, Eigen::VectorXd& 
   return true;
 }
 
+bool SwitchingObjective::shooting_start(const double* x, int M, int thread, Eigen::VectorXd& z) {
+  PassivePredictor& w = workers_[thread];
+  const TrajectoryParams p = unpack(x, n_gauss_);
+  const int np = p.size();
+  z.resize(np + 4 * (M - 1));
+  for (int i = 0; i < np; ++i) z(i) = x[i];
+  double y[4] = {w.problem().x0(1), w.problem().x0(2), w.problem().x0(4), w.problem().x0(5)}, y1[4];
+  for (int k = 0; k + 1 < M; ++k) {
+    if (w.segment(p, p.ts * k / M, y, p.ts * (k + 1) / M, y1) != 0) return false;
+    for (int i = 0; i < 4; ++i) z(np + 4 * k + i) = y[i] = y1[i];
+  }
+  return true;
+}
+
+bool SwitchingObjective::shooting_residual(const Eigen::VectorXd& z, int M, int thread, Eigen::VectorXd& r) {
+  PassivePredictor& w = workers_[thread];
+  const TrajectoryParams p = unpack(z.data(), n_gauss_);
+  const int np = p.size();
+  r.resize(4 * (M - 1) + 6);
+  double y0[4] = {w.problem().x0(1), w.problem().x0(2), w.problem().x0(4), w.problem().x0(5)}, y1[4];
+  for (int k = 0; k < M; ++k) {
+    const double* start = k == 0 ? y0 : z.data() + np + 4 * (k - 1);
+    if (w.segment(p, p.ts * k / M, start, p.ts * (k + 1) / M, y1) != 0) return false;
+    if (k + 1 < M) {
+      for (int i = 0; i < 4; ++i) r(4 * k + i) = y1[i] - z(np + 4 * k + i);
+    } else {
+      const Vec6 x = w.full_state(p.ts, y1);
+      r.segment<3>(4 * (M - 1)) = x.head<3>() - w.problem().q_target;
+      r.tail<3>() = x.tail<3>();
+    }
+  }
+  return true;
+}
+
 namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -136,13 +170,32 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
       for (int i = 0; i < static_cast<int>(cand.size()); ++i) {
         const int th = omp_get_thread_num();
-        ResidualFn fn = [&obj, th](const Eigen::VectorXd& x, Eigen::VectorXd& rr) { return obj.residual(x.data(), th, rr); };
-        polished[i] = levenberg_marquardt(fn, Eigen::Map<const Eigen::VectorXd>(cand[i].data(), b.size()), 6, lo, hi, o.lm);
+        const int M = o.shooting_segments;
+        if (M <= 1) {
+          ResidualFn fn = [&obj, th](const Eigen::VectorXd& x, Eigen::VectorXd& rr) { return obj.residual(x.data(), th, rr); };
+          polished[i] = levenberg_marquardt(fn, Eigen::Map<const Eigen::VectorXd>(cand[i].data(), b.size()), 6, lo, hi, o.lm);
+        } else {
+          Eigen::VectorXd z;
+          if (!obj.shooting_start(cand[i].data(), M, th, z)) continue;
+          Eigen::VectorXd zlo = Eigen::VectorXd::Constant(z.size(), -1e4), zhi = -zlo;
+          zlo.head(b.size()) = lo;
+          zhi.head(b.size()) = hi;
+          ResidualFn fn = [&obj, th, M](const Eigen::VectorXd& x, Eigen::VectorXd& rr) {
+            return obj.shooting_residual(x, M, th, rr);
+          };
+          LmResult ms = levenberg_marquardt(fn, z, 4 * (M - 1) + 6, zlo, zhi, o.lm);
+          // The answer is judged by single shooting: defects left over are not a trajectory.
+          ms.x.conservativeResize(b.size());
+          Eigen::VectorXd rr;
+          if (!obj.residual(ms.x.data(), th, rr)) continue;
+          ms.r = rr;
+          polished[i] = ms;
+        }
       }
       double round_best = INFINITY;
       for (const LmResult& p : polished) {
         res.evaluations += p.evaluations;
-        const double f = p.r.allFinite() ? p.r.cwiseAbs().sum() : INFINITY;
+        const double f = p.r.size() == 6 && p.r.allFinite() ? p.r.cwiseAbs().sum() : INFINITY;
         round_best = std::min(round_best, f);
         if (f < best_f) {
           best_f = f;

@@ -38,6 +38,7 @@ struct OptimizerOptions {
   int hybrid_generations = 150;   ///< IDE generations per restart before polishing
   int polish_candidates = 8;      ///< distinct best individuals polished by LM
   int restarts = 4;               ///< whole-search restarts (derived seeds)
+  int shooting_segments = 1;      ///< LM on single (1) or multiple (> 1) shooting
   LmOptions lm;
   double max_seconds = 1800.0;    ///< wall-clock budget for the hybrid mode
 };
@@ -51,6 +52,12 @@ class SwitchingObjective {
   double operator()(const double* x, int thread);
   /// Signed end-state residual [q - q*, dq] at t_s; false if integration failed.
   bool residual(const double* x, int thread, Eigen::VectorXd& r);
+  /// Multiple shooting with M segments of equal length on [0, t_s]: z = [params,
+  /// passive states at the M - 1 inner nodes]; residuals = continuity defects (4 per
+  /// inner node) then the 6 end-state residuals.
+  bool shooting_residual(const Eigen::VectorXd& z, int M, int thread, Eigen::VectorXd& r);
+  /// Initial nodes for z from one single-shooting pass (zero defects).
+  bool shooting_start(const double* x, int M, int thread, Eigen::VectorXd& z);
   int n_gauss() const { return n_gauss_; }
 
  private:
