@@ -23,13 +23,12 @@ PlantParams parse_plant(TableReader t) {
   return p;
 }
 
-IntegratorOptions parse_integrator(TableReader& t, const std::string& rtol_key, double rtol_def,
-                                   const std::string& atol_key, double atol_def) {
+IntegratorOptions parse_integrator(TableReader& t) {
   IntegratorOptions o;
   const std::string method = t.choice_or("method", "dopri5", {"dopri5", "verner6", "fehlberg8"});
   parse_erk_method(method, o.method);
-  o.rtol = t.number_or(rtol_key, rtol_def, Range::closed(1e-14, 1e-2));
-  o.atol = t.number_or(atol_key, atol_def, Range::closed(1e-16, 1e-2));
+  o.rtol = t.number_or("rtol", 1e-8, Range::closed(1e-14, 1e-2));
+  o.atol = t.number_or("atol", 1e-8, Range::closed(1e-16, 1e-2));
   o.max_steps = t.integer_or("max_steps", 500000, 100, 100000000);
   return o;
 }
@@ -78,7 +77,7 @@ Config load_config(const std::string& path) {
   c.problem.plant = parse_plant(root.table("plant"));
   {
     TableReader t = root.table("integrator", true);
-    c.integrator = parse_integrator(t, "rtol", 1e-8, "atol", 1e-8);
+    c.integrator = parse_integrator(t);
     c.verify_integrator = c.integrator;
     c.verify_integrator.rtol = t.number_or("verify_rtol", 1e-12, Range::closed(1e-14, 1e-2));
     c.verify_integrator.atol = t.number_or("verify_atol", 1e-12, Range::closed(1e-16, 1e-2));
