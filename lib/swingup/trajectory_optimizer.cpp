@@ -137,7 +137,7 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
     gen_offset += r.generations;
     for (size_t i = (res.history.empty() ? 0 : 1); i < r.history.size(); ++i)
       res.history.push_back(std::min(r.history[i], best_f));
-    if (r.best_f < best_f) {
+    if (best_x.empty() || r.best_f < best_f) {  // even if every evaluation failed (f = inf)
       best_f = r.best_f;
       best_x = r.best_x;
     }
