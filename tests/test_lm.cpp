@@ -5,6 +5,7 @@
 #include "swingup/config.hpp"
 #include "swingup/levenberg_marquardt.hpp"
 #include "swingup/trajectory_optimizer.hpp"
+#include "test_util.hpp"
 
 using namespace swingup;
 
@@ -40,12 +41,7 @@ TEST_CASE("LM lowers f from a case-2 start point", "[lm]") {
   OptimizerOptions oo;
   const Bounds b = make_bounds(cfg.problem, oo);
   SwitchingObjective obj(cfg.problem, cfg.integrator, 2, 1);
-  TrajectoryParams start;
-  start.ts = 2.7;
-  start.A = {-1.0, 0.5};
-  start.t = {0.5, 1.2};
-  start.s = {0.3, 0.3};
-  start.k = 2.0;
+  const TrajectoryParams start = swingup::test::smooth_vector();
   Eigen::VectorXd x0(8);
   pack(start, x0.data());
   ResidualFn fn = [&](const Eigen::VectorXd& x, Eigen::VectorXd& r) { return obj.residual(x.data(), 0, r); };

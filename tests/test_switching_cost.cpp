@@ -5,6 +5,7 @@
 
 #include "swingup/config.hpp"
 #include "swingup/switching_cost.hpp"
+#include "test_util.hpp"
 
 using namespace swingup;
 
@@ -31,12 +32,7 @@ TEST_CASE("f converges as the integrator tolerance tightens", "[cost]") {
   // On smooth vectors: moderate amplitudes where the passive links swing rather than
   // tumble. (The paper's printed vectors spin the links at 30-40 rad/s; there the end
   // state is sensitive enough that 1e-8 and 1e-11 differ by a few 1e-6.)
-  TrajectoryParams smooth;
-  smooth.ts = 2.7;
-  smooth.A = {-1.0, 0.5};
-  smooth.t = {0.5, 1.2};
-  smooth.s = {0.3, 0.3};
-  smooth.k = 2.0;
+  const TrajectoryParams smooth = swingup::test::smooth_vector();
   for (int n : {1, 2, 3}) {
     Config cfg = case_config(n);
     cfg.trajectory = smooth;

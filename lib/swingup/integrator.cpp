@@ -39,9 +39,7 @@ ARKODE_ERKTableID table_of(ErkMethod m) {
 void check(int flag, const char* what) {
   if (flag < 0) throw std::runtime_error(std::string("ARKODE: ") + what + " failed: " + integrator_error(flag));
 }
-}  // namespace
 
-namespace {
 // ARKODE convention: 0 success, > 0 recoverable, < 0 unrecoverable. The callbacks
 // return non-zero only for non-finite values, where a smaller step would not help.
 int arkode_rhs(realtype t, N_Vector y, N_Vector dy, void* binding) {
@@ -111,12 +109,6 @@ int ErkSolver::advance(double t_end, double* yout) {
 long ErkSolver::rhs_evaluations() const {
   long n = 0;
   ERKStepGetNumRhsEvals(mem_, &n);
-  return n;
-}
-
-long ErkSolver::steps() const {
-  long n = 0;
-  ERKStepGetNumSteps(mem_, &n);
   return n;
 }
 

@@ -56,7 +56,6 @@ class ErkSolver {
   void set_user(void* user) { binding_.user = user; }
 
   long rhs_evaluations() const;
-  long steps() const;
   int size() const { return n_; }
   const IntegratorOptions& options() const { return opt_; }
 

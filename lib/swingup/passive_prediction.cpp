@@ -47,16 +47,13 @@ int PassivePredictor::segment(const TrajectoryParams& params, double t0, const d
 }
 
 Prediction PassivePredictor::predict(const TrajectoryParams& params, double t_end) {
-  traj_.p = params;
   if (t_end < 0.0) t_end = params.ts;
   const double y0[4] = {problem_.x0(1), problem_.x0(2), problem_.x0(4), problem_.x0(5)};
-  double y[4] = {y0[0], y0[1], y0[2], y0[3]};
+  double y[4];
   Prediction out;
-  solver_.reset(0.0, y0);  // also zeroes the counters
-  if (t_end > 0.0) out.flag = solver_.advance(t_end, y);
-  out.rhs_evals = solver_.rhs_evaluations();
+  out.flag = segment(params, 0.0, y0, t_end, y);
+  out.rhs_evals = solver_.rhs_evaluations();  // since the reset in segment()
   out.x = full_state(t_end, y);
-  if (out.flag == 0 && !out.x.allFinite()) out.flag = -1;
   return out;
 }
 

@@ -11,9 +11,13 @@ constexpr double kTwoPi = 6.28318530717958647692;
 
 double wrap_to_upright(double angle) { return angle - kTwoPi * std::nearbyint(angle / kTwoPi); }
 
-double cost_to_target(const Vec6& x, const Vec3& q_target) {
-  return (x.head<3>() - q_target).cwiseAbs().sum() + x.tail<3>().cwiseAbs().sum();
+Vec6 end_state_residual(const Vec6& x, const Vec3& q_target) {
+  Vec6 r = x;
+  r.head<3>() -= q_target;
+  return r;
 }
+
+double cost_to_target(const Vec6& x, const Vec3& q_target) { return end_state_residual(x, q_target).cwiseAbs().sum(); }
 
 double cost_to_nearest_upright(const Vec6& x) {
   double f = x.tail<3>().cwiseAbs().sum();

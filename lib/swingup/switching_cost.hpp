@@ -5,7 +5,9 @@
 
 namespace swingup {
 
-/// To the config's exact target [q*, 0]: sum |q_i - q_i*| + |dq_i|.
+/// Signed end-state residual [q - q*, dq]: what Levenberg-Marquardt drives to zero.
+Vec6 end_state_residual(const Vec6& x, const Vec3& q_target);
+/// To the config's exact target [q*, 0]: sum |q_i - q_i*| + |dq_i| (the L1 norm of that residual).
 double cost_to_target(const Vec6& x, const Vec3& q_target);
 /// To the nearest upright: each angle to its nearest multiple of 2 pi.
 double cost_to_nearest_upright(const Vec6& x);

@@ -53,9 +53,7 @@ bool SwitchingObjective::residual(const double* x, int thread, Eigen::VectorXd& 
   PassivePredictor& w = workers_[thread];
   const Prediction p = w.predict(unpack(x, n_gauss_));
   if (!p.ok()) return false;
-  r.resize(6);
-  r.head<3>() = p.x.head<3>() - w.problem().q_target;
-  r.tail<3>() = p.x.tail<3>();
+  r = end_state_residual(p.x, w.problem().q_target);
   return true;
 }
 
@@ -85,9 +83,7 @@ bool SwitchingObjective::shooting_residual(const Eigen::VectorXd& z, int M, int 
     if (k + 1 < M) {
       for (int i = 0; i < 4; ++i) r(4 * k + i) = y1[i] - z(np + 4 * k + i);
     } else {
-      const Vec6 x = w.full_state(p.ts, y1);
-      r.segment<3>(4 * (M - 1)) = x.head<3>() - w.problem().q_target;
-      r.tail<3>() = x.tail<3>();
+      r.tail<6>() = end_state_residual(w.full_state(p.ts, y1), w.problem().q_target);
     }
   }
   return true;
