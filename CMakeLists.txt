@@ -27,6 +27,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
+find_package(LAPACK REQUIRED)
 
 add_subdirectory(lib)
 add_subdirectory(app)

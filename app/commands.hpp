@@ -21,6 +21,7 @@ void add_common_options(CLI::App& sub, CommonOptions& o, bool config_required = 
 using Runner = std::function<int()>;
 Runner register_evaluate(CLI::App& app);
 Runner register_optimize(CLI::App& app);
+Runner register_simulate(CLI::App& app);
 
 /// True when stderr is a terminal: progress is shown only then.
 bool stderr_is_terminal();

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "swingup/config_reader.hpp"
+#include "swingup/lqr.hpp"
 
 namespace swingup::cli {
 
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   const std::vector<std::pair<std::string, Runner>> runners = {
       {"evaluate", register_evaluate(app)},
       {"optimize", register_optimize(app)},
+      {"simulate", register_simulate(app)},
   };
   try {
     app.parse(argc, argv);
@@ -42,6 +44,9 @@ int main(int argc, char** argv) {
     for (const auto& [name, run] : runners)
       if (app.got_subcommand(name)) return run();
   } catch (const swingup::ConfigError& e) {
+    std::cerr << "swingup: error: " << e.what() << "\n";
+    return 2;
+  } catch (const swingup::RiccatiError& e) {
     std::cerr << "swingup: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

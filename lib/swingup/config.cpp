@@ -118,6 +118,65 @@ Config load_config(const std::string& path) {
     o.max_seconds = t.number_or("max_seconds", 1800.0, Range::positive());
     t.finish();
   }
+  ClosedLoopOptions& cl = c.closed_loop;
+  {
+    TableReader t = root.table("simulation", true);
+    parse_tracking_law(t.choice_or("controller", "nftsmc", {"nftsmc", "smc"}), cl.law);
+    parse_switch_rule(t.choice_or("switch", "time", {"time", "state"}), cl.rule);
+    cl.rate_hz = t.number_or("rate_hz", 1000.0, Range::closed(0.0, 1e7));
+    cl.t_after = t.number_or("t_after", 5.0, Range::open_closed(0.0, 1000.0));
+    cl.torque_limit = t.number_or("torque_limit", 0.0, Range::non_negative());
+    cl.region_q = t.number_or("region_q", 0.1, Range::positive());
+    cl.region_dq = t.number_or("region_dq", 0.5, Range::positive());
+    cl.success_tolerance = t.number_or("success_tolerance", 0.05, Range::positive());
+    cl.success_window = t.number_or("success_window", 1.0, Range::positive());
+    cl.fluctuation_window = t.number_or("fluctuation_window", 2.0, Range::positive());
+    cl.recovery_threshold = t.number_or("recovery_threshold", 0.01, Range::positive());
+    cl.divergence_limit = t.number_or("divergence_limit", 1e3, Range::positive());
+    cl.integrator.rtol = t.number_or("rtol", 1e-8, Range::closed(1e-14, 1e-2));
+    cl.integrator.atol = t.number_or("atol", 1e-8, Range::closed(1e-16, 1e-2));
+    if (cl.success_window > cl.t_after) t.fail("success_window", "exceeds t_after; allowed: (0, t_after]");
+    t.finish();
+  }
+  {
+    TableReader t = root.table("nftsmc", true);  // eq. (35)
+    NftsmcParams& p = cl.nftsmc;
+    p.k = t.number_or("k", 18.0, Range::non_negative());
+    p.epsilon = t.number_or("epsilon", 10.0, Range::non_negative());
+    p.alpha = t.number_or("alpha", 12.0, Range::positive());
+    p.beta = t.number_or("beta", 8.0, Range::positive());
+    p.r2 = t.number_or("r2", 1.1, Range{1.0, 2.0, true, true});
+    p.r1 = t.number_or("r1", 1.6, Range{p.r2, 1e300, true, false});
+    p.delta = t.number_or("delta", 0.01, Range::positive());
+    t.finish();
+  }
+  {
+    TableReader t = root.table("smc", true);  // eq. (36)
+    SmcParams& p = cl.smc;
+    p.eps1 = t.number_or("eps1", 1.2, Range::non_negative());
+    p.eps2 = t.number_or("eps2", 1.0, Range::non_negative());
+    p.eps3 = t.number_or("eps3", 0.1, Range::non_negative());
+    p.c = t.number_or("c", 1.0, Range::positive());
+    t.finish();
+  }
+  {
+    TableReader t = root.table("lqr", true);
+    if (t.has("Q_diag")) {
+      const auto q = t.numbers("Q_diag", 6, Range::non_negative());
+      for (int i = 0; i < 6; ++i) cl.lqr.Q_diag(i) = q[i];
+    }
+    cl.lqr.R = t.number_or("R", 1.0, Range::positive());
+    t.finish();
+  }
+  for (TableReader& t : root.array_of_tables("disturbance")) {
+    StepDisturbance d;
+    d.joint = static_cast<int>(t.integer("joint", 1, 3)) - 1;
+    d.amplitude = t.number("amplitude", Range::any());
+    d.t_on = t.number("t_on", Range::non_negative());
+    d.t_off = t.number("t_off", Range{d.t_on, 1e300, true, false});
+    cl.disturbances.push_back(d);
+    t.finish();
+  }
   root.finish();
   return c;
 }

@@ -3,6 +3,7 @@
 // [trajectory], and the tables of later stages. One schema, validated on load.
 #include <string>
 
+#include "swingup/closed_loop.hpp"
 #include "swingup/config_reader.hpp"
 #include "swingup/integrator.hpp"
 #include "swingup/problem.hpp"
@@ -19,6 +20,7 @@ struct Config {
   IntegratorOptions verify_integrator;  ///< tighter tolerance that results are re-checked at
   TrajectoryParams trajectory;
   OptimizerOptions optimizer;           ///< [optimizer], optional
+  ClosedLoopOptions closed_loop;        ///< [simulation], [nftsmc], [smc], [lqr], [[disturbance]]
 };
 
 /// Loads and validates a whole config file; every table of the format is checked,

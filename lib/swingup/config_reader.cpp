@@ -224,6 +224,18 @@ TableReader TableReader::table(const std::string& key, bool optional) {
   return TableReader(*t, file_, full_key(key));
 }
 
+std::vector<TableReader> TableReader::array_of_tables(const std::string& key) {
+  seen_.push_back(key);
+  std::vector<TableReader> out;
+  const toml::node* n = t_->get(key);
+  if (!n) return out;
+  auto a = n->as_array();
+  if (!a || !a->is_array_of_tables()) fail(key, "is " + type_name(*n) + "; expected an array of tables [[" + full_key(key) + "]]");
+  for (size_t i = 0; i < a->size(); ++i)
+    out.emplace_back(*a->get(i)->as_table(), file_, full_key(key) + "[" + std::to_string(i) + "]");
+  return out;
+}
+
 void TableReader::finish() const {
   for (auto&& [k, v] : *t_) {
     const std::string key(k.str());

@@ -59,6 +59,8 @@ class TableReader {
   Eigen::Vector3d angles3(const std::string& key);
   /// Sub-table; required unless optional, in which case an empty table is read.
   TableReader table(const std::string& key, bool optional = false);
+  /// Array of tables ([[key]] in TOML); empty if absent.
+  std::vector<TableReader> array_of_tables(const std::string& key);
   /// Throws on any key of this table that no accessor read.
   void finish() const;
 
