@@ -8,6 +8,8 @@ add_executable(swingup_tests
   test_config.cpp
   test_ide.cpp
   test_lm.cpp
+  test_controllers.cpp
+  test_closed_loop.cpp
 )
 target_link_libraries(swingup_tests PRIVATE swingup_core Catch2::Catch2)
 target_compile_definitions(swingup_tests PRIVATE SWINGUP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -37,6 +37,7 @@ TEST_CASE("Every bad config in tests/data/bad is refused with its key named", "[
       {"unknown_key.toml", "plant.mass"},    {"negative_mass.toml", "plant.m[1]"},
       {"reversed_ts.toml", "case.ts_interval"}, {"nonfinite.toml", "trajectory.A1"},
       {"bad_target.toml", "case.target_q[1]"},  {"bad_method.toml", "integrator.method"},
+      {"bad_disturbance.toml", "disturbance[0].joint"}, {"bad_nftsmc.toml", "nftsmc.r1"},
   };
   for (const auto& [file, key] : cases) {
     const std::string path = src("tests/data/bad/" + file);
@@ -88,4 +89,15 @@ TEST_CASE("params JSON round-trips and rejects bad entries", "[config]") {
   bad = j;
   bad["extra"] = 1.0;
   CHECK_THROWS_WITH(params_from_json(bad, "x.json"), Catch::Contains("params.extra"));
+}
+
+TEST_CASE("A study config includes a case config and overrides or adds tables", "[config]") {
+  const Config base = load_config(src("configs/case2.toml"));
+  const Config c = load_config(src("configs/studies/fig8-disturbance.toml"));
+  CHECK(c.problem.q_target == base.problem.q_target);
+  CHECK(c.trajectory.ts == base.trajectory.ts);
+  REQUIRE(c.closed_loop.disturbances.size() == 1);
+  CHECK(c.closed_loop.disturbances[0].joint == 0);
+  CHECK(c.closed_loop.disturbances[0].amplitude == 0.5);
+  CHECK(base.closed_loop.disturbances.empty());
 }

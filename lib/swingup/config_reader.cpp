@@ -244,15 +244,48 @@ void TableReader::finish() const {
   }
 }
 
-TomlDocument::TomlDocument(const std::string& path) : path_(path), doc_(nullptr) {
+namespace {
+toml::table parse_toml(const std::string& path) {
   try {
-    doc_ = new toml::table(toml::parse_file(path));
+    return toml::parse_file(path);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
     std::string where = b.line ? "line " + std::to_string(b.line) + ", column " + std::to_string(b.column) + ": " : "";
     throw ConfigError(path, "", "cannot parse TOML: " + where + std::string(e.description()));
   }
 }
+
+// Tables merge key by key; anything else in `over` replaces what `base` had.
+void merge_into(toml::table& base, const toml::table& over) {
+  for (auto&& [k, v] : over) {
+    toml::node* b = base.get(k);
+    if (b && b->is_table() && v.is_table()) merge_into(*b->as_table(), *v.as_table());
+    else base.insert_or_assign(k, v);
+  }
+}
+
+// `include = "other.toml"` (relative to the including file) starts from that file's
+// tables; the including file overrides them. Study configs stay a few lines long.
+toml::table load_with_includes(const std::string& path, int depth) {
+  toml::table t = parse_toml(path);
+  const toml::node* inc = t.get("include");
+  if (!inc) return t;
+  auto s = inc->as_string();
+  if (!s) throw ConfigError(path, "include", "expected a file name (string)");
+  if (depth > 8) throw ConfigError(path, "include", "nested more than 8 levels deep (a cycle?)");
+  std::string base_path = s->get();
+  if (!base_path.empty() && base_path[0] != '/') {
+    const size_t slash = path.find_last_of('/');
+    if (slash != std::string::npos) base_path = path.substr(0, slash + 1) + base_path;
+  }
+  toml::table merged = load_with_includes(base_path, depth + 1);
+  t.erase("include");
+  merge_into(merged, t);
+  return merged;
+}
+}  // namespace
+
+TomlDocument::TomlDocument(const std::string& path) : path_(path), doc_(new toml::table(load_with_includes(path, 0))) {}
 
 TomlDocument::~TomlDocument() { delete doc_; }
 

@@ -1,0 +1,115 @@
+// Closed-loop behaviour, and the SMC vs NFTSMC relations that the studies established
+// (scripts/study-closed-loop.sh). Margins are stated against the measured figures.
+#include <catch2/catch.hpp>
+
+#include "swingup/closed_loop.hpp"
+#include "swingup/config.hpp"
+
+using namespace swingup;
+
+namespace {
+Config case2() { return load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml"); }
+ClosedLoopResult run(const Config& cfg, const ClosedLoopOptions& o, const Vec6& x0) {
+  return simulate_closed_loop(cfg.problem.plant, cfg.problem.plant, cfg.problem, x0, cfg.trajectory, o);
+}
+}  // namespace
+
+TEST_CASE("With a perfect model and a continuous controller the active joint tracks the reference", "[closed_loop]") {
+  const Config cfg = case2();
+  for (TrackingLaw law : {TrackingLaw::Nftsmc, TrackingLaw::Smc}) {
+    ClosedLoopOptions o = cfg.closed_loop;
+    o.law = law;
+    o.rate_hz = 0;
+    // SMC's sign(s_r) makes the continuous right-hand side discontinuous on s_r = 0,
+    // where it sits: at 1e-10 ARKODE runs out of steps chattering across it, so SMC is
+    // checked at the default 1e-8 (the simulator reports such a failure, see below).
+    o.integrator.rtol = o.integrator.atol = law == TrackingLaw::Nftsmc ? 1e-10 : 1e-8;
+    const ClosedLoopResult r = run(cfg, o, cfg.problem.x0);
+    INFO(to_string(law));
+    CHECK(r.metrics.switch_time == Approx(cfg.trajectory.ts));
+    CHECK(r.metrics.peak_tracking_error < 100 * o.integrator.rtol);
+    // ... and so the state at the switch is the prediction of eq. (10).
+    PassivePredictor p(cfg.problem, o.integrator);
+    const Prediction pr = p.predict(cfg.trajectory);
+    CHECK((r.metrics.state_error_at_switch + r.lqr.x_star - pr.x).cwiseAbs().maxCoeff() < 1e3 * o.integrator.rtol);
+  }
+  // The chattering failure is reported, not thrown.
+  ClosedLoopOptions o = cfg.closed_loop;
+  o.law = TrackingLaw::Smc;
+  o.rate_hz = 0;
+  o.integrator.rtol = o.integrator.atol = 1e-10;
+  const ClosedLoopResult r = run(cfg, o, cfg.problem.x0);
+  CHECK_FALSE(r.metrics.success);
+  CHECK(r.metrics.failure.rfind("integrator:", 0) == 0);
+}
+
+TEST_CASE("The LQR balances the nonlinear plant from a small offset", "[closed_loop]") {
+  Config cfg = case2();
+  cfg.trajectory.ts = 1e-3;  // switch at once
+  ClosedLoopOptions o = cfg.closed_loop;
+  Vec6 x0;
+  x0 << 0.03, -0.02, 0.02, 0.0, 0.05, -0.05;
+  const ClosedLoopResult r = run(cfg, o, x0);
+  CHECK(r.metrics.success);
+  CHECK(r.metrics.final_error_l1 < 1e-3);
+  // A large offset is outside its region of attraction.
+  x0 << 0.0, 1.0, -0.8, 0.0, 0.0, 0.0;
+  CHECK_FALSE(run(cfg, o, x0).metrics.success);
+}
+
+TEST_CASE("The state-based switch waits for Remark 1's region", "[closed_loop]") {
+  Config cfg = case2();
+  ClosedLoopOptions o = cfg.closed_loop;
+  o.rule = SwitchRule::State;
+  // The best case-2 vector ends far outside the region (f = 1.79): no switch.
+  const ClosedLoopResult r = run(cfg, o, cfg.problem.x0);
+  CHECK(r.metrics.switch_time < 0);
+  CHECK(r.metrics.failure == "never switched");
+  // Started inside the region, it switches at the first sample.
+  cfg.trajectory.ts = 1e-3;
+  Vec6 x0;
+  x0 << 0.01, 0.0, 0.0, 0.0, 0.0, 0.0;
+  const ClosedLoopResult in = run(cfg, o, x0);
+  CHECK(in.metrics.switch_time == 0.0);
+  CHECK(in.metrics.success);
+}
+
+TEST_CASE("Fig. 8 set-up: under a 0.5 N m step on joint 1, NFTSMC's error stays far below SMC's",
+          "[closed_loop][regression]") {
+  // Measured (1 kHz, rtol 1e-8 / 1e-11): peak error during and after the step
+  // NFTSMC 1.83e-3 / 1.81e-3 rad, SMC 0.287 / 0.287 rad (ratio 156); peak |s| 0.050 vs
+  // 0.497 (ratio 10); NFTSMC never leaves the 0.01 rad recovery band, SMC has not
+  // returned to it by t_s. The tolerance moves the figures by about 1 %, the control
+  // rate (10 kHz, continuous) raises the error ratio to about 1200: the margins below
+  // (20x and 3x) hold under both.
+  const Config cfg = case2();
+  ClosedLoopOptions o = cfg.closed_loop;
+  o.disturbances = {StepDisturbance{0, 0.5, 1.0, 2.0}};
+  o.law = TrackingLaw::Nftsmc;
+  const ClosedLoopMetrics n = run(cfg, o, cfg.problem.x0).metrics;
+  o.law = TrackingLaw::Smc;
+  const ClosedLoopMetrics s = run(cfg, o, cfg.problem.x0).metrics;
+  CHECK(n.peak_disturbed_error * 20.0 < s.peak_disturbed_error);
+  CHECK(n.peak_sliding_disturbed * 3.0 < s.peak_sliding_disturbed);
+  CHECK(n.recovery_time == 0.0);
+  CHECK(std::isnan(s.recovery_time));
+  // The disturbance really acted: both errors grew beyond the undisturbed ones.
+  CHECK(n.peak_disturbed_error > 2.0 * n.peak_tracking_error_undisturbed);
+  CHECK(s.peak_disturbed_error > 10.0 * s.peak_tracking_error_undisturbed);
+}
+
+TEST_CASE("Table 3 set-up at 1 kHz: NFTSMC tracks more tightly than SMC before the switch",
+          "[closed_loop][regression]") {
+  // Measured at 1 kHz: peak tracking error NFTSMC 3.62e-4 rad, SMC 1.18e-3 (ratio 3.3),
+  // unchanged at rtol 1e-11. The relation is the ZOH regime's: at 10 kHz and in
+  // continuous time it reverses (1.3e-6 vs 3.2e-7), so the test pins the rate.
+  const Config cfg = case2();
+  ClosedLoopOptions o = cfg.closed_loop;
+  o.rate_hz = 1000;
+  o.law = TrackingLaw::Nftsmc;
+  const ClosedLoopMetrics n = run(cfg, o, cfg.problem.x0).metrics;
+  o.law = TrackingLaw::Smc;
+  const ClosedLoopMetrics s = run(cfg, o, cfg.problem.x0).metrics;
+  CHECK(n.peak_tracking_error * 1.5 < s.peak_tracking_error);
+  CHECK(n.state_error_at_switch_l1 < s.state_error_at_switch_l1);
+}
