@@ -30,6 +30,7 @@ find_package(OpenMP REQUIRED)
 find_package(LAPACK REQUIRED)
 
 add_subdirectory(lib)
+add_subdirectory(montecarlo)
 add_subdirectory(app)
 
 if(SWINGUP_BUILD_TESTS)

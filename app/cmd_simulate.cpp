@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "swingup/atomic_file.hpp"
 #include "swingup/config.hpp"
+#include "swingup/closed_loop_io.hpp"
 #include "swingup/params_json.hpp"
 
 namespace swingup::cli {
@@ -17,50 +18,6 @@ struct SimulateOptions {
   std::string params, controller, switch_rule, trace, out;
   double rate = -1;
 };
-
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-nlohmann::json vec(const double* v, int n) {
-  nlohmann::json a = nlohmann::json::array();
-  for (int i = 0; i < n; ++i) a.push_back(num(v[i]));
-  return a;
-}
-
-nlohmann::json metrics_json(const ClosedLoopMetrics& m) {
-  nlohmann::json j;
-  j["success"] = m.success;
-  j["failure"] = m.failure;
-  j["switch_time"] = m.switch_time >= 0 ? nlohmann::json(m.switch_time) : nlohmann::json(nullptr);
-  j["max_torque"] = num(m.max_torque);
-  j["max_torque_tracking"] = num(m.max_torque_tracking);
-  j["state_error_at_switch"] = vec(m.state_error_at_switch.data(), 6);
-  j["state_error_at_switch_l1"] = num(m.state_error_at_switch_l1);
-  j["final_error_l1"] = num(m.final_error_l1);
-  j["settle_time"] = num(m.settle_time);
-  nlohmann::json fl = nlohmann::json::array();
-  for (const JointFluctuation& f : m.fluctuation)
-    fl.push_back({{"max_peak", num(f.max_peak)}, {"min_trough", num(f.min_trough)}, {"delta", num(f.delta)}});
-  j["fluctuation"] = fl;
-  j["peak_tracking_error"] = num(m.peak_tracking_error);
-  j["peak_tracking_error_undisturbed"] = num(m.peak_tracking_error_undisturbed);
-  j["peak_disturbed_error"] = num(m.peak_disturbed_error);
-  j["recovery_time"] = num(m.recovery_time);
-  j["peak_sliding_disturbed"] = num(m.peak_sliding_disturbed);
-  j["samples"] = m.samples;
-  return j;
-}
-
-std::string trace_csv(const std::vector<TraceRow>& tr) {
-  std::ostringstream os;
-  os.precision(10);
-  os << "t,q1,q2,q3,dq1,dq2,dq3,tau,q1_ref,dq1_ref,phase,s\n";
-  for (const TraceRow& r : tr) {
-    os << r.t;
-    for (int i = 0; i < 6; ++i) os << ',' << r.x(i);
-    os << ',' << r.tau << ',' << r.q_ref << ',' << r.dq_ref << ',' << (r.phase ? "balance" : "track") << ',' << r.s
-       << '\n';
-  }
-  return os.str();
-}
 
 int run_simulate(const SimulateOptions& o) {
   Config cfg = load_config(o.common.config);
@@ -95,11 +52,11 @@ int run_simulate(const SimulateOptions& o) {
     j["controller"] = to_string(cl.law);
     j["switch"] = to_string(cl.rule);
     j["rate_hz"] = cl.rate_hz;
-    j["metrics"] = metrics_json(m);
+    j["metrics"] = metrics_to_json(m);
     nlohmann::json l;
-    l["Q"] = vec(cl.lqr.Q_diag.data(), 6);
+    l["Q"] = json_array(cl.lqr.Q_diag.data(), 6);
     l["R"] = cl.lqr.R;
-    l["K"] = vec(r.lqr.K.data(), 6);
+    l["K"] = json_array(r.lqr.K.data(), 6);
     l["riccati_residual"] = r.lqr.care.relative_residual;
     nlohmann::json ev = nlohmann::json::array();
     for (int i = 0; i < r.lqr.care.closed_loop_eigenvalues.size(); ++i)

@@ -22,6 +22,7 @@ using Runner = std::function<int()>;
 Runner register_evaluate(CLI::App& app);
 Runner register_optimize(CLI::App& app);
 Runner register_simulate(CLI::App& app);
+Runner register_sweep(CLI::App& app);
 
 /// True when stderr is a terminal: progress is shown only then.
 bool stderr_is_terminal();

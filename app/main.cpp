@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
       {"evaluate", register_evaluate(app)},
       {"optimize", register_optimize(app)},
       {"simulate", register_simulate(app)},
+      {"sweep", register_sweep(app)},
   };
   try {
     app.parse(argc, argv);

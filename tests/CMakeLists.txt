@@ -10,8 +10,9 @@ add_executable(swingup_tests
   test_lm.cpp
   test_controllers.cpp
   test_closed_loop.cpp
+  test_montecarlo.cpp
 )
-target_link_libraries(swingup_tests PRIVATE swingup_core Catch2::Catch2)
+target_link_libraries(swingup_tests PRIVATE swingup_core swingup_montecarlo Catch2::Catch2)
 target_compile_definitions(swingup_tests PRIVATE SWINGUP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 catch_discover_tests(swingup_tests)
 
@@ -22,3 +23,5 @@ add_test(NAME cli.evaluate_roundtrip
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/evaluate_roundtrip.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 add_test(NAME cli.optimize_roundtrip
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/optimize_roundtrip.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
+add_test(NAME cli.sweep
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sweeps)

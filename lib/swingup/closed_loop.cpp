@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "swingup/switching_cost.hpp"
 
@@ -34,8 +35,16 @@ struct Loop {
   const ClosedLoopOptions* o;
   bool continuous = false;
   int phase = 0;
-  double tau_hold = 0.0;
+  double tau_hold = 0.0;   // command applied over the segment (after noise and delay)
+  double u0 = 0.0;         // actuator output at the segment start (first-order lag)
+  double t0 = 0.0;         // segment start
   Vec3 d = Vec3::Zero();
+
+  // Torque the actuator delivers at t within the current segment.
+  double applied(double t) const {
+    const double lag = o->imperfections.lag;
+    return lag > 0 ? tau_hold + (u0 - tau_hold) * std::exp(-(t - t0) / lag) : tau_hold;
+  }
 
   double control(double t, const Vec6& x, int ph, double& s) const {
     double tau;
@@ -60,9 +69,13 @@ struct Loop {
     const Loop* L = static_cast<const Loop*>(self);
     const Eigen::Map<const Vec6> x(y);
     double s;
-    const double tau = L->continuous ? L->control(t, x, L->phase, s) : L->tau_hold;
+    const double tau = L->continuous ? L->control(t, x, L->phase, s) : L->applied(t);
+    const Imperfections& im = L->o->imperfections;
+    Vec3 d = L->d;
+    for (int j = 0; j < 3; ++j)
+      d(j) -= im.viscous(j) * x(3 + j) + im.coulomb(j) * std::tanh(x(3 + j) / im.coulomb_width);
     Eigen::Map<Vec6> dx(dy);
-    dx = state_derivative(L->plant, x, tau, L->d);
+    dx = state_derivative(L->plant, x, tau, d);
     return dx.allFinite() ? 0 : -1;
   }
 };
@@ -192,6 +205,12 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const PlantParam
   L.o = &o;
   L.continuous = o.rate_hz <= 0;
   r.lqr = L.lqr;
+  const Imperfections& im = o.imperfections;
+  if (L.continuous && im.any_digital_only())
+    throw std::invalid_argument("measurement noise, torque noise, delay and actuator lag need a digital controller");
+  // Commands waiting out the actuation delay (ring buffer, allocated once).
+  std::vector<double> pending(static_cast<size_t>(im.delay_samples) + 1, 0.0);
+  long sample = 0;
 
   const double ts = traj.ts, t_end = ts + o.t_after;
   const std::vector<Mark> marks = event_marks(o, ts, t_end);
@@ -203,9 +222,13 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const PlantParam
     const double ta = marks[i].t;
     bool restart = i == 0 || marks[i].restart;
     if (marks[i].sample || i + 1 == marks.size()) {
+      // What the controller sees: the state plus measurement noise.
+      Vec6 x_measured = x;
+      if (im.q_noise > 0 || im.dq_noise > 0)
+        for (int j = 0; j < 6; ++j) x_measured(j) += (j < 3 ? im.q_noise : im.dq_noise) * im.noise.normal(sample, 10 + j);
       const int before = L.phase;
       if (L.phase == 0) {
-        if (o.rule == SwitchRule::Time ? ta >= ts : in_region(x, L.lqr.x_star, o)) L.phase = 1;
+        if (o.rule == SwitchRule::Time ? ta >= ts : in_region(x_measured, L.lqr.x_star, o)) L.phase = 1;
       }
       if (L.phase != before) {
         m.switch_time = ta;
@@ -214,14 +237,26 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const PlantParam
         restart = true;
       }
       double s = 0.0;
-      const double tau = L.control(ta, x, L.phase, s);
-      if (!L.continuous) L.tau_hold = tau;
+      const double tau = L.control(ta, x_measured, L.phase, s);
+      if (!L.continuous) {
+        const double noisy = im.torque_noise > 0 ? tau + im.torque_noise * im.noise.normal(sample, 2) : tau;
+        pending[sample % pending.size()] = noisy;
+        const long from = sample - im.delay_samples;
+        L.u0 = L.applied(ta);  // the lagged actuator keeps its output across the switch of command
+        L.tau_hold = from >= 0 ? pending[from % pending.size()] : 0.0;
+        L.t0 = ta;
+      }
+      ++sample;
       const ReferenceSample rs = L.ref(ta);
       r.trace.push_back({ta, x, tau, rs.q, rs.dq, L.phase, s});
     }
     if (i + 1 == marks.size()) break;
     const double tb = marks[i + 1].t;
     if (restart) {
+      if (!marks[i].sample && im.lag > 0) {  // a disturbance edge: the lag carries on
+        L.u0 = L.applied(ta);
+        L.t0 = ta;
+      }
       L.d = disturbance_at(o, 0.5 * (ta + tb));
       solver.reset(ta, x.data());
     }

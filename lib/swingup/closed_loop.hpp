@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "swingup/balance_lqr.hpp"
+#include "swingup/counter_rng.hpp"
 #include "swingup/integrator.hpp"
 #include "swingup/nftsmc.hpp"
 #include "swingup/problem.hpp"
@@ -36,6 +37,23 @@ struct StepDisturbance {
   double t_on = 1.0, t_off = 2.0;
 };
 
+/// Departures of the real system from the model, beyond its parameters (sweeps draw
+/// them per trial). Digital controller only, except friction.
+struct Imperfections {
+  Vec3 viscous = Vec3::Zero();   ///< joint friction b_i dq_i [N m s/rad], every joint
+  Vec3 coulomb = Vec3::Zero();   ///< joint friction c_i tanh(dq_i / coulomb_width) [N m]
+  double coulomb_width = 1e-3;   ///< [rad/s]: smooths sign(dq) so the ODE stays smooth
+  double q_noise = 0.0;          ///< sigma of the measured q [rad], per sample
+  double dq_noise = 0.0;         ///< sigma of the measured dq [rad/s], per sample
+  double torque_noise = 0.0;     ///< sigma added to the command [N m], per sample
+  int delay_samples = 0;         ///< actuation delay in whole control periods
+  double lag = 0.0;              ///< actuator first-order time constant [s]
+  CounterRng noise;              ///< key of the noise streams (counter = sample index)
+  bool any_digital_only() const {
+    return q_noise > 0 || dq_noise > 0 || torque_noise > 0 || delay_samples > 0 || lag > 0;
+  }
+};
+
 struct ClosedLoopOptions {
   TrackingLaw law = TrackingLaw::Nftsmc;
   SwitchRule rule = SwitchRule::Time;
@@ -54,12 +72,13 @@ struct ClosedLoopOptions {
   double recovery_threshold = 0.01;  ///< |e| [rad] counted as recovered
   double divergence_limit = 1e3;  ///< |x_i| beyond which the run is abandoned
   IntegratorOptions integrator{1e-8, 1e-8, ErkMethod::DormandPrince45, 100000};
+  Imperfections imperfections;
 };
 
 struct TraceRow {
   double t;
   Vec6 x;
-  double tau;
+  double tau;     ///< commanded torque (before noise, delay and lag)
   double q_ref, dq_ref;
   int phase;  ///< 0 tracking, 1 balancing
   double s;   ///< sliding variable (tracking phase), 0 after
@@ -95,7 +114,8 @@ struct ClosedLoopResult {
 };
 
 /// Runs one closed-loop trial. `plant` is simulated; `nominal` is what the controllers
-/// assume. Throws RiccatiError if the LQR cannot be designed; numerical trouble in the
+/// assume. Throws RiccatiError if the LQR cannot be designed, std::invalid_argument for
+/// digital-only imperfections with a continuous controller; numerical trouble in the
 /// trial itself is reported in metrics.failure.
 ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const PlantParams& nominal,
                                       const SwingUpProblem& problem, const Vec6& x0, const TrajectoryParams& traj,

@@ -160,6 +160,36 @@ std::vector<double> TableReader::numbers(const std::string& key, int count, Rang
   return out;
 }
 
+std::vector<double> TableReader::number_list(const std::string& key, Range r) {
+  const toml::node* n = t_->get(key);
+  if (!n) fail(key, "missing; expected an array of numbers in " + r.describe());
+  auto a = n->as_array();
+  if (!a) fail(key, "is " + type_name(*n) + "; expected an array of numbers in " + r.describe());
+  return numbers(key, static_cast<int>(a->size()), r);
+}
+
+std::vector<std::string> TableReader::strings_or(const std::string& key, const std::vector<std::string>& def,
+                                                 const std::vector<std::string>& allowed) {
+  seen_.push_back(key);
+  const toml::node* n = t_->get(key);
+  if (!n) return def;
+  auto a = n->as_array();
+  if (!a) fail(key, "is " + type_name(*n) + "; expected an array of strings");
+  std::vector<std::string> out;
+  for (size_t i = 0; i < a->size(); ++i) {
+    const std::string ki = key + "[" + std::to_string(i) + "]";
+    auto s = a->get(i)->as_string();
+    if (!s) fail(ki, "is " + type_name(*a->get(i)) + "; expected a string");
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s->get()) == allowed.end()) {
+      std::string list;
+      for (const auto& x : allowed) list += (list.empty() ? "\"" : ", \"") + x + "\"";
+      fail(ki, "= \"" + s->get() + "\" is not allowed; expected one of " + list);
+    }
+    out.push_back(s->get());
+  }
+  return out;
+}
+
 Eigen::Vector3d TableReader::vec3(const std::string& key, Range r) {
   const auto v = numbers(key, 3, r);
   return Eigen::Vector3d(v[0], v[1], v[2]);

@@ -55,6 +55,11 @@ class TableReader {
   /// Array of exactly n numbers, each in r.
   std::vector<double> numbers(const std::string& key, int n, Range r);
   Eigen::Vector3d vec3(const std::string& key, Range r);
+  /// Array of any length of numbers, each in r (required).
+  std::vector<double> number_list(const std::string& key, Range r);
+  /// Array of strings; each must be in `allowed` unless it is empty.
+  std::vector<std::string> strings_or(const std::string& key, const std::vector<std::string>& def,
+                                      const std::vector<std::string>& allowed);
   /// Array of 3 angles: numbers in rad, or strings such as "pi", "-2pi", "0.5pi".
   Eigen::Vector3d angles3(const std::string& key);
   /// Sub-table; required unless optional, in which case an empty table is read.

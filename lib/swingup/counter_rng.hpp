@@ -1,0 +1,34 @@
+#pragma once
+// Counter-based random numbers (Random123's Philox4x64): a draw is a pure function of
+// (key, counter), so a trial's randomness does not depend on which thread, process or
+// machine runs it, nor on what ran before.
+#include <Random123/philox.h>
+
+#include <cmath>
+#include <cstdint>
+
+namespace swingup {
+
+struct CounterRng {
+  std::uint64_t key0 = 0, key1 = 0;
+
+  /// Four independent 64-bit words for counter (a, b).
+  r123::Philox4x64::ctr_type words(std::uint64_t a, std::uint64_t b) const {
+    r123::Philox4x64 philox;
+    r123::Philox4x64::ctr_type c = {{a, b, 0, 0}};
+    r123::Philox4x64::key_type k = {{key0, key1}};
+    return philox(c, k);
+  }
+  /// Uniform in (0, 1) from one word (53 bits, never 0 or 1).
+  static double to_unit(std::uint64_t w) { return (static_cast<double>(w >> 11) + 0.5) * 0x1.0p-53; }
+  double uniform(std::uint64_t a, std::uint64_t b) const { return to_unit(words(a, b)[0]); }
+  /// Uniform in [-1, 1).
+  double symmetric(std::uint64_t a, std::uint64_t b) const { return 2.0 * uniform(a, b) - 1.0; }
+  /// Standard normal (Box-Muller on two words of the same counter).
+  double normal(std::uint64_t a, std::uint64_t b) const {
+    const auto w = words(a, b);
+    return std::sqrt(-2.0 * std::log(to_unit(w[0]))) * std::cos(6.28318530717958647692 * to_unit(w[1]));
+  }
+};
+
+}  // namespace swingup

@@ -1,0 +1,152 @@
+#include "sweep_config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "swingup/config_reader.hpp"
+
+namespace swingup::mc {
+
+const std::vector<std::string>& parameter_names() {
+  static const std::vector<std::string> n = {"mass",     "inertia",  "com",          "length", "gravity",
+                                             "viscous",  "coulomb",  "q_noise",      "dq_noise",
+                                             "torque_noise", "delay", "lag",         "initial_error"};
+  return n;
+}
+
+namespace {
+double* field(PerturbationSpread& s, const std::string& name) {
+  double* f[] = {&s.mass,     &s.inertia,      &s.com,   &s.length, &s.gravity,       &s.viscous, &s.coulomb,
+                 &s.q_noise,  &s.dq_noise,     &s.torque_noise, &s.delay, &s.lag, &s.initial_error};
+  const auto& n = parameter_names();
+  for (size_t i = 0; i < n.size(); ++i)
+    if (n[i] == name) return f[i];
+  return nullptr;
+}
+std::string dir_of(const std::string& p) {
+  const size_t slash = p.find_last_of('/');
+  return slash == std::string::npos ? "" : p.substr(0, slash + 1);
+}
+}  // namespace
+
+double spread_of(const PerturbationSpread& s, const std::string& name) {
+  return *field(const_cast<PerturbationSpread&>(s), name);
+}
+void set_spread(PerturbationSpread& s, const std::string& name, double v) { *field(s, name) = v; }
+
+SweepConfig load_sweep_config(const std::string& path) {
+  TomlDocument doc(path);
+  TableReader root = doc.root();
+  SweepConfig c;
+  c.path = path;
+  {
+    TableReader t = root.table("sweep");
+    c.name = t.string_or("name", "sweep");
+    c.trials = static_cast<int>(t.integer("trials", 1, 10000000));
+    c.rate_hz = t.number_or("rate_hz", -1.0, Range::closed(-1.0, 1e7));
+    c.one_at_a_time = t.choice_or("mode", "joint", {"joint", "one_at_a_time"}) == "one_at_a_time";
+    c.distribution = t.choice_or("distribution", "uniform", {"uniform", "normal"}) == "normal" ? Distribution::Normal
+                                                                                                : Distribution::Uniform;
+    const std::vector<std::string> laws = t.strings_or("pipelines", {"nftsmc", "smc"}, {"nftsmc", "smc"});
+    for (const std::string& l : laws) {
+      TrackingLaw law;
+      parse_tracking_law(l, law);
+      c.pipelines.push_back(law);
+    }
+    c.case_paths = t.strings_or("cases", {}, {});
+    if (c.case_paths.empty()) t.fail("cases", "is empty; expected at least one case config file");
+    c.levels = t.number_list("levels", Range::closed(0.0, 100.0));
+    std::sort(c.levels.begin(), c.levels.end());
+    if (c.levels.empty()) t.fail("levels", "is empty; expected perturbation levels in % (e.g. [0, 5, 10])");
+    t.finish();
+  }
+  for (size_t i = 0; i < c.case_paths.size(); ++i) {
+    const std::string& p = c.case_paths[i];
+    const std::string file = !p.empty() && p[0] == '/' ? p : dir_of(path) + p;
+    if (!std::ifstream(file))
+      throw ConfigError(path, "sweep.cases[" + std::to_string(i) + "]",
+                        "names " + file + ", which cannot be read; expected a case config (relative to this file)");
+    c.cases.push_back(load_config(file));
+  }
+  {
+    TableReader t = root.table("perturbations", true);
+    for (const std::string& n : parameter_names()) set_spread(c.spread, n, t.number_or(n, 0.0, Range::non_negative()));
+    t.finish();
+    // A relative spread must not be able to zero or negate a physical parameter.
+    const double worst = c.levels.back() / 100.0 * (c.distribution == Distribution::Uniform ? 1.0 : 4.0);
+    for (const char* n : {"mass", "inertia", "com", "length", "gravity"})
+      if (spread_of(c.spread, n) * worst >= 1.0)
+        t.fail(n, "= " + std::to_string(spread_of(c.spread, n)) + " can make the parameter <= 0 at level " +
+                      std::to_string(c.levels.back()) + " %; allowed: spread x level / 100 < 1 (uniform), < 1/4 (normal)");
+  }
+  for (TableReader& t : root.array_of_tables("scenario")) {
+    Scenario s;
+    s.name = t.string_or("name", "");
+    if (s.name.empty()) t.fail("name", "missing; expected a scenario name");
+    for (TableReader& d : t.array_of_tables("step")) {
+      DisturbanceDraw dd;
+      dd.joint = static_cast<int>(d.integer("joint", 1, 3)) - 1;
+      const auto a = d.numbers("amplitude", 2, Range::any());
+      const auto o = d.numbers("onset", 2, Range::non_negative());
+      const auto u = d.numbers("duration", 2, Range::positive());
+      if (a[0] > a[1]) d.fail("amplitude", "is a reversed range; expected [lo, hi] with lo <= hi");
+      if (o[0] > o[1]) d.fail("onset", "is a reversed range; expected [lo, hi] with lo <= hi");
+      if (u[0] > u[1]) d.fail("duration", "is a reversed range; expected [lo, hi] with lo <= hi");
+      dd.amplitude_lo = a[0];
+      dd.amplitude_hi = a[1];
+      dd.onset_lo = o[0];
+      dd.onset_hi = o[1];
+      dd.duration_lo = u[0];
+      dd.duration_hi = u[1];
+      s.steps.push_back(dd);
+      d.finish();
+    }
+    t.finish();
+    for (const Scenario& o : c.scenarios)
+      if (o.name == s.name) t.fail("name", "= \"" + s.name + "\" is used twice; scenario names must be unique");
+    c.scenarios.push_back(s);
+  }
+  if (c.scenarios.empty()) c.scenarios.push_back({"none", {}});
+  root.finish();
+  // What the simulator refuses must be refused now, before any trial runs.
+  for (const Config& cc : c.cases) {
+    const double rate = c.rate_hz >= 0 ? c.rate_hz : cc.closed_loop.rate_hz;
+    const bool digital_only = c.spread.q_noise > 0 || c.spread.dq_noise > 0 || c.spread.torque_noise > 0 ||
+                              c.spread.delay > 0 || c.spread.lag > 0;
+    if (rate <= 0 && digital_only)
+      throw ConfigError(path, "perturbations", "noise, delay and lag need a digital controller, but " + cc.path +
+                                                   " runs a continuous one (rate_hz = 0)");
+  }
+  return c;
+}
+
+std::vector<Cell> enumerate_cells(const SweepConfig& s) {
+  std::vector<std::string> params;
+  if (s.one_at_a_time) {
+    for (const std::string& n : parameter_names())
+      if (spread_of(s.spread, n) > 0) params.push_back(n);
+    if (params.empty()) params.push_back("all");
+  } else {
+    params.push_back("all");
+  }
+  std::vector<Cell> cells;
+  for (size_t p = 0; p < s.pipelines.size(); ++p)
+    for (size_t c = 0; c < s.cases.size(); ++c)
+      for (const std::string& par : params)
+        for (size_t l = 0; l < s.levels.size(); ++l)
+          for (size_t sc = 0; sc < s.scenarios.size(); ++sc) {
+            char lv[32];
+            std::snprintf(lv, sizeof lv, "%g", s.levels[l]);
+            const std::string case_name = s.cases[c].name.empty() ? "case" + std::to_string(c) : s.cases[c].name;
+            Cell cell{static_cast<int>(cells.size()),
+                      std::string(to_string(s.pipelines[p])) + "/" + case_name + "/" + par + "/" + lv + "/" +
+                          s.scenarios[sc].name,
+                      static_cast<int>(p), static_cast<int>(c), static_cast<int>(l), static_cast<int>(sc), par};
+            cells.push_back(cell);
+          }
+  return cells;
+}
+
+}  // namespace swingup::mc

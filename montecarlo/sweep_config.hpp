@@ -1,0 +1,73 @@
+#pragma once
+// A sweep (configs/nightly.toml, configs/smoke.toml): a grid of cells
+//   pipeline x case x perturbation level x disturbance scenario [x parameter]
+// with N trials each. Perturbations apply to the simulated plant only; the
+// controllers keep the nominal model of the case config.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "swingup/config.hpp"
+
+namespace swingup::mc {
+
+enum class Distribution { Uniform, Normal };  ///< +-p % uniform, or normal with sigma p %
+
+/// Spread of each perturbation at level 100 %; a cell at level p uses p / 100 of it.
+/// Relative ones scale the nominal value: m_i (1 + spread p/100 u), u in [-1, 1]
+/// (uniform) or standard normal. Absolute ones are drawn in [0, spread p/100]
+/// (friction, delay, lag) or are a sigma (noises) or a +- range (initial error).
+struct PerturbationSpread {
+  double mass = 0, inertia = 0, com = 0, length = 0, gravity = 0;  // relative, per link
+  double viscous = 0;       // [N m s/rad], every joint
+  double coulomb = 0;       // [N m], every joint
+  double q_noise = 0;       // sigma [rad]
+  double dq_noise = 0;      // sigma [rad/s]
+  double torque_noise = 0;  // sigma [N m]
+  double delay = 0;         // [s], quantised to whole control periods
+  double lag = 0;           // actuator time constant [s]
+  double initial_error = 0; // [rad] on each q_i, +-
+};
+/// Names of the parameter groups, in the fixed order their random streams use.
+const std::vector<std::string>& parameter_names();
+double spread_of(const PerturbationSpread& s, const std::string& name);
+void set_spread(PerturbationSpread& s, const std::string& name, double v);
+
+/// Step disturbance drawn per trial: joint, amplitude, onset, duration in ranges.
+struct DisturbanceDraw {
+  int joint = 0;  // 0-based
+  double amplitude_lo = 0.5, amplitude_hi = 0.5;
+  double onset_lo = 1.0, onset_hi = 1.0;
+  double duration_lo = 1.0, duration_hi = 1.0;
+};
+struct Scenario {
+  std::string name;  ///< "none" has no disturbance
+  std::vector<DisturbanceDraw> steps;
+};
+
+struct SweepConfig {
+  std::string path, name;
+  std::vector<std::string> case_paths;  ///< as written (relative to the sweep file)
+  std::vector<Config> cases;
+  std::vector<TrackingLaw> pipelines;
+  std::vector<double> levels;           ///< [%]
+  bool one_at_a_time = false;           ///< a cell per non-zero parameter group
+  Distribution distribution = Distribution::Uniform;
+  PerturbationSpread spread;
+  std::vector<Scenario> scenarios;
+  int trials = 20;
+  double rate_hz = -1;                  ///< override of the cases' [simulation].rate_hz (-1: keep)
+};
+
+/// Loads and validates the sweep and every case it names (ConfigError on any problem).
+SweepConfig load_sweep_config(const std::string& path);
+
+struct Cell {
+  int index;
+  std::string id;         ///< "nftsmc/case2/mass/5/none": stable, keys the randomness
+  int pipeline, case_index, level_index, scenario_index;
+  std::string parameter;  ///< "all" (joint perturbation) or one group's name
+};
+std::vector<Cell> enumerate_cells(const SweepConfig& s);
+
+}  // namespace swingup::mc

@@ -1,0 +1,31 @@
+#pragma once
+// One Monte Carlo trial: draw the perturbed plant, imperfections, initial error and
+// disturbances from the counter-based generator keyed by (seed, cell id, trial), run
+// the closed loop, and return its row. A pure function of its arguments.
+#include <cstdint>
+
+#include <nlohmann/json.hpp>
+
+#include "sweep_config.hpp"
+
+namespace swingup::mc {
+
+struct TrialDraw {
+  PlantParams plant;
+  Imperfections imperfections;
+  Vec6 x0;
+  std::vector<StepDisturbance> disturbances;
+  nlohmann::json sampled;  ///< every drawn value, by name
+};
+
+TrialDraw draw_trial(const SweepConfig& s, const Cell& cell, int trial, std::uint64_t seed);
+
+/// The trial's row: ids, sampled values, success, failure reason and metrics. Never
+/// throws for numerical trouble: a failed trial is a row with its reason.
+nlohmann::json run_trial(const SweepConfig& s, const Cell& cell, int trial, std::uint64_t seed);
+
+/// FNV-1a of a cell id: the key half that makes a cell's stream independent of the
+/// cell's position in the grid (so shards and grid edits do not move randomness).
+std::uint64_t cell_key(const std::string& id);
+
+}  // namespace swingup::mc
