@@ -31,6 +31,7 @@ find_package(LAPACK REQUIRED)
 
 add_subdirectory(lib)
 add_subdirectory(montecarlo)
+add_subdirectory(reports)
 add_subdirectory(app)
 
 if(SWINGUP_BUILD_TESTS)

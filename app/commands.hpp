@@ -23,6 +23,7 @@ Runner register_evaluate(CLI::App& app);
 Runner register_optimize(CLI::App& app);
 Runner register_simulate(CLI::App& app);
 Runner register_sweep(CLI::App& app);
+Runner register_report(CLI::App& app);
 
 /// True when stderr is a terminal: progress is shown only then.
 bool stderr_is_terminal();

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
       {"optimize", register_optimize(app)},
       {"simulate", register_simulate(app)},
       {"sweep", register_sweep(app)},
+      {"report", register_report(app)},
   };
   try {
     app.parse(argc, argv);

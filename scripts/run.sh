@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Fresh machine to the main job: installs what is missing, builds, then runs the
-# pipeline on the default config (case 2). Extra arguments go to the config choice:
+# pipeline on the default config (case 2): the switching cost of its trajectory, one
+# closed-loop trial, and a small Monte Carlo sweep with its report.
 #   scripts/run.sh [configs/caseN.toml]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -10,4 +11,7 @@ config=${1:-$root/configs/case2.toml}
 bin="${SWINGUP_BUILD_DIR:-$root/build}/app/swingup"
 mkdir -p "$root/results"
 "$bin" evaluate --config "$config" --out "$root/results/evaluate.json"
-echo "wrote $root/results/evaluate.json"
+"$bin" simulate --config "$config" --out "$root/results/simulate.json" --trace "$root/results/simulate.csv"
+"$bin" sweep --config "$root/configs/smoke.toml" --out "$root/results/smoke"
+"$bin" report "$root/results/smoke" --out "$root/results/smoke/report.html"
+echo "report: $root/results/smoke/report.html"

@@ -16,6 +16,7 @@ packages=(
   librandom123-dev          # Random123: counter-based RNG (Philox) for sweeps
   liblapack-dev             # LAPACK: ordered Schur for the Riccati equation
   python3                   # test helpers read the JSON outputs
+  gnuplot-nox               # report figures (SVG)
 )
 for arg in "$@"; do
   case "$arg" in

@@ -1,0 +1,4 @@
+# Report generation: HTML with inline SVG figures drawn by gnuplot.
+add_library(swingup_reports report.cpp gnuplot.cpp)
+target_include_directories(swingup_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swingup_reports PUBLIC swingup_montecarlo)

@@ -1,0 +1,22 @@
+#pragma once
+// Figures for reports, drawn by gnuplot (Debian's gnuplot-nox) as inline SVG.
+#include <string>
+#include <vector>
+
+namespace swingup::report {
+
+/// One data series: columns of numbers, written to a data file for gnuplot.
+struct Series {
+  std::string title;
+  std::vector<std::vector<double>> rows;
+};
+
+/// Runs a gnuplot script with the SVG terminal; `$0`, `$1`, ... in `plot` stand for the
+/// data files of `series` in order. Returns the SVG text (throws on failure).
+std::string gnuplot_svg(const std::string& setup, const std::string& plot, const std::vector<Series>& series,
+                        int width = 640, int height = 360);
+
+/// Escapes text for HTML.
+std::string html_escape(const std::string& s);
+
+}  // namespace swingup::report
