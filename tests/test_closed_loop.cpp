@@ -113,3 +113,33 @@ TEST_CASE("Table 3 set-up at 1 kHz: NFTSMC tracks more tightly than SMC before t
   CHECK(n.peak_tracking_error * 1.5 < s.peak_tracking_error);
   CHECK(n.state_error_at_switch_l1 < s.state_error_at_switch_l1);
 }
+
+TEST_CASE("Imperfections: noise is keyed; delay and lag cost phase margin and need a digital loop", "[closed_loop]") {
+  Config cfg = case2();
+  cfg.trajectory.ts = 1e-3;  // balance only
+  Vec6 x0;
+  x0 << 0.05, -0.05, 0.05, 0, 0, 0;
+  ClosedLoopOptions o = cfg.closed_loop;
+  const ClosedLoopMetrics clean = run(cfg, o, x0).metrics;
+  o.imperfections.q_noise = 1e-3;
+  o.imperfections.noise = CounterRng{1, 2};
+  const ClosedLoopMetrics a = run(cfg, o, x0).metrics, b = run(cfg, o, x0).metrics;
+  CHECK(a.final_error_l1 == b.final_error_l1);  // same key, same noise
+  o.imperfections.noise = CounterRng{1, 3};
+  CHECK(run(cfg, o, x0).metrics.final_error_l1 != a.final_error_l1);
+  CHECK(a.final_error_l1 > 10 * clean.final_error_l1);  // the noise really reaches the loop
+  // Delay and lag eat phase margin: against an unstable pole at 18.7 1/s the loop
+  // survives a few milliseconds and is lost at 100 ms.
+  ClosedLoopOptions d = cfg.closed_loop;
+  d.imperfections.delay_samples = 2;
+  CHECK(run(cfg, d, x0).metrics.success);
+  d.imperfections.delay_samples = 100;
+  CHECK_FALSE(run(cfg, d, x0).metrics.success);
+  ClosedLoopOptions l = cfg.closed_loop;
+  l.imperfections.lag = 0.002;
+  CHECK(run(cfg, l, x0).metrics.success);
+  l.imperfections.lag = 0.1;
+  CHECK_FALSE(run(cfg, l, x0).metrics.success);
+  d.rate_hz = 0;
+  CHECK_THROWS_AS(run(cfg, d, x0), std::invalid_argument);
+}
