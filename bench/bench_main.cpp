@@ -4,7 +4,14 @@
 
 #include <random>
 
+#include "swingup/balance_lqr.hpp"
+#include "swingup/closed_loop.hpp"
 #include "swingup/config.hpp"
+#include "swingup/nftsmc.hpp"
+#include "swingup/smc.hpp"
+#include "swingup/trajectory_optimizer.hpp"
+#include "sweep_config.hpp"
+#include "trial.hpp"
 #include "swingup/model.hpp"
 #include "swingup/switching_cost.hpp"
 
@@ -93,5 +100,99 @@ static void BM_Objective_Case2(benchmark::State& st) {
   st.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Objective_Case2)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
+
+// One control step, including the nominal dynamics it needs (F and B of eq. 5 for the
+// sliding-mode laws), at random states.
+static void BM_ControlStep_Nftsmc(benchmark::State& st) {
+  const PlantCoefficients c = coefficients(PlantParams{});
+  const auto xs = random_states(1024);
+  const Nftsmc law{};
+  const ReferenceSample r{-1.0, 2.0, 3.0};
+  size_t i = 0;
+  for (auto _ : st) {
+    const Vec6& x = xs[i++ & 1023];
+    benchmark::DoNotOptimize(law.torque(tracking_input(c, x, r)));
+  }
+}
+BENCHMARK(BM_ControlStep_Nftsmc);
+
+static void BM_ControlStep_Smc(benchmark::State& st) {
+  const PlantCoefficients c = coefficients(PlantParams{});
+  const auto xs = random_states(1024);
+  const Smc law{};
+  const ReferenceSample r{-1.0, 2.0, 3.0};
+  size_t i = 0;
+  for (auto _ : st) {
+    const Vec6& x = xs[i++ & 1023];
+    benchmark::DoNotOptimize(law.torque(tracking_input(c, x, r)));
+  }
+}
+BENCHMARK(BM_ControlStep_Smc);
+
+static void BM_ControlStep_Lqr(benchmark::State& st) {
+  const PlantCoefficients c = coefficients(PlantParams{});
+  const BalanceLqr lqr = BalanceLqr::design(c, Vec3::Zero(), LqrParams{});
+  const auto xs = random_states(1024);
+  size_t i = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(lqr.torque(xs[i++ & 1023]));
+}
+BENCHMARK(BM_ControlStep_Lqr);
+
+// Ten IDE generations (Np 50, elites 5: 45 evaluations each) on the case-2 objective,
+// after the initial population; thread count in the name.
+static void BM_Ide_Case2_10Generations(benchmark::State& st) {
+  const int threads = static_cast<int>(st.range(0));
+  OptimizerOptions oo;
+  const Bounds b = make_bounds(case2().problem, oo);
+  SwitchingObjective obj(case2().problem, case2().integrator, 2, threads);
+  IdeOptions o;
+  o.gmax = 10;
+  o.target = 0;
+  o.threads = threads;
+  long evals = 0;
+  for (auto _ : st) {
+    const IdeResult r = minimise_ide(obj, b, o);
+    evals += r.evaluations;
+    benchmark::DoNotOptimize(r.best_f);
+  }
+  st.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(evals), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Ide_Case2_10Generations)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// One closed-loop trial at 1 kHz: arg 0 the balance canary (1 ms + 5 s, runs to the
+// end), arg 1 case 2 with NFTSMC (falls after the switch and stops at the divergence check).
+static void BM_ClosedLoopTrial(benchmark::State& st) {
+  static const Config balance = load_config(SWINGUP_SOURCE_DIR "/configs/balance.toml");
+  const Config& cfg = st.range(0) == 0 ? balance : case2();
+  long samples = 0;
+  for (auto _ : st) {
+    const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, cfg.problem.plant, cfg.problem, cfg.problem.x0,
+                                                    cfg.trajectory, cfg.closed_loop);
+    samples = r.metrics.samples;
+    benchmark::DoNotOptimize(r.metrics.final_error_l1);
+  }
+  st.SetLabel(st.range(0) == 0 ? "balance, full 5 s" : "case 2, until divergence");
+  st.counters["samples"] = static_cast<double>(samples);
+}
+BENCHMARK(BM_ClosedLoopTrial)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Monte Carlo throughput: 64 trials spread over the nightly sweep's cells, whole trials in parallel.
+static void BM_MonteCarlo_Nightly(benchmark::State& st) {
+  const int threads = static_cast<int>(st.range(0));
+  static const mc::SweepConfig s = mc::load_sweep_config(SWINGUP_SOURCE_DIR "/configs/nightly.toml");
+  static const std::vector<mc::Cell> cells = mc::enumerate_cells(s);
+  long trials = 0;
+  for (auto _ : st) {
+    const int n = 64;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (int i = 0; i < n; ++i) {
+      const mc::Cell& c = cells[(i * 7) % cells.size()];
+      benchmark::DoNotOptimize(mc::run_trial(s, c, i, 1));
+    }
+    trials += n;
+  }
+  st.counters["trials_per_s"] = benchmark::Counter(static_cast<double>(trials), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MonteCarlo_Nightly)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

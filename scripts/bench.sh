@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Builds Release and runs the micro-benchmarks with repetitions and aggregates,
-# writing Google Benchmark JSON.
+# Builds Release and runs the micro-benchmarks with repetitions, writing Google
+# Benchmark JSON (every repetition, so bench-compare.sh can run its U test; the
+# terminal shows the aggregates).
 #   scripts/bench.sh [--out FILE.json] [--repetitions N] [-- extra benchmark flags]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -19,7 +20,7 @@ done
 "$root/scripts/build.sh"
 mkdir -p "$(dirname "$out")"
 "${SWINGUP_BUILD_DIR:-$root/build}/bench/swingup_bench" \
-  --benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true \
+  --benchmark_repetitions="$reps" --benchmark_display_aggregates_only=true \
   --benchmark_out="$out.tmp" --benchmark_out_format=json "${extra[@]}"
 mv "$out.tmp" "$out"
 echo "wrote $out" >&2

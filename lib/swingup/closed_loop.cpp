@@ -258,7 +258,9 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const PlantParam
         L.t0 = ta;
       }
       L.d = disturbance_at(o, 0.5 * (ta + tb));
-      solver.reset(ta, x.data());
+      // Try the whole segment as the first step: between samples the motion is smooth
+      // and a 1 ms step passes the error test, where estimating one costs RHS calls.
+      solver.reset(ta, x.data(), tb - ta);
     }
     const int flag = solver.advance(tb, x.data());
     if (flag != 0) {

@@ -85,7 +85,7 @@ ErkSolver::~ErkSolver() {
   }
 }
 
-void ErkSolver::reset(double t0, const double* y0) {
+void ErkSolver::reset(double t0, const double* y0, double h0) {
   N_Vector y = static_cast<N_Vector>(y_);
   double* d = N_VGetArrayPointer(y);
   for (int i = 0; i < n_; ++i) d[i] = y0[i];
@@ -93,6 +93,7 @@ void ErkSolver::reset(double t0, const double* y0) {
   // would depend on what the workspace integrated before (and thus on thread
   // scheduling). ReInit reuses the allocated memory.
   check(ERKStepReInit(mem_, arkode_rhs, t0, y), "ERKStepReInit");
+  check(ERKStepSetInitStep(mem_, h0 > 0 ? h0 : 0.0), "ERKStepSetInitStep");  // 0: estimate
 }
 
 int ErkSolver::advance(double t_end, double* yout) {

@@ -47,8 +47,10 @@ class ErkSolver {
   ErkSolver(ErkSolver&& other) noexcept;
   ErkSolver& operator=(ErkSolver&&) = delete;
 
-  /// Restart from (t0, y0): discards step history, as at a discontinuity.
-  void reset(double t0, const double* y0);
+  /// Restart from (t0, y0): discards step history, as at a discontinuity. A positive
+  /// h0 is the first step to try (skipping ARKODE's estimate, which costs right-hand
+  /// sides); the error test still accepts or shrinks it.
+  void reset(double t0, const double* y0, double h0 = 0.0);
   /// Integrate to exactly t_end (a stop time, no interpolation). Writes y(t_end).
   /// Returns 0 on success, otherwise the ARKODE error flag (negative).
   int advance(double t_end, double* y);
