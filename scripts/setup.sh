@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs exactly the Debian packages that swingup's build, tests and reports need.
 # Idempotent: when everything is present it only checks (dpkg-query) and returns.
-# Usage: scripts/setup.sh [--with-mpi] [--with-peers]
+# Usage: scripts/setup.sh [--with-mpi] [--with-bench-tools] [--with-peers]
 set -euo pipefail
 
 packages=(
@@ -21,8 +21,9 @@ packages=(
 for arg in "$@"; do
   case "$arg" in
     --with-mpi) packages+=(libopenmpi-dev openmpi-bin) ;;
-    --with-peers) packages+=(python3-scipy libpagmo-dev) ;;
-    *) echo "setup.sh: unknown option '$arg' (allowed: --with-mpi, --with-peers)" >&2; exit 2 ;;
+    --with-bench-tools) packages+=(libbenchmark-tools python3-scipy python3-numpy) ;;  # compare.py
+    --with-peers) packages+=(python3-scipy python3-numpy libpagmo-dev) ;;
+    *) echo "setup.sh: unknown option '$arg' (allowed: --with-mpi, --with-bench-tools, --with-peers)" >&2; exit 2 ;;
   esac
 done
 
