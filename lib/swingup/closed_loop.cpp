@@ -72,8 +72,10 @@ struct Loop {
     const double tau = L->continuous ? L->control(t, x, L->phase, s) : L->applied(t);
     const Imperfections& im = L->o->imperfections;
     Vec3 d = L->d;
-    for (int j = 0; j < 3; ++j)
-      d(j) -= im.viscous(j) * x(3 + j) + im.coulomb(j) * std::tanh(x(3 + j) / im.coulomb_width);
+    for (int j = 0; j < 3; ++j) {
+      d(j) -= im.viscous(j) * x(3 + j);
+      if (im.coulomb(j) != 0) d(j) -= im.coulomb(j) * std::tanh(x(3 + j) / im.coulomb_width);  // tanh is costly
+    }
     Eigen::Map<Vec6> dx(dy);
     dx = state_derivative(L->plant, x, tau, d);
     return dx.allFinite() ? 0 : -1;
