@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "swingup/config_reader.hpp"
 #include "sweep_runner.hpp"
 
 namespace swingup::cli {
@@ -12,8 +13,22 @@ namespace swingup::cli {
 namespace {
 struct SweepOptions {
   CommonOptions common;
-  std::string out;
+  std::string out, shard;
 };
+
+// "K/N" with 1 <= K <= N.
+void parse_shard(const std::string& text, int& k, int& n) {
+  const size_t slash = text.find('/');
+  try {
+    size_t a = 0, b = 0;
+    k = std::stoi(text.substr(0, slash), &a);
+    n = std::stoi(text.substr(slash + 1), &b);
+    if (slash == std::string::npos || a != slash || b != text.size() - slash - 1) throw std::invalid_argument("");
+  } catch (...) {
+    throw ConfigError("--shard", "", "= \"" + text + "\" is not K/N; allowed: 1 <= K <= N, e.g. 2/8");
+  }
+  if (k < 1 || k > n) throw ConfigError("--shard", "", "= \"" + text + "\": allowed 1 <= K <= N");
+}
 
 int run_sweep_command(const SweepOptions& o) {
   const mc::SweepConfig s = mc::load_sweep_config(o.common.config);  // every error before any trial
@@ -21,6 +36,7 @@ int run_sweep_command(const SweepOptions& o) {
   ro.out_dir = o.out;
   ro.seed = o.common.seed;
   ro.threads = o.common.threads > 0 ? o.common.threads : omp_get_max_threads();
+  if (!o.shard.empty()) parse_shard(o.shard, ro.shard, ro.shards);
   const bool show = !o.common.quiet && stderr_is_terminal();
   double last = -1;
   if (show)
@@ -48,7 +64,29 @@ Runner register_sweep(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("sweep", "Monte Carlo robustness sweep over perturbed plants (resumable)");
   add_common_options(*sub, o->common);
   sub->add_option("--out", o->out, "output directory (trials.jsonl, summary.json; rerun to resume)")->required();
+  sub->add_option("--shard", o->shard, "run only the K-th of N disjoint, balanced subsets of the trials (K/N); "
+                                       "combine the shard directories with `swingup merge`");
   return [o] { return run_sweep_command(*o); };
+}
+
+Runner register_merge(CLI::App& app) {
+  struct MergeOptions {
+    std::vector<std::string> dirs;
+    std::string out;
+    bool quiet = false;
+  };
+  auto o = std::make_shared<MergeOptions>();
+  CLI::App* sub = app.add_subcommand("merge", "merge shard directories into one sweep directory (validated)");
+  sub->add_option("dirs", o->dirs, "shard directories (swingup sweep --shard K/N)")->required();
+  sub->add_option("--out", o->out, "merged sweep directory (equal to a single-process run's)")->required();
+  sub->add_flag("--quiet", o->quiet, "no summary line");
+  return [o] {
+    const mc::SweepOutcome r = mc::merge_sweeps(o->dirs, o->out);
+    if (!o->quiet)
+      std::printf("merged %zu shards: %ld trials, %ld successes, %.2f s -> %s/summary.json\n", o->dirs.size(),
+                  r.trials_total, r.successes, r.seconds, o->out.c_str());
+    return 0;
+  };
 }
 
 }  // namespace swingup::cli

@@ -24,6 +24,7 @@ Runner register_optimize(CLI::App& app);
 Runner register_simulate(CLI::App& app);
 Runner register_sweep(CLI::App& app);
 Runner register_report(CLI::App& app);
+Runner register_merge(CLI::App& app);
 
 /// True when stderr is a terminal: progress is shown only then.
 bool stderr_is_terminal();

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
       {"simulate", register_simulate(app)},
       {"sweep", register_sweep(app)},
       {"report", register_report(app)},
+      {"merge", register_merge(app)},
   };
   try {
     app.parse(argc, argv);

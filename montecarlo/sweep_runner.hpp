@@ -6,8 +6,9 @@
 //   trials.jsonl   the final rows, sorted by (cell, trial)
 //   summary.json   per cell: success rate, Wilson 95 % interval, metric percentiles
 //   run.json       this run's timing, threads, machine and git revision
-// The final files are a pure function of (config, seed): thread count, interruptions
-// and resumes do not change a byte of trials.jsonl or summary.json.
+// The final files are a pure function of (config, seed): thread count, interruptions,
+// resumes, shards merged afterwards, or MPI ranks do not change a byte of trials.jsonl
+// or summary.json. A shard's directory holds its own rows and no summary.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -25,11 +26,22 @@ struct SweepProgress {
   double seconds;         ///< since this process started the sweep
 };
 
+/// Receives one finished trial's row; the runner calls it under its lock.
+using RowSink = std::function<void(int cell, int trial, nlohmann::json row)>;
+/// Runs the given (cell, trial) pairs and hands every row to the sink. The default runs
+/// them with OpenMP on this process; the MPI build spreads them over ranks.
+using TrialExecutor = std::function<void(const SweepConfig& s, const std::vector<std::pair<int, int>>& pending,
+                                         std::uint64_t seed, int threads, const RowSink& sink)>;
+void run_trials_locally(const SweepConfig& s, const std::vector<std::pair<int, int>>& pending, std::uint64_t seed,
+                        int threads, const RowSink& sink);
+
 struct SweepRunOptions {
   std::string out_dir;
   int threads = 1;
   std::uint64_t seed = 1;
+  int shard = 1, shards = 1;  ///< run the shard-th (1-based) of `shards` disjoint, interleaved subsets
   std::function<void(const SweepProgress&)> progress;  ///< called on the calling thread or under a lock
+  TrialExecutor executor;     ///< empty: run_trials_locally
 };
 
 struct SweepOutcome {
@@ -39,11 +51,20 @@ struct SweepOutcome {
 
 /// The resolved config as JSON (what summary.json calls "config").
 nlohmann::json sweep_config_json(const SweepConfig& s);
+/// manifest.json: seed, config, the cell list, and for a shard its [k, n].
+nlohmann::json sweep_manifest(const SweepConfig& s, std::uint64_t seed, int shard = 1, int shards = 1);
+/// Whether global trial index (cell x trials + trial) belongs to shard k of n.
+inline bool in_shard(long global, int k, int n) { return global % n == k - 1; }
 
 /// Throws ConfigError if out_dir holds a sweep of another config or seed.
 SweepOutcome run_sweep(const SweepConfig& s, const SweepRunOptions& o);
 
-/// Summary of complete rows (also used by tests and reports).
-nlohmann::json summarise(const SweepConfig& s, const std::vector<nlohmann::json>& rows, std::uint64_t seed);
+/// Summary of complete rows, from the manifest alone (merge needs no config file).
+nlohmann::json summarise(const nlohmann::json& manifest, const std::vector<nlohmann::json>& rows);
+
+/// Merges shard directories into out_dir, with files equal to a single-process run's.
+/// Throws ConfigError naming the directory when configs or seeds differ, a shard is
+/// missing or given twice, or a trial is missing, repeated or in the wrong shard.
+SweepOutcome merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_dir);
 
 }  // namespace swingup::mc

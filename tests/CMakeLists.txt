@@ -29,3 +29,5 @@ add_test(NAME cli.report
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 add_test(NAME bench.compare_flags_regressions
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_compare.sh ${CMAKE_SOURCE_DIR})
+add_test(NAME cli.shards
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/shards.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
