@@ -7,6 +7,9 @@
 #include "commands.hpp"
 #include "swingup/config_reader.hpp"
 #include "sweep_runner.hpp"
+#ifdef SWINGUP_HAVE_MPI
+#include "mpi_executor.hpp"
+#endif
 
 namespace swingup::cli {
 
@@ -30,6 +33,14 @@ void parse_shard(const std::string& text, int& k, int& n) {
   if (k < 1 || k > n) throw ConfigError("--shard", "", "= \"" + text + "\": allowed 1 <= K <= N");
 }
 
+int processes() {
+#ifdef SWINGUP_HAVE_MPI
+  return mc::mpi_size();
+#else
+  return 1;
+#endif
+}
+
 int run_sweep_command(const SweepOptions& o) {
   const mc::SweepConfig s = mc::load_sweep_config(o.common.config);  // every error before any trial
   mc::SweepRunOptions ro;
@@ -37,6 +48,15 @@ int run_sweep_command(const SweepOptions& o) {
   ro.seed = o.common.seed;
   ro.threads = o.common.threads > 0 ? o.common.threads : omp_get_max_threads();
   if (!o.shard.empty()) parse_shard(o.shard, ro.shard, ro.shards);
+#ifdef SWINGUP_HAVE_MPI
+  if (mc::mpi_size() > 1) {
+    if (mc::mpi_rank() != 0) {  // a worker: rank 0 owns the directory and the files
+      mc::mpi_worker(s, ro.seed, ro.threads);
+      return 0;
+    }
+    ro.executor = mc::mpi_master_executor();
+  }
+#endif
   const bool show = !o.common.quiet && stderr_is_terminal();
   double last = -1;
   if (show)
@@ -52,9 +72,9 @@ int run_sweep_command(const SweepOptions& o) {
   const mc::SweepOutcome r = mc::run_sweep(s, ro);
   if (show) std::fprintf(stderr, "\n");
   if (!o.common.quiet)
-    std::printf("%s: %ld trials (%ld run now, %.1f s, %.1f trials/s on %d threads), %ld successes -> %s/summary.json\n",
-                s.name.c_str(), r.trials_total, r.trials_run, r.seconds, r.trials_run / std::max(r.seconds, 1e-9),
-                ro.threads, r.successes, o.out.c_str());
+    std::printf("%s: %ld trials (%ld run now, %.1f s, %.1f trials/s on %d threads x %d processes), %ld successes -> "
+                "%s\n", s.name.c_str(), r.trials_total, r.trials_run, r.seconds, r.trials_run / std::max(r.seconds, 1e-9),
+                ro.threads, processes(), r.successes, o.out.c_str());
   return 0;
 }
 }  // namespace

@@ -7,6 +7,9 @@
 #include "commands.hpp"
 #include "swingup/config_reader.hpp"
 #include "swingup/lqr.hpp"
+#ifdef SWINGUP_HAVE_MPI
+#include "mpi_executor.hpp"
+#endif
 
 namespace swingup::cli {
 
@@ -24,18 +27,15 @@ bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
 
 }  // namespace swingup::cli
 
-int main(int argc, char** argv) {
+namespace {
+int dispatch(int argc, char** argv) {
   using namespace swingup::cli;
   CLI::App app{"swingup: swing-up and balance of the APP manipulator (trajectory optimisation, "
                "NFTSMC/SMC tracking, LQR balance), reproduced and stressed"};
   app.require_subcommand(1);
   const std::vector<std::pair<std::string, Runner>> runners = {
-      {"evaluate", register_evaluate(app)},
-      {"optimize", register_optimize(app)},
-      {"simulate", register_simulate(app)},
-      {"sweep", register_sweep(app)},
-      {"report", register_report(app)},
-      {"merge", register_merge(app)},
+      {"evaluate", register_evaluate(app)}, {"optimize", register_optimize(app)}, {"simulate", register_simulate(app)},
+      {"sweep", register_sweep(app)},       {"merge", register_merge(app)},       {"report", register_report(app)},
   };
   try {
     app.parse(argc, argv);
@@ -57,4 +57,18 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 2;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+#ifdef SWINGUP_HAVE_MPI
+  if (swingup::mc::launched_by_mpi()) swingup::mc::mpi_start(&argc, &argv);
+  const int code = dispatch(argc, argv);
+  // A failing rank must not leave the others waiting for messages that never come.
+  if (code != 0 && swingup::mc::mpi_size() > 1) swingup::mc::mpi_abort(code);
+  swingup::mc::mpi_stop();
+  return code;
+#else
+  return dispatch(argc, argv);
+#endif
 }

@@ -31,3 +31,7 @@ add_test(NAME bench.compare_flags_regressions
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_compare.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.shards
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/shards.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
+if(SWINGUP_MPI_ENABLED)
+  add_test(NAME cli.mpi
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi.sh ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
+endif()
