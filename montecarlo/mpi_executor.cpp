@@ -104,7 +104,9 @@ TrialExecutor mpi_master_executor() {
         const size_t nl = msg.find('\n');
         const int worker_threads = std::max(1, std::atoi(msg.substr(0, nl).c_str()));
         deliver(msg.substr(nl + 1));
-        const std::vector<int> pairs = take(static_cast<size_t>(worker_threads));
+        // Four trials per worker thread: enough that a worker is rarely left waiting while
+        // rank 0 finishes a trial of its own, few enough to balance the tail.
+        const std::vector<int> pairs = take(4 * static_cast<size_t>(worker_threads));
         if (pairs.empty()) {
           MPI_Send(nullptr, 0, MPI_INT, st.MPI_SOURCE, kTagStop, MPI_COMM_WORLD);
           --active;
