@@ -23,7 +23,7 @@ int run_simulate(const SimulateOptions& o) {
   Config cfg = load_config(o.common.config);
   ClosedLoopOptions& cl = cfg.closed_loop;
   if (!o.controller.empty() && !parse_tracking_law(o.controller, cl.law))
-    throw ConfigError("--controller", "", "= \"" + o.controller + "\"; allowed: nftsmc, smc");
+    throw ConfigError("--controller", "", "= \"" + o.controller + "\"; allowed: nftsmc, smc, tvlqr");
   if (!o.switch_rule.empty() && !parse_switch_rule(o.switch_rule, cl.rule))
     throw ConfigError("--switch", "", "= \"" + o.switch_rule + "\"; allowed: time, state");
   if (o.rate >= 0) cl.rate_hz = o.rate;
@@ -74,7 +74,7 @@ Runner register_simulate(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("simulate", "one closed-loop trial: NFTSMC or SMC tracking, switch, LQR balance");
   add_common_options(*sub, o->common);
   sub->add_option("--params", o->params, "JSON file with a \"params\" object (overrides [trajectory])");
-  sub->add_option("--controller", o->controller, "nftsmc | smc (default: [simulation].controller)");
+  sub->add_option("--controller", o->controller, "nftsmc | smc | tvlqr (default: [simulation].controller)");
   sub->add_option("--switch", o->switch_rule, "time | state (default: [simulation].switch)");
   sub->add_option("--rate", o->rate, "controller rate in Hz, 0 = continuous (default: [simulation].rate_hz)")
       ->check(CLI::NonNegativeNumber);

@@ -15,6 +15,7 @@ add_library(swingup_core
   swingup/lqr.cpp
   swingup/closed_loop.cpp
   swingup/closed_loop_io.cpp
+  swingup/tvlqr.cpp
 )
 target_include_directories(swingup_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swingup_core

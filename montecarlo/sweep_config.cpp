@@ -49,7 +49,7 @@ SweepConfig load_sweep_config(const std::string& path) {
     c.one_at_a_time = t.choice_or("mode", "joint", {"joint", "one_at_a_time"}) == "one_at_a_time";
     c.distribution = t.choice_or("distribution", "uniform", {"uniform", "normal"}) == "normal" ? Distribution::Normal
                                                                                                 : Distribution::Uniform;
-    const std::vector<std::string> laws = t.strings_or("pipelines", {"nftsmc", "smc"}, {"nftsmc", "smc"});
+    const std::vector<std::string> laws = t.strings_or("pipelines", {"nftsmc", "smc"}, {"nftsmc", "smc", "tvlqr"});
     for (const std::string& l : laws) {
       TrackingLaw law;
       parse_tracking_law(l, law);
@@ -119,6 +119,11 @@ SweepConfig load_sweep_config(const std::string& path) {
       throw ConfigError(path, "perturbations", "noise, delay and lag need a digital controller, but " + cc.path +
                                                    " runs a continuous one (rate_hz = 0)");
   }
+  // The TVLQR is designed once per case on the nominal model and shared by all trials.
+  if (std::find(c.pipelines.begin(), c.pipelines.end(), TrackingLaw::Tvlqr) != c.pipelines.end())
+    for (Config& cc : c.cases)
+      cc.closed_loop.tvlqr_design =
+          std::make_shared<const Tvlqr>(design_tvlqr(cc.problem.plant, cc.problem, cc.trajectory, cc.closed_loop.tvlqr));
   return c;
 }
 

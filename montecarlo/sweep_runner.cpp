@@ -121,6 +121,7 @@ nlohmann::json summarise(const nlohmann::json& manifest, const std::vector<nlohm
       {"max_torque_tracking", [](const nlohmann::json& m) { return m["max_torque_tracking"]; }},
       {"state_error_at_switch_l1", [](const nlohmann::json& m) { return m["state_error_at_switch_l1"]; }},
       {"final_error_l1", [](const nlohmann::json& m) { return m["final_error_l1"]; }},
+      {"deviation_from_prediction_l1", [](const nlohmann::json& m) { return m["deviation_from_prediction_l1"]; }},
       {"settle_time", [](const nlohmann::json& m) { return m["settle_time"]; }},
       {"delta_q1", [](const nlohmann::json& m) { return m["fluctuation"][0]["delta"]; }},
       {"delta_q2", [](const nlohmann::json& m) { return m["fluctuation"][1]["delta"]; }},

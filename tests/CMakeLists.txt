@@ -11,6 +11,7 @@ add_executable(swingup_tests
   test_controllers.cpp
   test_closed_loop.cpp
   test_montecarlo.cpp
+  test_tvlqr.cpp
 )
 target_link_libraries(swingup_tests PRIVATE swingup_core swingup_montecarlo Catch2::Catch2)
 target_compile_definitions(swingup_tests PRIVATE SWINGUP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -4,15 +4,19 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "swingup/passive_prediction.hpp"
 #include "swingup/switching_cost.hpp"
 
 namespace swingup {
 
-const char* to_string(TrackingLaw l) { return l == TrackingLaw::Nftsmc ? "nftsmc" : "smc"; }
+const char* to_string(TrackingLaw l) {
+  return l == TrackingLaw::Nftsmc ? "nftsmc" : l == TrackingLaw::Smc ? "smc" : "tvlqr";
+}
 const char* to_string(SwitchRule r) { return r == SwitchRule::Time ? "time" : "state"; }
 bool parse_tracking_law(const std::string& s, TrackingLaw& out) {
   if (s == "nftsmc") out = TrackingLaw::Nftsmc;
   else if (s == "smc") out = TrackingLaw::Smc;
+  else if (s == "tvlqr") out = TrackingLaw::Tvlqr;
   else return false;
   return true;
 }
@@ -32,6 +36,7 @@ struct Loop {
   Nftsmc nftsmc;
   Smc smc;
   BalanceLqr lqr;
+  const Tvlqr* tvlqr = nullptr;
   const ClosedLoopOptions* o;
   bool continuous = false;
   int phase = 0;
@@ -48,7 +53,10 @@ struct Loop {
 
   double control(double t, const Vec6& x, int ph, double& s) const {
     double tau;
-    if (ph == 0) {
+    if (ph == 0 && o->law == TrackingLaw::Tvlqr) {
+      s = 0.0;
+      tau = tvlqr->torque(t, x);
+    } else if (ph == 0) {
       const TrackingInput in = tracking_input(nominal, x, ref(t));
       if (o->law == TrackingLaw::Nftsmc) {
         s = nftsmc.surface(in.e, in.de);
@@ -204,6 +212,9 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const PlantParam
   L.nftsmc.p = o.nftsmc;
   L.smc.p = o.smc;
   L.lqr = BalanceLqr::design(L.nominal, problem.q_target, o.lqr);
+  std::shared_ptr<const Tvlqr> tv = o.tvlqr_design;
+  if (o.law == TrackingLaw::Tvlqr && !tv) tv = std::make_shared<const Tvlqr>(design_tvlqr(nominal, problem, traj, o.tvlqr));
+  L.tvlqr = tv.get();
   L.o = &o;
   L.continuous = o.rate_hz <= 0;
   r.lqr = L.lqr;
@@ -275,6 +286,13 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const PlantParam
     }
   }
   m.samples = static_cast<long>(r.trace.size());
+  if (o.rule == SwitchRule::Time && m.switch_time >= 0) {
+    // How far the real plant ended from what eq. (10) predicted for the nominal model:
+    // the open-loop amplification that the paper's pipeline leaves to the passive links.
+    PassivePredictor pred(problem, o.integrator);
+    const Prediction p = pred.predict(traj);
+    if (p.ok()) m.deviation_from_prediction_l1 = (m.state_error_at_switch + r.lqr.x_star - p.x).cwiseAbs().sum();
+  }
   compute_metrics(r, o, m);
   return r;
 }

@@ -10,6 +10,7 @@
 //
 // The simulated plant may differ from the nominal model the controllers use (sweeps
 // perturb it); initial state and disturbances are inputs.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,10 +21,13 @@
 #include "swingup/problem.hpp"
 #include "swingup/smc.hpp"
 #include "swingup/trajectory.hpp"
+#include "swingup/tvlqr.hpp"
 
 namespace swingup {
 
-enum class TrackingLaw { Nftsmc, Smc };
+/// Before the switch: the paper's NFTSMC, the classic SMC (both act on the active joint
+/// only), or the time-varying LQR on the full state (beyond the paper).
+enum class TrackingLaw { Nftsmc, Smc, Tvlqr };
 enum class SwitchRule { Time, State };  ///< at t_s (paper), or on entering Remark 1's region
 const char* to_string(TrackingLaw l);
 const char* to_string(SwitchRule r);
@@ -60,6 +64,8 @@ struct ClosedLoopOptions {
   NftsmcParams nftsmc;
   SmcParams smc;
   LqrParams lqr;
+  TvlqrParams tvlqr;
+  std::shared_ptr<const Tvlqr> tvlqr_design;  ///< designed once and shared; built per trial if empty
   double rate_hz = 1000.0;        ///< controller rate; 0: continuous-time controller
   double t_after = 5.0;           ///< simulated time after t_s [s]
   double torque_limit = 0.0;      ///< |tau1| saturation [N m]; 0: none
@@ -96,6 +102,7 @@ struct ClosedLoopMetrics {
   double max_torque_tracking = 0;   ///< before the switch
   Vec6 state_error_at_switch = Vec6::Constant(NAN);  ///< x - x* at the switch
   double state_error_at_switch_l1 = NAN;
+  double deviation_from_prediction_l1 = NAN;  ///< |x(t_s) - x_pred(t_s)|_1, x_pred of eq. (10) (time switch)
   double final_error_l1 = NAN;      ///< |x - x*|_1 at the end
   double settle_time = NAN;         ///< after the switch, until |x - x*|_inf stays < success_tolerance
   JointFluctuation fluctuation[3];

@@ -21,6 +21,7 @@ nlohmann::json metrics_to_json(const ClosedLoopMetrics& m) {
   j["max_torque_tracking"] = json_number(m.max_torque_tracking);
   j["state_error_at_switch"] = json_array(m.state_error_at_switch.data(), 6);
   j["state_error_at_switch_l1"] = json_number(m.state_error_at_switch_l1);
+  j["deviation_from_prediction_l1"] = json_number(m.deviation_from_prediction_l1);
   j["final_error_l1"] = json_number(m.final_error_l1);
   j["settle_time"] = json_number(m.settle_time);
   nlohmann::json fl = nlohmann::json::array();

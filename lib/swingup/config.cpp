@@ -121,7 +121,7 @@ Config load_config(const std::string& path) {
   ClosedLoopOptions& cl = c.closed_loop;
   {
     TableReader t = root.table("simulation", true);
-    parse_tracking_law(t.choice_or("controller", "nftsmc", {"nftsmc", "smc"}), cl.law);
+    parse_tracking_law(t.choice_or("controller", "nftsmc", {"nftsmc", "smc", "tvlqr"}), cl.law);
     parse_switch_rule(t.choice_or("switch", "time", {"time", "state"}), cl.rule);
     cl.rate_hz = t.number_or("rate_hz", 1000.0, Range::closed(0.0, 1e7));
     cl.t_after = t.number_or("t_after", 5.0, Range::open_closed(0.0, 1000.0));
@@ -166,6 +166,16 @@ Config load_config(const std::string& path) {
       for (int i = 0; i < 6; ++i) cl.lqr.Q_diag(i) = q[i];
     }
     cl.lqr.R = t.number_or("R", 1.0, Range::positive());
+    t.finish();
+  }
+  {
+    TableReader t = root.table("tvlqr", true);  // beyond the paper: the notes' weights
+    if (t.has("Q_diag")) {
+      const auto q = t.numbers("Q_diag", 6, Range::non_negative());
+      for (int i = 0; i < 6; ++i) cl.tvlqr.Q_diag(i) = q[i];
+    }
+    cl.tvlqr.R = t.number_or("R", 0.1, Range::positive());
+    cl.tvlqr.grid_step = t.number_or("grid_step", 1e-3, Range{1e-5, 0.1});
     t.finish();
   }
   for (TableReader& t : root.array_of_tables("disturbance")) {
