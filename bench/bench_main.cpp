@@ -10,6 +10,7 @@
 #include "swingup/nftsmc.hpp"
 #include "swingup/smc.hpp"
 #include "swingup/trajectory_optimizer.hpp"
+#include "swingup/tvlqr.hpp"
 #include "sweep_config.hpp"
 #include "trial.hpp"
 #include "swingup/model.hpp"
@@ -137,6 +138,25 @@ static void BM_ControlStep_Lqr(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(lqr.torque(xs[i++ & 1023]));
 }
 BENCHMARK(BM_ControlStep_Lqr);
+
+static void BM_ControlStep_Tvlqr(benchmark::State& st) {
+  const Tvlqr tv = design_tvlqr(case2().problem.plant, case2().problem, case2().trajectory, case2().closed_loop.tvlqr);
+  const auto xs = random_states(1024);
+  size_t i = 0;
+  double t = 0;
+  for (auto _ : st) {
+    t = t > 2.5 ? 0.0 : t + 1e-3;
+    benchmark::DoNotOptimize(tv.torque(t, xs[i++ & 1023]));
+  }
+}
+BENCHMARK(BM_ControlStep_Tvlqr);
+
+// Designing the TVLQR for case 2 (nominal on a 1 ms grid, backward Riccati ODE).
+static void BM_TvlqrDesign_Case2(benchmark::State& st) {
+  for (auto _ : st)
+    benchmark::DoNotOptimize(design_tvlqr(case2().problem.plant, case2().problem, case2().trajectory, case2().closed_loop.tvlqr));
+}
+BENCHMARK(BM_TvlqrDesign_Case2)->Unit(benchmark::kMillisecond);
 
 // Ten IDE generations (Np 50, elites 5: 45 evaluations each) on the case-2 objective,
 // after the initial population; thread count in the name.

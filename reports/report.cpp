@@ -200,6 +200,42 @@ void examples_section(Html& h, const mc::SweepConfig& s) {
   }
 }
 
+// The LQR's region of attraction (DIR/roa.json from `swingup roa`) against where the
+// trials arrived at the switch: it explains the failures.
+void roa_section(Html& h, const json& roa, const std::vector<json>& rows) {
+  h.section("roa", "The LQR's region of attraction at the switch");
+  const double r95 = num(roa["radius_95"]);
+  h.body << "<p>Offsets from the target (" << html_escape(roa.value("norm", "")) << ") recovered by the stationary LQR "
+         << "alone, on the nominal plant. Recovered with 95 % confidence up to <b>" << fmt(r95) << "</b>.</p>\n<div class='row'>";
+  Series s{"roa", {}};
+  for (const json& x : roa["radii"])
+    s.rows.push_back({num(x["radius"]), num(x["recovered"]) / num(x["samples"]), num(x["ci95"][0]), num(x["ci95"][1])});
+  h.figure(gnuplot_svg("set logscale x\nset xlabel '|x(t_s) - x*|_1'\nset ylabel 'fraction recovered'\nset yrange [-0.02:1.02]",
+                       "plot $0 u 1:3:4 w filledcurves lc rgb '#1f77b4' fs transparent solid 0.2 notitle, "
+                       "$0 u 1:2 w linespoints lw 2 pt 7 lc rgb '#1f77b4' title 'recovered'",
+                       {s}, 480, 300),
+           "success against the size of the offset, Wilson 95 % band");
+  h.body << "<table><tr><th>state</th><th>largest recovered offset (+ / &minus;)</th></tr>";
+  for (const json& d : roa["per_direction"])
+    h.body << "<tr><td>" << html_escape(d["state"]) << "</td><td>" << fmt(num(d["positive"])) << " / "
+           << fmt(num(d["negative"])) << "</td></tr>";
+  h.body << "</table></div>\n";
+  std::map<std::string, std::pair<long, long>> outside;  // pipeline -> (outside, total)
+  for (const json& r : rows) {
+    if (r["metrics"].is_null()) continue;
+    const double e = num(r["metrics"]["state_error_at_switch_l1"]);
+    if (!std::isfinite(e)) continue;
+    const std::string pipe = r["cell"].get<std::string>().substr(0, r["cell"].get<std::string>().find('/'));
+    auto& c = outside[pipe];
+    c.first += e > r95;
+    c.second += 1;
+  }
+  h.body << "<p>Trials that arrived at the switch outside the 95 % region: ";
+  for (const auto& [pipe, c] : outside)
+    h.body << html_escape(pipe) << " " << c.first << "/" << c.second << " (" << fmt(100.0 * c.first / c.second, "%.1f") << " %); ";
+  h.body << "a trial outside it is expected to fail whatever happens after the switch.</p>\n";
+}
+
 void comparison_section(Html& h, const json& summary) {
   h.section("smc-vs-nftsmc", "SMC against NFTSMC");
   h.body << "<p>Per cell: success rates and the median fluctuation delta of each joint after the switch; "
@@ -324,6 +360,13 @@ void write_report(const ReportOptions& o) {
                       [](const json& m) { return num(m["state_error_at_switch_l1"]); });
   distribution_figure(h, rows, "Settle time (successful trials)", "settle time after the switch [s]", false,
                       [](const json& m) { return num(m["settle_time"]); });
+  try {
+    roa_section(h, json::parse(read_file(o.sweep_dir + "/roa.json")), rows);
+  } catch (const std::exception&) {
+    h.section("roa", "The LQR's region of attraction at the switch");
+    h.body << "<p>No roa.json in the sweep directory (<code>swingup roa --config CASE --out DIR/roa.json</code>; "
+              "scripts/nightly.sh writes it).</p>\n";
+  }
   comparison_section(h, summary);
   if (o.examples) {
     const std::string path = summary["config"]["path"];

@@ -24,6 +24,9 @@ today=$(date -u +%Y-%m-%d)
 out=$nights/$today
 previous=$(ls -1d "$nights"/????-??-?? 2>/dev/null | grep -v "/$today\$" | while read -r d; do [ -f "$d/summary.json" ] && echo "$d"; done | tail -n 1 || true)
 "$bin" sweep --config "$config" --out "$out" --seed "$seed" --threads "$threads"
+# The LQR's region of attraction: the same linearisation serves every case (all targets
+# are multiples of 2 pi), so case 2's explains the failures of all.
+[ -f "$out/roa.json" ] || "$bin" roa --config "$root/configs/case2.toml" --seed "$seed" --threads "$threads" --out "$out/roa.json" --quiet
 args=()
 [ -n "$previous" ] && args=(--baseline "$previous")
 "$bin" report "$out" "${args[@]}" --out "$out/report.html"

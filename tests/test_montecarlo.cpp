@@ -3,6 +3,7 @@
 
 #include "statistics.hpp"
 #include "sweep_config.hpp"
+#include "roa.hpp"
 #include "trial.hpp"
 
 using namespace swingup;
@@ -58,4 +59,25 @@ TEST_CASE("Trial draws depend on (seed, cell id, trial) only", "[montecarlo]") {
   }
   // Level 0 draws nothing.
   CHECK(draw_trial(s, cells[0], 0, 1).plant.m == s.cases[0].problem.plant.m);
+}
+
+TEST_CASE("The LQR's region of attraction is mirror-symmetric and shrinks with the offset", "[montecarlo][roa]") {
+  // The upright dynamics are odd under x -> -x (the mirror image of a motion is a
+  // motion), and so is the linear controller: a recovered offset e means -e is too.
+  const Config cfg = load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml");
+  RoaOptions o;
+  o.radii = {0.05, 0.4, 1.5};
+  o.samples = 30;
+  o.bisections = 8;
+  o.threads = 2;
+  const nlohmann::json r = region_of_attraction(cfg, o);
+  for (const auto& d : r["per_direction"]) {
+    CHECK(d["positive"].get<double>() == Approx(d["negative"].get<double>()).margin(o.max_offset / 256));
+    CHECK(d["positive"].get<double>() > 0.0);
+    CHECK(d["positive"].get<double>() < o.max_offset);
+  }
+  const auto& rr = r["radii"];
+  CHECK(rr[0]["recovered"].get<long>() == 30);  // the notes: every offset of size 0.1 recovered
+  CHECK(rr[1]["recovered"].get<long>() > rr[2]["recovered"].get<long>());
+  CHECK(rr[2]["recovered"].get<long>() < 30);
 }

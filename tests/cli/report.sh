@@ -15,11 +15,12 @@ p = sys.argv[1]; s = json.load(open(p))
 c = s["cells"][0]; c["successes"] = c["trials"]; c["success_rate"] = 1.0; c["ci95"] = [0.51, 1.0]
 json.dump(s, open(p, "w"))
 PY
+"$bin" roa --config "$configs/case2.toml" --samples 10 --threads 2 --out "$tmp/a/roa.json" --quiet
 "$bin" report "$tmp/a" --baseline "$tmp/b" --out "$tmp/r.html" --quiet
 python3 - "$tmp/r.html" <<'PY'
 import re, sys
 h = open(sys.argv[1]).read()
-for sec in ("about", "trend", "success", "distributions", "smc-vs-nftsmc", "examples", "cells", "config"):
+for sec in ("about", "trend", "success", "distributions", "roa", "smc-vs-nftsmc", "examples", "cells", "config"):
     assert f"<h2 id='{sec}'" in h, f"missing section {sec}"
 svgs = re.findall(r"<svg", h)
 assert len(svgs) >= 10, f"only {len(svgs)} figures"
@@ -28,6 +29,7 @@ assert not re.search(r"(src|href)=['\"]https?:", h), "external reference"
 assert "<script" not in h
 assert h.count("class='moved'") == 1, "the moved cell is not flagged exactly once"
 assert "WORSE" in h
+assert "Recovered with 95 % confidence up to" in h, "no region-of-attraction estimate"
 assert "git revision" in h and "seed" in h and "machine" in h
 print(f"ok: report with {len(svgs)} figures, {len(h)} bytes")
 PY

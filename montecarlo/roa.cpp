@@ -1,0 +1,73 @@
+#include "roa.hpp"
+
+#include <cmath>
+
+#include "statistics.hpp"
+#include "swingup/closed_loop.hpp"
+#include "swingup/counter_rng.hpp"
+
+namespace swingup::mc {
+
+namespace {
+bool recovers(const Config& cfg, const Vec6& offset) {
+  TrajectoryParams tiny = cfg.trajectory;
+  tiny.ts = 1e-6;  // the LQR acts from the first sample
+  ClosedLoopOptions o = cfg.closed_loop;
+  o.rule = SwitchRule::Time;
+  o.disturbances.clear();
+  Vec6 x0;
+  x0 << cfg.problem.q_target, Vec3::Zero();
+  x0 += offset;
+  return simulate_closed_loop(cfg.problem.plant, cfg.problem.plant, cfg.problem, x0, tiny, o).metrics.success;
+}
+}  // namespace
+
+nlohmann::json region_of_attraction(const Config& cfg, const RoaOptions& o) {
+  static const char* names[] = {"q1", "q2", "q3", "dq1", "dq2", "dq3"};
+  nlohmann::json out;
+  std::vector<double> pos(6), neg(6);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(o.threads)
+  for (int k = 0; k < 12; ++k) {
+    const int i = k / 2;
+    const double sign = k % 2 ? -1.0 : 1.0;
+    double lo = 0.0, hi = o.max_offset;
+    Vec6 e = Vec6::Zero();
+    e(i) = sign;
+    if (recovers(cfg, hi * e)) lo = hi;  // recovered at the bracket's end
+    else
+      for (int b = 0; b < o.bisections; ++b) {
+        const double mid = 0.5 * (lo + hi);
+        (recovers(cfg, mid * e) ? lo : hi) = mid;
+      }
+    (k % 2 ? neg : pos)[i] = lo;
+  }
+  for (int i = 0; i < 6; ++i) out["per_direction"].push_back({{"state", names[i]}, {"positive", pos[i]}, {"negative", neg[i]}});
+  const CounterRng rng{o.seed, 0x524F41ULL};  // "ROA"
+  out["radii"] = nlohmann::json::array();
+  nlohmann::json r95 = nullptr;
+  for (size_t ri = 0; ri < o.radii.size(); ++ri) {
+    const double r = o.radii[ri];
+    long ok = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(o.threads) reduction(+ : ok)
+    for (int s = 0; s < o.samples; ++s) {
+      // Uniform on the L1 sphere: exponential magnitudes, normalised, random signs.
+      Vec6 d;
+      for (int j = 0; j < 6; ++j) {
+        const auto w = rng.words(ri * 1000003ULL + s, j);
+        d(j) = -std::log(CounterRng::to_unit(w[0])) * (w[1] & 1 ? 1.0 : -1.0);
+      }
+      ok += recovers(cfg, r * d / d.cwiseAbs().sum());
+    }
+    const auto ci = wilson95(ok, o.samples);
+    out["radii"].push_back({{"radius", r}, {"samples", o.samples}, {"recovered", ok}, {"ci95", {ci.first, ci.second}}});
+    if (ci.first >= 0.95) r95 = r;
+  }
+  out["radius_95"] = r95;
+  out["norm"] = "L1 of [q - q*, dq]";
+  out["controller"] = {{"Q", std::vector<double>(cfg.closed_loop.lqr.Q_diag.data(), cfg.closed_loop.lqr.Q_diag.data() + 6)},
+                       {"R", cfg.closed_loop.lqr.R},
+                       {"rate_hz", cfg.closed_loop.rate_hz}};
+  return out;
+}
+
+}  // namespace swingup::mc
