@@ -47,6 +47,10 @@ int run_optimize(const OptimizeOptions& o) {
   j["f_wrapped_verified"] = r.verified.f_wrapped;
   j["ts"] = r.params.ts;
   j["ts_in_interval"] = r.ts_in_interval;
+  if (opt.robust_plants > 0) {
+    j["f_robust"] = r.f_robust;
+    j["robust_plants"] = opt.robust_plants;
+  }
   j["success"] = r.success;
   j["target"] = opt.ide.target;
   j["state_at_ts"] = std::vector<double>(r.verified.x_ts.data(), r.verified.x_ts.data() + 6);

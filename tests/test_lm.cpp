@@ -75,3 +75,36 @@ TEST_CASE("Multiple shooting from a single-shooting pass has zero defects and th
   REQUIRE(obj.shooting_residual(z, 5, 0, multi));
   CHECK(std::abs(multi(0) + 0.1) < 1e-12);
 }
+
+TEST_CASE("The robust objective is the mean of f over its plant set", "[lm][robust]") {
+  const Config cfg = load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml");
+  OptimizerOptions o;
+  o.robust_plants = 3;
+  const std::vector<PlantParams> plants = robust_plant_set(cfg.problem.plant, o);
+  REQUIRE(plants.size() == 4);
+  CHECK(plants[0].m == cfg.problem.plant.m);
+  for (size_t k = 1; k < plants.size(); ++k)
+    for (int i = 0; i < 3; ++i) {
+      CHECK(std::abs(plants[k].m(i) / cfg.problem.plant.m(i) - 1) <= 0.05);
+      CHECK(plants[k].m(i) != cfg.problem.plant.m(i));
+    }
+  double x[8];
+  pack(swingup::test::smooth_vector(), x);
+  SwitchingObjective robust(cfg.problem, cfg.integrator, 2, 1, plants);
+  double mean = 0;
+  for (const PlantParams& p : plants) {
+    SwingUpProblem pb = cfg.problem;
+    pb.plant = p;
+    SwitchingObjective one(pb, cfg.integrator, 2, 1);
+    mean += one(x, 0) / plants.size();
+  }
+  CHECK(robust(x, 0) == Approx(mean).epsilon(1e-12));
+  Eigen::VectorXd r;
+  REQUIRE(robust.residual(x, 0, r));
+  CHECK(r.size() == 24);
+  CHECK(r.cwiseAbs().sum() / 4 == Approx(mean).epsilon(1e-12));
+  // The same seed draws the same plants; another seed others.
+  CHECK(robust_plant_set(cfg.problem.plant, o)[2].J == plants[2].J);
+  o.robust_seed = 2;
+  CHECK(robust_plant_set(cfg.problem.plant, o)[2].J != plants[2].J);
+}

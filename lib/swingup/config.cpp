@@ -114,6 +114,12 @@ Config load_config(const std::string& path) {
     o.polish_candidates = static_cast<int>(t.integer_or("polish_candidates", 8, 1, 10000));
     o.restarts = static_cast<int>(t.integer_or("restarts", 4, 0, 100000));
     o.shooting_segments = static_cast<int>(t.integer_or("shooting_segments", 1, 1, 1000));
+    o.robust_plants = static_cast<int>(t.integer_or("robust_plants", 0, 0, 1000));
+    o.robust_mass = t.number_or("robust_mass", 0.05, Range{0.0, 1.0, false, true});
+    o.robust_inertia = t.number_or("robust_inertia", 0.05, Range{0.0, 1.0, false, true});
+    o.robust_seed = static_cast<std::uint64_t>(t.integer_or("robust_seed", 1, 0, 1L << 62));
+    if (o.robust_plants > 0 && o.shooting_segments > 1)
+      t.fail("shooting_segments", "multiple shooting is for the nominal plant only; allowed: 1 with robust_plants > 0");
     o.lm.max_iterations = static_cast<int>(t.integer_or("lm_iterations", 100, 1, 1000000));
     o.max_seconds = t.number_or("max_seconds", 1800.0, Range::positive());
     t.finish();

@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include "swingup/counter_rng.hpp"
+
 namespace swingup {
 
 const char* to_string(OptimizerMode m) { return m == OptimizerMode::Paper ? "paper" : "hybrid"; }
@@ -38,27 +40,56 @@ Bounds make_bounds(const SwingUpProblem& pb, const OptimizerOptions& o) {
   return b;
 }
 
+std::vector<PlantParams> robust_plant_set(const PlantParams& nominal, const OptimizerOptions& o) {
+  std::vector<PlantParams> plants{nominal};
+  const CounterRng rng{o.robust_seed, 0x524F42555354ULL};  // "ROBUST"
+  for (int k = 0; k < o.robust_plants; ++k) {
+    PlantParams p = nominal;
+    for (int i = 0; i < 3; ++i) {
+      p.m(i) *= 1.0 + o.robust_mass * rng.symmetric(k, i);
+      p.J(i) *= 1.0 + o.robust_inertia * rng.symmetric(k, 16 + i);
+    }
+    plants.push_back(p);
+  }
+  return plants;
+}
+
 SwitchingObjective::SwitchingObjective(const SwingUpProblem& problem, const IntegratorOptions& integ,
-                                       int n_gauss, int threads)
+                                       int n_gauss, int threads, const std::vector<PlantParams>& plants)
     : n_gauss_(n_gauss) {
-  workers_.reserve(threads);
-  for (int i = 0; i < threads; ++i) workers_.emplace_back(problem, integ);
+  const std::vector<PlantParams> set = plants.empty() ? std::vector<PlantParams>{problem.plant} : plants;
+  workers_.resize(threads);
+  for (auto& per_thread : workers_) {
+    per_thread.reserve(set.size());
+    for (const PlantParams& pl : set) {
+      SwingUpProblem pb = problem;
+      pb.plant = pl;
+      per_thread.emplace_back(pb, integ);
+    }
+  }
 }
 
 double SwitchingObjective::operator()(const double* x, int thread) {
-  return evaluate_switching_cost(workers_[thread], unpack(x, n_gauss_)).f;
+  const TrajectoryParams p = unpack(x, n_gauss_);
+  double sum = 0;
+  for (PassivePredictor& w : workers_[thread]) sum += evaluate_switching_cost(w, p).f;
+  return sum / workers_[thread].size();
 }
 
 bool SwitchingObjective::residual(const double* x, int thread, Eigen::VectorXd& r) {
-  PassivePredictor& w = workers_[thread];
-  const Prediction p = w.predict(unpack(x, n_gauss_));
-  if (!p.ok()) return false;
-  r = end_state_residual(p.x, w.problem().q_target);
+  const TrajectoryParams par = unpack(x, n_gauss_);
+  r.resize(residual_size());
+  int k = 0;
+  for (PassivePredictor& w : workers_[thread]) {
+    const Prediction p = w.predict(par);
+    if (!p.ok()) return false;
+    r.segment<6>(6 * k++) = end_state_residual(p.x, w.problem().q_target);
+  }
   return true;
 }
 
 bool SwitchingObjective::shooting_start(const double* x, int M, int thread, Eigen::VectorXd& z) {
-  PassivePredictor& w = workers_[thread];
+  PassivePredictor& w = workers_[thread][0];  // multiple shooting: the nominal plant only
   const TrajectoryParams p = unpack(x, n_gauss_);
   const int np = p.size();
   z.resize(np + 4 * (M - 1));
@@ -72,7 +103,7 @@ bool SwitchingObjective::shooting_start(const double* x, int M, int thread, Eige
 }
 
 bool SwitchingObjective::shooting_residual(const Eigen::VectorXd& z, int M, int thread, Eigen::VectorXd& r) {
-  PassivePredictor& w = workers_[thread];
+  PassivePredictor& w = workers_[thread][0];
   const TrajectoryParams p = unpack(z.data(), n_gauss_);
   const int np = p.size();
   r.resize(4 * (M - 1) + 6);
@@ -113,7 +144,8 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
                                        const OptimizerMonitor& monitor) {
   const auto t0 = std::chrono::steady_clock::now();
   const int threads = std::max(1, o.ide.threads);
-  SwitchingObjective obj(problem, integ, o.n_gauss, threads);
+  SwitchingObjective obj(problem, integ, o.n_gauss, threads,
+                         o.robust_plants > 0 ? robust_plant_set(problem.plant, o) : std::vector<PlantParams>{});
   const Bounds b = make_bounds(problem, o);
   OptimizationResult res;
   std::vector<double> best_x;
@@ -169,7 +201,8 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
         const int M = o.shooting_segments;
         if (M <= 1) {
           ResidualFn fn = [&obj, th](const Eigen::VectorXd& x, Eigen::VectorXd& rr) { return obj.residual(x.data(), th, rr); };
-          polished[i] = levenberg_marquardt(fn, Eigen::Map<const Eigen::VectorXd>(cand[i].data(), b.size()), 6, lo, hi, o.lm);
+          polished[i] = levenberg_marquardt(fn, Eigen::Map<const Eigen::VectorXd>(cand[i].data(), b.size()),
+                                            obj.residual_size(), lo, hi, o.lm);
         } else {
           Eigen::VectorXd z;
           if (!obj.shooting_start(cand[i].data(), M, th, z)) continue;
@@ -191,7 +224,9 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
       double round_best = INFINITY;
       for (const LmResult& p : polished) {
         res.evaluations += p.evaluations;
-        const double f = p.r.size() == 6 && p.r.allFinite() ? p.r.cwiseAbs().sum() : INFINITY;
+        // Mean L1 over the plants, as the IDE scores it.
+        const double f = p.r.size() == obj.residual_size() && p.r.allFinite()
+                             ? p.r.cwiseAbs().sum() / (obj.residual_size() / 6) : INFINITY;
         round_best = std::min(round_best, f);
         if (f < best_f) {
           best_f = f;
@@ -208,6 +243,7 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
   PassivePredictor p(problem, integ), pv(problem, verify);
   res.cost = evaluate_switching_cost(p, res.params);
   res.verified = evaluate_switching_cost(pv, res.params);
+  if (o.robust_plants > 0) res.f_robust = obj(best_x.data(), 0);
   res.ts_in_interval = res.params.ts >= problem.ts_min && res.params.ts <= problem.ts_max;
   res.success = res.verified.f < o.ide.target && res.ts_in_interval;
   res.seconds = seconds_since(t0);

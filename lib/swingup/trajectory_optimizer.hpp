@@ -7,6 +7,7 @@
 //            search under derived seeds until the target is met or the budget ends.
 // Every result is re-verified at the tighter verify tolerance.
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -39,18 +40,32 @@ struct OptimizerOptions {
   int polish_candidates = 8;      ///< distinct best individuals polished by LM
   int restarts = 4;               ///< whole-search restarts (derived seeds)
   int shooting_segments = 1;      ///< LM on single (1) or multiple (> 1) shooting
+  // Robust trajectories (beyond the paper): f averaged over the nominal plant and
+  // robust_plants perturbed ones (+-robust_mass, +-robust_inertia relative, uniform,
+  // drawn with the counter-based generator from robust_seed).
+  int robust_plants = 0;
+  double robust_mass = 0.05, robust_inertia = 0.05;
+  std::uint64_t robust_seed = 1;
   LmOptions lm;
   double max_seconds = 1800.0;    ///< wall-clock budget for the hybrid mode
 };
 
 Bounds make_bounds(const SwingUpProblem& problem, const OptimizerOptions& o);
 
-/// The objective f of eq. (11) with one PassivePredictor per thread.
+/// The plants a robust objective averages over: the nominal first, then the draws.
+std::vector<PlantParams> robust_plant_set(const PlantParams& nominal, const OptimizerOptions& o);
+
+/// The objective f of eq. (11) with one PassivePredictor per thread (and per plant, for
+/// a robust objective: f is then the mean over the plants).
 class SwitchingObjective {
  public:
-  SwitchingObjective(const SwingUpProblem& problem, const IntegratorOptions& integ, int n_gauss, int threads);
+  SwitchingObjective(const SwingUpProblem& problem, const IntegratorOptions& integ, int n_gauss, int threads,
+                     const std::vector<PlantParams>& plants = {});
+  /// 6 per plant.
+  int residual_size() const { return 6 * static_cast<int>(workers_[0].size()); }
   double operator()(const double* x, int thread);
-  /// Signed end-state residual [q - q*, dq] at t_s; false if integration failed.
+  /// Signed end-state residuals [q - q*, dq] at t_s, plant after plant; false if an
+  /// integration failed.
   bool residual(const double* x, int thread, Eigen::VectorXd& r);
   /// Multiple shooting with M segments of equal length on [0, t_s]: z = [params,
   /// passive states at the M - 1 inner nodes]; residuals = continuity defects (4 per
@@ -61,7 +76,7 @@ class SwitchingObjective {
   int n_gauss() const { return n_gauss_; }
 
  private:
-  std::vector<PassivePredictor> workers_;
+  std::vector<std::vector<PassivePredictor>> workers_;  // [thread][plant]
   int n_gauss_;
 };
 
@@ -69,6 +84,7 @@ struct OptimizationResult {
   TrajectoryParams params;
   SwitchingCost cost;          ///< at the working tolerance
   SwitchingCost verified;      ///< at the verify tolerance
+  double f_robust = NAN;       ///< the mean f over the robust plant set (robust_plants > 0)
   bool ts_in_interval = false;
   bool success = false;        ///< verified f < target and t_s in the interval
   int generations = 0;
