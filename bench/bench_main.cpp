@@ -104,10 +104,11 @@ BENCHMARK(BM_Objective_Case2)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark:
 
 // One control step, including the nominal dynamics it needs (F and B of eq. 5 for the
 // sliding-mode laws), at random states.
-static void BM_ControlStep_Nftsmc(benchmark::State& st) {
+template <class Law>
+static void BM_ControlStep_Sliding(benchmark::State& st) {
   const PlantCoefficients c = coefficients(PlantParams{});
   const auto xs = random_states(1024);
-  const Nftsmc law{};
+  const Law law{};
   const ReferenceSample r{-1.0, 2.0, 3.0};
   size_t i = 0;
   for (auto _ : st) {
@@ -115,20 +116,8 @@ static void BM_ControlStep_Nftsmc(benchmark::State& st) {
     benchmark::DoNotOptimize(law.torque(tracking_input(c, x, r)));
   }
 }
-BENCHMARK(BM_ControlStep_Nftsmc);
-
-static void BM_ControlStep_Smc(benchmark::State& st) {
-  const PlantCoefficients c = coefficients(PlantParams{});
-  const auto xs = random_states(1024);
-  const Smc law{};
-  const ReferenceSample r{-1.0, 2.0, 3.0};
-  size_t i = 0;
-  for (auto _ : st) {
-    const Vec6& x = xs[i++ & 1023];
-    benchmark::DoNotOptimize(law.torque(tracking_input(c, x, r)));
-  }
-}
-BENCHMARK(BM_ControlStep_Smc);
+BENCHMARK_TEMPLATE(BM_ControlStep_Sliding, Nftsmc)->Name("BM_ControlStep_Nftsmc");
+BENCHMARK_TEMPLATE(BM_ControlStep_Sliding, Smc)->Name("BM_ControlStep_Smc");
 
 static void BM_ControlStep_Lqr(benchmark::State& st) {
   const PlantCoefficients c = coefficients(PlantParams{});

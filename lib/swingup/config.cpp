@@ -23,6 +23,13 @@ PlantParams parse_plant(TableReader t) {
   return p;
 }
 
+// Diagonal state weights of an LQR table; the default stays when the key is absent.
+void read_q_diag(TableReader& t, Vec6& q_diag) {
+  if (!t.has("Q_diag")) return;
+  const auto q = t.numbers("Q_diag", 6, Range::non_negative());
+  for (int i = 0; i < 6; ++i) q_diag(i) = q[i];
+}
+
 IntegratorOptions parse_integrator(TableReader& t) {
   IntegratorOptions o;
   const std::string method = t.choice_or("method", "dopri5", {"dopri5", "verner6", "fehlberg8"});
@@ -167,19 +174,13 @@ Config load_config(const std::string& path) {
   }
   {
     TableReader t = root.table("lqr", true);
-    if (t.has("Q_diag")) {
-      const auto q = t.numbers("Q_diag", 6, Range::non_negative());
-      for (int i = 0; i < 6; ++i) cl.lqr.Q_diag(i) = q[i];
-    }
+    read_q_diag(t, cl.lqr.Q_diag);
     cl.lqr.R = t.number_or("R", 1.0, Range::positive());
     t.finish();
   }
   {
     TableReader t = root.table("tvlqr", true);  // beyond the paper: the notes' weights
-    if (t.has("Q_diag")) {
-      const auto q = t.numbers("Q_diag", 6, Range::non_negative());
-      for (int i = 0; i < 6; ++i) cl.tvlqr.Q_diag(i) = q[i];
-    }
+    read_q_diag(t, cl.tvlqr.Q_diag);
     cl.tvlqr.R = t.number_or("R", 0.1, Range::positive());
     cl.tvlqr.grid_step = t.number_or("grid_step", 1e-3, Range{1e-5, 0.1});
     t.finish();
