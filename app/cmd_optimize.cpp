@@ -18,6 +18,7 @@ struct OptimizeOptions {
   std::string out, mode;
   double target = -1;
   int generations = -1;
+  int correction_terms = -1;
 };
 
 int run_optimize(const OptimizeOptions& o) {
@@ -25,6 +26,9 @@ int run_optimize(const OptimizeOptions& o) {
   OptimizerOptions opt = cfg.optimizer;
   if (!o.mode.empty() && !parse_optimizer_mode(o.mode, opt.mode))
     throw ConfigError("--mode", "", "= \"" + o.mode + "\" is not a mode; allowed: paper, hybrid");
+  if (o.correction_terms >= 0) opt.correction_terms = o.correction_terms;
+  if (opt.correction_terms > 0 && opt.mode != OptimizerMode::Hybrid)
+    throw ConfigError("--correction-terms", "", "needs the hybrid mode; allowed: 0 with --mode paper");
   if (o.target > 0) opt.ide.target = o.target;
   if (o.generations > 0) opt.ide.gmax = opt.hybrid_generations = o.generations;
   opt.ide.seed = o.common.seed;
@@ -55,6 +59,10 @@ int run_optimize(const OptimizeOptions& o) {
   j["target"] = opt.ide.target;
   j["state_at_ts"] = std::vector<double>(r.verified.x_ts.data(), r.verified.x_ts.data() + 6);
   j["mode"] = to_string(opt.mode);
+  // The terminal correction departs from the paper's eq. (6): say so in the record.
+  j["terminal_correction"] = {{"terms_allowed", opt.correction_terms},
+                              {"used", r.params.correction.terms > 0},
+                              {"departs_from_paper", r.params.correction.terms > 0 || opt.n_gauss != kPaperGaussians}};
   j["seed"] = o.common.seed;
   j["threads"] = opt.ide.threads;
   j["generations"] = r.generations;
@@ -66,9 +74,10 @@ int run_optimize(const OptimizeOptions& o) {
   j["config"] = cfg.path;
   write_file_atomically(o.out, j.dump(2) + "\n");
   if (!o.common.quiet) {
-    std::printf("%s %s seed %llu: f = %.6g (verified %.6g, wrapped %.6g), t_s = %.4f %s, %d generations, "
+    std::printf("%s %s%s seed %llu: f = %.6g (verified %.6g, wrapped %.6g), t_s = %.4f %s, %d generations, "
                 "%ld evaluations, %.1f s -> %s\n",
-                cfg.name.c_str(), to_string(opt.mode), o.common.seed, r.cost.f, r.verified.f, r.verified.f_wrapped,
+                cfg.name.c_str(), to_string(opt.mode),
+                r.params.correction.terms > 0 ? " + terminal correction" : "", o.common.seed, r.cost.f, r.verified.f, r.verified.f_wrapped,
                 r.params.ts, r.ts_in_interval ? "(in interval)" : "(OUTSIDE interval)", r.generations, r.evaluations,
                 r.seconds, o.out.c_str());
     const double drift = std::abs(r.cost.f - r.verified.f);
@@ -90,6 +99,10 @@ Runner register_optimize(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--generations", o->generations, "override Gmax (paper) / generations per restart (hybrid)")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--correction-terms", o->correction_terms,
+                  "terminal correction of q1 with N Chebyshev terms after each hybrid round (beyond the paper; "
+                  "default: [optimizer].correction_terms, 0 = off)")
+      ->check(CLI::Range(0, kMaxCorrectionTerms));
   return [o] { return run_optimize(*o); };
 }
 

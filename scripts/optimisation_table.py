@@ -30,6 +30,8 @@ print("Best vector per case (verified f, then the params object):")
 print()
 for case in sorted({c for c, _ in runs}):
     best = min((r for (c, _), rs in runs.items() if c == case for r in rs), key=lambda r: r["f_verified"])
-    p = ", ".join(f'"{k}": {v:.6g}' for k, v in best["params"].items())
-    print(f"- case {case} ({best['mode']}, seed {best['seed']}): f = {best['f_verified']:.6g}, "
+    p = ", ".join(f'"{k}": ' + (f"{v:.6g}" if not isinstance(v, list) else "[" + ", ".join(f"{x:.4g}" for x in v) + "]")
+                  for k, v in best["params"].items())
+    label = best["mode"] + (" + terminal correction" if best["params"].get("correction") else "")
+    print(f"- case {case} ({label}, seed {best['seed']}): f = {best['f_verified']:.6g}, "
           f"state at t_s = [{', '.join(f'{x:.4f}' for x in best['state_at_ts'])}]; params {{{p}}}")

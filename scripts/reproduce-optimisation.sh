@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Reproduction of the paper's trajectory optimisation: both modes, cases 1-3, 10 seeds
-# each, on this machine's cores. Writes results/optimisation/*.json (one optimize output
+# each, on this machine's cores; and "corrected" (beyond the paper): the hybrid mode
+# with the terminal correction of q1 (30 Chebyshev terms, trajectory.hpp). Writes results/optimisation/*.json (one optimize output
 # per run; existing outputs are kept, so an interrupted run resumes) and
 # results/optimisation/table.md.
-#   scripts/reproduce-optimisation.sh [--seeds N] [--modes "paper hybrid"] [--cases "1 2 3"]
+#   scripts/reproduce-optimisation.sh [--seeds N] [--modes "paper hybrid corrected"] [--cases "1 2 3"]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-seeds=10 modes="paper hybrid" cases="1 2 3"
+seeds=10 modes="paper hybrid corrected" cases="1 2 3"
 while [ $# -gt 0 ]; do
   case "$1" in
     --seeds) seeds=$2; shift 2 ;;
@@ -25,7 +26,11 @@ for mode in $modes; do
     for seed in $(seq 1 "$seeds"); do
       f="$out/case$c-$mode-seed$seed.json"
       [ -s "$f" ] && continue
-      "$bin" optimize --config "$root/configs/case$c.toml" --mode "$mode" --seed "$seed" --threads "$(nproc)" --out "$f"
+      case "$mode" in
+        corrected) args=(--mode hybrid --correction-terms 30) ;;
+        *) args=(--mode "$mode") ;;
+      esac
+      "$bin" optimize --config "$root/configs/case$c.toml" "${args[@]}" --seed "$seed" --threads "$(nproc)" --out "$f"
     done
   done
 done

@@ -38,6 +38,7 @@ TEST_CASE("Every bad config in tests/data/bad is refused with its key named", "[
       {"reversed_ts.toml", "case.ts_interval"}, {"nonfinite.toml", "trajectory.A1"},
       {"bad_target.toml", "case.target_q[1]"},  {"bad_method.toml", "integrator.method"},
       {"bad_disturbance.toml", "disturbance[0].joint"}, {"bad_nftsmc.toml", "nftsmc.r1"},
+      {"bad_correction.toml", "trajectory.correction_power"},
   };
   for (const auto& [file, key] : cases) {
     const std::string path = src("tests/data/bad/" + file);
@@ -89,6 +90,39 @@ TEST_CASE("params JSON round-trips and rejects bad entries", "[config]") {
   bad = j;
   bad["extra"] = 1.0;
   CHECK_THROWS_WITH(params_from_json(bad, "x.json"), Catch::Contains("params.extra"));
+}
+
+TEST_CASE("params JSON carries the terminal correction and rejects a bad one", "[config][correction]") {
+  TrajectoryParams p;
+  p.ts = 2.5;
+  p.A = {1.5, -2.5};
+  p.t = {0.1, 0.7};
+  p.s = {0.2, 0.3};
+  p.k = 4.25;
+  p.correction.terms = 3;
+  p.correction.power = 6;
+  p.correction.c = {0.125, -0.5, 0.03125};
+  const nlohmann::json j = params_to_json(p);
+  const TrajectoryParams q = params_from_json(j, "x.json");
+  CHECK(q.correction.terms == 3);
+  CHECK(q.correction.power == 6);
+  CHECK(q.correction.c == p.correction.c);
+  // The reference itself is the same function of time after the round trip.
+  const ActiveTrajectory a{p, -kPi, 0.0}, b{q, -kPi, 0.0};
+  CHECK(a(2.0).ddq == b(2.0).ddq);
+  TrajectoryParams plain = p;
+  plain.correction.terms = 0;
+  CHECK_FALSE(params_to_json(plain).contains("correction"));
+  CHECK(params_from_json(params_to_json(plain), "x.json").correction.terms == 0);
+  nlohmann::json bad = j;
+  bad["correction"] = nlohmann::json::array();
+  CHECK_THROWS_WITH(params_from_json(bad, "x.json"), Catch::Contains("params.correction"));
+  bad = j;
+  bad["correction"][1] = "x";
+  CHECK_THROWS_WITH(params_from_json(bad, "x.json"), Catch::Contains("params.correction[1]"));
+  bad = j;
+  bad["correction_power"] = 1;
+  CHECK_THROWS_WITH(params_from_json(bad, "x.json"), Catch::Contains("params.correction_power"));
 }
 
 TEST_CASE("A study config includes a case config and overrides or adds tables", "[config]") {

@@ -108,3 +108,36 @@ TEST_CASE("The robust objective is the mean of f over its plant set", "[lm][robu
   o.robust_seed = 2;
   CHECK(robust_plant_set(cfg.problem.plant, o)[2].J != plants[2].J);
 }
+
+TEST_CASE("The terminal correction takes an eq. 6 local minimum to the upright (beyond the paper)", "[lm][correction]") {
+  // Start: the hybrid mode's best eq. (6) vector for case 1 (f = 0.82 - the passive
+  // links stop 0.19 and 0.58 rad short of upright). With t_s and eq. (6) fixed, LM on
+  // 20 Chebyshev coefficients must close the end-state residual.
+  const Config cfg = load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case1.toml");
+  TrajectoryParams p;
+  p.ts = 2.5;
+  p.A = {-7.388108820802731, -3.984096177327078};
+  p.t = {0.34314702915669687, 0.043933057553641894};
+  p.s = {0.13986729577700166, 0.46802813574393294};
+  p.k = 3.3185360405770873;
+  IntegratorOptions work = cfg.integrator;
+  work.rtol = work.atol = 1e-10;
+  PassivePredictor w(cfg.problem, work), verify(cfg.problem, cfg.verify_integrator);
+  const double f0 = evaluate_switching_cost(verify, p).f;
+  REQUIRE(f0 > 0.5);
+  p.correction.terms = 20;
+  p.correction.power = 4;
+  LmOptions o;
+  o.max_iterations = 200;
+  const LmResult r = solve_terminal_correction(w, p, o);
+  INFO("stop: " << r.stop << " after " << r.iterations << " iterations");
+  // Judged by the other integrator (Fehlberg 7(8) at 1e-12) than the one LM used.
+  const SwitchingCost c = evaluate_switching_cost(verify, p);
+  CHECK(c.f < 1e-4);
+  CHECK(c.f < 1e-4 * f0);
+  CHECK(c.x_ts.head<3>().isApprox(cfg.problem.q_target, 1e-4));
+  // The start is untouched: at rest, hanging down.
+  const ActiveTrajectory tr{p, cfg.problem.x0(0), cfg.problem.q_target(0)};
+  CHECK(tr(0.0).q == Approx(cfg.problem.x0(0)).margin(1e-14));
+  CHECK(tr(0.0).dq == Approx(0.0).margin(1e-14));
+}

@@ -86,3 +86,30 @@ TEST_CASE("pack and unpack are inverse and names follow the paper's order", "[tr
   CHECK(param_name(6, 2) == "s2");
   CHECK(param_name(7, 2) == "k");
 }
+
+TEST_CASE("The terminal correction keeps the start at rest and has exact derivatives", "[trajectory]") {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> coef(-0.5, 0.5);
+  const double h = 1e-5;
+  for (int power : {2, 3, 4, 8}) {
+    for (int n = 0; n < 50; ++n) {
+      ActiveTrajectory tr = random_trajectory(rng, 2);
+      const ActiveTrajectory plain = tr;
+      tr.p.correction.terms = 1 + n % 24;
+      tr.p.correction.power = power;
+      for (int j = 0; j < tr.p.correction.terms; ++j) tr.p.correction.c[j] = coef(rng);
+      // Start: the envelope (t/ts)^m, m >= 2, leaves q1(0) and dq1(0) unchanged.
+      CHECK(tr(0.0).q == Approx(tr.q1s).margin(1e-14));
+      CHECK(tr(0.0).dq == Approx(0.0).margin(1e-14));
+      // At t_s the envelope is 1 and every T_j(1) = 1: q1 moves by sum c_j.
+      double sum = 0;
+      for (int j = 0; j < tr.p.correction.terms; ++j) sum += tr.p.correction.c[j];
+      CHECK(tr(tr.p.ts).q - plain(tr.p.ts).q == Approx(sum).margin(1e-12));
+      const double t = std::uniform_real_distribution<double>(0.01, tr.p.ts)(rng);
+      const ReferenceSample r = tr(t), a = tr(t + h), b = tr(t - h);
+      const double scale = 1.0 + std::abs(r.dq) + std::abs(r.ddq);
+      CHECK((a.q - b.q) / (2 * h) == Approx(r.dq).margin(1e-5 * scale));
+      CHECK((a.dq - b.dq) / (2 * h) == Approx(r.ddq).margin(1e-5 * scale));
+    }
+  }
+}

@@ -52,6 +52,17 @@ TrajectoryParams parse_trajectory(TableReader& t) {
     p.s[i] = t.number("s" + n, Range::open_closed(0.0, 100.0));
   }
   p.k = t.number("k", Range::open_closed(0.0, 1000.0));
+  // Terminal correction (beyond the paper): written by `optimize` when its
+  // terminal-correction stage ran; absent for eq. (6) as printed.
+  if (t.has("correction")) {
+    const std::vector<double> c = t.number_list("correction", Range::closed(-1e3, 1e3));
+    if (c.empty() || c.size() > static_cast<size_t>(kMaxCorrectionTerms))
+      t.fail("correction", "has " + std::to_string(c.size()) + " entries; allowed: 1 to " +
+                               std::to_string(kMaxCorrectionTerms) + " numbers");
+    p.correction.terms = static_cast<int>(c.size());
+    for (size_t j = 0; j < c.size(); ++j) p.correction.c[j] = c[j];
+  }
+  p.correction.power = static_cast<int>(t.integer_or("correction_power", 4, 2, 16));
   return p;
 }
 
@@ -129,6 +140,20 @@ Config load_config(const std::string& path) {
       t.fail("shooting_segments", "multiple shooting is for the nominal plant only; allowed: 1 with robust_plants > 0");
     o.lm.max_iterations = static_cast<int>(t.integer_or("lm_iterations", 100, 1, 1000000));
     o.max_seconds = t.number_or("max_seconds", 1800.0, Range::positive());
+    o.correction_terms = static_cast<int>(t.integer_or("correction_terms", 0, 0, kMaxCorrectionTerms));
+    if (t.has("correction_powers")) {
+      o.correction_powers.clear();
+      for (double m : t.number_list("correction_powers", Range::closed(2, 16))) {
+        if (m != std::floor(m)) t.fail("correction_powers", "has a non-integer entry; allowed: integers 2 to 16");
+        o.correction_powers.push_back(static_cast<int>(m));
+      }
+      if (o.correction_powers.empty()) t.fail("correction_powers", "is empty; allowed: integers 2 to 16");
+    }
+    o.correction_candidates = static_cast<int>(t.integer_or("correction_candidates", 2, 1, 1000));
+    o.correction_iterations = static_cast<int>(t.integer_or("correction_iterations", 200, 1, 1000000));
+    o.correction_rtol = t.number_or("correction_rtol", 1e-10, Range::closed(1e-14, 1e-4));
+    if (o.correction_terms > 0 && o.mode != OptimizerMode::Hybrid)
+      t.fail("correction_terms", "needs mode = \"hybrid\"; allowed: 0 with mode = \"paper\"");
     t.finish();
   }
   ClosedLoopOptions& cl = c.closed_loop;

@@ -36,6 +36,37 @@ std::string param_name(int i, int n_gauss) {
   return prefix[group] + std::to_string(idx);
 }
 
+void add_terminal_correction(const TerminalCorrection& c, double ts, double t, ReferenceSample& r) {
+  // Chebyshev sum S(x) and its x-derivatives by the three-term recurrences
+  //   T_{j+1} = 2x T_j - T_{j-1},  T'_{j+1} = 2 T_j + 2x T'_j - T'_{j-1},
+  //   T''_{j+1} = 4 T'_j + 2x T''_j - T''_{j-1}.
+  const double x = 2.0 * t / ts - 1.0;
+  double T0 = 1.0, T1 = x, d0 = 0.0, d1 = 1.0, e0 = 0.0, e1 = 0.0;
+  double S = c.c[0], dS = 0.0, ddS = 0.0;
+  if (c.terms > 1) {
+    S += c.c[1] * x;
+    dS += c.c[1];
+  }
+  for (int j = 2; j < c.terms; ++j) {
+    const double T = 2.0 * x * T1 - T0, d = 2.0 * T1 + 2.0 * x * d1 - d0, e = 4.0 * d1 + 2.0 * x * e1 - e0;
+    S += c.c[j] * T;
+    dS += c.c[j] * d;
+    ddS += c.c[j] * e;
+    T0 = T1, T1 = T, d0 = d1, d1 = d, e0 = e1, e1 = e;
+  }
+  // Time derivatives: dx/dt = 2 / ts; envelope w = tau^m with tau = t / ts.
+  const double inv = 1.0 / ts, tau = t * inv;
+  const int m = c.power;
+  double tm2 = 1.0;  // tau^(m-2), by multiplication (m is a small integer)
+  for (int i = 2; i < m; ++i) tm2 *= tau;
+  const double w = tm2 * tau * tau, dw = m * tm2 * tau * inv, ddw = m * (m - 1) * tm2 * inv * inv;
+  dS *= 2.0 * inv;
+  ddS *= 4.0 * inv * inv;
+  r.q += w * S;
+  r.dq += dw * S + w * dS;
+  r.ddq += ddw * S + 2.0 * dw * dS + w * ddS;
+}
+
 ReferenceSample ActiveTrajectory::operator()(double t) const {
   ReferenceSample r{q1s, 0.0, 0.0};
   // Gaussian bumps g = A t^2 E with E = exp(-(t - c)^2 / (2 s^2)).
@@ -59,6 +90,7 @@ ReferenceSample ActiveTrajectory::operator()(double t) const {
   r.q += (u * (k * t + 1.0) - 1.0) / D * delta;
   r.dq += k * P / (D * D) * delta;
   r.ddq += k * (dP / (D * D) + 2.0 * k * u * P / (D * D * D)) * delta;
+  if (p.correction.terms > 0) add_terminal_correction(p.correction, p.ts, t, r);
   return r;
 }
 

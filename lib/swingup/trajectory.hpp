@@ -8,6 +8,19 @@
 //
 // The paper uses two Gaussian terms. More terms (up to kMaxGaussians) are an option
 // that departs from the paper; it is off unless a config asks for it.
+//
+// Terminal correction (beyond the paper, also opt-in): a free-form term added to q1,
+//
+//   q1(t) += (t / ts)^m sum_{j < n} c_j T_j(2 t / ts - 1)      (T_j: Chebyshev polynomials)
+//
+// Why: once eq. (6) has brought link 1 to rest, the passive links are an autonomous
+// double pendulum and cannot arrive at the upright in finite time, so f < 0.001 needs
+// link 1 to keep steering until t_s. The envelope (t/ts)^m (m >= 2 keeps q1(0) = q1s,
+// dq1(0) = 0) puts that steering near t_s, where its effect on the end state is
+// nearly linear; an early correction is amplified by the unstable passive motion and
+// makes the end-state residuals strongly nonlinear. Chebyshev polynomials keep the
+// basis well conditioned. The correction is zero (n = 0) unless a config or the
+// optimiser's terminal-correction stage sets it.
 #include <array>
 #include <string>
 
@@ -15,6 +28,14 @@ namespace swingup {
 
 constexpr int kMaxGaussians = 6;
 constexpr int kPaperGaussians = 2;
+constexpr int kMaxCorrectionTerms = 32;
+
+/// Terminal correction of q1 (beyond the paper): see the header comment.
+struct TerminalCorrection {
+  int terms = 0;   ///< n; 0 = eq. (6) as printed
+  int power = 4;   ///< envelope exponent m >= 2
+  std::array<double, kMaxCorrectionTerms> c{};  ///< Chebyshev coefficients [rad]
+};
 
 /// Decision vector of the optimiser: t_s plus eq. (6)'s shape parameters.
 struct TrajectoryParams {
@@ -24,8 +45,10 @@ struct TrajectoryParams {
   std::array<double, kMaxGaussians> t{}; ///< centres t_i [s]
   std::array<double, kMaxGaussians> s{}; ///< widths s_i [s], > 0
   double k = 1.0;                        ///< rate of the smooth step [1/s], > 0
+  TerminalCorrection correction;         ///< not part of the packed vector
 
-  /// Packed as [ts, A_1..A_n, t_1..t_n, s_1..s_n, k]; size 3 n + 2.
+  /// Packed as [ts, A_1..A_n, t_1..t_n, s_1..s_n, k]; size 3 n + 2. The terminal
+  /// correction is not packed: the IDE searches eq. (6) only.
   int size() const { return 3 * n_gauss + 2; }
 };
 
@@ -39,6 +62,9 @@ std::string param_name(int i, int n_gauss);
 struct ReferenceSample {
   double q, dq, ddq;
 };
+
+/// Adds the terminal correction's value and time derivatives at t to r.
+void add_terminal_correction(const TerminalCorrection& c, double ts, double t, ReferenceSample& r);
 
 /// Eq. (6) between the active link's start q1s and its final value q1f.
 struct ActiveTrajectory {

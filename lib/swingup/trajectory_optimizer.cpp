@@ -120,6 +120,22 @@ bool SwitchingObjective::shooting_residual(const Eigen::VectorXd& z, int M, int 
   return true;
 }
 
+LmResult solve_terminal_correction(PassivePredictor& w, TrajectoryParams& p, const LmOptions& o) {
+  const int n = p.correction.terms;
+  ResidualFn fn = [&w, &p, n](const Eigen::VectorXd& c, Eigen::VectorXd& r) {
+    for (int j = 0; j < n; ++j) p.correction.c[j] = c(j);
+    const Prediction pr = w.predict(p);
+    if (!pr.ok()) return false;
+    r = end_state_residual(pr.x, w.problem().q_target);
+    return r.allFinite();
+  };
+  // Bounded only to keep q1 sane: a correction of 10 rad is not a swing-up.
+  const Eigen::VectorXd lo = Eigen::VectorXd::Constant(n, -10.0), hi = -lo;
+  LmResult res = levenberg_marquardt(fn, Eigen::Map<const Eigen::VectorXd>(p.correction.c.data(), n), 6, lo, hi, o);
+  for (int j = 0; j < n; ++j) p.correction.c[j] = res.x(j);
+  return res;
+}
+
 namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -149,6 +165,7 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
   const Bounds b = make_bounds(problem, o);
   OptimizationResult res;
   std::vector<double> best_x;
+  TerminalCorrection best_corr;  // stays empty unless the correction stage improves f
   double best_f = INFINITY;
   long gen_offset = 0;
 
@@ -170,6 +187,69 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
       best_x = r.best_x;
     }
     return r;
+  };
+
+  // Terminal correction (beyond the paper) from the round's best LM end points, one
+  // attempt per (candidate, envelope power). All attempts run, and the choice depends
+  // on their results only, not on which thread ran them: the same on any thread count. The stage's integrator is the working method at
+  // correction_rtol: the forward-difference Jacobian needs more digits than the IDE.
+  std::vector<PassivePredictor> correctors;
+  auto correction_stage = [&](const std::vector<LmResult>& polished) {
+    if (correctors.empty()) {
+      IntegratorOptions ci = integ;
+      ci.rtol = ci.atol = o.correction_rtol;
+      for (int t = 0; t < threads; ++t) correctors.emplace_back(problem, ci);
+    }
+    std::vector<int> order(polished.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    auto f_of = [&](const LmResult& p) { return p.r.allFinite() && p.r.size() > 0 ? p.r.cwiseAbs().sum() : INFINITY; };
+    std::stable_sort(order.begin(), order.end(), [&](int a, int c) { return f_of(polished[a]) < f_of(polished[c]); });
+    struct Attempt { TrajectoryParams p; double f = INFINITY; long evals = 0; };
+    std::vector<Attempt> att;
+    for (int i = 0; i < static_cast<int>(order.size()) && i < o.correction_candidates; ++i) {
+      if (!(f_of(polished[order[i]]) < INFINITY)) continue;
+      for (int m : o.correction_powers) {
+        Attempt a;
+        a.p = unpack(polished[order[i]].x.data(), o.n_gauss);
+        a.p.correction.terms = o.correction_terms;
+        a.p.correction.power = m;
+        att.push_back(a);
+      }
+    }
+    LmOptions lo = o.lm;
+    lo.max_iterations = o.correction_iterations;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (int i = 0; i < static_cast<int>(att.size()); ++i) {
+      const LmResult lr = solve_terminal_correction(correctors[omp_get_thread_num()], att[i].p, lo);
+      att[i].f = lr.r.allFinite() ? lr.r.cwiseAbs().sum() : INFINITY;
+      att[i].evals = lr.evaluations;
+    }
+    double stage_best = INFINITY;
+    int pick = -1;
+    // Among the attempts that meet the target, the smallest correction (the gentlest
+    // departure from eq. 6, hence the least torque); otherwise the smallest f.
+    auto size_of = [](const TerminalCorrection& c) {
+      double n = 0;
+      for (int j = 0; j < c.terms; ++j) n += c.c[j] * c.c[j];
+      return n;
+    };
+    for (int i = 0; i < static_cast<int>(att.size()); ++i) {
+      res.evaluations += att[i].evals;
+      const bool ok = att[i].f < o.ide.target;
+      const bool pick_ok = pick >= 0 && att[pick].f < o.ide.target;
+      if (pick < 0 || (ok && (!pick_ok || size_of(att[i].p.correction) < size_of(att[pick].p.correction))) ||
+          (!ok && !pick_ok && att[i].f < att[pick].f))
+        pick = i;
+      stage_best = std::min(stage_best, att[i].f);
+    }
+    if (pick >= 0 && att[pick].f < best_f) {
+      best_f = att[pick].f;
+      best_x.assign(best_x.size(), 0.0);
+      pack(att[pick].p, best_x.data());
+      best_corr = att[pick].p.correction;
+    }
+    if (monitor) monitor({static_cast<int>(gen_offset), best_f, res.evaluations, seconds_since(t0), "correction"});
+    return stage_best;
   };
 
   if (o.mode == OptimizerMode::Paper) {
@@ -235,11 +315,17 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
       }
       res.history.push_back(best_f);
       res.log.push_back(fmt("restart %g: ide best f %.6g, after LM on the best candidates %.6g", restart, r.best_f, round_best));
+      if (o.correction_terms > 0 && best_f >= o.ide.target) {
+        const double fc = correction_stage(polished);
+        res.history.push_back(best_f);
+        res.log.push_back(fmt("restart %g: terminal correction, best f %.6g", restart, fc));
+      }
       if (monitor) monitor({static_cast<int>(gen_offset), best_f, res.evaluations, seconds_since(t0), "lm"});
       if (best_f < o.ide.target || seconds_since(t0) > o.max_seconds) break;
     }
   }
   res.params = unpack(best_x.data(), o.n_gauss);
+  res.params.correction = best_corr;
   PassivePredictor p(problem, integ), pv(problem, verify);
   res.cost = evaluate_switching_cost(p, res.params);
   res.verified = evaluate_switching_cost(pv, res.params);

@@ -4,7 +4,10 @@
 //   paper  — Algorithm 1 exactly (IDE over the box bounds, objective f of eq. 11);
 //   hybrid — IDE for the global search, then Levenberg-Marquardt on the 6 end-state
 //            residuals from the best distinct candidates, with restarts of the whole
-//            search under derived seeds until the target is met or the budget ends.
+//            search under derived seeds until the target is met or the budget ends;
+//            optionally (correction_terms > 0, beyond the paper) a terminal-correction
+//            stage after each round: LM on the coefficients of trajectory.hpp's
+//            terminal correction, t_s and eq. (6) fixed, from the round's best.
 // Every result is re-verified at the tighter verify tolerance.
 #include <chrono>
 #include <cstdint>
@@ -47,6 +50,12 @@ struct OptimizerOptions {
   double robust_mass = 0.05, robust_inertia = 0.05;
   std::uint64_t robust_seed = 1;
   LmOptions lm;
+  // Terminal correction (hybrid only, beyond the paper): 0 terms = off.
+  int correction_terms = 0;                       ///< Chebyshev terms n (<= kMaxCorrectionTerms)
+  std::vector<int> correction_powers{4, 6, 8}; ///< envelope exponents m, one attempt each
+  int correction_candidates = 2;                  ///< best distinct LM end points corrected per round
+  int correction_iterations = 200;                ///< LM iterations per attempt
+  double correction_rtol = 1e-10;                 ///< rtol = atol of the stage's integrator
   double max_seconds = 1800.0;    ///< wall-clock budget for the hybrid mode
 };
 
@@ -79,6 +88,11 @@ class SwitchingObjective {
   std::vector<std::vector<PassivePredictor>> workers_;  // [thread][plant]
   int n_gauss_;
 };
+
+/// The terminal-correction stage on one start: LM on p.correction.c (p.correction.terms
+/// and .power set by the caller; t_s and eq. 6 fixed) against the end-state residuals
+/// computed by `w`. Writes the solved coefficients into p.
+LmResult solve_terminal_correction(PassivePredictor& w, TrajectoryParams& p, const LmOptions& o);
 
 struct OptimizationResult {
   TrajectoryParams params;
