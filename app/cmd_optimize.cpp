@@ -80,10 +80,11 @@ int run_optimize(const OptimizeOptions& o) {
                 r.params.correction.terms > 0 ? " + terminal correction" : "", o.common.seed, r.cost.f, r.verified.f, r.verified.f_wrapped,
                 r.params.ts, r.ts_in_interval ? "(in interval)" : "(OUTSIDE interval)", r.generations, r.evaluations,
                 r.seconds, o.out.c_str());
-    const double drift = std::abs(r.cost.f - r.verified.f);
-    if (drift > 0.1 * std::max(r.verified.f, opt.ide.target))
-      std::printf("warning: f moves by %.3g between the working and the verify tolerance: the result holds only "
-                  "at the coarse tolerance\n", drift);
+    // Only a verified f that is worse than the working one says the result is an
+    // artefact of the coarse tolerance; a better verified f is the coarse one's error.
+    if (r.verified.f > 1.1 * r.cost.f && r.verified.f - r.cost.f > 0.1 * opt.ide.target)
+      std::printf("warning: f rises from %.3g to %.3g at the verify tolerance: the result holds only "
+                  "at the coarse tolerance\n", r.cost.f, r.verified.f);
   }
   return 0;
 }

@@ -122,7 +122,9 @@ TEST_CASE("The terminal correction takes an eq. 6 local minimum to the upright (
   p.k = 3.3185360405770873;
   IntegratorOptions work = cfg.integrator;
   work.rtol = work.atol = 1e-10;
-  PassivePredictor w(cfg.problem, work), verify(cfg.problem, cfg.verify_integrator);
+  std::vector<PassivePredictor> w;
+  w.emplace_back(cfg.problem, work);
+  PassivePredictor verify(cfg.problem, cfg.verify_integrator);
   const double f0 = evaluate_switching_cost(verify, p).f;
   REQUIRE(f0 > 0.5);
   p.correction.terms = 20;

@@ -120,18 +120,22 @@ bool SwitchingObjective::shooting_residual(const Eigen::VectorXd& z, int M, int 
   return true;
 }
 
-LmResult solve_terminal_correction(PassivePredictor& w, TrajectoryParams& p, const LmOptions& o) {
+LmResult solve_terminal_correction(std::vector<PassivePredictor>& plants, TrajectoryParams& p, const LmOptions& o) {
   const int n = p.correction.terms;
-  ResidualFn fn = [&w, &p, n](const Eigen::VectorXd& c, Eigen::VectorXd& r) {
+  ResidualFn fn = [&plants, &p, n](const Eigen::VectorXd& c, Eigen::VectorXd& r) {
     for (int j = 0; j < n; ++j) p.correction.c[j] = c(j);
-    const Prediction pr = w.predict(p);
-    if (!pr.ok()) return false;
-    r = end_state_residual(pr.x, w.problem().q_target);
+    r.resize(6 * static_cast<int>(plants.size()));
+    for (size_t k = 0; k < plants.size(); ++k) {
+      const Prediction pr = plants[k].predict(p);
+      if (!pr.ok()) return false;
+      r.segment<6>(6 * static_cast<int>(k)) = end_state_residual(pr.x, plants[k].problem().q_target);
+    }
     return r.allFinite();
   };
   // Bounded only to keep q1 sane: a correction of 10 rad is not a swing-up.
   const Eigen::VectorXd lo = Eigen::VectorXd::Constant(n, -10.0), hi = -lo;
-  LmResult res = levenberg_marquardt(fn, Eigen::Map<const Eigen::VectorXd>(p.correction.c.data(), n), 6, lo, hi, o);
+  LmResult res = levenberg_marquardt(fn, Eigen::Map<const Eigen::VectorXd>(p.correction.c.data(), n),
+                                     6 * static_cast<int>(plants.size()), lo, hi, o);
   for (int j = 0; j < n; ++j) p.correction.c[j] = res.x(j);
   return res;
 }
@@ -193,12 +197,21 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
   // attempt per (candidate, envelope power). All attempts run, and the choice depends
   // on their results only, not on which thread ran them: the same on any thread count. The stage's integrator is the working method at
   // correction_rtol: the forward-difference Jacobian needs more digits than the IDE.
-  std::vector<PassivePredictor> correctors;
+  // A robust objective's plant set is corrected for as a whole (least squares).
+  std::vector<std::vector<PassivePredictor>> correctors;  // [thread][plant]
   auto correction_stage = [&](const std::vector<LmResult>& polished) {
     if (correctors.empty()) {
       IntegratorOptions ci = integ;
       ci.rtol = ci.atol = o.correction_rtol;
-      for (int t = 0; t < threads; ++t) correctors.emplace_back(problem, ci);
+      const std::vector<PlantParams> set =
+          o.robust_plants > 0 ? robust_plant_set(problem.plant, o) : std::vector<PlantParams>{problem.plant};
+      correctors.resize(threads);
+      for (auto& per_thread : correctors)
+        for (const PlantParams& pl : set) {
+          SwingUpProblem pb = problem;
+          pb.plant = pl;
+          per_thread.emplace_back(pb, ci);
+        }
     }
     std::vector<int> order(polished.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
@@ -221,7 +234,8 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (int i = 0; i < static_cast<int>(att.size()); ++i) {
       const LmResult lr = solve_terminal_correction(correctors[omp_get_thread_num()], att[i].p, lo);
-      att[i].f = lr.r.allFinite() ? lr.r.cwiseAbs().sum() : INFINITY;
+      // Mean L1 over the plants, as the IDE scores it.
+      att[i].f = lr.r.allFinite() ? lr.r.cwiseAbs().sum() / (lr.r.size() / 6) : INFINITY;
       att[i].evals = lr.evaluations;
     }
     double stage_best = INFINITY;

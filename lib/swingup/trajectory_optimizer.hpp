@@ -91,8 +91,9 @@ class SwitchingObjective {
 
 /// The terminal-correction stage on one start: LM on p.correction.c (p.correction.terms
 /// and .power set by the caller; t_s and eq. 6 fixed) against the end-state residuals
-/// computed by `w`. Writes the solved coefficients into p.
-LmResult solve_terminal_correction(PassivePredictor& w, TrajectoryParams& p, const LmOptions& o);
+/// of every predictor in `plants` (one plant: the nominal; several: a robust
+/// correction, least squares over the set). Writes the solved coefficients into p.
+LmResult solve_terminal_correction(std::vector<PassivePredictor>& plants, TrajectoryParams& p, const LmOptions& o);
 
 struct OptimizationResult {
   TrajectoryParams params;
