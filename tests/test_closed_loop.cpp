@@ -4,8 +4,10 @@
 
 #include "swingup/closed_loop.hpp"
 #include "swingup/config.hpp"
+#include "test_util.hpp"
 
 using namespace swingup;
+using swingup::test::case2_eq6;
 
 namespace {
 Config case2() { return load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml"); }
@@ -15,7 +17,7 @@ ClosedLoopResult run(const Config& cfg, const ClosedLoopOptions& o, const Vec6& 
 }  // namespace
 
 TEST_CASE("With a perfect model and a continuous controller the active joint tracks the reference", "[closed_loop]") {
-  const Config cfg = case2();
+  const Config cfg = case2_eq6();
   for (TrackingLaw law : {TrackingLaw::Nftsmc, TrackingLaw::Smc}) {
     ClosedLoopOptions o = cfg.closed_loop;
     o.law = law;
@@ -58,13 +60,21 @@ TEST_CASE("The LQR balances the nonlinear plant from a small offset", "[closed_l
 }
 
 TEST_CASE("The state-based switch waits for Remark 1's region", "[closed_loop]") {
-  Config cfg = case2();
+  Config cfg = case2_eq6();
   ClosedLoopOptions o = cfg.closed_loop;
   o.rule = SwitchRule::State;
-  // The best case-2 vector ends far outside the region (f = 1.79): no switch.
+  // eq. (6) alone ends far outside the region (f = 1.79): no switch.
   const ClosedLoopResult r = run(cfg, o, cfg.problem.x0);
   CHECK(r.metrics.switch_time < 0);
   CHECK(r.metrics.failure == "never switched");
+  // The shipped nominal arrives (f = 4e-8): the switch fires, inside the region, no
+  // later than about t_s, and the LQR balances.
+  const Config shipped = case2();
+  const ClosedLoopResult a = run(shipped, o, shipped.problem.x0);
+  INFO("switch at " << a.metrics.switch_time << ", t_s = " << shipped.trajectory.ts);
+  CHECK(a.metrics.switch_time > 0.5 * shipped.trajectory.ts);
+  CHECK(a.metrics.switch_time <= shipped.trajectory.ts + 0.05);
+  CHECK(a.metrics.success);
   // Started inside the region, it switches at the first sample.
   cfg.trajectory.ts = 1e-3;
   Vec6 x0;
@@ -81,8 +91,9 @@ TEST_CASE("Fig. 8 set-up: under a 0.5 N m step on joint 1, NFTSMC's error stays 
   // 0.497 (ratio 10); NFTSMC never leaves the 0.01 rad recovery band, SMC has not
   // returned to it by t_s. The tolerance moves the figures by about 1 %, the control
   // rate (10 kHz, continuous) raises the error ratio to about 1200: the margins below
-  // (20x and 3x) hold under both.
-  const Config cfg = case2();
+  // (20x and 3x) hold under both. On eq. (6) alone, where these were measured; on the
+  // shipped nominal (terminal correction, 396 N m peaks) see the next test.
+  const Config cfg = case2_eq6();
   ClosedLoopOptions o = cfg.closed_loop;
   o.disturbances = {StepDisturbance{0, 0.5, 1.0, 2.0}};
   o.law = TrackingLaw::Nftsmc;
@@ -142,4 +153,34 @@ TEST_CASE("Imperfections: noise is keyed; delay and lag cost phase margin and ne
   CHECK_FALSE(run(cfg, l, x0).metrics.success);
   d.rate_hz = 0;
   CHECK_THROWS_AS(run(cfg, d, x0), std::invalid_argument);
+}
+
+TEST_CASE("Table 3 and Fig. 8 on the shipped case-2 nominal: NFTSMC fluctuates less and rides out the step",
+          "[closed_loop][regression]") {
+  // The shipped nominal ends at the upright (f = 4e-8; terminal correction), so the
+  // paper's pipeline switches and balances and Table 3's comparison can be made.
+  // Measured (1 kHz): delta after the switch NFTSMC 0.070 / 0.122 / 0.052 rad, SMC
+  // 0.626 / 1.099 / 0.420 (9x on every joint; the paper: 0.362 vs 0.838). Under the
+  // 0.5 N m step on joint 1 in [1, 2] s: peak error 2.1e-3 vs 0.31 rad (148x), NFTSMC
+  // balances and SMC falls. The margins asked for: 3x and 20x.
+  const Config cfg = case2();
+  ClosedLoopOptions o = cfg.closed_loop;
+  o.law = TrackingLaw::Nftsmc;
+  const ClosedLoopMetrics n = run(cfg, o, cfg.problem.x0).metrics;
+  o.law = TrackingLaw::Smc;
+  const ClosedLoopMetrics s = run(cfg, o, cfg.problem.x0).metrics;
+  REQUIRE(n.success);
+  REQUIRE(s.success);
+  for (int i = 0; i < 3; ++i) {
+    INFO("joint " << i + 1 << ": NFTSMC " << n.fluctuation[i].delta << ", SMC " << s.fluctuation[i].delta);
+    CHECK(3.0 * n.fluctuation[i].delta < s.fluctuation[i].delta);
+  }
+  o.disturbances = {StepDisturbance{0, 0.5, 1.0, 2.0}};
+  o.law = TrackingLaw::Nftsmc;
+  const ClosedLoopMetrics nd = run(cfg, o, cfg.problem.x0).metrics;
+  o.law = TrackingLaw::Smc;
+  const ClosedLoopMetrics sd = run(cfg, o, cfg.problem.x0).metrics;
+  CHECK(nd.peak_disturbed_error * 20.0 < sd.peak_disturbed_error);
+  CHECK(nd.success);
+  CHECK_FALSE(sd.success);
 }

@@ -118,8 +118,8 @@ TEST_CASE("The terminal correction takes an eq. 6 local minimum to the upright (
   p.ts = 2.5;
   p.A = {-7.388108820802731, -3.984096177327078};
   p.t = {0.34314702915669687, 0.043933057553641894};
-  p.s = {0.13986729577700166, 0.46802813574393294};
-  p.k = 3.3185360405770873;
+  p.s = {0.13986695639455612, 0.4680279330376397};
+  p.k = 3.3185396819119095;
   IntegratorOptions work = cfg.integrator;
   work.rtol = work.atol = 1e-10;
   std::vector<PassivePredictor> w;

@@ -6,6 +6,7 @@
 #include "swingup/lqr.hpp"
 #include "swingup/tvlqr.hpp"
 #include "sweep_config.hpp"
+#include "test_util.hpp"
 #include "trial.hpp"
 
 using namespace swingup;
@@ -13,6 +14,7 @@ using namespace swingup;
 namespace {
 Config case_cfg(int n) { return load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case" + std::to_string(n) + ".toml"); }
 }  // namespace
+using swingup::test::case2_eq6;
 
 TEST_CASE("The Riccati ODE converges to the stationary solution on a long horizon", "[tvlqr]") {
   const PlantCoefficients c = coefficients(PlantParams{});
@@ -53,8 +55,10 @@ TEST_CASE("The gain schedule interpolates continuously and hits its grid values"
 
 TEST_CASE("With a perfect model, the TVLQR reproduces the nominal trajectory", "[tvlqr]") {
   // Continuous controller: the remaining deviation is the interpolation of the nominal
-  // torque (linear) between grid points, second order in the grid step.
-  const Config cfg = case_cfg(2);
+  // torque (linear) between grid points, second order in the grid step. On eq. (6)
+  // alone: the shipped nominal's terminal correction is more aggressive (396 N m), and
+  // its 1 ms grid leaves 4.9e-3 (0.25 ms: 3.2e-4, the same second order).
+  const Config cfg = case2_eq6();
   ClosedLoopOptions o = cfg.closed_loop;
   o.law = TrackingLaw::Tvlqr;
   o.rate_hz = 0;
@@ -70,22 +74,25 @@ TEST_CASE("With a perfect model, the TVLQR reproduces the nominal trajectory", "
   CHECK(fine < coarse / 4.0);  // second order: about 16x
 }
 
-TEST_CASE("On perturbed plants the TVLQR stays closer to the nominal than NFTSMC", "[tvlqr][regression]") {
-  // Success counts cannot separate them here: the optimised nominals end 0.8-1.8 from
-  // upright, so every pipeline fails at the switch (issue 3). What the TVLQR changes is
-  // the open-loop amplification before t_s: measured on 20 plants at +-5 % mass and
-  // inertia (median |x(t_s) - x_pred(t_s)|_1): case 2 TVLQR 1.11 vs NFTSMC 6.14, case 1
-  // 4.96 vs 27.2 (5.5x in both). The test asserts 2x on 12 plants of case 2.
+TEST_CASE("On perturbed plants the TVLQR succeeds where NFTSMC + LQR fails", "[tvlqr][regression]") {
+  // The shipped case-2 nominal ends at the upright (f = 4e-8, terminal correction).
+  // Measured with 100 plants per pipeline at +-5 % mass and inertia, 1 kHz: TVLQR 100/100
+  // (Wilson 95 % interval [0.963, 1]), NFTSMC + LQR 1/100 ([0.002, 0.054]); the median
+  // drift |x(t_s) - x_pred(t_s)|_1 is where they part. On these 12 plants the test asks
+  // for at least 10 TVLQR successes, at most 3 NFTSMC ones (each far inside what those
+  // intervals allow), and the TVLQR's median drift below half of NFTSMC's.
   const std::string path = std::string(SWINGUP_SOURCE_DIR) + "/tests/data/tvlqr_sweep.toml";
   const mc::SweepConfig s = mc::load_sweep_config(path);
   const std::vector<mc::Cell> cells = mc::enumerate_cells(s);
   std::vector<double> dev[2];
+  int successes[2] = {0, 0};
   for (const mc::Cell& c : cells) {
     if (s.levels[c.level_index] != 5.0) continue;
     const int which = s.pipelines[c.pipeline] == TrackingLaw::Tvlqr ? 1 : 0;
     for (int t = 0; t < s.trials; ++t) {
       const nlohmann::json row = mc::run_trial(s, c, t, 1);
       dev[which].push_back(row["metrics"]["deviation_from_prediction_l1"].get<double>());
+      successes[which] += row["success"].get<bool>() ? 1 : 0;
     }
   }
   REQUIRE(dev[0].size() == 12);
@@ -94,6 +101,9 @@ TEST_CASE("On perturbed plants the TVLQR stays closer to the nominal than NFTSMC
     std::sort(v.begin(), v.end());
     return 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
   };
-  INFO("NFTSMC " << median(dev[0]) << ", TVLQR " << median(dev[1]));
+  INFO("NFTSMC " << median(dev[0]) << " (" << successes[0] << "/12), TVLQR " << median(dev[1]) << " ("
+                  << successes[1] << "/12)");
+  CHECK(successes[1] >= 10);
+  CHECK(successes[0] <= 3);
   CHECK(2.0 * median(dev[1]) < median(dev[0]));
 }

@@ -8,11 +8,13 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 "$bin" sweep --config "$configs/smoke.toml" --out "$tmp/a" --threads 2 --quiet
 "$bin" sweep --config "$configs/smoke.toml" --out "$tmp/b" --threads 2 --seed 3 --quiet
-# A baseline in which one cell succeeded every time: the report must flag it.
-python3 - "$tmp/b/summary.json" <<'PY'
+# A baseline in which one cell that failed tonight succeeded every time: the report
+# must flag it (and only it) as worse.
+python3 - "$tmp/a/summary.json" "$tmp/b/summary.json" <<'PY'
 import json, sys
-p = sys.argv[1]; s = json.load(open(p))
-c = s["cells"][0]; c["successes"] = c["trials"]; c["success_rate"] = 1.0; c["ci95"] = [0.51, 1.0]
+a = json.load(open(sys.argv[1])); p = sys.argv[2]; s = json.load(open(p))
+i = next(k for k, c in enumerate(a["cells"]) if c["successes"] == 0)
+c = s["cells"][i]; c["successes"] = c["trials"]; c["success_rate"] = 1.0; c["ci95"] = [0.51, 1.0]
 json.dump(s, open(p, "w"))
 PY
 "$bin" roa --config "$configs/case2.toml" --samples 10 --threads 2 --out "$tmp/a/roa.json" --quiet
