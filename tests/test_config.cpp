@@ -28,6 +28,14 @@ TEST_CASE("The shipped case configs load with the paper's cases", "[config]") {
   CHECK(c2.problem.x0(0) == Approx(-kPi));
   CHECK(c2.problem.plant.m(1) == 5.686);
   CHECK(c2.trajectory.n_gauss == 2);
+  // The shipped nominals end at the upright, inside their t_s windows.
+  for (const Config* c : {&c1, &c2, &c3}) {
+    CHECK(c->trajectory.ts >= c->problem.ts_min);
+    CHECK(c->trajectory.ts <= c->problem.ts_max);
+  }
+  // An including config drops an inherited terminal correction with "correction = []".
+  CHECK(c2.trajectory.correction.terms > 0);
+  CHECK(load_config(src("configs/balance.toml")).trajectory.correction.terms == 0);
 }
 
 TEST_CASE("Every bad config in tests/data/bad is refused with its key named", "[config]") {

@@ -143,3 +143,33 @@ TEST_CASE("The terminal correction takes an eq. 6 local minimum to the upright (
   CHECK(tr(0.0).q == Approx(cfg.problem.x0(0)).margin(1e-14));
   CHECK(tr(0.0).dq == Approx(0.0).margin(1e-14));
 }
+
+TEST_CASE("The hybrid with the terminal-correction stage is bit-identical on 1 and 2 threads", "[lm][correction][threads]") {
+  // A small budget: the point is the order of the parallel attempts and the choice
+  // among them, which must not depend on the thread count.
+  const Config cfg = load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml");
+  OptimizerOptions o;
+  o.mode = OptimizerMode::Hybrid;
+  o.ide.np = 16;
+  o.hybrid_generations = 4;
+  o.polish_candidates = 2;
+  o.lm.max_iterations = 3;
+  o.restarts = 0;
+  o.correction_terms = 6;
+  o.correction_powers = {4, 8};
+  o.correction_candidates = 2;
+  o.correction_iterations = 5;
+  o.ide.seed = 5;
+  OptimizationResult r[2];
+  for (int t : {1, 2}) {
+    o.ide.threads = t;
+    r[t - 1] = optimise_trajectory(cfg.problem, cfg.integrator, cfg.verify_integrator, o);
+  }
+  REQUIRE(r[0].params.correction.terms == 6);  // the stage ran and lowered f
+  CHECK(r[0].params.correction.c == r[1].params.correction.c);
+  CHECK(r[0].params.A == r[1].params.A);
+  CHECK(r[0].params.ts == r[1].params.ts);
+  CHECK(r[0].verified.f == r[1].verified.f);
+  CHECK(r[0].history == r[1].history);
+  CHECK(r[0].evaluations == r[1].evaluations);
+}

@@ -55,9 +55,10 @@ TrajectoryParams parse_trajectory(TableReader& t) {
   // Terminal correction (beyond the paper): written by `optimize` when its
   // terminal-correction stage ran; absent for eq. (6) as printed.
   if (t.has("correction")) {
+    // An empty list says "none": a config that includes a corrected case can drop it.
     const std::vector<double> c = t.number_list("correction", Range::closed(-1e3, 1e3));
-    if (c.empty() || c.size() > static_cast<size_t>(kMaxCorrectionTerms))
-      t.fail("correction", "has " + std::to_string(c.size()) + " entries; allowed: 1 to " +
+    if (c.size() > static_cast<size_t>(kMaxCorrectionTerms))
+      t.fail("correction", "has " + std::to_string(c.size()) + " entries; allowed: 0 to " +
                                std::to_string(kMaxCorrectionTerms) + " numbers");
     p.correction.terms = static_cast<int>(c.size());
     for (size_t j = 0; j < c.size(); ++j) p.correction.c[j] = c[j];

@@ -194,11 +194,12 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
   };
 
   // Terminal correction (beyond the paper) from the round's best LM end points, one
-  // attempt per (candidate, envelope power). All attempts run, and the choice depends
-  // on their results only, not on which thread ran them: the same on any thread count. The stage's integrator is the working method at
+  // attempt per (candidate, envelope power), each scored at the verify tolerance. All
+  // attempts run, and the choice depends on their results only, not on which thread
+  // ran them: the same on any thread count. The stage's integrator is the working method at
   // correction_rtol: the forward-difference Jacobian needs more digits than the IDE.
   // A robust objective's plant set is corrected for as a whole (least squares).
-  std::vector<std::vector<PassivePredictor>> correctors;  // [thread][plant]
+  std::vector<std::vector<PassivePredictor>> correctors, verifier_sets;  // [thread][plant]
   auto correction_stage = [&](const std::vector<LmResult>& polished) {
     if (correctors.empty()) {
       IntegratorOptions ci = integ;
@@ -206,11 +207,13 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
       const std::vector<PlantParams> set =
           o.robust_plants > 0 ? robust_plant_set(problem.plant, o) : std::vector<PlantParams>{problem.plant};
       correctors.resize(threads);
-      for (auto& per_thread : correctors)
+      verifier_sets.resize(threads);
+      for (int t = 0; t < threads; ++t)
         for (const PlantParams& pl : set) {
           SwingUpProblem pb = problem;
           pb.plant = pl;
-          per_thread.emplace_back(pb, ci);
+          correctors[t].emplace_back(pb, ci);
+          verifier_sets[t].emplace_back(pb, verify);
         }
     }
     std::vector<int> order(polished.size());
@@ -231,12 +234,36 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
     }
     LmOptions lo = o.lm;
     lo.max_iterations = o.correction_iterations;
+    // Mean L1 over the plants, as the IDE scores it.
+    auto mean_l1 = [](const Eigen::VectorXd& r) { return r.allFinite() ? r.cwiseAbs().sum() / (r.size() / 6) : INFINITY; };
+    LmOptions polish = o.lm, evaluate_only = o.lm;
+    polish.max_iterations = 30;
+    evaluate_only.max_iterations = 0;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (int i = 0; i < static_cast<int>(att.size()); ++i) {
-      const LmResult lr = solve_terminal_correction(correctors[omp_get_thread_num()], att[i].p, lo);
-      // Mean L1 over the plants, as the IDE scores it.
-      att[i].f = lr.r.allFinite() ? lr.r.cwiseAbs().sum() / (lr.r.size() / 6) : INFINITY;
+      const int th = omp_get_thread_num();
+      const LmResult lr = solve_terminal_correction(correctors[th], att[i].p, lo);
       att[i].evals = lr.evaluations;
+      // Scored at the verify tolerance: where the end state is very sensitive (case 3)
+      // a solution at correction_rtol can miss the target there; a short LM polish at
+      // the verify tolerance then finishes it.
+      Eigen::VectorXd rv;
+      if (!verifier_sets[th].empty() && mean_l1(lr.r) < INFINITY) {
+        TrajectoryParams q = att[i].p;
+        const LmResult v = solve_terminal_correction(verifier_sets[th], q, evaluate_only);
+        att[i].evals += v.evaluations;
+        att[i].f = mean_l1(v.r);
+        if (att[i].f >= o.ide.target) {
+          const LmResult pv = solve_terminal_correction(verifier_sets[th], q, polish);
+          att[i].evals += pv.evaluations;
+          if (mean_l1(pv.r) < att[i].f) {
+            att[i].f = mean_l1(pv.r);
+            att[i].p = q;
+          }
+        }
+      } else {
+        att[i].f = INFINITY;
+      }
     }
     double stage_best = INFINITY;
     int pick = -1;
