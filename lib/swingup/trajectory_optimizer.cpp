@@ -370,7 +370,17 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
   PassivePredictor p(problem, integ), pv(problem, verify);
   res.cost = evaluate_switching_cost(p, res.params);
   res.verified = evaluate_switching_cost(pv, res.params);
-  if (o.robust_plants > 0) res.f_robust = obj(best_x.data(), 0);
+  if (o.robust_plants > 0) {  // with the terminal correction, which the packed vector lacks
+    double sum = 0;
+    const std::vector<PlantParams> set = robust_plant_set(problem.plant, o);
+    for (const PlantParams& pl : set) {
+      SwingUpProblem pb = problem;
+      pb.plant = pl;
+      PassivePredictor w(pb, integ);
+      sum += evaluate_switching_cost(w, res.params).f;
+    }
+    res.f_robust = sum / set.size();
+  }
   res.ts_in_interval = res.params.ts >= problem.ts_min && res.params.ts <= problem.ts_max;
   res.success = res.verified.f < o.ide.target && res.ts_in_interval;
   res.seconds = seconds_since(t0);
