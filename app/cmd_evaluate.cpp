@@ -40,6 +40,9 @@ int run_evaluate(const EvaluateOptions& o) {
     std::printf("%s (%s)\n", cfg.name.empty() ? "case" : cfg.name.c_str(), cfg.path.c_str());
     std::printf("  t_s        = %.6f s  (%s the interval [%g, %g])\n", params.ts, in ? "inside" : "OUTSIDE",
                 cfg.problem.ts_min, cfg.problem.ts_max);
+    if (params.correction.terms > 0)
+      std::printf("  trajectory = eq. (6) + terminal correction (%d Chebyshev terms, (t/t_s)^%d): beyond the paper\n",
+                  params.correction.terms, params.correction.power);
     std::printf("  f          = %.9g  (to the target q* = %s)\n", c.f, vec_text(cfg.problem.q_target.data(), 3).c_str());
     std::printf("  f_wrapped  = %.9g  (to the nearest upright)\n", c.f_wrapped);
     std::printf("  q(t_s)     = %s rad\n", vec_text(c.x_ts.data(), 3).c_str());
