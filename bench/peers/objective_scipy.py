@@ -9,6 +9,8 @@ usage: objective_scipy.py PARAMS.json [--rtol 1e-8] [--repeat 5] [--target q1 q2
 prints JSON: {"f": ..., "seconds_per_evaluation": ..., "rhs_evaluations": ...}"""
 import argparse
 import json
+
+from numpy.polynomial import chebyshev as cheb
 import math
 import time
 
@@ -47,6 +49,17 @@ def reference(p, t, q1s, q1f):
     q += (e * (k * t + 1.0) - 1.0) / D * delta
     dq += k * P / (D * D) * delta
     ddq += k * (dP / (D * D) + 2 * k * e * P / D ** 3) * delta
+    if p.get("correction"):  # terminal correction (beyond the paper): (t/ts)^m sum c_j T_j(2t/ts - 1)
+        ts, m, c = p["ts"], p["correction_power"], p["correction"]
+        x = 2.0 * t / ts - 1.0
+        S = cheb.chebval(x, c)
+        dS = cheb.chebval(x, cheb.chebder(c)) * 2.0 / ts if len(c) > 1 else 0.0
+        ddS = cheb.chebval(x, cheb.chebder(c, 2)) * 4.0 / ts ** 2 if len(c) > 2 else 0.0
+        tau = t / ts
+        w, dw, ddw = tau ** m, m * tau ** (m - 1) / ts, m * (m - 1) * tau ** (m - 2) / ts ** 2
+        q += w * S
+        dq += dw * S + w * dS
+        ddq += ddw * S + 2 * dw * dS + w * ddS
     return q, dq, ddq
 
 
