@@ -189,6 +189,7 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
     if (best_x.empty() || r.best_f < best_f) {  // even if every evaluation failed (f = inf)
       best_f = r.best_f;
       best_x = r.best_x;
+      best_corr = TerminalCorrection{};  // an eq. (6) point: no correction of its own
     }
     return r;
   };
@@ -247,8 +248,7 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
       // Scored at the verify tolerance: where the end state is very sensitive (case 3)
       // a solution at correction_rtol can miss the target there; a short LM polish at
       // the verify tolerance then finishes it.
-      Eigen::VectorXd rv;
-      if (!verifier_sets[th].empty() && mean_l1(lr.r) < INFINITY) {
+      if (mean_l1(lr.r) < INFINITY) {
         TrajectoryParams q = att[i].p;
         const LmResult v = solve_terminal_correction(verifier_sets[th], q, evaluate_only);
         att[i].evals += v.evaluations;
@@ -352,6 +352,7 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
         if (f < best_f) {
           best_f = f;
           best_x.assign(p.x.data(), p.x.data() + p.x.size());
+          best_corr = TerminalCorrection{};
         }
       }
       res.history.push_back(best_f);
