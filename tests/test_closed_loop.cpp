@@ -14,6 +14,13 @@ Config case2() { return load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/
 ClosedLoopResult run(const Config& cfg, const ClosedLoopOptions& o, const Vec6& x0) {
   return simulate_closed_loop(cfg.problem.plant, cfg.problem.plant, cfg.problem, x0, cfg.trajectory, o);
 }
+// The same set-up under NFTSMC, then SMC, from the case's start: {nftsmc, smc}.
+std::pair<ClosedLoopMetrics, ClosedLoopMetrics> nftsmc_and_smc(const Config& cfg, ClosedLoopOptions o) {
+  o.law = TrackingLaw::Nftsmc;
+  const ClosedLoopMetrics n = run(cfg, o, cfg.problem.x0).metrics;
+  o.law = TrackingLaw::Smc;
+  return {n, run(cfg, o, cfg.problem.x0).metrics};
+}
 }  // namespace
 
 TEST_CASE("With a perfect model and a continuous controller the active joint tracks the reference", "[closed_loop]") {
@@ -96,10 +103,7 @@ TEST_CASE("Fig. 8 set-up: under a 0.5 N m step on joint 1, NFTSMC's error stays 
   const Config cfg = case2_eq6();
   ClosedLoopOptions o = cfg.closed_loop;
   o.disturbances = {StepDisturbance{0, 0.5, 1.0, 2.0}};
-  o.law = TrackingLaw::Nftsmc;
-  const ClosedLoopMetrics n = run(cfg, o, cfg.problem.x0).metrics;
-  o.law = TrackingLaw::Smc;
-  const ClosedLoopMetrics s = run(cfg, o, cfg.problem.x0).metrics;
+  const auto [n, s] = nftsmc_and_smc(cfg, o);
   CHECK(n.peak_disturbed_error * 20.0 < s.peak_disturbed_error);
   CHECK(n.peak_sliding_disturbed * 3.0 < s.peak_sliding_disturbed);
   CHECK(n.recovery_time == 0.0);
@@ -165,10 +169,7 @@ TEST_CASE("Table 3 and Fig. 8 on the shipped case-2 nominal: NFTSMC fluctuates l
   // balances and SMC falls. The margins asked for: 3x and 20x.
   const Config cfg = case2();
   ClosedLoopOptions o = cfg.closed_loop;
-  o.law = TrackingLaw::Nftsmc;
-  const ClosedLoopMetrics n = run(cfg, o, cfg.problem.x0).metrics;
-  o.law = TrackingLaw::Smc;
-  const ClosedLoopMetrics s = run(cfg, o, cfg.problem.x0).metrics;
+  const auto [n, s] = nftsmc_and_smc(cfg, o);
   REQUIRE(n.success);
   REQUIRE(s.success);
   for (int i = 0; i < 3; ++i) {
@@ -176,10 +177,7 @@ TEST_CASE("Table 3 and Fig. 8 on the shipped case-2 nominal: NFTSMC fluctuates l
     CHECK(3.0 * n.fluctuation[i].delta < s.fluctuation[i].delta);
   }
   o.disturbances = {StepDisturbance{0, 0.5, 1.0, 2.0}};
-  o.law = TrackingLaw::Nftsmc;
-  const ClosedLoopMetrics nd = run(cfg, o, cfg.problem.x0).metrics;
-  o.law = TrackingLaw::Smc;
-  const ClosedLoopMetrics sd = run(cfg, o, cfg.problem.x0).metrics;
+  const auto [nd, sd] = nftsmc_and_smc(cfg, o);
   CHECK(nd.peak_disturbed_error * 20.0 < sd.peak_disturbed_error);
   CHECK(nd.success);
   CHECK_FALSE(sd.success);

@@ -165,7 +165,7 @@ TEST_CASE("The hybrid with the terminal-correction stage is bit-identical on 1 a
     o.ide.threads = t;
     r[t - 1] = optimise_trajectory(cfg.problem, cfg.integrator, cfg.verify_integrator, o);
   }
-  REQUIRE(r[0].params.correction.terms == 6);  // the stage ran and lowered f
+  REQUIRE(r[0].params.correction.terms == 6);  // the stage ran and its answer was kept
   CHECK(r[0].params.correction.c == r[1].params.correction.c);
   CHECK(r[0].params.A == r[1].params.A);
   CHECK(r[0].params.ts == r[1].params.ts);

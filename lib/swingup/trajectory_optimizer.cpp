@@ -54,19 +54,42 @@ std::vector<PlantParams> robust_plant_set(const PlantParams& nominal, const Opti
   return plants;
 }
 
+namespace {
+// One predictor per plant of the set (the nominal alone when the set is empty).
+std::vector<PassivePredictor> plant_workers(const SwingUpProblem& problem, const std::vector<PlantParams>& plants,
+                                            const IntegratorOptions& integ) {
+  std::vector<PassivePredictor> out;
+  out.reserve(std::max<size_t>(plants.size(), 1));
+  if (plants.empty()) out.emplace_back(problem, integ);
+  for (const PlantParams& pl : plants) {
+    SwingUpProblem pb = problem;
+    pb.plant = pl;
+    out.emplace_back(pb, integ);
+  }
+  return out;
+}
+
+// The 6 signed end-state residuals of every plant, stacked; false if one integration failed.
+bool stacked_end_residual(std::vector<PassivePredictor>& plants, const TrajectoryParams& p, Eigen::VectorXd& r) {
+  r.resize(6 * static_cast<int>(plants.size()));
+  for (size_t k = 0; k < plants.size(); ++k) {
+    const Prediction pr = plants[k].predict(p);
+    if (!pr.ok()) return false;
+    r.segment<6>(6 * static_cast<int>(k)) = end_state_residual(pr.x, plants[k].problem().q_target);
+  }
+  return r.allFinite();
+}
+
+// Mean L1 end error over the plants of a stacked residual: f as the IDE scores it.
+double mean_l1(const Eigen::VectorXd& r) {
+  return r.size() > 0 && r.allFinite() ? r.cwiseAbs().sum() / (r.size() / 6) : INFINITY;
+}
+}  // namespace
+
 SwitchingObjective::SwitchingObjective(const SwingUpProblem& problem, const IntegratorOptions& integ,
                                        int n_gauss, int threads, const std::vector<PlantParams>& plants)
     : n_gauss_(n_gauss) {
-  const std::vector<PlantParams> set = plants.empty() ? std::vector<PlantParams>{problem.plant} : plants;
-  workers_.resize(threads);
-  for (auto& per_thread : workers_) {
-    per_thread.reserve(set.size());
-    for (const PlantParams& pl : set) {
-      SwingUpProblem pb = problem;
-      pb.plant = pl;
-      per_thread.emplace_back(pb, integ);
-    }
-  }
+  for (int t = 0; t < threads; ++t) workers_.push_back(plant_workers(problem, plants, integ));
 }
 
 double SwitchingObjective::operator()(const double* x, int thread) {
@@ -77,15 +100,7 @@ double SwitchingObjective::operator()(const double* x, int thread) {
 }
 
 bool SwitchingObjective::residual(const double* x, int thread, Eigen::VectorXd& r) {
-  const TrajectoryParams par = unpack(x, n_gauss_);
-  r.resize(residual_size());
-  int k = 0;
-  for (PassivePredictor& w : workers_[thread]) {
-    const Prediction p = w.predict(par);
-    if (!p.ok()) return false;
-    r.segment<6>(6 * k++) = end_state_residual(p.x, w.problem().q_target);
-  }
-  return true;
+  return stacked_end_residual(workers_[thread], unpack(x, n_gauss_), r);
 }
 
 bool SwitchingObjective::shooting_start(const double* x, int M, int thread, Eigen::VectorXd& z) {
@@ -124,13 +139,7 @@ LmResult solve_terminal_correction(std::vector<PassivePredictor>& plants, Trajec
   const int n = p.correction.terms;
   ResidualFn fn = [&plants, &p, n](const Eigen::VectorXd& c, Eigen::VectorXd& r) {
     for (int j = 0; j < n; ++j) p.correction.c[j] = c(j);
-    r.resize(6 * static_cast<int>(plants.size()));
-    for (size_t k = 0; k < plants.size(); ++k) {
-      const Prediction pr = plants[k].predict(p);
-      if (!pr.ok()) return false;
-      r.segment<6>(6 * static_cast<int>(k)) = end_state_residual(pr.x, plants[k].problem().q_target);
-    }
-    return r.allFinite();
+    return stacked_end_residual(plants, p, r);
   };
   // Bounded only to keep q1 sane: a correction of 10 rad is not a swing-up.
   const Eigen::VectorXd lo = Eigen::VectorXd::Constant(n, -10.0), hi = -lo;
@@ -164,8 +173,9 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
                                        const OptimizerMonitor& monitor) {
   const auto t0 = std::chrono::steady_clock::now();
   const int threads = std::max(1, o.ide.threads);
-  SwitchingObjective obj(problem, integ, o.n_gauss, threads,
-                         o.robust_plants > 0 ? robust_plant_set(problem.plant, o) : std::vector<PlantParams>{});
+  const std::vector<PlantParams> plant_set =
+      o.robust_plants > 0 ? robust_plant_set(problem.plant, o) : std::vector<PlantParams>{};  // empty: nominal
+  SwitchingObjective obj(problem, integ, o.n_gauss, threads, plant_set);
   const Bounds b = make_bounds(problem, o);
   OptimizationResult res;
   std::vector<double> best_x;
@@ -205,21 +215,14 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
     if (correctors.empty()) {
       IntegratorOptions ci = integ;
       ci.rtol = ci.atol = o.correction_rtol;
-      const std::vector<PlantParams> set =
-          o.robust_plants > 0 ? robust_plant_set(problem.plant, o) : std::vector<PlantParams>{problem.plant};
-      correctors.resize(threads);
-      verifier_sets.resize(threads);
-      for (int t = 0; t < threads; ++t)
-        for (const PlantParams& pl : set) {
-          SwingUpProblem pb = problem;
-          pb.plant = pl;
-          correctors[t].emplace_back(pb, ci);
-          verifier_sets[t].emplace_back(pb, verify);
-        }
+      for (int t = 0; t < threads; ++t) {
+        correctors.push_back(plant_workers(problem, plant_set, ci));
+        verifier_sets.push_back(plant_workers(problem, plant_set, verify));
+      }
     }
     std::vector<int> order(polished.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-    auto f_of = [&](const LmResult& p) { return p.r.allFinite() && p.r.size() > 0 ? p.r.cwiseAbs().sum() : INFINITY; };
+    auto f_of = [&](const LmResult& p) { return mean_l1(p.r); };
     std::stable_sort(order.begin(), order.end(), [&](int a, int c) { return f_of(polished[a]) < f_of(polished[c]); });
     struct Attempt { TrajectoryParams p; double f = INFINITY; long evals = 0; };
     std::vector<Attempt> att;
@@ -235,11 +238,8 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
     }
     LmOptions lo = o.lm;
     lo.max_iterations = o.correction_iterations;
-    // Mean L1 over the plants, as the IDE scores it.
-    auto mean_l1 = [](const Eigen::VectorXd& r) { return r.allFinite() ? r.cwiseAbs().sum() / (r.size() / 6) : INFINITY; };
-    LmOptions polish = o.lm, evaluate_only = o.lm;
+    LmOptions polish = o.lm;
     polish.max_iterations = 30;
-    evaluate_only.max_iterations = 0;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (int i = 0; i < static_cast<int>(att.size()); ++i) {
       const int th = omp_get_thread_num();
@@ -248,11 +248,11 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
       // Scored at the verify tolerance: where the end state is very sensitive (case 3)
       // a solution at correction_rtol can miss the target there; a short LM polish at
       // the verify tolerance then finishes it.
-      if (mean_l1(lr.r) < INFINITY) {
+      Eigen::VectorXd rv;
+      if (mean_l1(lr.r) < INFINITY && stacked_end_residual(verifier_sets[th], att[i].p, rv)) {
         TrajectoryParams q = att[i].p;
-        const LmResult v = solve_terminal_correction(verifier_sets[th], q, evaluate_only);
-        att[i].evals += v.evaluations;
-        att[i].f = mean_l1(v.r);
+        att[i].evals += 1;
+        att[i].f = mean_l1(rv);
         if (att[i].f >= o.ide.target) {
           const LmResult pv = solve_terminal_correction(verifier_sets[th], q, polish);
           att[i].evals += pv.evaluations;
@@ -346,8 +346,7 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
       for (const LmResult& p : polished) {
         res.evaluations += p.evaluations;
         // Mean L1 over the plants, as the IDE scores it.
-        const double f = p.r.size() == obj.residual_size() && p.r.allFinite()
-                             ? p.r.cwiseAbs().sum() / (obj.residual_size() / 6) : INFINITY;
+        const double f = p.r.size() == obj.residual_size() ? mean_l1(p.r) : INFINITY;
         round_best = std::min(round_best, f);
         if (f < best_f) {
           best_f = f;
@@ -372,15 +371,9 @@ OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const Inte
   res.cost = evaluate_switching_cost(p, res.params);
   res.verified = evaluate_switching_cost(pv, res.params);
   if (o.robust_plants > 0) {  // with the terminal correction, which the packed vector lacks
-    double sum = 0;
-    const std::vector<PlantParams> set = robust_plant_set(problem.plant, o);
-    for (const PlantParams& pl : set) {
-      SwingUpProblem pb = problem;
-      pb.plant = pl;
-      PassivePredictor w(pb, integ);
-      sum += evaluate_switching_cost(w, res.params).f;
-    }
-    res.f_robust = sum / set.size();
+    std::vector<PassivePredictor> ws = plant_workers(problem, plant_set, integ);
+    Eigen::VectorXd r;
+    res.f_robust = stacked_end_residual(ws, res.params, r) ? mean_l1(r) : INFINITY;
   }
   res.ts_in_interval = res.params.ts >= problem.ts_min && res.params.ts <= problem.ts_max;
   res.success = res.verified.f < o.ide.target && res.ts_in_interval;
