@@ -4,10 +4,10 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "swingup/atomic_file.hpp"
-#include "swingup/config.hpp"
-#include "swingup/params_json.hpp"
-#include "swingup/switching_cost.hpp"
+#include "swingup/io/atomic_file.hpp"
+#include "swingup/io/config.hpp"
+#include "swingup/io/params_json.hpp"
+#include "swingup/optimisation/switching_cost.hpp"
 
 namespace swingup::cli {
 

@@ -6,9 +6,9 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "swingup/atomic_file.hpp"
-#include "swingup/config.hpp"
-#include "swingup/params_json.hpp"
+#include "swingup/io/atomic_file.hpp"
+#include "swingup/io/config.hpp"
+#include "swingup/io/params_json.hpp"
 
 namespace swingup::cli {
 

@@ -5,10 +5,10 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "swingup/atomic_file.hpp"
-#include "swingup/config.hpp"
-#include "swingup/closed_loop_io.hpp"
-#include "swingup/params_json.hpp"
+#include "swingup/io/atomic_file.hpp"
+#include "swingup/io/config.hpp"
+#include "swingup/io/closed_loop_io.hpp"
+#include "swingup/io/params_json.hpp"
 
 namespace swingup::cli {
 

@@ -5,8 +5,8 @@
 #include <unistd.h>
 
 #include "commands.hpp"
-#include "swingup/config_reader.hpp"
-#include "swingup/lqr.hpp"
+#include "swingup/io/config_reader.hpp"
+#include "swingup/control/lqr.hpp"
 #ifdef SWINGUP_HAVE_MPI
 #include "mpi_executor.hpp"
 #endif

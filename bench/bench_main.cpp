@@ -4,17 +4,17 @@
 
 #include <random>
 
-#include "swingup/balance_lqr.hpp"
-#include "swingup/closed_loop.hpp"
-#include "swingup/config.hpp"
-#include "swingup/nftsmc.hpp"
-#include "swingup/smc.hpp"
-#include "swingup/trajectory_optimizer.hpp"
-#include "swingup/tvlqr.hpp"
+#include "swingup/control/balance_lqr.hpp"
+#include "swingup/simulation/closed_loop.hpp"
+#include "swingup/io/config.hpp"
+#include "swingup/control/nftsmc.hpp"
+#include "swingup/control/smc.hpp"
+#include "swingup/optimisation/trajectory_optimizer.hpp"
+#include "swingup/control/tvlqr.hpp"
 #include "sweep_config.hpp"
 #include "trial.hpp"
-#include "swingup/model.hpp"
-#include "swingup/switching_cost.hpp"
+#include "swingup/model/model.hpp"
+#include "swingup/optimisation/switching_cost.hpp"
 
 using namespace swingup;
 

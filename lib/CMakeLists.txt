@@ -1,21 +1,22 @@
-# The core library: model, trajectory, integrator, objective, configs, I/O.
+# The core library, one folder per stage of the data flow (docs/architecture.md):
+# model -> trajectory -> optimisation -> control -> simulation; io reads and writes them.
 add_library(swingup_core
-  swingup/model.cpp
-  swingup/trajectory.cpp
-  swingup/integrator.cpp
-  swingup/passive_prediction.cpp
-  swingup/switching_cost.cpp
-  swingup/config_reader.cpp
-  swingup/config.cpp
-  swingup/params_json.cpp
-  swingup/atomic_file.cpp
-  swingup/ide.cpp
-  swingup/levenberg_marquardt.cpp
-  swingup/trajectory_optimizer.cpp
-  swingup/lqr.cpp
-  swingup/closed_loop.cpp
-  swingup/closed_loop_io.cpp
-  swingup/tvlqr.cpp
+  swingup/model/model.cpp
+  swingup/trajectory/trajectory.cpp
+  swingup/trajectory/passive_prediction.cpp
+  swingup/optimisation/switching_cost.cpp
+  swingup/optimisation/ide.cpp
+  swingup/optimisation/levenberg_marquardt.cpp
+  swingup/optimisation/trajectory_optimizer.cpp
+  swingup/control/lqr.cpp
+  swingup/control/tvlqr.cpp
+  swingup/simulation/integrator.cpp
+  swingup/simulation/closed_loop.cpp
+  swingup/io/config_reader.cpp
+  swingup/io/config.cpp
+  swingup/io/params_json.cpp
+  swingup/io/atomic_file.cpp
+  swingup/io/closed_loop_io.cpp
 )
 target_include_directories(swingup_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swingup_core

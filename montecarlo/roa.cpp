@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "statistics.hpp"
-#include "swingup/closed_loop.hpp"
-#include "swingup/counter_rng.hpp"
+#include "swingup/simulation/closed_loop.hpp"
+#include "swingup/simulation/counter_rng.hpp"
 
 namespace swingup::mc {
 

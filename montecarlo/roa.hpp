@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "swingup/config.hpp"
+#include "swingup/io/config.hpp"
 
 namespace swingup::mc {
 

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
-#include "swingup/config_reader.hpp"
+#include "swingup/io/config_reader.hpp"
 
 namespace swingup::mc {
 

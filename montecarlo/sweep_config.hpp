@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "swingup/config.hpp"
+#include "swingup/io/config.hpp"
 
 namespace swingup::mc {
 

@@ -13,8 +13,8 @@
 #include <sstream>
 
 #include "statistics.hpp"
-#include "swingup/atomic_file.hpp"
-#include "swingup/params_json.hpp"
+#include "swingup/io/atomic_file.hpp"
+#include "swingup/io/params_json.hpp"
 #include "trial.hpp"
 
 #ifndef SWINGUP_GIT_REVISION

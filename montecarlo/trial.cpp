@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "swingup/closed_loop_io.hpp"
+#include "swingup/io/closed_loop_io.hpp"
 
 namespace swingup::mc {
 

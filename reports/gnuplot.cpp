@@ -9,7 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "swingup/atomic_file.hpp"
+#include "swingup/io/atomic_file.hpp"
 
 namespace swingup::report {
 

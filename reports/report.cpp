@@ -10,9 +10,9 @@
 
 #include "gnuplot.hpp"
 #include "sweep_config.hpp"
-#include "swingup/atomic_file.hpp"
-#include "swingup/closed_loop.hpp"
-#include "swingup/config_reader.hpp"
+#include "swingup/io/atomic_file.hpp"
+#include "swingup/simulation/closed_loop.hpp"
+#include "swingup/io/config_reader.hpp"
 
 namespace swingup::report {
 

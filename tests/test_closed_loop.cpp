@@ -2,8 +2,8 @@
 // (scripts/study-closed-loop.sh). Margins are stated against the measured figures.
 #include <catch2/catch.hpp>
 
-#include "swingup/closed_loop.hpp"
-#include "swingup/config.hpp"
+#include "swingup/simulation/closed_loop.hpp"
+#include "swingup/io/config.hpp"
 #include "test_util.hpp"
 
 using namespace swingup;

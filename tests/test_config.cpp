@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <fstream>
 
-#include "swingup/config.hpp"
-#include "swingup/params_json.hpp"
+#include "swingup/io/config.hpp"
+#include "swingup/io/params_json.hpp"
 
 using namespace swingup;
 

@@ -4,9 +4,9 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-#include "swingup/balance_lqr.hpp"
-#include "swingup/nftsmc.hpp"
-#include "swingup/smc.hpp"
+#include "swingup/control/balance_lqr.hpp"
+#include "swingup/control/nftsmc.hpp"
+#include "swingup/control/smc.hpp"
 
 using namespace swingup;
 

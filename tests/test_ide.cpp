@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "swingup/config.hpp"
-#include "swingup/ide.hpp"
+#include "swingup/io/config.hpp"
+#include "swingup/optimisation/ide.hpp"
 
 using namespace swingup;
 

@@ -2,9 +2,9 @@
 // an improvement of f on a case-2 start point.
 #include <catch2/catch.hpp>
 
-#include "swingup/config.hpp"
-#include "swingup/levenberg_marquardt.hpp"
-#include "swingup/trajectory_optimizer.hpp"
+#include "swingup/io/config.hpp"
+#include "swingup/optimisation/levenberg_marquardt.hpp"
+#include "swingup/optimisation/trajectory_optimizer.hpp"
 #include "test_util.hpp"
 
 using namespace swingup;

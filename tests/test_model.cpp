@@ -4,8 +4,8 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
-#include "swingup/integrator.hpp"
-#include "swingup/model.hpp"
+#include "swingup/simulation/integrator.hpp"
+#include "swingup/model/model.hpp"
 #include "test_util.hpp"
 
 using namespace swingup;

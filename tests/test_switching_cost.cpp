@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "swingup/config.hpp"
-#include "swingup/switching_cost.hpp"
+#include "swingup/io/config.hpp"
+#include "swingup/optimisation/switching_cost.hpp"
 #include "test_util.hpp"
 
 using namespace swingup;

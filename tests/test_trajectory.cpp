@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "swingup/trajectory.hpp"
+#include "swingup/trajectory/trajectory.hpp"
 
 using namespace swingup;
 

@@ -1,10 +1,10 @@
 // Time-varying LQR: the Riccati ODE, the gain schedule, and the closed loop.
 #include <catch2/catch.hpp>
 
-#include "swingup/closed_loop.hpp"
-#include "swingup/config.hpp"
-#include "swingup/lqr.hpp"
-#include "swingup/tvlqr.hpp"
+#include "swingup/simulation/closed_loop.hpp"
+#include "swingup/io/config.hpp"
+#include "swingup/control/lqr.hpp"
+#include "swingup/control/tvlqr.hpp"
 #include "sweep_config.hpp"
 #include "test_util.hpp"
 #include "trial.hpp"

@@ -3,9 +3,9 @@
 
 #include <string>
 
-#include "swingup/config.hpp"
-#include "swingup/model.hpp"
-#include "swingup/trajectory.hpp"
+#include "swingup/io/config.hpp"
+#include "swingup/model/model.hpp"
+#include "swingup/trajectory/trajectory.hpp"
 
 namespace swingup::test {
 

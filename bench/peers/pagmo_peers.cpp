@@ -17,7 +17,7 @@
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 
-#include "swingup/config.hpp"
+#include "swingup/io/config.hpp"
 
 using namespace swingup;
 

@@ -1,0 +1,71 @@
+#pragma once
+// Time-varying LQR along the whole swing-up (beyond the paper; Drake's finite-horizon
+// LQR is the model). The nominal is the active-link reference (eq. 6) with the passive
+// links' predicted motion (eq. 10) and the inverse-dynamics torque that realises it.
+// The Riccati differential equation
+//   -dP/dt = A(t)^T P + P A(t) - P B(t) R^-1 B(t)^T P + Q,   P(t_s) = P_f
+// is integrated backwards from t_s with SUNDIALS (ARKODE), P_f being the stationary
+// LQR's solution at the target; the gains K(t) = R^-1 B^T P are stored on a grid and
+// interpolated linearly. Control: tau = tau_nom(t) - K(t) (x - x_nom(t)) until t_s.
+#include <functional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "swingup/simulation/integrator.hpp"
+#include "swingup/model/model.hpp"
+#include "swingup/model/problem.hpp"
+#include "swingup/trajectory/trajectory.hpp"
+
+namespace swingup {
+
+struct TvlqrParams {
+  Vec6 Q_diag = (Vec6() << 100, 100, 100, 1, 1, 1).finished();  ///< the notes' weights
+  double R = 0.1;
+  double grid_step = 1e-3;  ///< [s] nominal and gain samples
+  IntegratorOptions integrator{1e-8, 1e-8, ErkMethod::DormandPrince45, 2000000};
+};
+
+/// The nominal state and torque on a uniform grid, with cubic Hermite interpolation.
+struct NominalTrajectory {
+  double dt = 1e-3, ts = 0;
+  std::vector<Vec6> x, dx;
+  std::vector<double> tau;
+  Vec6 state(double t) const;
+  double torque(double t) const;
+};
+
+/// Throws std::runtime_error if the prediction of eq. (10) fails.
+NominalTrajectory make_nominal(const PlantCoefficients& nominal, const SwingUpProblem& problem,
+                               const TrajectoryParams& traj, const IntegratorOptions& integ, double dt);
+
+/// Linearisation of the state equation about (x, tau), by central differences.
+void linearise(const PlantCoefficients& c, const Vec6& x, double tau, Mat6& A, Vec6& B);
+
+using Row6 = Eigen::Matrix<double, 1, 6>;
+
+/// Gains on a grid of [t0, t0 + dt (n - 1)], linearly interpolated (constant outside).
+struct GainSchedule {
+  double t0 = 0, dt = 1e-3;
+  std::vector<Row6> K;
+  std::vector<Mat6> P;
+  Row6 gain(double t) const;
+};
+
+/// Backward Riccati integration over [0, tf] for dx = A(t) x + B(t) u; `ab` fills A, B
+/// at t. Throws std::runtime_error on an integrator failure.
+GainSchedule solve_riccati_backward(const std::function<void(double, Mat6&, Vec6&)>& ab, const Mat6& Q, double R,
+                                    const Mat6& Pf, double tf, double dt, const IntegratorOptions& integ);
+
+/// The controller: nominal, schedule, and the torque law.
+struct Tvlqr {
+  NominalTrajectory nominal;
+  GainSchedule schedule;
+  double torque(double t, const Vec6& x) const { return nominal.torque(t) - schedule.gain(t).dot(x - nominal.state(t)); }
+};
+
+/// Designs the TVLQR for a case and a trajectory on the nominal model.
+Tvlqr design_tvlqr(const PlantParams& nominal, const SwingUpProblem& problem, const TrajectoryParams& traj,
+                   const TvlqrParams& p);
+
+}  // namespace swingup

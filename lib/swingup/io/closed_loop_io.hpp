@@ -1,0 +1,18 @@
+#pragma once
+// JSON and CSV forms of closed-loop results (simulate, sweep rows).
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "swingup/simulation/closed_loop.hpp"
+
+namespace swingup {
+
+/// A number, or null when not finite (JSON has no NaN).
+nlohmann::json json_number(double v);
+nlohmann::json json_array(const double* v, int n);
+nlohmann::json metrics_to_json(const ClosedLoopMetrics& m);
+std::string trace_csv(const std::vector<TraceRow>& trace);
+
+}  // namespace swingup

@@ -1,0 +1,34 @@
+#pragma once
+// A case config file (configs/case*.toml): [case], [plant], [integrator],
+// [trajectory], and the tables of later stages. One schema, validated on load.
+#include <string>
+
+#include "swingup/simulation/closed_loop.hpp"
+#include "swingup/io/config_reader.hpp"
+#include "swingup/simulation/integrator.hpp"
+#include "swingup/model/problem.hpp"
+#include "swingup/trajectory/trajectory.hpp"
+#include "swingup/optimisation/trajectory_optimizer.hpp"
+
+namespace swingup {
+
+struct Config {
+  std::string path;
+  std::string name;
+  SwingUpProblem problem;
+  IntegratorOptions integrator;         ///< the optimiser's (working) tolerance
+  IntegratorOptions verify_integrator;  ///< tighter tolerance that results are re-checked at
+  TrajectoryParams trajectory;
+  OptimizerOptions optimizer;           ///< [optimizer], optional
+  ClosedLoopOptions closed_loop;        ///< [simulation], [nftsmc], [smc], [lqr], [[disturbance]]
+};
+
+/// Loads and validates a whole config file; every table of the format is checked,
+/// whichever subcommand asked, so a bad key never goes unnoticed. Throws ConfigError.
+Config load_config(const std::string& path);
+
+/// Reads a trajectory table with flat keys ts, A1.., t1.., s1.., k (and optional
+/// "gaussians", default 2), checking each against the problem's meaning.
+TrajectoryParams parse_trajectory(TableReader& t);
+
+}  // namespace swingup

@@ -1,0 +1,300 @@
+#include "swingup/simulation/closed_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "swingup/trajectory/passive_prediction.hpp"
+#include "swingup/optimisation/switching_cost.hpp"
+
+namespace swingup {
+
+const char* to_string(TrackingLaw l) {
+  return l == TrackingLaw::Nftsmc ? "nftsmc" : l == TrackingLaw::Smc ? "smc" : "tvlqr";
+}
+const char* to_string(SwitchRule r) { return r == SwitchRule::Time ? "time" : "state"; }
+bool parse_tracking_law(const std::string& s, TrackingLaw& out) {
+  if (s == "nftsmc") out = TrackingLaw::Nftsmc;
+  else if (s == "smc") out = TrackingLaw::Smc;
+  else if (s == "tvlqr") out = TrackingLaw::Tvlqr;
+  else return false;
+  return true;
+}
+bool parse_switch_rule(const std::string& s, SwitchRule& out) {
+  if (s == "time") out = SwitchRule::Time;
+  else if (s == "state") out = SwitchRule::State;
+  else return false;
+  return true;
+}
+
+namespace {
+
+// Everything one trial's right-hand side and control law read; no allocation inside.
+struct Loop {
+  PlantCoefficients plant, nominal;
+  ActiveTrajectory ref;
+  Nftsmc nftsmc;
+  Smc smc;
+  BalanceLqr lqr;
+  const Tvlqr* tvlqr = nullptr;
+  const ClosedLoopOptions* o;
+  bool continuous = false;
+  int phase = 0;
+  double tau_hold = 0.0;   // command applied over the segment (after noise and delay)
+  double u0 = 0.0;         // actuator output at the segment start (first-order lag)
+  double t0 = 0.0;         // segment start
+  Vec3 d = Vec3::Zero();
+
+  // Torque the actuator delivers at t within the current segment.
+  double applied(double t) const {
+    const double lag = o->imperfections.lag;
+    return lag > 0 ? tau_hold + (u0 - tau_hold) * std::exp(-(t - t0) / lag) : tau_hold;
+  }
+
+  double control(double t, const Vec6& x, int ph, double& s) const {
+    double tau;
+    if (ph == 0 && o->law == TrackingLaw::Tvlqr) {
+      s = 0.0;
+      tau = tvlqr->torque(t, x);
+    } else if (ph == 0) {
+      const TrackingInput in = tracking_input(nominal, x, ref(t));
+      if (o->law == TrackingLaw::Nftsmc) {
+        s = nftsmc.surface(in.e, in.de);
+        tau = nftsmc.torque(in);
+      } else {
+        s = smc.surface(in.e, in.de);
+        tau = smc.torque(in);
+      }
+    } else {
+      s = 0.0;
+      tau = lqr.torque(x);
+    }
+    if (o->torque_limit > 0) tau = std::clamp(tau, -o->torque_limit, o->torque_limit);
+    return tau;
+  }
+
+  static int rhs(double t, const double* y, double* dy, void* self) {
+    const Loop* L = static_cast<const Loop*>(self);
+    const Eigen::Map<const Vec6> x(y);
+    double s;
+    const double tau = L->continuous ? L->control(t, x, L->phase, s) : L->applied(t);
+    const Imperfections& im = L->o->imperfections;
+    Vec3 d = L->d;
+    for (int j = 0; j < 3; ++j) {
+      d(j) -= im.viscous(j) * x(3 + j);
+      if (im.coulomb(j) != 0) d(j) -= im.coulomb(j) * std::tanh(x(3 + j) / im.coulomb_width);  // tanh is costly
+    }
+    Eigen::Map<Vec6> dx(dy);
+    dx = state_derivative(L->plant, x, tau, d);
+    return dx.allFinite() ? 0 : -1;
+  }
+};
+
+Vec3 disturbance_at(const ClosedLoopOptions& o, double t) {
+  Vec3 d = Vec3::Zero();
+  for (const StepDisturbance& s : o.disturbances)
+    if (t >= s.t_on && t < s.t_off) d(s.joint) += s.amplitude;
+  return d;
+}
+
+bool in_region(const Vec6& x, const Vec6& x_star, const ClosedLoopOptions& o) {
+  return (x.head<3>() - x_star.head<3>()).cwiseAbs().maxCoeff() < o.region_q &&
+         x.tail<3>().cwiseAbs().maxCoeff() < o.region_dq;
+}
+
+struct Mark {
+  double t;
+  bool sample;   // the controller acts (digital) or is observed (continuous)
+  bool restart;  // a known discontinuity: restart the integrator
+};
+
+std::vector<Mark> event_marks(const ClosedLoopOptions& o, double ts, double t_end) {
+  std::vector<Mark> m;
+  const bool continuous = o.rate_hz <= 0;
+  const double h = continuous ? 1e-3 : 1.0 / o.rate_hz;
+  const long n = static_cast<long>(std::ceil(t_end / h - 1e-9));
+  m.reserve(n + 8 + 2 * o.disturbances.size());
+  for (long k = 0; k <= n; ++k) m.push_back({std::min(k * h, t_end), true, !continuous});
+  m.push_back({ts, true, true});  // the switch (time rule) is an event of its own
+  for (const StepDisturbance& s : o.disturbances)
+    for (double e : {s.t_on, s.t_off})
+      if (e > 0 && e < t_end) m.push_back({e, false, true});
+  std::sort(m.begin(), m.end(), [](const Mark& a, const Mark& b) { return a.t < b.t; });
+  std::vector<Mark> out;  // merge marks closer than 1e-12 s
+  for (const Mark& k : m) {
+    if (!out.empty() && k.t - out.back().t < 1e-12) {
+      out.back().sample = out.back().sample || k.sample;
+      out.back().restart = out.back().restart || k.restart;
+    } else {
+      out.push_back(k);
+    }
+  }
+  return out;
+}
+
+void compute_metrics(const ClosedLoopResult& r, const ClosedLoopOptions& o, ClosedLoopMetrics& m) {
+  const auto& tr = r.trace;
+  const Vec6& xs = r.lqr.x_star;
+  const double t_first_dist =
+      o.disturbances.empty() ? INFINITY
+                             : std::min_element(o.disturbances.begin(), o.disturbances.end(),
+                                                [](auto& a, auto& b) { return a.t_on < b.t_on; })->t_on;
+  const double t_last_off =
+      o.disturbances.empty() ? -INFINITY
+                             : std::max_element(o.disturbances.begin(), o.disturbances.end(),
+                                                [](auto& a, auto& b) { return a.t_off < b.t_off; })->t_off;
+  for (int j = 0; j < 3; ++j) m.fluctuation[j] = {-INFINITY, INFINITY, NAN};
+  double last_above = -1;  // last time |e| >= threshold after the disturbance
+  bool above_at_switch = false;
+  for (const TraceRow& row : tr) {
+    m.max_torque = std::max(m.max_torque, std::abs(row.tau));
+    if (row.phase == 0) {
+      const double e = std::abs(row.x(0) - row.q_ref);
+      m.max_torque_tracking = std::max(m.max_torque_tracking, std::abs(row.tau));
+      m.peak_tracking_error = std::max(m.peak_tracking_error, e);
+      if (row.t < t_first_dist) m.peak_tracking_error_undisturbed = std::max(m.peak_tracking_error_undisturbed, e);
+      if (row.t >= t_first_dist) {
+        m.peak_disturbed_error = std::isnan(m.peak_disturbed_error) ? e : std::max(m.peak_disturbed_error, e);
+        m.peak_sliding_disturbed = std::isnan(m.peak_sliding_disturbed) ? std::abs(row.s)
+                                                                         : std::max(m.peak_sliding_disturbed, std::abs(row.s));
+      }
+      if (row.t >= t_last_off) {
+        above_at_switch = e >= o.recovery_threshold;
+        if (above_at_switch) last_above = row.t;
+      }
+    } else if (m.switch_time >= 0 && row.t <= m.switch_time + o.fluctuation_window) {
+      for (int j = 0; j < 3; ++j) {
+        const double v = row.x(j) - xs(j);
+        m.fluctuation[j].max_peak = std::max(m.fluctuation[j].max_peak, v);
+        m.fluctuation[j].min_trough = std::min(m.fluctuation[j].min_trough, v);
+      }
+    }
+  }
+  for (int j = 0; j < 3; ++j) m.fluctuation[j].delta = m.fluctuation[j].max_peak - m.fluctuation[j].min_trough;
+  if (!o.disturbances.empty() && m.switch_time > t_last_off && !above_at_switch)  // NaN: not recovered by the switch
+    m.recovery_time = last_above < 0 ? 0.0 : last_above - t_last_off;
+  if (tr.empty()) return;
+  m.final_error_l1 = cost_to_target(tr.back().x, xs.head<3>());
+  if (!m.failure.empty()) return;
+  if (m.switch_time < 0) {
+    m.failure = "never switched";
+    return;
+  }
+  // Settling and success on the max-norm of x - x* after the switch.
+  double last_out = m.switch_time;
+  bool ever_out = false;
+  const double t_end = tr.back().t;
+  bool window_ok = true;
+  for (const TraceRow& row : tr) {
+    if (row.t < m.switch_time) continue;
+    const double err = (row.x - xs).cwiseAbs().maxCoeff();
+    if (err >= o.success_tolerance) {
+      last_out = row.t;
+      ever_out = true;
+      if (row.t >= t_end - o.success_window) window_ok = false;
+    }
+  }
+  if (window_ok) m.settle_time = ever_out ? last_out - m.switch_time : 0.0;
+  m.success = window_ok;
+  if (!window_ok) m.failure = "not settled";
+}
+
+}  // namespace
+
+ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const PlantParams& nominal,
+                                      const SwingUpProblem& problem, const Vec6& x0, const TrajectoryParams& traj,
+                                      const ClosedLoopOptions& o) {
+  ClosedLoopResult r;
+  Loop L;
+  L.plant = coefficients(plant);
+  L.nominal = coefficients(nominal);
+  L.ref = ActiveTrajectory{traj, problem.x0(0), problem.q_target(0)};
+  L.nftsmc.p = o.nftsmc;
+  L.smc.p = o.smc;
+  L.lqr = BalanceLqr::design(L.nominal, problem.q_target, o.lqr);
+  std::shared_ptr<const Tvlqr> tv = o.tvlqr_design;
+  if (o.law == TrackingLaw::Tvlqr && !tv) tv = std::make_shared<const Tvlqr>(design_tvlqr(nominal, problem, traj, o.tvlqr));
+  L.tvlqr = tv.get();
+  L.o = &o;
+  L.continuous = o.rate_hz <= 0;
+  r.lqr = L.lqr;
+  const Imperfections& im = o.imperfections;
+  if (L.continuous && im.any_digital_only())
+    throw std::invalid_argument("measurement noise, torque noise, delay and actuator lag need a digital controller");
+  // Commands waiting out the actuation delay (ring buffer, allocated once).
+  std::vector<double> pending(static_cast<size_t>(im.delay_samples) + 1, 0.0);
+  long sample = 0;
+
+  const double ts = traj.ts, t_end = ts + o.t_after;
+  const std::vector<Mark> marks = event_marks(o, ts, t_end);
+  r.trace.reserve(marks.size());
+  ErkSolver solver(6, o.integrator, &Loop::rhs, &L);
+  ClosedLoopMetrics& m = r.metrics;
+  Vec6 x = x0;
+  for (size_t i = 0; i < marks.size(); ++i) {
+    const double ta = marks[i].t;
+    bool restart = i == 0 || marks[i].restart;
+    if (marks[i].sample || i + 1 == marks.size()) {
+      // What the controller sees: the state plus measurement noise.
+      Vec6 x_measured = x;
+      if (im.q_noise > 0 || im.dq_noise > 0)
+        for (int j = 0; j < 6; ++j) x_measured(j) += (j < 3 ? im.q_noise : im.dq_noise) * im.noise.normal(sample, 10 + j);
+      const int before = L.phase;
+      if (L.phase == 0) {
+        if (o.rule == SwitchRule::Time ? ta >= ts : in_region(x_measured, L.lqr.x_star, o)) L.phase = 1;
+      }
+      if (L.phase != before) {
+        m.switch_time = ta;
+        m.state_error_at_switch = x - L.lqr.x_star;
+        m.state_error_at_switch_l1 = m.state_error_at_switch.cwiseAbs().sum();
+        restart = true;
+      }
+      double s = 0.0;
+      const double tau = L.control(ta, x_measured, L.phase, s);
+      if (!L.continuous) {
+        const double noisy = im.torque_noise > 0 ? tau + im.torque_noise * im.noise.normal(sample, 2) : tau;
+        pending[sample % pending.size()] = noisy;
+        const long from = sample - im.delay_samples;
+        L.u0 = L.applied(ta);  // the lagged actuator keeps its output across the switch of command
+        L.tau_hold = from >= 0 ? pending[from % pending.size()] : 0.0;
+        L.t0 = ta;
+      }
+      ++sample;
+      const ReferenceSample rs = L.ref(ta);
+      r.trace.push_back({ta, x, tau, rs.q, rs.dq, L.phase, s});
+    }
+    if (i + 1 == marks.size()) break;
+    const double tb = marks[i + 1].t;
+    if (restart) {
+      if (!marks[i].sample && im.lag > 0) {  // a disturbance edge: the lag carries on
+        L.u0 = L.applied(ta);
+        L.t0 = ta;
+      }
+      L.d = disturbance_at(o, 0.5 * (ta + tb));
+      // Try the whole segment as the first step: between samples the motion is smooth
+      // and a 1 ms step passes the error test, where estimating one costs RHS calls.
+      solver.reset(ta, x.data(), tb - ta);
+    }
+    const int flag = solver.advance(tb, x.data());
+    if (flag != 0) {
+      m.failure = "integrator: " + integrator_error(flag) + " at t = " + std::to_string(ta);
+      break;
+    }
+    if (!x.allFinite() || x.cwiseAbs().maxCoeff() > o.divergence_limit) {
+      m.failure = "diverged at t = " + std::to_string(tb);
+      break;
+    }
+  }
+  m.samples = static_cast<long>(r.trace.size());
+  if (o.rule == SwitchRule::Time && m.switch_time >= 0) {
+    // How far the real plant ended from what eq. (10) predicted for the nominal model:
+    // the open-loop amplification that the paper's pipeline leaves to the passive links.
+    PassivePredictor pred(problem, o.integrator);
+    const Prediction p = pred.predict(traj);
+    if (p.ok()) m.deviation_from_prediction_l1 = (m.state_error_at_switch + r.lqr.x_star - p.x).cwiseAbs().sum();
+  }
+  compute_metrics(r, o, m);
+  return r;
+}
+
+}  // namespace swingup

@@ -1,0 +1,131 @@
+#pragma once
+// Closed-loop simulation of the full 6-state plant: a tracking controller (NFTSMC or
+// SMC) on the eq. (6) reference until the switch, then the LQR (paper section 5).
+//
+// Digital controller (rate_hz > 0): zero-order hold; the plant is integrated by ARKODE
+// between samples and restarted at every sample, at the switch and at every
+// disturbance edge (SUNDIALS' advice for known discontinuities). Continuous controller
+// (rate_hz = 0): the control law is inside the right-hand side, restarts at the switch
+// and the disturbance edges only; the state-based switch is checked every millisecond.
+//
+// The simulated plant may differ from the nominal model the controllers use (sweeps
+// perturb it); initial state and disturbances are inputs.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "swingup/control/balance_lqr.hpp"
+#include "swingup/simulation/counter_rng.hpp"
+#include "swingup/simulation/integrator.hpp"
+#include "swingup/control/nftsmc.hpp"
+#include "swingup/model/problem.hpp"
+#include "swingup/control/smc.hpp"
+#include "swingup/trajectory/trajectory.hpp"
+#include "swingup/control/tvlqr.hpp"
+
+namespace swingup {
+
+/// Before the switch: the paper's NFTSMC, the classic SMC (both act on the active joint
+/// only), or the time-varying LQR on the full state (beyond the paper).
+enum class TrackingLaw { Nftsmc, Smc, Tvlqr };
+enum class SwitchRule { Time, State };  ///< at t_s (paper), or on entering Remark 1's region
+const char* to_string(TrackingLaw l);
+const char* to_string(SwitchRule r);
+bool parse_tracking_law(const std::string& s, TrackingLaw& out);
+bool parse_switch_rule(const std::string& s, SwitchRule& out);
+
+/// Additive torque `amplitude` on `joint` (0-based) for t in [t_on, t_off).
+struct StepDisturbance {
+  int joint = 0;
+  double amplitude = 0.5;
+  double t_on = 1.0, t_off = 2.0;
+};
+
+/// Departures of the real system from the model, beyond its parameters (sweeps draw
+/// them per trial). Digital controller only, except friction.
+struct Imperfections {
+  Vec3 viscous = Vec3::Zero();   ///< joint friction b_i dq_i [N m s/rad], every joint
+  Vec3 coulomb = Vec3::Zero();   ///< joint friction c_i tanh(dq_i / coulomb_width) [N m]
+  double coulomb_width = 1e-3;   ///< [rad/s]: smooths sign(dq) so the ODE stays smooth
+  double q_noise = 0.0;          ///< sigma of the measured q [rad], per sample
+  double dq_noise = 0.0;         ///< sigma of the measured dq [rad/s], per sample
+  double torque_noise = 0.0;     ///< sigma added to the command [N m], per sample
+  int delay_samples = 0;         ///< actuation delay in whole control periods
+  double lag = 0.0;              ///< actuator first-order time constant [s]
+  CounterRng noise;              ///< key of the noise streams (counter = sample index)
+  bool any_digital_only() const {
+    return q_noise > 0 || dq_noise > 0 || torque_noise > 0 || delay_samples > 0 || lag > 0;
+  }
+};
+
+struct ClosedLoopOptions {
+  TrackingLaw law = TrackingLaw::Nftsmc;
+  SwitchRule rule = SwitchRule::Time;
+  NftsmcParams nftsmc;
+  SmcParams smc;
+  LqrParams lqr;
+  TvlqrParams tvlqr;
+  std::shared_ptr<const Tvlqr> tvlqr_design;  ///< designed once and shared; built per trial if empty
+  double rate_hz = 1000.0;        ///< controller rate; 0: continuous-time controller
+  double t_after = 5.0;           ///< simulated time after t_s [s]
+  double torque_limit = 0.0;      ///< |tau1| saturation [N m]; 0: none
+  std::vector<StepDisturbance> disturbances;
+  double region_q = 0.1;          ///< Remark 1: |q_i - q_i*| < eps1 [rad]
+  double region_dq = 0.5;         ///< Remark 1: |dq_i| < eps2 [rad/s]
+  double success_tolerance = 0.05;///< max-norm of x - x* over the last success_window
+  double success_window = 1.0;    ///< [s]
+  double fluctuation_window = 2.0;///< after the switch [s]
+  double recovery_threshold = 0.01;  ///< |e| [rad] counted as recovered
+  double divergence_limit = 1e3;  ///< |x_i| beyond which the run is abandoned
+  IntegratorOptions integrator{1e-8, 1e-8, ErkMethod::DormandPrince45, 100000};
+  Imperfections imperfections;
+};
+
+struct TraceRow {
+  double t;
+  Vec6 x;
+  double tau;     ///< commanded torque (before noise, delay and lag)
+  double q_ref, dq_ref;
+  int phase;  ///< 0 tracking, 1 balancing
+  double s;   ///< sliding variable (tracking phase), 0 after
+};
+
+struct JointFluctuation {
+  double max_peak, min_trough, delta;  ///< of q_i - q_i* over the window after the switch
+};
+
+struct ClosedLoopMetrics {
+  bool success = false;
+  std::string failure;              ///< empty on success: "diverged", "integrator: ...", "not settled", "never switched"
+  double switch_time = -1;          ///< when the LQR took over (-1: never)
+  double max_torque = 0;            ///< max |tau1| over the run
+  double max_torque_tracking = 0;   ///< before the switch
+  Vec6 state_error_at_switch = Vec6::Constant(NAN);  ///< x - x* at the switch
+  double state_error_at_switch_l1 = NAN;
+  double deviation_from_prediction_l1 = NAN;  ///< |x(t_s) - x_pred(t_s)|_1, x_pred of eq. (10) (time switch)
+  double final_error_l1 = NAN;      ///< |x - x*|_1 at the end
+  double settle_time = NAN;         ///< after the switch, until |x - x*|_inf stays < success_tolerance
+  JointFluctuation fluctuation[3];
+  double peak_tracking_error = 0;   ///< max |e| before the switch
+  double peak_tracking_error_undisturbed = 0;  ///< max |e| before the first disturbance
+  double peak_disturbed_error = NAN;  ///< max |e| from the first disturbance onset to the switch
+  double recovery_time = NAN;       ///< after the disturbance ends, until |e| stays < threshold
+  double peak_sliding_disturbed = NAN;  ///< max |s| from the disturbance onset to the switch
+  long samples = 0;
+};
+
+struct ClosedLoopResult {
+  ClosedLoopMetrics metrics;
+  std::vector<TraceRow> trace;  ///< one row per control sample (continuous: per ms)
+  BalanceLqr lqr;
+};
+
+/// Runs one closed-loop trial. `plant` is simulated; `nominal` is what the controllers
+/// assume. Throws RiccatiError if the LQR cannot be designed, std::invalid_argument for
+/// digital-only imperfections with a continuous controller; numerical trouble in the
+/// trial itself is reported in metrics.failure.
+ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const PlantParams& nominal,
+                                      const SwingUpProblem& problem, const Vec6& x0, const TrajectoryParams& traj,
+                                      const ClosedLoopOptions& o);
+
+}  // namespace swingup
