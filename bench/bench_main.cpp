@@ -129,7 +129,7 @@ static void BM_ControlStep_Lqr(benchmark::State& st) {
 BENCHMARK(BM_ControlStep_Lqr);
 
 static void BM_ControlStep_Tvlqr(benchmark::State& st) {
-  const Tvlqr tv = design_tvlqr(case2().problem.plant, case2().problem, case2().trajectory, case2().closed_loop.tvlqr);
+  const Tvlqr tv = design_tvlqr(case2().problem.plant, case2().problem, case2().trajectory, case2().controllers.of<Tvlqr>());
   const auto xs = random_states(1024);
   size_t i = 0;
   double t = 0;
@@ -143,7 +143,7 @@ BENCHMARK(BM_ControlStep_Tvlqr);
 // Designing the TVLQR for case 2 (nominal on a 1 ms grid, backward Riccati ODE).
 static void BM_TvlqrDesign_Case2(benchmark::State& st) {
   for (auto _ : st)
-    benchmark::DoNotOptimize(design_tvlqr(case2().problem.plant, case2().problem, case2().trajectory, case2().closed_loop.tvlqr));
+    benchmark::DoNotOptimize(design_tvlqr(case2().problem.plant, case2().problem, case2().trajectory, case2().controllers.of<Tvlqr>()));
 }
 BENCHMARK(BM_TvlqrDesign_Case2)->Unit(benchmark::kMillisecond);
 
@@ -173,10 +173,10 @@ BENCHMARK(BM_Ide_Case2_10Generations)->ArgName("threads")->Arg(1)->Arg(2)->UseRe
 static void BM_ClosedLoopTrial(benchmark::State& st) {
   static const Config balance = load_config(SWINGUP_SOURCE_DIR "/configs/balance.toml");
   const Config& cfg = st.range(0) == 0 ? balance : case2();
+  const Pipeline p = design_pipeline(cfg);  // once per case, as sweeps do
   long samples = 0;
   for (auto _ : st) {
-    const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, cfg.problem.plant, cfg.problem, cfg.problem.x0,
-                                                    cfg.trajectory, cfg.closed_loop);
+    const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, p, cfg.problem.x0, cfg.closed_loop);
     samples = r.metrics.samples;
     benchmark::DoNotOptimize(r.metrics.final_error_l1);
   }

@@ -10,6 +10,8 @@ add_library(swingup_core
   swingup/optimisation/trajectory_optimizer.cpp
   swingup/control/lqr.cpp
   swingup/control/tvlqr.cpp
+  swingup/control/registry.cpp
+  swingup/control/pipeline.cpp
   swingup/simulation/integrator.cpp
   swingup/simulation/closed_loop.cpp
   swingup/io/config_reader.cpp

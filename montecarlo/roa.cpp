@@ -9,16 +9,20 @@
 namespace swingup::mc {
 
 namespace {
-bool recovers(const Config& cfg, const Vec6& offset) {
+// The balance stage alone: it acts from the first sample.
+Pipeline balance_only(const Config& cfg) {
   TrajectoryParams tiny = cfg.trajectory;
-  tiny.ts = 1e-6;  // the LQR acts from the first sample
+  tiny.ts = 1e-6;
+  PipelineSpec spec = cfg.pipeline;
+  spec.swing_up = NftsmcController::name;  // acts for the first microsecond only
+  spec.rule = SwitchRule::Time;
+  return design_pipeline(cfg, spec, tiny);
+}
+
+bool recovers(const Config& cfg, const Pipeline& p, const Vec6& offset) {
   ClosedLoopOptions o = cfg.closed_loop;
-  o.rule = SwitchRule::Time;
   o.disturbances.clear();
-  Vec6 x0;
-  x0 << cfg.problem.q_target, Vec3::Zero();
-  x0 += offset;
-  return simulate_closed_loop(cfg.problem.plant, cfg.problem.plant, cfg.problem, x0, tiny, o).metrics.success;
+  return simulate_closed_loop(cfg.problem.plant, p, p.x_star + offset, o).metrics.success;
 }
 }  // namespace
 
@@ -26,6 +30,7 @@ nlohmann::json region_of_attraction(const Config& cfg, const RoaOptions& o) {
   static const char* names[] = {"q1", "q2", "q3", "dq1", "dq2", "dq3"};
   nlohmann::json out;
   std::vector<double> pos(6), neg(6);
+  const Pipeline p = balance_only(cfg);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(o.threads)
   for (int k = 0; k < 12; ++k) {
     const int i = k / 2;
@@ -33,11 +38,11 @@ nlohmann::json region_of_attraction(const Config& cfg, const RoaOptions& o) {
     double lo = 0.0, hi = o.max_offset;
     Vec6 e = Vec6::Zero();
     e(i) = sign;
-    if (recovers(cfg, hi * e)) lo = hi;  // recovered at the bracket's end
+    if (recovers(cfg, p, hi * e)) lo = hi;  // recovered at the bracket's end
     else
       for (int b = 0; b < o.bisections; ++b) {
         const double mid = 0.5 * (lo + hi);
-        (recovers(cfg, mid * e) ? lo : hi) = mid;
+        (recovers(cfg, p, mid * e) ? lo : hi) = mid;
       }
     (k % 2 ? neg : pos)[i] = lo;
   }
@@ -56,7 +61,7 @@ nlohmann::json region_of_attraction(const Config& cfg, const RoaOptions& o) {
         const auto w = rng.words(ri * 1000003ULL + s, j);
         d(j) = -std::log(CounterRng::to_unit(w[0])) * (w[1] & 1 ? 1.0 : -1.0);
       }
-      ok += recovers(cfg, r * d / d.cwiseAbs().sum());
+      ok += recovers(cfg, p, r * d / d.cwiseAbs().sum());
     }
     const auto ci = wilson95(ok, o.samples);
     out["radii"].push_back({{"radius", r}, {"samples", o.samples}, {"recovered", ok}, {"ci95", {ci.first, ci.second}}});
@@ -64,8 +69,9 @@ nlohmann::json region_of_attraction(const Config& cfg, const RoaOptions& o) {
   }
   out["radius_95"] = r95;
   out["norm"] = "L1 of [q - q*, dq]";
-  out["controller"] = {{"Q", std::vector<double>(cfg.closed_loop.lqr.Q_diag.data(), cfg.closed_loop.lqr.Q_diag.data() + 6)},
-                       {"R", cfg.closed_loop.lqr.R},
+  const LqrParams& lqr = cfg.controllers.of<BalanceLqr>();
+  out["controller"] = {{"Q", std::vector<double>(lqr.Q_diag.data(), lqr.Q_diag.data() + 6)},
+                       {"R", lqr.R},
                        {"rate_hz", cfg.closed_loop.rate_hz}};
   return out;
 }

@@ -47,14 +47,8 @@ SweepConfig load_sweep_config(const std::string& path) {
     c.trials = static_cast<int>(t.integer("trials", 1, 10000000));
     c.rate_hz = t.number_or("rate_hz", -1.0, Range::closed(-1.0, 1e7));
     c.one_at_a_time = t.choice_or("mode", "joint", {"joint", "one_at_a_time"}) == "one_at_a_time";
-    c.distribution = t.choice_or("distribution", "uniform", {"uniform", "normal"}) == "normal" ? Distribution::Normal
-                                                                                                : Distribution::Uniform;
-    const std::vector<std::string> laws = t.strings_or("pipelines", {"nftsmc", "smc"}, {"nftsmc", "smc", "tvlqr"});
-    for (const std::string& l : laws) {
-      TrackingLaw law;
-      parse_tracking_law(l, law);
-      c.pipelines.push_back(law);
-    }
+    c.distribution = t.enum_or("distribution", Distribution::Uniform, kDistributionNames);
+    c.pipelines = t.strings_or("pipelines", {NftsmcController::name, SmcController::name}, controller_names(kSwingUp));
     c.case_paths = t.strings_or("cases", {}, {});
     if (c.case_paths.empty()) t.fail("cases", "is empty; expected at least one case config file");
     c.levels = t.number_list("levels", Range::closed(0.0, 100.0));
@@ -119,11 +113,12 @@ SweepConfig load_sweep_config(const std::string& path) {
       throw ConfigError(path, "perturbations", "noise, delay and lag need a digital controller, but " + cc.path +
                                                    " runs a continuous one (rate_hz = 0)");
   }
-  // The TVLQR is designed once per case on the nominal model and shared by all trials.
-  if (std::find(c.pipelines.begin(), c.pipelines.end(), TrackingLaw::Tvlqr) != c.pipelines.end())
-    for (Config& cc : c.cases)
-      cc.closed_loop.tvlqr_design =
-          std::make_shared<const Tvlqr>(design_tvlqr(cc.problem.plant, cc.problem, cc.trajectory, cc.closed_loop.tvlqr));
+  for (const std::string& name : c.pipelines)
+    for (const Config& cc : c.cases) {
+      PipelineSpec spec = cc.pipeline;
+      spec.swing_up = name;
+      c.designed.push_back(design_pipeline(cc, spec, cc.trajectory));
+    }
   return c;
 }
 
@@ -146,7 +141,7 @@ std::vector<Cell> enumerate_cells(const SweepConfig& s) {
             std::snprintf(lv, sizeof lv, "%g", s.levels[l]);
             const std::string case_name = s.cases[c].name.empty() ? "case" + std::to_string(c) : s.cases[c].name;
             Cell cell{static_cast<int>(cells.size()),
-                      std::string(to_string(s.pipelines[p])) + "/" + case_name + "/" + par + "/" + lv + "/" +
+                      s.pipelines[p] + "/" + case_name + "/" + par + "/" + lv + "/" +
                           s.scenarios[sc].name,
                       static_cast<int>(p), static_cast<int>(c), static_cast<int>(l), static_cast<int>(sc), par};
             cells.push_back(cell);

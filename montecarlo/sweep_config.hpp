@@ -12,6 +12,8 @@
 namespace swingup::mc {
 
 enum class Distribution { Uniform, Normal };  ///< +-p % uniform, or normal with sigma p %
+inline constexpr Named<Distribution> kDistributionNames[] = {{Distribution::Uniform, "uniform"},
+                                                             {Distribution::Normal, "normal"}};
 
 /// Spread of each perturbation at level 100 %; a cell at level p uses p / 100 of it.
 /// Relative ones scale the nominal value: m_i (1 + spread p/100 u), u in [-1, 1]
@@ -49,7 +51,7 @@ struct SweepConfig {
   std::string path, name;
   std::vector<std::string> case_paths;  ///< as written (relative to the sweep file)
   std::vector<Config> cases;
-  std::vector<TrackingLaw> pipelines;
+  std::vector<std::string> pipelines;   ///< swing-up controllers (registry names), each + the case's balance stage
   std::vector<double> levels;           ///< [%]
   bool one_at_a_time = false;           ///< a cell per non-zero parameter group
   Distribution distribution = Distribution::Uniform;
@@ -57,6 +59,12 @@ struct SweepConfig {
   std::vector<Scenario> scenarios;
   int trials = 20;
   double rate_hz = -1;                  ///< override of the cases' [simulation].rate_hz (-1: keep)
+  /// Designed once on each case's nominal model and shared read-only by all trials:
+  /// designed[pipeline * cases.size() + case].
+  std::vector<Pipeline> designed;
+  const Pipeline& pipeline(int pipeline_index, int case_index) const {
+    return designed[static_cast<size_t>(pipeline_index) * cases.size() + static_cast<size_t>(case_index)];
+  }
 };
 
 /// Loads and validates the sweep and every case it names (ConfigError on any problem).

@@ -73,9 +73,7 @@ nlohmann::json sweep_config_json(const SweepConfig& s) {
   j["distribution"] = distribution_name(s.distribution);
   j["levels"] = s.levels;
   j["rate_hz"] = s.rate_hz;
-  nlohmann::json p = nlohmann::json::array();
-  for (TrackingLaw l : s.pipelines) p.push_back(to_string(l));
-  j["pipelines"] = p;
+  j["pipelines"] = s.pipelines;
   nlohmann::json cases = nlohmann::json::array();
   for (size_t i = 0; i < s.cases.size(); ++i)
     cases.push_back({{"file", s.case_paths[i]}, {"name", s.cases[i].name}, {"params", params_to_json(s.cases[i].trajectory)},
@@ -102,7 +100,7 @@ nlohmann::json sweep_manifest(const SweepConfig& s, std::uint64_t seed, int shar
   nlohmann::json cells = nlohmann::json::array();
   for (const Cell& c : enumerate_cells(s))
     cells.push_back({{"id", c.id},
-                     {"pipeline", to_string(s.pipelines[c.pipeline])},
+                     {"pipeline", s.pipelines[c.pipeline]},
                      {"case", s.cases[c.case_index].name},
                      {"parameter", c.parameter},
                      {"level", s.levels[c.level_index]},

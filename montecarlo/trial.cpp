@@ -90,7 +90,6 @@ nlohmann::json run_trial(const SweepConfig& s, const Cell& cell, int trial, std:
   const Config& cfg = s.cases[cell.case_index];
   const TrialDraw d = draw_trial(s, cell, trial, seed);
   ClosedLoopOptions o = cfg.closed_loop;
-  o.law = s.pipelines[cell.pipeline];
   if (s.rate_hz >= 0) o.rate_hz = s.rate_hz;
   o.imperfections = d.imperfections;
   o.disturbances = d.disturbances;
@@ -99,7 +98,7 @@ nlohmann::json run_trial(const SweepConfig& s, const Cell& cell, int trial, std:
   row["trial"] = trial;
   row["sampled"] = d.sampled;
   try {
-    const ClosedLoopResult r = simulate_closed_loop(d.plant, cfg.problem.plant, cfg.problem, d.x0, cfg.trajectory, o);
+    const ClosedLoopResult r = simulate_closed_loop(d.plant, s.pipeline(cell.pipeline, cell.case_index), d.x0, o);
     row["success"] = r.metrics.success;
     row["failure"] = r.metrics.failure;
     row["metrics"] = metrics_to_json(r.metrics);

@@ -128,12 +128,11 @@ void examples_section(Html& h, const mc::SweepConfig& s) {
   h.section("examples", "Example runs (nominal plant)");
   for (size_t ci = 0; ci < s.cases.size(); ++ci) {
     const Config& cfg = s.cases[ci];
-    for (TrackingLaw law : s.pipelines) {
+    for (size_t pi = 0; pi < s.pipelines.size(); ++pi) {
+      const std::string& law = s.pipelines[pi];
       ClosedLoopOptions o = cfg.closed_loop;
-      o.law = law;
       if (s.rate_hz >= 0) o.rate_hz = s.rate_hz;
-      const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, cfg.problem.plant, cfg.problem, cfg.problem.x0,
-                                                      cfg.trajectory, o);
+      const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, s.pipeline(pi, ci), cfg.problem.x0, o);
       std::vector<Series> q(1), dq(1), tau(1);
       const size_t stride = std::max<size_t>(1, r.trace.size() / 2000);
       for (size_t i = 0; i < r.trace.size(); i += stride) {
@@ -148,7 +147,7 @@ void examples_section(Html& h, const mc::SweepConfig& s) {
                                              std::to_string(ts) + ", graph 0.95 offset 0.5,0\n"
                                        : "";
       const double lim = 1.5 * std::max(1.0, r.metrics.max_torque_tracking);
-      const std::string name = html_escape(cfg.name + ", " + to_string(law) + " + LQR: " +
+      const std::string name = html_escape(cfg.name + ", " + law + " + " + s.pipeline(pi, ci).spec.balance + ": " +
                                            (r.metrics.success ? "stabilised" : "failed (" + r.metrics.failure + ")"));
       h.body << "<h3>" << name << "</h3>\n<div class='row'>";
       h.figure(gnuplot_svg(mark + "set xlabel 't [s]'\nset ylabel 'angle [rad]'",
@@ -170,15 +169,14 @@ void examples_section(Html& h, const mc::SweepConfig& s) {
     if (sc.steps.empty()) continue;
     const Config& cfg = s.cases[0];
     std::vector<Series> err, sl;
-    for (TrackingLaw law : s.pipelines) {
+    for (size_t pi = 0; pi < s.pipelines.size(); ++pi) {
+      const std::string& law = s.pipelines[pi];
       ClosedLoopOptions o = cfg.closed_loop;
-      o.law = law;
       if (s.rate_hz >= 0) o.rate_hz = s.rate_hz;
       for (const mc::DisturbanceDraw& d : sc.steps)
         o.disturbances.push_back({d.joint, d.amplitude_lo, d.onset_lo, d.onset_lo + d.duration_lo});
-      const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, cfg.problem.plant, cfg.problem, cfg.problem.x0,
-                                                      cfg.trajectory, o);
-      Series e{to_string(law), {}}, s2{to_string(law), {}};
+      const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, s.pipeline(pi, 0), cfg.problem.x0, o);
+      Series e{law, {}}, s2{law, {}};
       for (const TraceRow& t : r.trace)
         if (t.phase == 0) {
           e.rows.push_back({t.t, t.x(0) - t.q_ref});

@@ -11,43 +11,49 @@ using swingup::test::case2_eq6;
 
 namespace {
 Config case2() { return load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml"); }
+ClosedLoopResult run(const Config& cfg, const ClosedLoopOptions& o, const Vec6& x0, const PipelineSpec& spec) {
+  return simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg, spec, cfg.trajectory), x0, o);
+}
 ClosedLoopResult run(const Config& cfg, const ClosedLoopOptions& o, const Vec6& x0) {
-  return simulate_closed_loop(cfg.problem.plant, cfg.problem.plant, cfg.problem, x0, cfg.trajectory, o);
+  return run(cfg, o, x0, cfg.pipeline);
+}
+PipelineSpec swing_up(const Config& cfg, const std::string& name) {
+  PipelineSpec p = cfg.pipeline;
+  p.swing_up = name;
+  return p;
 }
 // The same set-up under NFTSMC, then SMC, from the case's start: {nftsmc, smc}.
-std::pair<ClosedLoopMetrics, ClosedLoopMetrics> nftsmc_and_smc(const Config& cfg, ClosedLoopOptions o) {
-  o.law = TrackingLaw::Nftsmc;
-  const ClosedLoopMetrics n = run(cfg, o, cfg.problem.x0).metrics;
-  o.law = TrackingLaw::Smc;
-  return {n, run(cfg, o, cfg.problem.x0).metrics};
+std::pair<ClosedLoopMetrics, ClosedLoopMetrics> nftsmc_and_smc(const Config& cfg, const ClosedLoopOptions& o) {
+  const ClosedLoopMetrics n = run(cfg, o, cfg.problem.x0, swing_up(cfg, "nftsmc")).metrics;
+  return {n, run(cfg, o, cfg.problem.x0, swing_up(cfg, "smc")).metrics};
 }
 }  // namespace
 
 TEST_CASE("With a perfect model and a continuous controller the active joint tracks the reference", "[closed_loop]") {
   const Config cfg = case2_eq6();
-  for (TrackingLaw law : {TrackingLaw::Nftsmc, TrackingLaw::Smc}) {
+  for (const std::string law : {"nftsmc", "smc"}) {
     ClosedLoopOptions o = cfg.closed_loop;
-    o.law = law;
     o.rate_hz = 0;
     // SMC's sign(s_r) makes the continuous right-hand side discontinuous on s_r = 0,
     // where it sits: at 1e-10 ARKODE runs out of steps chattering across it, so SMC is
     // checked at the default 1e-8 (the simulator reports such a failure, see below).
-    o.integrator.rtol = o.integrator.atol = law == TrackingLaw::Nftsmc ? 1e-10 : 1e-8;
-    const ClosedLoopResult r = run(cfg, o, cfg.problem.x0);
-    INFO(to_string(law));
+    o.integrator.rtol = o.integrator.atol = law == "nftsmc" ? 1e-10 : 1e-8;
+    const ClosedLoopResult r = run(cfg, o, cfg.problem.x0, swing_up(cfg, law));
+    INFO(law);
     CHECK(r.metrics.switch_time == Approx(cfg.trajectory.ts));
     CHECK(r.metrics.peak_tracking_error < 100 * o.integrator.rtol);
     // ... and so the state at the switch is the prediction of eq. (10).
     PassivePredictor p(cfg.problem, o.integrator);
     const Prediction pr = p.predict(cfg.trajectory);
-    CHECK((r.metrics.state_error_at_switch + r.lqr.x_star - pr.x).cwiseAbs().maxCoeff() < 1e3 * o.integrator.rtol);
+    Vec6 x_star;
+    x_star << cfg.problem.q_target, Vec3::Zero();
+    CHECK((r.metrics.state_error_at_switch + x_star - pr.x).cwiseAbs().maxCoeff() < 1e3 * o.integrator.rtol);
   }
   // The chattering failure is reported, not thrown.
   ClosedLoopOptions o = cfg.closed_loop;
-  o.law = TrackingLaw::Smc;
   o.rate_hz = 0;
   o.integrator.rtol = o.integrator.atol = 1e-10;
-  const ClosedLoopResult r = run(cfg, o, cfg.problem.x0);
+  const ClosedLoopResult r = run(cfg, o, cfg.problem.x0, swing_up(cfg, "smc"));
   CHECK_FALSE(r.metrics.success);
   CHECK(r.metrics.failure.rfind("integrator:", 0) == 0);
 }
@@ -69,14 +75,15 @@ TEST_CASE("The LQR balances the nonlinear plant from a small offset", "[closed_l
 TEST_CASE("The state-based switch waits for Remark 1's region", "[closed_loop]") {
   Config cfg = case2_eq6();
   ClosedLoopOptions o = cfg.closed_loop;
-  o.rule = SwitchRule::State;
+  cfg.pipeline.rule = SwitchRule::State;
   // eq. (6) alone ends far outside the region (f = 1.79): no switch.
   const ClosedLoopResult r = run(cfg, o, cfg.problem.x0);
   CHECK(r.metrics.switch_time < 0);
   CHECK(r.metrics.failure == "never switched");
   // The shipped nominal arrives (f = 4e-8): the switch fires, inside the region, no
   // later than about t_s, and the LQR balances.
-  const Config shipped = case2();
+  Config shipped = case2();
+  shipped.pipeline.rule = SwitchRule::State;
   const ClosedLoopResult a = run(shipped, o, shipped.problem.x0);
   INFO("switch at " << a.metrics.switch_time << ", t_s = " << shipped.trajectory.ts);
   CHECK(a.metrics.switch_time > 0.5 * shipped.trajectory.ts);
@@ -121,10 +128,7 @@ TEST_CASE("Table 3 set-up at 1 kHz: NFTSMC tracks more tightly than SMC before t
   const Config cfg = case2();
   ClosedLoopOptions o = cfg.closed_loop;
   o.rate_hz = 1000;
-  o.law = TrackingLaw::Nftsmc;
-  const ClosedLoopMetrics n = run(cfg, o, cfg.problem.x0).metrics;
-  o.law = TrackingLaw::Smc;
-  const ClosedLoopMetrics s = run(cfg, o, cfg.problem.x0).metrics;
+  const auto [n, s] = nftsmc_and_smc(cfg, o);
   CHECK(n.peak_tracking_error * 1.5 < s.peak_tracking_error);
   CHECK(n.state_error_at_switch_l1 < s.state_error_at_switch_l1);
 }

@@ -37,7 +37,7 @@ TEST_CASE("The Riccati ODE converges to the stationary solution on a long horizo
 
 TEST_CASE("The gain schedule interpolates continuously and hits its grid values", "[tvlqr]") {
   const Config cfg = case_cfg(2);
-  const Tvlqr tv = design_tvlqr(cfg.problem.plant, cfg.problem, cfg.trajectory, cfg.closed_loop.tvlqr);
+  const Tvlqr tv = design_tvlqr(cfg.problem.plant, cfg.problem, cfg.trajectory, cfg.controllers.of<Tvlqr>());
   const GainSchedule& g = tv.schedule;
   REQUIRE(g.K.size() > 100);
   for (size_t k = 1; k + 1 < g.K.size(); k += 97) {
@@ -58,14 +58,13 @@ TEST_CASE("With a perfect model, the TVLQR reproduces the nominal trajectory", "
   // torque (linear) between grid points, second order in the grid step. On eq. (6)
   // alone: the shipped nominal's terminal correction is more aggressive (396 N m), and
   // its 1 ms grid leaves 4.9e-3 (0.25 ms: 3.2e-4, the same second order).
-  const Config cfg = case2_eq6();
+  Config cfg = case2_eq6();
+  cfg.pipeline.swing_up = Tvlqr::name;
   ClosedLoopOptions o = cfg.closed_loop;
-  o.law = TrackingLaw::Tvlqr;
   o.rate_hz = 0;
   auto deviation = [&](double grid) {
-    ClosedLoopOptions oo = o;
-    oo.tvlqr.grid_step = grid;
-    return simulate_closed_loop(cfg.problem.plant, cfg.problem.plant, cfg.problem, cfg.problem.x0, cfg.trajectory, oo)
+    cfg.controllers.of<Tvlqr>().grid_step = grid;
+    return simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, o)
         .metrics.deviation_from_prediction_l1;
   };
   const double coarse = deviation(1e-3), fine = deviation(2.5e-4);
@@ -88,7 +87,7 @@ TEST_CASE("On perturbed plants the TVLQR succeeds where NFTSMC + LQR fails", "[t
   int successes[2] = {0, 0};
   for (const mc::Cell& c : cells) {
     if (s.levels[c.level_index] != 5.0) continue;
-    const int which = s.pipelines[c.pipeline] == TrackingLaw::Tvlqr ? 1 : 0;
+    const int which = s.pipelines[c.pipeline] == Tvlqr::name ? 1 : 0;
     for (int t = 0; t < s.trials; ++t) {
       const nlohmann::json row = mc::run_trial(s, c, t, 1);
       dev[which].push_back(row["metrics"]["deviation_from_prediction_l1"].get<double>());

@@ -3,7 +3,9 @@
 // tau = -K (x - x*), from the linearisation of the nominal model at x*.
 #include <Eigen/Core>
 
+#include "swingup/control/controller.hpp"
 #include "swingup/control/lqr.hpp"
+#include "swingup/io/config_reader.hpp"
 #include "swingup/model/model.hpp"
 
 namespace swingup {
@@ -13,10 +15,34 @@ struct LqrParams {
   double R = 1.0;
 };
 
+/// Diagonal state weights of an LQR table ("Q_diag", six numbers >= 0); `def` if absent.
+inline Vec6 read_q_diag(TableReader& t, const Vec6& def) {
+  if (!t.has("Q_diag")) return def;
+  const auto q = t.numbers("Q_diag", 6, Range::non_negative());
+  return Eigen::Map<const Vec6>(q.data());
+}
+
+/// The registered balance controller.
 struct BalanceLqr {
+  using Params = LqrParams;
+  static constexpr const char* name = "lqr";
+  static constexpr const char* summary = "LQR about the upright target (paper section 5)";
+  static constexpr unsigned stages = kBalance;
+
   Eigen::Matrix<double, 1, 6> K;
   Vec6 x_star;
   CareSolution care;
+
+  static Params read(TableReader& t) {
+    Params p;
+    p.Q_diag = read_q_diag(t, p.Q_diag);
+    p.R = t.number_or("R", p.R, Range::positive());
+    return p;
+  }
+  static BalanceLqr design(const DesignContext& c, const Params& p) {
+    return design(coefficients(c.nominal), c.problem.q_target, p);
+  }
+  Command command(double, const Vec6& x) const { return {torque(x), 0.0}; }
 
   /// Throws RiccatiError if the linearisation is not stabilisable/detectable.
   static BalanceLqr design(const PlantCoefficients& nominal, const Vec3& q_target, const LqrParams& p) {

@@ -17,6 +17,8 @@
 // sat() is the boundary layer of eq. (21), replacing sign(s).
 #include <cmath>
 
+#include "swingup/io/config_reader.hpp"
+
 #include "swingup/control/tracking.hpp"
 
 namespace swingup {
@@ -43,6 +45,27 @@ struct Nftsmc {
                          std::pow(std::abs(in.de), 2.0 - p.r2) * sign(in.de) / (p.beta * p.r2);
     return -(in.F1 - in.ddq_ref + p.k * s + p.epsilon * sat(s, p.delta) + equiv) / in.B1;
   }
+};
+
+/// The registered controller: NFTSMC on the active joint until the switch.
+struct NftsmcController : ActiveJointTracking<Nftsmc> {
+  using Params = NftsmcParams;
+  static constexpr const char* name = "nftsmc";
+  static constexpr const char* summary = "non-singular fast terminal sliding mode on q1 (paper eq. 17-22)";
+  static constexpr unsigned stages = kSwingUp;
+
+  static Params read(TableReader& t) {  // eq. (35)
+    Params p;
+    p.k = t.number_or("k", p.k, Range::non_negative());
+    p.epsilon = t.number_or("epsilon", p.epsilon, Range::non_negative());
+    p.alpha = t.number_or("alpha", p.alpha, Range::positive());
+    p.beta = t.number_or("beta", p.beta, Range::positive());
+    p.r2 = t.number_or("r2", p.r2, Range{1.0, 2.0, true, true});
+    p.r1 = t.number_or("r1", p.r1, Range{p.r2, 1e300, true, false});
+    p.delta = t.number_or("delta", p.delta, Range::positive());
+    return p;
+  }
+  static NftsmcController design(const DesignContext& c, const Params& p) { return {make(c, p)}; }
 };
 
 }  // namespace swingup

@@ -3,6 +3,7 @@
 // s_r = de + c e (not defined in the paper; notes, item 7):
 //   tau = -(1/B) (F - ddq_ref + eps1 de + eps2 s_r + eps3 sign(s_r)).
 #include "swingup/control/tracking.hpp"
+#include "swingup/io/config_reader.hpp"
 
 namespace swingup {
 
@@ -21,6 +22,24 @@ struct Smc {
     const double sr = surface(in.e, in.de);
     return -(in.F1 - in.ddq_ref + p.eps1 * in.de + p.eps2 * sr + p.eps3 * sign(sr)) / in.B1;
   }
+};
+
+/// The registered controller: the classic SMC on the active joint until the switch.
+struct SmcController : ActiveJointTracking<Smc> {
+  using Params = SmcParams;
+  static constexpr const char* name = "smc";
+  static constexpr const char* summary = "classic sliding mode on q1 (paper eq. 23), the paper's comparison";
+  static constexpr unsigned stages = kSwingUp;
+
+  static Params read(TableReader& t) {  // eq. (36)
+    Params p;
+    p.eps1 = t.number_or("eps1", p.eps1, Range::non_negative());
+    p.eps2 = t.number_or("eps2", p.eps2, Range::non_negative());
+    p.eps3 = t.number_or("eps3", p.eps3, Range::non_negative());
+    p.c = t.number_or("c", p.c, Range::positive());
+    return p;
+  }
+  static SmcController design(const DesignContext& c, const Params& p) { return {make(c, p)}; }
 };
 
 }  // namespace swingup

@@ -1,6 +1,7 @@
 #pragma once
 // What a tracking controller sees at one sample: the measured state, the nominal
 // model's F and B (eq. 5) at that state, and the reference (eq. 6).
+#include "swingup/control/controller.hpp"
 #include "swingup/model/model.hpp"
 #include "swingup/trajectory/trajectory.hpp"
 
@@ -22,5 +23,23 @@ inline TrackingInput tracking_input(const PlantCoefficients& nominal, const Vec6
 /// sat() of eq. (21): the boundary layer of width delta.
 inline double sat(double s, double delta) { return s > delta ? 1.0 : (s < -delta ? -1.0 : s / delta); }
 inline double sign(double v) { return (v > 0) - (v < 0); }
+
+/// A law on the active joint's tracking error (NFTSMC, SMC): the nominal model's F and
+/// B of eq. (5) and the eq. (6) reference are evaluated per sample. Law provides
+/// surface(e, de) and torque(TrackingInput).
+template <class Law>
+struct ActiveJointTracking {
+  Law law;
+  PlantCoefficients nominal;
+  ActiveTrajectory reference;
+
+  static ActiveJointTracking make(const DesignContext& c, const decltype(Law::p)& p) {
+    return {Law{p}, coefficients(c.nominal), ActiveTrajectory{c.trajectory, c.problem.x0(0), c.problem.q_target(0)}};
+  }
+  Command command(double t, const Vec6& x) const {
+    const TrackingInput in = tracking_input(nominal, x, reference(t));
+    return {law.torque(in), law.surface(in.e, in.de)};
+  }
+};
 
 }  // namespace swingup

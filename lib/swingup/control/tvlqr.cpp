@@ -4,10 +4,19 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "swingup/control/balance_lqr.hpp"
 #include "swingup/control/lqr.hpp"
 #include "swingup/trajectory/passive_prediction.hpp"
 
 namespace swingup {
+
+TvlqrParams Tvlqr::read(TableReader& t) {  // beyond the paper; the stationary LQR's weights by default
+  TvlqrParams p;
+  p.Q_diag = read_q_diag(t, p.Q_diag);
+  p.R = t.number_or("R", p.R, Range::positive());
+  p.grid_step = t.number_or("grid_step", p.grid_step, Range{1e-5, 0.1});
+  return p;
+}
 
 namespace {
 // Index and fraction of t on a uniform grid of n points from 0.

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "swingup/control/controller.hpp"
 #include "swingup/simulation/integrator.hpp"
 #include "swingup/model/model.hpp"
 #include "swingup/model/problem.hpp"
@@ -57,15 +58,27 @@ struct GainSchedule {
 GainSchedule solve_riccati_backward(const std::function<void(double, Mat6&, Vec6&)>& ab, const Mat6& Q, double R,
                                     const Mat6& Pf, double tf, double dt, const IntegratorOptions& integ);
 
-/// The controller: nominal, schedule, and the torque law.
-struct Tvlqr {
-  NominalTrajectory nominal;
-  GainSchedule schedule;
-  double torque(double t, const Vec6& x) const { return nominal.torque(t) - schedule.gain(t).dot(x - nominal.state(t)); }
-};
-
+struct Tvlqr;
 /// Designs the TVLQR for a case and a trajectory on the nominal model.
 Tvlqr design_tvlqr(const PlantParams& nominal, const SwingUpProblem& problem, const TrajectoryParams& traj,
                    const TvlqrParams& p);
+
+/// The registered controller: nominal, schedule, and the torque law.
+struct Tvlqr {
+  using Params = TvlqrParams;
+  static constexpr const char* name = "tvlqr";
+  static constexpr const char* summary = "time-varying LQR on the full state along the nominal (beyond the paper)";
+  static constexpr unsigned stages = kSwingUp;
+
+  NominalTrajectory nominal;
+  GainSchedule schedule;
+
+  static Params read(TableReader& t);
+  static Tvlqr design(const DesignContext& c, const Params& p) {
+    return design_tvlqr(c.nominal, c.problem, c.trajectory, p);
+  }
+  double torque(double t, const Vec6& x) const { return nominal.torque(t) - schedule.gain(t).dot(x - nominal.state(t)); }
+  Command command(double t, const Vec6& x) const { return {torque(t, x), 0.0}; }
+};
 
 }  // namespace swingup

@@ -23,17 +23,9 @@ PlantParams parse_plant(TableReader t) {
   return p;
 }
 
-// Diagonal state weights of an LQR table; the default stays when the key is absent.
-void read_q_diag(TableReader& t, Vec6& q_diag) {
-  if (!t.has("Q_diag")) return;
-  const auto q = t.numbers("Q_diag", 6, Range::non_negative());
-  for (int i = 0; i < 6; ++i) q_diag(i) = q[i];
-}
-
 IntegratorOptions parse_integrator(TableReader& t) {
   IntegratorOptions o;
-  const std::string method = t.choice_or("method", "dopri5", {"dopri5", "verner6", "fehlberg8"});
-  parse_erk_method(method, o.method);
+  o.method = t.enum_or("method", ErkMethod::DormandPrince45, kErkMethodNames);
   o.rtol = t.number_or("rtol", 1e-8, Range::closed(1e-14, 1e-2));
   o.atol = t.number_or("atol", 1e-8, Range::closed(1e-16, 1e-2));
   o.max_steps = t.integer_or("max_steps", 500000, 100, 100000000);
@@ -67,161 +59,160 @@ TrajectoryParams parse_trajectory(TableReader& t) {
   return p;
 }
 
-Config load_config(const std::string& path) {
-  TomlDocument doc(path);
-  TableReader root = doc.root();
-  Config c;
-  c.path = root.file();
-  {
-    TableReader t = root.table("case");
-    c.name = t.string_or("name", "");
-    const Eigen::Vector3d q0 = t.angles3("initial_q");
-    const Eigen::Vector3d dq0 = t.vec3("initial_dq", Range::closed(0.0, 0.0));  // eq. (6) starts at rest
-    c.problem.x0 << q0, dq0;
-    c.problem.q_target = t.angles3("target_q");
-    for (int i = 0; i < 3; ++i) {
-      const double n = c.problem.q_target(i) / kTwoPi;
-      if (std::abs(n - std::nearbyint(n)) > 1e-9)
-        t.fail("target_q[" + std::to_string(i) + "]",
-               "is not an upright equilibrium; allowed: multiples of 2 pi (e.g. \"-2pi\", 0, \"6pi\")");
+namespace {
+void parse_case(TableReader t, Config& c) {
+  c.name = t.string_or("name", "");
+  const Eigen::Vector3d q0 = t.angles3("initial_q");
+  const Eigen::Vector3d dq0 = t.vec3("initial_dq", Range::closed(0.0, 0.0));  // eq. (6) starts at rest
+  c.problem.x0 << q0, dq0;
+  c.problem.q_target = t.angles3("target_q");
+  for (int i = 0; i < 3; ++i) {
+    const double n = c.problem.q_target(i) / kTwoPi;
+    if (std::abs(n - std::nearbyint(n)) > 1e-9)
+      t.fail("target_q[" + std::to_string(i) + "]",
+             "is not an upright equilibrium; allowed: multiples of 2 pi (e.g. \"-2pi\", 0, \"6pi\")");
+  }
+  const auto iv = t.numbers("ts_interval", 2, Range::open_closed(0.0, 100.0));
+  if (!(iv[0] < iv[1]))
+    t.fail("ts_interval", "= [" + std::to_string(iv[0]) + ", " + std::to_string(iv[1]) +
+                              "] is reversed or empty; allowed: [lo, hi] with 0 < lo < hi <= 100");
+  c.problem.ts_min = iv[0];
+  c.problem.ts_max = iv[1];
+  t.finish();
+}
+
+void parse_integrators(TableReader t, Config& c) {
+  c.integrator = parse_integrator(t);
+  c.verify_integrator = c.integrator;
+  c.verify_integrator.rtol = t.number_or("verify_rtol", 1e-12, Range::closed(1e-14, 1e-2));
+  c.verify_integrator.atol = t.number_or("verify_atol", 1e-12, Range::closed(1e-16, 1e-2));
+  c.verify_integrator.method = ErkMethod::Fehlberg78;  // an independent, higher-order check
+  t.finish();
+}
+
+void parse_ide(TableReader& t, IdeOptions& o) {  // Algorithm 1
+  o.np = static_cast<int>(t.integer_or("np", 50, 5, 100000));
+  o.gmax = static_cast<int>(t.integer_or("gmax", 500, 1, 10000000));
+  o.F0 = t.number_or("F0", 0.5, Range::open_closed(0.0, 2.0));
+  o.cr0 = t.number_or("cr0", 0.75, Range::closed(0.0, 1.0));
+  o.elite_fraction = t.number_or("elite_fraction", 0.1, Range::closed(0.0, 0.5));
+  o.reset_period = static_cast<int>(t.integer_or("reset_period", 100, 0, 10000000));
+  o.reset_fraction = t.number_or("reset_fraction", 0.2, Range::closed(0.0, 1.0));
+  o.target = t.number_or("target", 1e-3, Range::positive());
+  parse_mutation(t.choice_or("mutation", "rand1", {"rand1", "best1", "current-to-best1"}), o.mutation);
+}
+
+void parse_search_space(TableReader& t, OptimizerOptions& o) {
+  o.n_gauss = static_cast<int>(t.integer_or("gaussians", kPaperGaussians, 1, kMaxGaussians));
+  o.bounds.A_max = t.number_or("A_max", 10.0, Range::positive());
+  o.bounds.s_min = t.number_or("s_min", 0.05, Range::positive());
+  o.bounds.s_max = t.number_or("s_max", 1.0, Range::positive());
+  o.bounds.k_min = t.number_or("k_min", 1.0, Range::positive());
+  o.bounds.k_max = t.number_or("k_max", 10.0, Range::positive());
+  if (o.bounds.s_min >= o.bounds.s_max) t.fail("s_min", "must be below s_max; allowed: (0, s_max)");
+  if (o.bounds.k_min >= o.bounds.k_max) t.fail("k_min", "must be below k_max; allowed: (0, k_max)");
+}
+
+void parse_hybrid(TableReader& t, OptimizerOptions& o) {
+  o.hybrid_generations = static_cast<int>(t.integer_or("hybrid_generations", 150, 1, 10000000));
+  o.polish_candidates = static_cast<int>(t.integer_or("polish_candidates", 8, 1, 10000));
+  o.restarts = static_cast<int>(t.integer_or("restarts", 4, 0, 100000));
+  o.shooting_segments = static_cast<int>(t.integer_or("shooting_segments", 1, 1, 1000));
+  o.robust_plants = static_cast<int>(t.integer_or("robust_plants", 0, 0, 1000));
+  o.robust_mass = t.number_or("robust_mass", 0.05, Range{0.0, 1.0, false, true});
+  o.robust_inertia = t.number_or("robust_inertia", 0.05, Range{0.0, 1.0, false, true});
+  o.robust_seed = static_cast<std::uint64_t>(t.integer_or("robust_seed", 1, 0, 1L << 62));
+  if (o.robust_plants > 0 && o.shooting_segments > 1)
+    t.fail("shooting_segments", "multiple shooting is for the nominal plant only; allowed: 1 with robust_plants > 0");
+  o.lm.max_iterations = static_cast<int>(t.integer_or("lm_iterations", 100, 1, 1000000));
+  o.max_seconds = t.number_or("max_seconds", 1800.0, Range::positive());
+}
+
+void parse_correction_stage(TableReader& t, OptimizerOptions& o) {
+  o.correction_terms = static_cast<int>(t.integer_or("correction_terms", 0, 0, kMaxCorrectionTerms));
+  if (t.has("correction_powers")) {
+    o.correction_powers.clear();
+    for (double m : t.number_list("correction_powers", Range::closed(2, 16))) {
+      if (m != std::floor(m)) t.fail("correction_powers", "has a non-integer entry; allowed: integers 2 to 16");
+      o.correction_powers.push_back(static_cast<int>(m));
     }
-    const auto iv = t.numbers("ts_interval", 2, Range::open_closed(0.0, 100.0));
-    if (!(iv[0] < iv[1]))
-      t.fail("ts_interval", "= [" + std::to_string(iv[0]) + ", " + std::to_string(iv[1]) +
-                                "] is reversed or empty; allowed: [lo, hi] with 0 < lo < hi <= 100");
-    c.problem.ts_min = iv[0];
-    c.problem.ts_max = iv[1];
-    t.finish();
+    if (o.correction_powers.empty()) t.fail("correction_powers", "is empty; allowed: integers 2 to 16");
   }
-  c.problem.plant = parse_plant(root.table("plant"));
-  {
-    TableReader t = root.table("integrator", true);
-    c.integrator = parse_integrator(t);
-    c.verify_integrator = c.integrator;
-    c.verify_integrator.rtol = t.number_or("verify_rtol", 1e-12, Range::closed(1e-14, 1e-2));
-    c.verify_integrator.atol = t.number_or("verify_atol", 1e-12, Range::closed(1e-16, 1e-2));
-    c.verify_integrator.method = ErkMethod::Fehlberg78;  // an independent, higher-order check
-    t.finish();
-  }
-  {
-    TableReader t = root.table("trajectory");
-    c.trajectory = parse_trajectory(t);
-    t.finish();
-  }
-  {
-    TableReader t = root.table("optimizer", true);
-    OptimizerOptions& o = c.optimizer;
-    parse_optimizer_mode(t.choice_or("mode", "paper", {"paper", "hybrid"}), o.mode);
-    o.ide.np = static_cast<int>(t.integer_or("np", 50, 5, 100000));
-    o.ide.gmax = static_cast<int>(t.integer_or("gmax", 500, 1, 10000000));
-    o.ide.F0 = t.number_or("F0", 0.5, Range::open_closed(0.0, 2.0));
-    o.ide.cr0 = t.number_or("cr0", 0.75, Range::closed(0.0, 1.0));
-    o.ide.elite_fraction = t.number_or("elite_fraction", 0.1, Range::closed(0.0, 0.5));
-    o.ide.reset_period = static_cast<int>(t.integer_or("reset_period", 100, 0, 10000000));
-    o.ide.reset_fraction = t.number_or("reset_fraction", 0.2, Range::closed(0.0, 1.0));
-    o.ide.target = t.number_or("target", 1e-3, Range::positive());
-    parse_mutation(t.choice_or("mutation", "rand1", {"rand1", "best1", "current-to-best1"}), o.ide.mutation);
-    o.n_gauss = static_cast<int>(t.integer_or("gaussians", kPaperGaussians, 1, kMaxGaussians));
-    o.bounds.A_max = t.number_or("A_max", 10.0, Range::positive());
-    o.bounds.s_min = t.number_or("s_min", 0.05, Range::positive());
-    o.bounds.s_max = t.number_or("s_max", 1.0, Range::positive());
-    o.bounds.k_min = t.number_or("k_min", 1.0, Range::positive());
-    o.bounds.k_max = t.number_or("k_max", 10.0, Range::positive());
-    if (o.bounds.s_min >= o.bounds.s_max) t.fail("s_min", "must be below s_max; allowed: (0, s_max)");
-    if (o.bounds.k_min >= o.bounds.k_max) t.fail("k_min", "must be below k_max; allowed: (0, k_max)");
-    o.hybrid_generations = static_cast<int>(t.integer_or("hybrid_generations", 150, 1, 10000000));
-    o.polish_candidates = static_cast<int>(t.integer_or("polish_candidates", 8, 1, 10000));
-    o.restarts = static_cast<int>(t.integer_or("restarts", 4, 0, 100000));
-    o.shooting_segments = static_cast<int>(t.integer_or("shooting_segments", 1, 1, 1000));
-    o.robust_plants = static_cast<int>(t.integer_or("robust_plants", 0, 0, 1000));
-    o.robust_mass = t.number_or("robust_mass", 0.05, Range{0.0, 1.0, false, true});
-    o.robust_inertia = t.number_or("robust_inertia", 0.05, Range{0.0, 1.0, false, true});
-    o.robust_seed = static_cast<std::uint64_t>(t.integer_or("robust_seed", 1, 0, 1L << 62));
-    if (o.robust_plants > 0 && o.shooting_segments > 1)
-      t.fail("shooting_segments", "multiple shooting is for the nominal plant only; allowed: 1 with robust_plants > 0");
-    o.lm.max_iterations = static_cast<int>(t.integer_or("lm_iterations", 100, 1, 1000000));
-    o.max_seconds = t.number_or("max_seconds", 1800.0, Range::positive());
-    o.correction_terms = static_cast<int>(t.integer_or("correction_terms", 0, 0, kMaxCorrectionTerms));
-    if (t.has("correction_powers")) {
-      o.correction_powers.clear();
-      for (double m : t.number_list("correction_powers", Range::closed(2, 16))) {
-        if (m != std::floor(m)) t.fail("correction_powers", "has a non-integer entry; allowed: integers 2 to 16");
-        o.correction_powers.push_back(static_cast<int>(m));
-      }
-      if (o.correction_powers.empty()) t.fail("correction_powers", "is empty; allowed: integers 2 to 16");
-    }
-    o.correction_candidates = static_cast<int>(t.integer_or("correction_candidates", 2, 1, 1000));
-    o.correction_iterations = static_cast<int>(t.integer_or("correction_iterations", 200, 1, 1000000));
-    o.correction_rtol = t.number_or("correction_rtol", 1e-10, Range::closed(1e-14, 1e-4));
-    if (o.correction_terms > 0 && o.mode != OptimizerMode::Hybrid)
-      t.fail("correction_terms", "needs mode = \"hybrid\"; allowed: 0 with mode = \"paper\"");
-    t.finish();
-  }
-  ClosedLoopOptions& cl = c.closed_loop;
-  {
-    TableReader t = root.table("simulation", true);
-    parse_tracking_law(t.choice_or("controller", "nftsmc", {"nftsmc", "smc", "tvlqr"}), cl.law);
-    parse_switch_rule(t.choice_or("switch", "time", {"time", "state"}), cl.rule);
-    cl.rate_hz = t.number_or("rate_hz", 1000.0, Range::closed(0.0, 1e7));
-    cl.t_after = t.number_or("t_after", 5.0, Range::open_closed(0.0, 1000.0));
-    cl.torque_limit = t.number_or("torque_limit", 0.0, Range::non_negative());
-    cl.region_q = t.number_or("region_q", 0.1, Range::positive());
-    cl.region_dq = t.number_or("region_dq", 0.5, Range::positive());
-    cl.success_tolerance = t.number_or("success_tolerance", 0.05, Range::positive());
-    cl.success_window = t.number_or("success_window", 1.0, Range::positive());
-    cl.fluctuation_window = t.number_or("fluctuation_window", 2.0, Range::positive());
-    cl.recovery_threshold = t.number_or("recovery_threshold", 0.01, Range::positive());
-    cl.divergence_limit = t.number_or("divergence_limit", 1e3, Range::positive());
-    cl.integrator.rtol = t.number_or("rtol", 1e-8, Range::closed(1e-14, 1e-2));
-    cl.integrator.atol = t.number_or("atol", 1e-8, Range::closed(1e-16, 1e-2));
-    if (cl.success_window > cl.t_after) t.fail("success_window", "exceeds t_after; allowed: (0, t_after]");
-    t.finish();
-  }
-  {
-    TableReader t = root.table("nftsmc", true);  // eq. (35)
-    NftsmcParams& p = cl.nftsmc;
-    p.k = t.number_or("k", 18.0, Range::non_negative());
-    p.epsilon = t.number_or("epsilon", 10.0, Range::non_negative());
-    p.alpha = t.number_or("alpha", 12.0, Range::positive());
-    p.beta = t.number_or("beta", 8.0, Range::positive());
-    p.r2 = t.number_or("r2", 1.1, Range{1.0, 2.0, true, true});
-    p.r1 = t.number_or("r1", 1.6, Range{p.r2, 1e300, true, false});
-    p.delta = t.number_or("delta", 0.01, Range::positive());
-    t.finish();
-  }
-  {
-    TableReader t = root.table("smc", true);  // eq. (36)
-    SmcParams& p = cl.smc;
-    p.eps1 = t.number_or("eps1", 1.2, Range::non_negative());
-    p.eps2 = t.number_or("eps2", 1.0, Range::non_negative());
-    p.eps3 = t.number_or("eps3", 0.1, Range::non_negative());
-    p.c = t.number_or("c", 1.0, Range::positive());
-    t.finish();
-  }
-  {
-    TableReader t = root.table("lqr", true);
-    read_q_diag(t, cl.lqr.Q_diag);
-    cl.lqr.R = t.number_or("R", 1.0, Range::positive());
-    t.finish();
-  }
-  {
-    TableReader t = root.table("tvlqr", true);  // beyond the paper: the notes' weights
-    read_q_diag(t, cl.tvlqr.Q_diag);
-    cl.tvlqr.R = t.number_or("R", 0.1, Range::positive());
-    cl.tvlqr.grid_step = t.number_or("grid_step", 1e-3, Range{1e-5, 0.1});
-    t.finish();
-  }
+  o.correction_candidates = static_cast<int>(t.integer_or("correction_candidates", 2, 1, 1000));
+  o.correction_iterations = static_cast<int>(t.integer_or("correction_iterations", 200, 1, 1000000));
+  o.correction_rtol = t.number_or("correction_rtol", 1e-10, Range::closed(1e-14, 1e-4));
+  if (o.correction_terms > 0 && o.mode != OptimizerMode::Hybrid)
+    t.fail("correction_terms", "needs mode = \"hybrid\"; allowed: 0 with mode = \"paper\"");
+}
+
+void parse_optimizer(TableReader t, OptimizerOptions& o) {
+  parse_optimizer_mode(t.choice_or("mode", "paper", {"paper", "hybrid"}), o.mode);
+  parse_ide(t, o.ide);
+  parse_search_space(t, o);
+  parse_hybrid(t, o);
+  parse_correction_stage(t, o);
+  t.finish();
+}
+
+// [simulation]: which registered controllers fill the pipeline, and how a trial runs.
+void parse_simulation(TableReader t, PipelineSpec& p, ClosedLoopOptions& cl) {
+  p.swing_up = t.choice_or("controller", p.swing_up, controller_names(kSwingUp));
+  p.balance = t.choice_or("balance", p.balance, controller_names(kBalance));
+  p.rule = t.enum_or("switch", p.rule, kSwitchRuleNames);
+  cl.rate_hz = t.number_or("rate_hz", 1000.0, Range::closed(0.0, 1e7));
+  cl.t_after = t.number_or("t_after", 5.0, Range::open_closed(0.0, 1000.0));
+  cl.torque_limit = t.number_or("torque_limit", 0.0, Range::non_negative());
+  cl.region_q = t.number_or("region_q", 0.1, Range::positive());
+  cl.region_dq = t.number_or("region_dq", 0.5, Range::positive());
+  cl.success_tolerance = t.number_or("success_tolerance", 0.05, Range::positive());
+  cl.success_window = t.number_or("success_window", 1.0, Range::positive());
+  cl.fluctuation_window = t.number_or("fluctuation_window", 2.0, Range::positive());
+  cl.recovery_threshold = t.number_or("recovery_threshold", 0.01, Range::positive());
+  cl.divergence_limit = t.number_or("divergence_limit", 1e3, Range::positive());
+  cl.integrator.rtol = t.number_or("rtol", 1e-8, Range::closed(1e-14, 1e-2));
+  cl.integrator.atol = t.number_or("atol", 1e-8, Range::closed(1e-16, 1e-2));
+  if (cl.success_window > cl.t_after) t.fail("success_window", "exceeds t_after; allowed: (0, t_after]");
+  t.finish();
+}
+
+std::vector<StepDisturbance> parse_disturbances(TableReader& root) {
+  std::vector<StepDisturbance> out;
   for (TableReader& t : root.array_of_tables("disturbance")) {
     StepDisturbance d;
     d.joint = static_cast<int>(t.integer("joint", 1, 3)) - 1;
     d.amplitude = t.number("amplitude", Range::any());
     d.t_on = t.number("t_on", Range::non_negative());
     d.t_off = t.number("t_off", Range{d.t_on, 1e300, true, false});
-    cl.disturbances.push_back(d);
+    out.push_back(d);
     t.finish();
   }
+  return out;
+}
+}  // namespace
+
+Config load_config(const std::string& path) {
+  TomlDocument doc(path);
+  TableReader root = doc.root();
+  Config c;
+  c.path = root.file();
+  parse_case(root.table("case"), c);
+  c.problem.plant = parse_plant(root.table("plant"));
+  parse_integrators(root.table("integrator", true), c);
+  {
+    TableReader t = root.table("trajectory");
+    c.trajectory = parse_trajectory(t);
+    t.finish();
+  }
+  parse_optimizer(root.table("optimizer", true), c.optimizer);
+  parse_simulation(root.table("simulation", true), c.pipeline, c.closed_loop);
+  c.controllers = read_controller_tables(root);
+  c.closed_loop.disturbances = parse_disturbances(root);
   root.finish();
   return c;
+}
+
+Pipeline design_pipeline(const Config& c, const PipelineSpec& spec, const TrajectoryParams& traj) {
+  return design_pipeline(spec, DesignContext{c.problem.plant, c.problem, traj}, c.controllers, c.closed_loop.integrator);
 }
 
 }  // namespace swingup

@@ -3,8 +3,10 @@
 // [trajectory], and the tables of later stages. One schema, validated on load.
 #include <string>
 
-#include "swingup/simulation/closed_loop.hpp"
+#include "swingup/control/pipeline.hpp"
+#include "swingup/control/registry.hpp"
 #include "swingup/io/config_reader.hpp"
+#include "swingup/simulation/closed_loop.hpp"
 #include "swingup/simulation/integrator.hpp"
 #include "swingup/model/problem.hpp"
 #include "swingup/trajectory/trajectory.hpp"
@@ -20,12 +22,19 @@ struct Config {
   IntegratorOptions verify_integrator;  ///< tighter tolerance that results are re-checked at
   TrajectoryParams trajectory;
   OptimizerOptions optimizer;           ///< [optimizer], optional
-  ClosedLoopOptions closed_loop;        ///< [simulation], [nftsmc], [smc], [lqr], [[disturbance]]
+  PipelineSpec pipeline;                ///< [simulation] controller, balance, switch
+  ControllerSettings controllers;       ///< one table per registered controller ([nftsmc], [lqr], ...)
+  ClosedLoopOptions closed_loop;        ///< [simulation], [[disturbance]]
 };
 
 /// Loads and validates a whole config file; every table of the format is checked,
 /// whichever subcommand asked, so a bad key never goes unnoticed. Throws ConfigError.
 Config load_config(const std::string& path);
+
+/// The case's pipeline `spec`, designed on its nominal model for `traj`.
+Pipeline design_pipeline(const Config& c, const PipelineSpec& spec, const TrajectoryParams& traj);
+/// The pipeline the case config names, for its own [trajectory].
+inline Pipeline design_pipeline(const Config& c) { return design_pipeline(c, c.pipeline, c.trajectory); }
 
 /// Reads a trajectory table with flat keys ts, A1.., t1.., s1.., k (and optional
 /// "gaussians", default 2), checking each against the problem's meaning.

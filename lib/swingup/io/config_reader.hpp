@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "swingup/enum_names.hpp"
+
 namespace toml {
 inline namespace v3 {
 class table;
@@ -52,6 +54,11 @@ class TableReader {
   std::string choice_or(const std::string& key, const std::string& def,
                         const std::vector<std::string>& allowed);
   std::string string_or(const std::string& key, const std::string& def);
+  /// A choice among an enum's names (enum_names.hpp).
+  template <class E, std::size_t N>
+  E enum_or(const std::string& key, E def, const Named<E> (&table)[N]) {
+    return *parse_name(table, choice_or(key, name_of(table, def), names_of(table)));
+  }
   /// Array of exactly n numbers, each in r.
   std::vector<double> numbers(const std::string& key, int n, Range r);
   Eigen::Vector3d vec3(const std::string& key, Range r);

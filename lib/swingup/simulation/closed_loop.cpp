@@ -4,40 +4,17 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "swingup/trajectory/passive_prediction.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
 
 namespace swingup {
-
-const char* to_string(TrackingLaw l) {
-  return l == TrackingLaw::Nftsmc ? "nftsmc" : l == TrackingLaw::Smc ? "smc" : "tvlqr";
-}
-const char* to_string(SwitchRule r) { return r == SwitchRule::Time ? "time" : "state"; }
-bool parse_tracking_law(const std::string& s, TrackingLaw& out) {
-  if (s == "nftsmc") out = TrackingLaw::Nftsmc;
-  else if (s == "smc") out = TrackingLaw::Smc;
-  else if (s == "tvlqr") out = TrackingLaw::Tvlqr;
-  else return false;
-  return true;
-}
-bool parse_switch_rule(const std::string& s, SwitchRule& out) {
-  if (s == "time") out = SwitchRule::Time;
-  else if (s == "state") out = SwitchRule::State;
-  else return false;
-  return true;
-}
 
 namespace {
 
 // Everything one trial's right-hand side and control law read; no allocation inside.
 struct Loop {
-  PlantCoefficients plant, nominal;
-  ActiveTrajectory ref;
-  Nftsmc nftsmc;
-  Smc smc;
-  BalanceLqr lqr;
-  const Tvlqr* tvlqr = nullptr;
-  const ClosedLoopOptions* o;
+  PlantCoefficients plant;
+  const Pipeline* pipe = nullptr;
+  const ClosedLoopOptions* o = nullptr;
   bool continuous = false;
   int phase = 0;
   double tau_hold = 0.0;   // command applied over the segment (after noise and delay)
@@ -51,33 +28,17 @@ struct Loop {
     return lag > 0 ? tau_hold + (u0 - tau_hold) * std::exp(-(t - t0) / lag) : tau_hold;
   }
 
-  double control(double t, const Vec6& x, int ph, double& s) const {
-    double tau;
-    if (ph == 0 && o->law == TrackingLaw::Tvlqr) {
-      s = 0.0;
-      tau = tvlqr->torque(t, x);
-    } else if (ph == 0) {
-      const TrackingInput in = tracking_input(nominal, x, ref(t));
-      if (o->law == TrackingLaw::Nftsmc) {
-        s = nftsmc.surface(in.e, in.de);
-        tau = nftsmc.torque(in);
-      } else {
-        s = smc.surface(in.e, in.de);
-        tau = smc.torque(in);
-      }
-    } else {
-      s = 0.0;
-      tau = lqr.torque(x);
-    }
-    if (o->torque_limit > 0) tau = std::clamp(tau, -o->torque_limit, o->torque_limit);
-    return tau;
+  // The stage of phase ph, saturated at the torque limit.
+  Command control(double t, const Vec6& x, int ph) const {
+    Command c = command(ph == 0 ? pipe->swing_up : pipe->balance, t, x);
+    if (o->torque_limit > 0) c.tau = std::clamp(c.tau, -o->torque_limit, o->torque_limit);
+    return c;
   }
 
   static int rhs(double t, const double* y, double* dy, void* self) {
     const Loop* L = static_cast<const Loop*>(self);
     const Eigen::Map<const Vec6> x(y);
-    double s;
-    const double tau = L->continuous ? L->control(t, x, L->phase, s) : L->applied(t);
+    const double tau = L->continuous ? L->control(t, x, L->phase).tau : L->applied(t);
     const Imperfections& im = L->o->imperfections;
     Vec3 d = L->d;
     for (int j = 0; j < 3; ++j) {
@@ -132,20 +93,21 @@ std::vector<Mark> event_marks(const ClosedLoopOptions& o, double ts, double t_en
   return out;
 }
 
-void compute_metrics(const ClosedLoopResult& r, const ClosedLoopOptions& o, ClosedLoopMetrics& m) {
-  const auto& tr = r.trace;
-  const Vec6& xs = r.lqr.x_star;
+// Tracking-phase figures (errors, disturbance response) and the fluctuation of each
+// joint over the window after the switch (the paper's Table 3 comparison).
+void tracking_metrics(const std::vector<TraceRow>& tr, const Vec6& xs, const ClosedLoopOptions& o,
+                      ClosedLoopMetrics& m) {
+  const auto& ds = o.disturbances;
   const double t_first_dist =
-      o.disturbances.empty() ? INFINITY
-                             : std::min_element(o.disturbances.begin(), o.disturbances.end(),
-                                                [](auto& a, auto& b) { return a.t_on < b.t_on; })->t_on;
+      ds.empty() ? INFINITY
+                 : std::min_element(ds.begin(), ds.end(), [](auto& a, auto& b) { return a.t_on < b.t_on; })->t_on;
   const double t_last_off =
-      o.disturbances.empty() ? -INFINITY
-                             : std::max_element(o.disturbances.begin(), o.disturbances.end(),
-                                                [](auto& a, auto& b) { return a.t_off < b.t_off; })->t_off;
+      ds.empty() ? -INFINITY
+                 : std::max_element(ds.begin(), ds.end(), [](auto& a, auto& b) { return a.t_off < b.t_off; })->t_off;
   for (int j = 0; j < 3; ++j) m.fluctuation[j] = {-INFINITY, INFINITY, NAN};
   double last_above = -1;  // last time |e| >= threshold after the disturbance
   bool above_at_switch = false;
+  auto nan_max = [](double& acc, double v) { acc = std::isnan(acc) ? v : std::max(acc, v); };
   for (const TraceRow& row : tr) {
     m.max_torque = std::max(m.max_torque, std::abs(row.tau));
     if (row.phase == 0) {
@@ -154,9 +116,8 @@ void compute_metrics(const ClosedLoopResult& r, const ClosedLoopOptions& o, Clos
       m.peak_tracking_error = std::max(m.peak_tracking_error, e);
       if (row.t < t_first_dist) m.peak_tracking_error_undisturbed = std::max(m.peak_tracking_error_undisturbed, e);
       if (row.t >= t_first_dist) {
-        m.peak_disturbed_error = std::isnan(m.peak_disturbed_error) ? e : std::max(m.peak_disturbed_error, e);
-        m.peak_sliding_disturbed = std::isnan(m.peak_sliding_disturbed) ? std::abs(row.s)
-                                                                         : std::max(m.peak_sliding_disturbed, std::abs(row.s));
+        nan_max(m.peak_disturbed_error, e);
+        nan_max(m.peak_sliding_disturbed, std::abs(row.s));
       }
       if (row.t >= t_last_off) {
         above_at_switch = e >= o.recovery_threshold;
@@ -171,16 +132,13 @@ void compute_metrics(const ClosedLoopResult& r, const ClosedLoopOptions& o, Clos
     }
   }
   for (int j = 0; j < 3; ++j) m.fluctuation[j].delta = m.fluctuation[j].max_peak - m.fluctuation[j].min_trough;
-  if (!o.disturbances.empty() && m.switch_time > t_last_off && !above_at_switch)  // NaN: not recovered by the switch
+  if (!ds.empty() && m.switch_time > t_last_off && !above_at_switch)  // NaN: not recovered by the switch
     m.recovery_time = last_above < 0 ? 0.0 : last_above - t_last_off;
-  if (tr.empty()) return;
-  m.final_error_l1 = cost_to_target(tr.back().x, xs.head<3>());
-  if (!m.failure.empty()) return;
-  if (m.switch_time < 0) {
-    m.failure = "never switched";
-    return;
-  }
-  // Settling and success on the max-norm of x - x* after the switch.
+}
+
+// Settling and success on the max-norm of x - x* after the switch.
+void settling_metrics(const std::vector<TraceRow>& tr, const Vec6& xs, const ClosedLoopOptions& o,
+                      ClosedLoopMetrics& m) {
   double last_out = m.switch_time;
   bool ever_out = false;
   const double t_end = tr.back().t;
@@ -199,70 +157,91 @@ void compute_metrics(const ClosedLoopResult& r, const ClosedLoopOptions& o, Clos
   if (!window_ok) m.failure = "not settled";
 }
 
+void compute_metrics(const std::vector<TraceRow>& tr, const Vec6& xs, const ClosedLoopOptions& o,
+                     ClosedLoopMetrics& m) {
+  tracking_metrics(tr, xs, o, m);
+  if (tr.empty()) return;
+  m.final_error_l1 = cost_to_target(tr.back().x, xs.head<3>());
+  if (!m.failure.empty()) return;
+  if (m.switch_time < 0) {
+    m.failure = "never switched";
+    return;
+  }
+  settling_metrics(tr, xs, o, m);
+}
+
+// One trial's state between marks: the loop, the delayed commands, the sample count.
+struct Run {
+  Loop L;
+  std::vector<double> pending;  // commands waiting out the actuation delay (ring buffer)
+  long sample = 0;
+  ClosedLoopResult r;
+
+  // What the controller sees: the state plus measurement noise.
+  Vec6 measure(const Vec6& x) const {
+    const Imperfections& im = L.o->imperfections;
+    Vec6 xm = x;
+    if (im.q_noise > 0 || im.dq_noise > 0)
+      for (int j = 0; j < 6; ++j) xm(j) += (j < 3 ? im.q_noise : im.dq_noise) * im.noise.normal(sample, 10 + j);
+    return xm;
+  }
+
+  // A control sample at ta: the switch rule, the stage's command, the actuator's
+  // noise and delay, the trace row. Returns true if the balance stage took over.
+  bool on_sample(double ta, const Vec6& x) {
+    const ClosedLoopOptions& o = *L.o;
+    const Imperfections& im = o.imperfections;
+    const Pipeline& p = *L.pipe;
+    const Vec6 xm = measure(x);
+    bool switched = false;
+    if (L.phase == 0 && (p.spec.rule == SwitchRule::Time ? ta >= p.ts() : in_region(xm, p.x_star, o))) {
+      L.phase = 1;
+      switched = true;
+      ClosedLoopMetrics& m = r.metrics;
+      m.switch_time = ta;
+      m.state_error_at_switch = x - p.x_star;
+      m.state_error_at_switch_l1 = m.state_error_at_switch.cwiseAbs().sum();
+    }
+    const Command c = L.control(ta, xm, L.phase);
+    if (!L.continuous) {
+      pending[sample % pending.size()] = im.torque_noise > 0 ? c.tau + im.torque_noise * im.noise.normal(sample, 2) : c.tau;
+      const long from = sample - im.delay_samples;
+      L.u0 = L.applied(ta);  // the lagged actuator keeps its output across the switch of command
+      L.tau_hold = from >= 0 ? pending[from % pending.size()] : 0.0;
+      L.t0 = ta;
+    }
+    ++sample;
+    const ReferenceSample rs = L.phase == 0 ? p.reference(ta) : ReferenceSample{p.x_star(0), 0.0, 0.0};
+    r.trace.push_back({ta, x, c.tau, rs.q, rs.dq, L.phase, c.s});
+    return switched;
+  }
+};
+
 }  // namespace
 
-ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const PlantParams& nominal,
-                                      const SwingUpProblem& problem, const Vec6& x0, const TrajectoryParams& traj,
+ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& pipeline, const Vec6& x0,
                                       const ClosedLoopOptions& o) {
-  ClosedLoopResult r;
-  Loop L;
+  const Imperfections& im = o.imperfections;
+  Run run;
+  Loop& L = run.L;
   L.plant = coefficients(plant);
-  L.nominal = coefficients(nominal);
-  L.ref = ActiveTrajectory{traj, problem.x0(0), problem.q_target(0)};
-  L.nftsmc.p = o.nftsmc;
-  L.smc.p = o.smc;
-  L.lqr = BalanceLqr::design(L.nominal, problem.q_target, o.lqr);
-  std::shared_ptr<const Tvlqr> tv = o.tvlqr_design;
-  if (o.law == TrackingLaw::Tvlqr && !tv) tv = std::make_shared<const Tvlqr>(design_tvlqr(nominal, problem, traj, o.tvlqr));
-  L.tvlqr = tv.get();
+  L.pipe = &pipeline;
   L.o = &o;
   L.continuous = o.rate_hz <= 0;
-  r.lqr = L.lqr;
-  const Imperfections& im = o.imperfections;
   if (L.continuous && im.any_digital_only())
     throw std::invalid_argument("measurement noise, torque noise, delay and actuator lag need a digital controller");
-  // Commands waiting out the actuation delay (ring buffer, allocated once).
-  std::vector<double> pending(static_cast<size_t>(im.delay_samples) + 1, 0.0);
-  long sample = 0;
+  run.pending.assign(static_cast<size_t>(im.delay_samples) + 1, 0.0);
 
-  const double ts = traj.ts, t_end = ts + o.t_after;
-  const std::vector<Mark> marks = event_marks(o, ts, t_end);
-  r.trace.reserve(marks.size());
+  const double t_end = pipeline.ts() + o.t_after;
+  const std::vector<Mark> marks = event_marks(o, pipeline.ts(), t_end);
+  run.r.trace.reserve(marks.size());
   ErkSolver solver(6, o.integrator, &Loop::rhs, &L);
-  ClosedLoopMetrics& m = r.metrics;
+  ClosedLoopMetrics& m = run.r.metrics;
   Vec6 x = x0;
   for (size_t i = 0; i < marks.size(); ++i) {
     const double ta = marks[i].t;
     bool restart = i == 0 || marks[i].restart;
-    if (marks[i].sample || i + 1 == marks.size()) {
-      // What the controller sees: the state plus measurement noise.
-      Vec6 x_measured = x;
-      if (im.q_noise > 0 || im.dq_noise > 0)
-        for (int j = 0; j < 6; ++j) x_measured(j) += (j < 3 ? im.q_noise : im.dq_noise) * im.noise.normal(sample, 10 + j);
-      const int before = L.phase;
-      if (L.phase == 0) {
-        if (o.rule == SwitchRule::Time ? ta >= ts : in_region(x_measured, L.lqr.x_star, o)) L.phase = 1;
-      }
-      if (L.phase != before) {
-        m.switch_time = ta;
-        m.state_error_at_switch = x - L.lqr.x_star;
-        m.state_error_at_switch_l1 = m.state_error_at_switch.cwiseAbs().sum();
-        restart = true;
-      }
-      double s = 0.0;
-      const double tau = L.control(ta, x_measured, L.phase, s);
-      if (!L.continuous) {
-        const double noisy = im.torque_noise > 0 ? tau + im.torque_noise * im.noise.normal(sample, 2) : tau;
-        pending[sample % pending.size()] = noisy;
-        const long from = sample - im.delay_samples;
-        L.u0 = L.applied(ta);  // the lagged actuator keeps its output across the switch of command
-        L.tau_hold = from >= 0 ? pending[from % pending.size()] : 0.0;
-        L.t0 = ta;
-      }
-      ++sample;
-      const ReferenceSample rs = L.ref(ta);
-      r.trace.push_back({ta, x, tau, rs.q, rs.dq, L.phase, s});
-    }
+    if (marks[i].sample || i + 1 == marks.size()) restart = run.on_sample(ta, x) || restart;
     if (i + 1 == marks.size()) break;
     const double tb = marks[i + 1].t;
     if (restart) {
@@ -285,16 +264,11 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const PlantParam
       break;
     }
   }
-  m.samples = static_cast<long>(r.trace.size());
-  if (o.rule == SwitchRule::Time && m.switch_time >= 0) {
-    // How far the real plant ended from what eq. (10) predicted for the nominal model:
-    // the open-loop amplification that the paper's pipeline leaves to the passive links.
-    PassivePredictor pred(problem, o.integrator);
-    const Prediction p = pred.predict(traj);
-    if (p.ok()) m.deviation_from_prediction_l1 = (m.state_error_at_switch + r.lqr.x_star - p.x).cwiseAbs().sum();
-  }
-  compute_metrics(r, o, m);
-  return r;
+  m.samples = static_cast<long>(run.r.trace.size());
+  if (pipeline.has_prediction && m.switch_time >= 0)
+    m.deviation_from_prediction_l1 = (m.state_error_at_switch + pipeline.x_star - pipeline.predicted_at_switch).cwiseAbs().sum();
+  compute_metrics(run.r.trace, pipeline.x_star, o, m);
+  return std::move(run.r);
 }
 
 }  // namespace swingup

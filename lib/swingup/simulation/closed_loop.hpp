@@ -1,6 +1,6 @@
 #pragma once
-// Closed-loop simulation of the full 6-state plant: a tracking controller (NFTSMC or
-// SMC) on the eq. (6) reference until the switch, then the LQR (paper section 5).
+// Closed-loop simulation of the full 6-state plant under a control pipeline: its
+// swing-up stage until the switch, then its balance stage (paper section 5).
 //
 // Digital controller (rate_hz > 0): zero-order hold; the plant is integrated by ARKODE
 // between samples and restarted at every sample, at the switch and at every
@@ -10,29 +10,14 @@
 //
 // The simulated plant may differ from the nominal model the controllers use (sweeps
 // perturb it); initial state and disturbances are inputs.
-#include <memory>
 #include <string>
 #include <vector>
 
-#include "swingup/control/balance_lqr.hpp"
+#include "swingup/control/pipeline.hpp"
 #include "swingup/simulation/counter_rng.hpp"
 #include "swingup/simulation/integrator.hpp"
-#include "swingup/control/nftsmc.hpp"
-#include "swingup/model/problem.hpp"
-#include "swingup/control/smc.hpp"
-#include "swingup/trajectory/trajectory.hpp"
-#include "swingup/control/tvlqr.hpp"
 
 namespace swingup {
-
-/// Before the switch: the paper's NFTSMC, the classic SMC (both act on the active joint
-/// only), or the time-varying LQR on the full state (beyond the paper).
-enum class TrackingLaw { Nftsmc, Smc, Tvlqr };
-enum class SwitchRule { Time, State };  ///< at t_s (paper), or on entering Remark 1's region
-const char* to_string(TrackingLaw l);
-const char* to_string(SwitchRule r);
-bool parse_tracking_law(const std::string& s, TrackingLaw& out);
-bool parse_switch_rule(const std::string& s, SwitchRule& out);
 
 /// Additive torque `amplitude` on `joint` (0-based) for t in [t_on, t_off).
 struct StepDisturbance {
@@ -58,19 +43,13 @@ struct Imperfections {
   }
 };
 
+/// How a trial is simulated and judged; the controllers are the Pipeline's.
 struct ClosedLoopOptions {
-  TrackingLaw law = TrackingLaw::Nftsmc;
-  SwitchRule rule = SwitchRule::Time;
-  NftsmcParams nftsmc;
-  SmcParams smc;
-  LqrParams lqr;
-  TvlqrParams tvlqr;
-  std::shared_ptr<const Tvlqr> tvlqr_design;  ///< designed once and shared; built per trial if empty
   double rate_hz = 1000.0;        ///< controller rate; 0: continuous-time controller
   double t_after = 5.0;           ///< simulated time after t_s [s]
   double torque_limit = 0.0;      ///< |tau1| saturation [N m]; 0: none
   std::vector<StepDisturbance> disturbances;
-  double region_q = 0.1;          ///< Remark 1: |q_i - q_i*| < eps1 [rad]
+  double region_q = 0.1;          ///< Remark 1 (SwitchRule::State): |q_i - q_i*| < eps1 [rad]
   double region_dq = 0.5;         ///< Remark 1: |dq_i| < eps2 [rad/s]
   double success_tolerance = 0.05;///< max-norm of x - x* over the last success_window
   double success_window = 1.0;    ///< [s]
@@ -89,6 +68,7 @@ struct TraceRow {
   int phase;  ///< 0 tracking, 1 balancing
   double s;   ///< sliding variable (tracking phase), 0 after
 };
+// q_ref, dq_ref: the eq. (6) reference while tracking, the target (q1*, 0) after the switch.
 
 struct JointFluctuation {
   double max_peak, min_trough, delta;  ///< of q_i - q_i* over the window after the switch
@@ -117,15 +97,13 @@ struct ClosedLoopMetrics {
 struct ClosedLoopResult {
   ClosedLoopMetrics metrics;
   std::vector<TraceRow> trace;  ///< one row per control sample (continuous: per ms)
-  BalanceLqr lqr;
 };
 
-/// Runs one closed-loop trial. `plant` is simulated; `nominal` is what the controllers
-/// assume. Throws RiccatiError if the LQR cannot be designed, std::invalid_argument for
-/// digital-only imperfections with a continuous controller; numerical trouble in the
-/// trial itself is reported in metrics.failure.
-ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const PlantParams& nominal,
-                                      const SwingUpProblem& problem, const Vec6& x0, const TrajectoryParams& traj,
+/// Runs one closed-loop trial of `pipeline` (designed on the nominal model) on the
+/// simulated `plant`, from x0. Throws std::invalid_argument for digital-only
+/// imperfections with a continuous controller; numerical trouble in the trial itself
+/// is reported in metrics.failure.
+ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& pipeline, const Vec6& x0,
                                       const ClosedLoopOptions& o);
 
 }  // namespace swingup

@@ -9,24 +9,6 @@
 
 namespace swingup {
 
-const char* to_string(ErkMethod m) {
-  switch (m) {
-    case ErkMethod::DormandPrince45: return "dopri5";
-    case ErkMethod::Verner65: return "verner6";
-    case ErkMethod::Fehlberg78: return "fehlberg8";
-  }
-  return "?";
-}
-
-bool parse_erk_method(const std::string& name, ErkMethod& out) {
-  for (ErkMethod m : {ErkMethod::DormandPrince45, ErkMethod::Verner65, ErkMethod::Fehlberg78})
-    if (name == to_string(m)) {
-      out = m;
-      return true;
-    }
-  return false;
-}
-
 namespace {
 ARKODE_ERKTableID table_of(ErkMethod m) {
   switch (m) {

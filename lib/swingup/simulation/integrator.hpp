@@ -10,6 +10,8 @@
 // reuse it (reset() does not allocate).
 #include <string>
 
+#include "swingup/enum_names.hpp"
+
 namespace swingup {
 
 enum class ErkMethod {
@@ -17,9 +19,10 @@ enum class ErkMethod {
   Verner65,         ///< ARKODE_VERNER_8_5_6, order 6(5)
   Fehlberg78,       ///< ARKODE_FEHLBERG_13_7_8, order 8(7)
 };
-/// Names used in configs: "dopri5", "verner6", "fehlberg8".
-const char* to_string(ErkMethod m);
-bool parse_erk_method(const std::string& name, ErkMethod& out);
+/// Names used in configs.
+inline constexpr Named<ErkMethod> kErkMethodNames[] = {
+    {ErkMethod::DormandPrince45, "dopri5"}, {ErkMethod::Verner65, "verner6"}, {ErkMethod::Fehlberg78, "fehlberg8"}};
+inline const char* to_string(ErkMethod m) { return name_of(kErkMethodNames, m); }
 
 /// Small value-type options (Drake's IntegratorBase habits).
 struct IntegratorOptions {
