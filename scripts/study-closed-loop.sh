@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The paper's closed-loop studies (issue 4), written to results/closed-loop/:
+# The paper's closed-loop studies (docs/results.md, 'Closed loop'), written to results/closed-loop/:
 #   A. cases 1-3 with the configs' (optimised) vectors, NFTSMC and SMC + LQR;
 #   B. Table 3: fluctuation after the switch, NFTSMC (eq. 35) vs SMC (eq. 36), case 2;
 #   C. Fig. 8: 0.5 N m step on joint 1 for t in [1, 2] s (configs/studies/fig8-disturbance.toml);

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Peer: the switching cost f of eq. (11) in Python with scipy's solve_ivp, for timing
-against swingup's objective at the same accuracy. Re-implements the model of the notes
+against swingup's objective at the same accuracy. Re-implements the model of docs/model.md
 independently (numpy-free scalar math for the right-hand side, as fast as plain Python
 gets) and integrates eq. (10) with RK45 (the same Dormand-Prince 5(4) pair as swingup's
 default) at the same rtol/atol.

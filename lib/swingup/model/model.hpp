@@ -1,6 +1,6 @@
 #pragma once
 // Dynamic model of the APP manipulator (paper section 2, eq. 1-5), with the
-// conventions of shared/reference/notes-on-the-paper.md:
+// conventions of docs/model.md, 'Coordinates and angle conventions':
 //   q = [q1, q2, q3] relative joint angles, q1 from the upward vertical,
 //   counter-clockwise positive, q = 0 upright, [-pi, 0, 0] hanging.
 // Absolute link angles theta = T q with T lower-triangular ones.

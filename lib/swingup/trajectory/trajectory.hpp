@@ -1,7 +1,7 @@
 #pragma once
 // Active-link reference trajectory of eq. (6), with its exact first and second
 // time derivatives. (The printed eq. 7-8 are not the derivatives of eq. 6; see the
-// notes, item 1.)
+// docs/paper-deviations.md, 'Derivatives of eq. (6) (eq. 7-8)'.)
 //
 //   q1(t) = q1s + sum_i A_i t^2 exp(-(t - t_i)^2 / (2 s_i^2))
 //               + [exp(-k t)(k t + 1) - 1] (q1s - q1f) / (exp(-k t) + 1)
