@@ -54,7 +54,7 @@ TEST_CASE("The trajectory's derivatives match central finite differences", "[tra
   }
 }
 
-TEST_CASE("The printed eq. 7 is not the derivative of eq. 6 (notes, item 1)", "[trajectory]") {
+TEST_CASE("The printed eq. 7 is not the derivative of eq. 6 (docs/paper-deviations.md, 'Derivatives of eq. (6) (eq. 7-8)')", "[trajectory]") {
   // The smooth-step term's velocity, integrated from 0 to infinity, must give
   // -(q1s - q1f). The exact derivative does; this guards against eq. 7 creeping in.
   ActiveTrajectory tr;

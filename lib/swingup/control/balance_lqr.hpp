@@ -11,7 +11,7 @@
 namespace swingup {
 
 struct LqrParams {
-  Vec6 Q_diag = (Vec6() << 100, 100, 100, 1, 1, 1).finished();  ///< the notes' weights
+  Vec6 Q_diag = (Vec6() << 100, 100, 100, 1, 1, 1).finished();  ///< docs/paper-deviations.md, 'LQR weights'
   double R = 1.0;
 };
 

@@ -1,6 +1,6 @@
 #pragma once
 // Infinite-horizon LQR: the continuous algebraic Riccati equation (paper eq. 27-29,
-// with the usual names: Q weights the state, R the input; notes, item 5)
+// with the usual names: Q weights the state, R the input; docs/paper-deviations.md, 'LQR weight names (eq. 27-29)')
 //   A^T P + P A - P B R^-1 B^T P + Q = 0,   K = R^-1 B^T P,   u = -K x.
 // Solved by the Hamiltonian's ordered real Schur form (LAPACK dgees, stable
 // eigenvalues first), after checking stabilisability of (A, B) and detectability of

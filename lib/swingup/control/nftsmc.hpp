@@ -4,7 +4,7 @@
 // Surface (17):  s = e + alpha |e|^r1 sign(e) + beta |de|^r2 sign(de),
 //                alpha, beta > 0, 1 < r2 < 2, r1 > r2.
 // Its derivative (18) is ds = de (1 + alpha r1 |e|^(r1-1)) + beta r2 |de|^(r2-1) dde with
-// dde = F + B tau - ddq_ref. Printed eq. (20) is garbled (notes, item 2). Imposing
+// dde = F + B tau - ddq_ref. Printed eq. (20) is garbled (docs/paper-deviations.md, 'NFTSMC law (eq. 20)'). Imposing
 // ds = -beta r2 |de|^(r2-1) (k s + eps sat(s)) — the reaching law (19) scaled by the
 // non-negative factor beta r2 |de|^(r2-1) — and dividing by it gives the law used here:
 //

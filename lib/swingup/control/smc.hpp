@@ -1,6 +1,6 @@
 #pragma once
 // Classic sliding-mode controller of paper eq. (23), with the sliding variable
-// s_r = de + c e (not defined in the paper; notes, item 7):
+// s_r = de + c e (not defined in the paper; docs/paper-deviations.md, 'SMC sliding variable (eq. 23)'):
 //   tau = -(1/B) (F - ddq_ref + eps1 de + eps2 s_r + eps3 sign(s_r)).
 #include "swingup/control/tracking.hpp"
 #include "swingup/io/config_reader.hpp"

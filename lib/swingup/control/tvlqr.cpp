@@ -10,7 +10,7 @@
 
 namespace swingup {
 
-TvlqrParams Tvlqr::read(TableReader& t) {  // beyond the paper; the stationary LQR's weights by default
+TvlqrParams Tvlqr::read(TableReader& t) {  // beyond the paper: docs/config-reference.md, '[tvlqr]'
   TvlqrParams p;
   p.Q_diag = read_q_diag(t, p.Q_diag);
   p.R = t.number_or("R", p.R, Range::positive());

@@ -21,7 +21,7 @@
 namespace swingup {
 
 struct TvlqrParams {
-  Vec6 Q_diag = (Vec6() << 100, 100, 100, 1, 1, 1).finished();  ///< the notes' weights
+  Vec6 Q_diag = (Vec6() << 100, 100, 100, 1, 1, 1).finished();  ///< docs/config-reference.md, '[tvlqr]'
   double R = 0.1;
   double grid_step = 1e-3;  ///< [s] nominal and gain samples
   IntegratorOptions integrator{1e-8, 1e-8, ErkMethod::DormandPrince45, 2000000};
