@@ -1,18 +1,8 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
-add_executable(swingup_tests
-  main.cpp
-  test_model.cpp
-  test_trajectory.cpp
-  test_switching_cost.cpp
-  test_config.cpp
-  test_ide.cpp
-  test_lm.cpp
-  test_controllers.cpp
-  test_closed_loop.cpp
-  test_montecarlo.cpp
-  test_tvlqr.cpp
-)
+# Every tests/test_*.cpp: a new test file needs no edit here (docs/controllers.md).
+file(GLOB SWINGUP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(swingup_tests main.cpp ${SWINGUP_TEST_SOURCES})
 target_link_libraries(swingup_tests PRIVATE swingup_core swingup_montecarlo Catch2::Catch2)
 target_compile_definitions(swingup_tests PRIVATE SWINGUP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 catch_discover_tests(swingup_tests)

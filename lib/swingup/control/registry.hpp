@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "swingup/control/balance_lqr.hpp"
+#include "swingup/control/feedforward.hpp"
 #include "swingup/control/nftsmc.hpp"
 #include "swingup/control/smc.hpp"
 #include "swingup/control/tvlqr.hpp"
@@ -21,7 +22,7 @@ struct ControllerList {
   using Params = std::tuple<typename C::Params...>;
 };
 
-using Controllers = ControllerList<NftsmcController, SmcController, Tvlqr, BalanceLqr>;
+using Controllers = ControllerList<NftsmcController, SmcController, Tvlqr, Feedforward, BalanceLqr>;
 
 /// A designed controller of any registered type (dispatch by std::visit, no virtuals).
 using AnyController = Controllers::Any;

@@ -1,0 +1,37 @@
+#pragma once
+// Open-loop feedforward (beyond the paper): the inverse-dynamics torque that makes the
+// nominal model follow the nominal trajectory (eq. 6 on q1, eq. 10 on the passive
+// links), with no feedback at all. The baseline that shows what each feedback law adds:
+// on the nominal plant it arrives as the prediction does, and every model error or
+// disturbance goes uncorrected.
+#include "swingup/control/controller.hpp"
+#include "swingup/control/tvlqr.hpp"
+#include "swingup/io/config_reader.hpp"
+
+namespace swingup {
+
+struct FeedforwardParams {
+  double grid_step = 1e-3;  ///< [s] nominal samples (cubic Hermite states, linear torque)
+  IntegratorOptions integrator{1e-8, 1e-8, ErkMethod::DormandPrince45, 2000000};
+};
+
+struct Feedforward {
+  using Params = FeedforwardParams;
+  static constexpr const char* name = "feedforward";
+  static constexpr const char* summary = "open-loop nominal torque, no feedback (beyond the paper: the baseline)";
+  static constexpr unsigned stages = kSwingUp;
+
+  NominalTrajectory nominal;
+
+  static Params read(TableReader& t) {
+    Params p;
+    p.grid_step = t.number_or("grid_step", p.grid_step, Range{1e-5, 0.1});
+    return p;
+  }
+  static Feedforward design(const DesignContext& c, const Params& p) {
+    return {make_nominal(coefficients(c.nominal), c.problem, c.trajectory, p.integrator, p.grid_step)};
+  }
+  Command command(double t, const Vec6&) const { return {nominal.torque(t), 0.0}; }
+};
+
+}  // namespace swingup
