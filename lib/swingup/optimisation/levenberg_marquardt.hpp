@@ -5,6 +5,7 @@
 // Serial by design: callers run several solves in parallel, one per thread.
 #include <Eigen/Core>
 #include <functional>
+#include <iosfwd>
 #include <vector>
 
 namespace swingup {
@@ -18,6 +19,19 @@ struct LmOptions {
   int max_inner = 30;             ///< rejected steps per iteration before giving up
 };
 
+/// Why a solve ended.
+enum class LmStop {
+  NotRun,                  ///< a default LmResult: no solve
+  IterationLimit,
+  CostBelowTolerance,
+  StepBelowTolerance,
+  NoDecrease,              ///< max_inner rejected steps: a local minimum of |r|
+  NotEvaluableAtStart,
+  NotEvaluableNearIterate  ///< a forward-difference point could not be evaluated
+};
+const char* to_string(LmStop s);
+std::ostream& operator<<(std::ostream& os, LmStop s);
+
 struct LmResult {
   Eigen::VectorXd x;
   Eigen::VectorXd r;
@@ -25,7 +39,7 @@ struct LmResult {
   int iterations = 0;
   long evaluations = 0;
   std::vector<double> cost_history;  ///< after each accepted iteration
-  const char* stop = "";
+  LmStop stop = LmStop::NotRun;
 };
 
 /// Residual: writes r(x) (size m) and returns false if it cannot be evaluated.
