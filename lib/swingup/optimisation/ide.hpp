@@ -74,100 +74,139 @@ struct IdeGeneration {
 };
 using IdeMonitor = std::function<void(const IdeGeneration&)>;
 
-/// Objective: double obj(const double* x, int thread) — thread in [0, threads) indexes
-/// a per-thread workspace. It must be a pure function of x.
+namespace detail {
+// One run of Algorithm 1: the population X with its f, the trial vectors V, and the one
+// random stream every draw comes from, drawn on the calling thread in a fixed order.
 template <class Objective>
-IdeResult minimise_ide(Objective& obj, const Bounds& b, const IdeOptions& o, const IdeMonitor& monitor = {}) {
-  const int D = b.size(), NP = o.np;
-  std::mt19937_64 rng(o.seed);
-  std::uniform_real_distribution<double> U(0.0, 1.0);
-  auto pick = [&](int n) { return std::min(n - 1, static_cast<int>(U(rng) * n)); };
-  auto uniform_in_bounds = [&](std::vector<double>& x) {
-    for (int j = 0; j < D; ++j) x[j] = b.lo[j] + U(rng) * (b.hi[j] - b.lo[j]);
-  };
-  std::vector<std::vector<double>> X(NP, std::vector<double>(D)), V = X;
-  std::vector<double> fX(NP), fV(NP);
-  std::vector<char> evaluate(NP, 1);
-  for (auto& x : X) uniform_in_bounds(x);
+class IdeRun {
+ public:
+  IdeRun(Objective& obj, const Bounds& b, const IdeOptions& o)
+      : obj_(obj), b_(b), o_(o), D_(b.size()), NP_(o.np), rng_(o.seed),
+        X_(NP_, std::vector<double>(D_)), V_(X_), fX_(NP_), fV_(NP_), evaluate_(NP_, 1), order_(NP_) {
+    for (auto& x : X_) uniform_in_bounds(x);
+  }
 
-  auto evaluate_batch = [&](const std::vector<std::vector<double>>& P, std::vector<double>& fP) {
+  IdeResult minimise(const IdeMonitor& monitor) {
+    IdeResult r;
+    r.evaluations = evaluate_batch(X_, fX_);
+    r.history.push_back(fX_[best_index()]);
+    const int n_elite = std::max(1, static_cast<int>(std::ceil(o_.elite_fraction * NP_)));
+    int g = 0;
+    while (g < o_.gmax && !(fX_[best_index()] < o_.target)) {
+      ++g;
+      r.evaluations += generation(g, n_elite);
+      r.history.push_back(fX_[best_index()]);
+      if (monitor) monitor({g, r.history.back(), r.evaluations, X_, fX_});
+    }
+    sort_order();
+    for (int i : order_) {
+      r.population.push_back(X_[i]);
+      r.population_f.push_back(fX_[i]);
+    }
+    r.best_x = r.population.front();
+    r.best_f = r.population_f.front();
+    r.generations = g;
+    r.reached_target = r.best_f < o_.target;
+    return r;
+  }
+
+ private:
+  int pick(int n) { return std::min(n - 1, static_cast<int>(U_(rng_) * n)); }
+  void uniform_in_bounds(std::vector<double>& x) {
+    for (int j = 0; j < D_; ++j) x[j] = b_.lo[j] + U_(rng_) * (b_.hi[j] - b_.lo[j]);
+  }
+  int best_index() const { return static_cast<int>(std::min_element(fX_.begin(), fX_.end()) - fX_.begin()); }
+  void sort_order() {  // best first, ties by index
+    std::iota(order_.begin(), order_.end(), 0);
+    std::stable_sort(order_.begin(), order_.end(), [&](int a, int c) { return fX_[a] < fX_[c]; });
+  }
+
+  // The only parallel part: f of the marked members of P (NaN counts as +inf).
+  long evaluate_batch(const std::vector<std::vector<double>>& P, std::vector<double>& fP) {
     long n = 0;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(o.threads) reduction(+ : n)
-    for (int i = 0; i < NP; ++i) {
-      if (!evaluate[i]) continue;
-      const double f = obj(P[i].data(), omp_get_thread_num());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(o_.threads) reduction(+ : n)
+    for (int i = 0; i < NP_; ++i) {
+      if (!evaluate_[i]) continue;
+      const double f = obj_(P[i].data(), omp_get_thread_num());
       fP[i] = std::isnan(f) ? std::numeric_limits<double>::infinity() : f;
       ++n;
     }
     return n;
-  };
+  }
 
-  IdeResult r;
-  r.evaluations = evaluate_batch(X, fX);
-  auto best_index = [&] { return static_cast<int>(std::min_element(fX.begin(), fX.end()) - fX.begin()); };
-  r.history.push_back(fX[best_index()]);
-  const int n_elite = std::max(1, static_cast<int>(std::ceil(o.elite_fraction * NP)));
-  std::vector<int> order(NP);
-  int g = 0;
-  while (g < o.gmax && !(fX[best_index()] < o.target)) {
-    ++g;
-    const double Fg = ide_mutation_factor(o.F0, static_cast<double>(g) / o.gmax);  // eq. (13)
-    const double CRg = ide_crossover_rate(o.cr0, U(rng));                           // eq. (14)
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int c) { return fX[a] < fX[c]; });
-    const int best = order[0];
-    std::fill(evaluate.begin(), evaluate.end(), 1);
-    for (int e = 0; e < n_elite; ++e) evaluate[order[e]] = 0;  // elites pass unchanged
-    for (int i = 0; i < NP; ++i) {
-      if (!evaluate[i]) continue;
-      int r1, r2, r3;
-      do r1 = pick(NP); while (r1 == i);
-      do r2 = pick(NP); while (r2 == i || r2 == r1);
-      do r3 = pick(NP); while (r3 == i || r3 == r1 || r3 == r2);
-      const int jrand = pick(D);
-      for (int j = 0; j < D; ++j) {
-        double base, v;
-        switch (o.mutation) {
-          case Mutation::Rand1: base = X[r1][j]; v = base + Fg * (X[r2][j] - X[r3][j]); break;
-          case Mutation::Best1: base = X[best][j]; v = base + Fg * (X[r1][j] - X[r2][j]); break;
-          default:
-            base = X[i][j];
-            v = base + Fg * (X[best][j] - X[i][j]) + Fg * (X[r1][j] - X[r2][j]);
-            break;
-        }
-        // Bounds: bounce back to a random point between the base and the violated bound.
-        if (v < b.lo[j]) v = b.lo[j] + U(rng) * (base - b.lo[j]);
-        if (v > b.hi[j]) v = b.hi[j] - U(rng) * (b.hi[j] - base);
-        V[i][j] = (U(rng) < CRg || j == jrand) ? v : X[i][j];  // binomial crossover
+  // Generation g: mutation and crossover of the non-elites, the periodic reset, the
+  // evaluation and the greedy selection. Returns the evaluations.
+  long generation(int g, int n_elite) {
+    const double Fg = ide_mutation_factor(o_.F0, static_cast<double>(g) / o_.gmax);  // eq. (13)
+    const double CRg = ide_crossover_rate(o_.cr0, U_(rng_));                          // eq. (14)
+    sort_order();
+    const int best = order_[0];
+    std::fill(evaluate_.begin(), evaluate_.end(), 1);
+    for (int e = 0; e < n_elite; ++e) evaluate_[order_[e]] = 0;  // elites pass unchanged
+    for (int i = 0; i < NP_; ++i)
+      if (evaluate_[i]) trial_vector(i, best, Fg, CRg);
+    if (o_.reset_period > 0 && g % o_.reset_period == 0) reset_non_elite(n_elite);  // Algorithm 1, lines 6-7
+    const long n = evaluate_batch(V_, fV_);
+    for (int i = 0; i < NP_; ++i)  // greedy selection, lines 9-17
+      if (evaluate_[i] && fV_[i] < fX_[i]) {
+        X_[i].swap(V_[i]);
+        fX_[i] = fV_[i];
       }
-    }
-    if (o.reset_period > 0 && g % o.reset_period == 0) {  // Algorithm 1, lines 6-7
-      std::vector<int> non_elite(order.begin() + n_elite, order.end());
-      std::sort(non_elite.begin(), non_elite.end());
-      std::shuffle(non_elite.begin(), non_elite.end(), rng);
-      const int n_reset = static_cast<int>(std::lround(o.reset_fraction * non_elite.size()));
-      for (int k = 0; k < n_reset; ++k) uniform_in_bounds(V[non_elite[k]]);
-    }
-    r.evaluations += evaluate_batch(V, fV);
-    for (int i = 0; i < NP; ++i)  // greedy selection, lines 9-17
-      if (evaluate[i] && fV[i] < fX[i]) {
-        X[i].swap(V[i]);
-        fX[i] = fV[i];
+    return n;
+  }
+
+  // V_i from the mutation scheme and binomial crossover with X_i.
+  void trial_vector(int i, int best, double Fg, double CRg) {
+    int r1, r2, r3;
+    do r1 = pick(NP_); while (r1 == i);
+    do r2 = pick(NP_); while (r2 == i || r2 == r1);
+    do r3 = pick(NP_); while (r3 == i || r3 == r1 || r3 == r2);
+    const int jrand = pick(D_);
+    const auto& X = X_;
+    for (int j = 0; j < D_; ++j) {
+      double base, v;
+      switch (o_.mutation) {
+        case Mutation::Rand1: base = X[r1][j]; v = base + Fg * (X[r2][j] - X[r3][j]); break;
+        case Mutation::Best1: base = X[best][j]; v = base + Fg * (X[r1][j] - X[r2][j]); break;
+        default:
+          base = X[i][j];
+          v = base + Fg * (X[best][j] - X[i][j]) + Fg * (X[r1][j] - X[r2][j]);
+          break;
       }
-    r.history.push_back(fX[best_index()]);
-    if (monitor) monitor({g, r.history.back(), r.evaluations, X, fX});
+      // Bounds: bounce back to a random point between the base and the violated bound.
+      if (v < b_.lo[j]) v = b_.lo[j] + U_(rng_) * (base - b_.lo[j]);
+      if (v > b_.hi[j]) v = b_.hi[j] - U_(rng_) * (b_.hi[j] - base);
+      V_[i][j] = (U_(rng_) < CRg || j == jrand) ? v : X[i][j];  // binomial crossover
+    }
   }
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int c) { return fX[a] < fX[c]; });
-  for (int i : order) {
-    r.population.push_back(X[i]);
-    r.population_f.push_back(fX[i]);
+
+  // A random reset_fraction of the non-elite trial vectors, redrawn in the bounds.
+  void reset_non_elite(int n_elite) {
+    std::vector<int> non_elite(order_.begin() + n_elite, order_.end());
+    std::sort(non_elite.begin(), non_elite.end());
+    std::shuffle(non_elite.begin(), non_elite.end(), rng_);
+    const int n_reset = static_cast<int>(std::lround(o_.reset_fraction * non_elite.size()));
+    for (int k = 0; k < n_reset; ++k) uniform_in_bounds(V_[non_elite[k]]);
   }
-  r.best_x = r.population.front();
-  r.best_f = r.population_f.front();
-  r.generations = g;
-  r.reached_target = r.best_f < o.target;
-  return r;
+
+  Objective& obj_;
+  const Bounds& b_;
+  const IdeOptions& o_;
+  const int D_, NP_;
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> U_{0.0, 1.0};
+  std::vector<std::vector<double>> X_, V_;
+  std::vector<double> fX_, fV_;
+  std::vector<char> evaluate_;
+  std::vector<int> order_;
+};
+}  // namespace detail
+
+/// Objective: double obj(const double* x, int thread) — thread in [0, threads) indexes
+/// a per-thread workspace. It must be a pure function of x.
+template <class Objective>
+IdeResult minimise_ide(Objective& obj, const Bounds& b, const IdeOptions& o, const IdeMonitor& monitor = {}) {
+  return detail::IdeRun<Objective>(obj, b, o).minimise(monitor);
 }
 
 }  // namespace swingup
