@@ -10,6 +10,7 @@
 #include "swingup/control/nftsmc.hpp"
 #include "swingup/control/smc.hpp"
 #include "swingup/optimisation/trajectory_optimizer.hpp"
+#include "swingup/optimisation/objective.hpp"
 #include "swingup/control/tvlqr.hpp"
 #include "sweep_config.hpp"
 #include "trial.hpp"

@@ -7,6 +7,10 @@ add_library(swingup_core
   swingup/optimisation/switching_cost.cpp
   swingup/optimisation/ide.cpp
   swingup/optimisation/levenberg_marquardt.cpp
+  swingup/optimisation/optimizer_options.cpp
+  swingup/optimisation/objective.cpp
+  swingup/optimisation/hybrid_search.cpp
+  swingup/optimisation/terminal_correction.cpp
   swingup/optimisation/trajectory_optimizer.cpp
   swingup/control/lqr.cpp
   swingup/control/tvlqr.cpp

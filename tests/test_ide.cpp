@@ -5,6 +5,7 @@
 
 #include "swingup/io/config.hpp"
 #include "swingup/optimisation/ide.hpp"
+#include "swingup/optimisation/objective.hpp"
 
 using namespace swingup;
 

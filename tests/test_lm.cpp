@@ -4,6 +4,8 @@
 
 #include "swingup/io/config.hpp"
 #include "swingup/optimisation/levenberg_marquardt.hpp"
+#include "swingup/optimisation/objective.hpp"
+#include "swingup/optimisation/terminal_correction.hpp"
 #include "swingup/optimisation/trajectory_optimizer.hpp"
 #include "test_util.hpp"
 

@@ -18,6 +18,7 @@
 #include <pagmo/problem.hpp>
 
 #include "swingup/io/config.hpp"
+#include "swingup/optimisation/objective.hpp"
 
 using namespace swingup;
 
