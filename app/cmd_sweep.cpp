@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "swingup/io/config_reader.hpp"
+#include "sweep_merge.hpp"
 #include "sweep_runner.hpp"
 #ifdef SWINGUP_HAVE_MPI
 #include "mpi_executor.hpp"

@@ -4,7 +4,8 @@ execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} rev-parse --short=12 HEAD
 if(NOT SWINGUP_GIT_REVISION)
   set(SWINGUP_GIT_REVISION unknown)
 endif()
-add_library(swingup_montecarlo sweep_config.cpp trial.cpp sweep_runner.cpp roa.cpp)
+add_library(swingup_montecarlo sweep_config.cpp trial.cpp sweep_runner.cpp sweep_summary.cpp sweep_merge.cpp
+            sweep_files.cpp roa.cpp)
 target_include_directories(swingup_montecarlo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swingup_montecarlo PUBLIC swingup_core)
 target_compile_definitions(swingup_montecarlo PRIVATE SWINGUP_GIT_REVISION="${SWINGUP_GIT_REVISION}")

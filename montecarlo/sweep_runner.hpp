@@ -9,9 +9,13 @@
 // The final files are a pure function of (config, seed): thread count, interruptions,
 // resumes, shards merged afterwards, or MPI ranks do not change a byte of trials.jsonl
 // or summary.json. A shard's directory holds its own rows and no summary.
+// summary.json is written by sweep_summary.hpp's summarise; shards are merged by
+// sweep_merge.hpp.
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -58,13 +62,5 @@ inline bool in_shard(long global, int k, int n) { return global % n == k - 1; }
 
 /// Throws ConfigError if out_dir holds a sweep of another config or seed.
 SweepOutcome run_sweep(const SweepConfig& s, const SweepRunOptions& o);
-
-/// Summary of complete rows, from the manifest alone (merge needs no config file).
-nlohmann::json summarise(const nlohmann::json& manifest, const std::vector<nlohmann::json>& rows);
-
-/// Merges shard directories into out_dir, with files equal to a single-process run's.
-/// Throws ConfigError naming the directory when configs or seeds differ, a shard is
-/// missing or given twice, or a trial is missing, repeated or in the wrong shard.
-SweepOutcome merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_dir);
 
 }  // namespace swingup::mc

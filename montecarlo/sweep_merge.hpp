@@ -1,0 +1,16 @@
+#pragma once
+// Merging the directories of a sharded sweep (run with --shard K/N) into one directory
+// whose files equal a single-process run's.
+#include <string>
+#include <vector>
+
+namespace swingup::mc {
+
+struct SweepOutcome;  // sweep_runner.hpp
+
+/// Merges shard directories into out_dir, with files equal to a single-process run's.
+/// Throws ConfigError naming the directory when configs or seeds differ, a shard is
+/// missing or given twice, or a trial is missing, repeated or in the wrong shard.
+SweepOutcome merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_dir);
+
+}  // namespace swingup::mc

@@ -1,0 +1,98 @@
+#include "sweep_summary.hpp"
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <string>
+#include <utility>
+
+#include "statistics.hpp"
+
+#ifndef SWINGUP_GIT_REVISION
+#define SWINGUP_GIT_REVISION "unknown"
+#endif
+
+namespace swingup::mc {
+
+namespace {
+// metric name -> how to read it from a row's metrics object
+using Metrics = std::vector<std::pair<std::string, std::function<nlohmann::json(const nlohmann::json&)>>>;
+
+Metrics summarised_metrics() {
+  return {
+      {"max_torque", [](const nlohmann::json& m) { return m["max_torque"]; }},
+      {"max_torque_tracking", [](const nlohmann::json& m) { return m["max_torque_tracking"]; }},
+      {"state_error_at_switch_l1", [](const nlohmann::json& m) { return m["state_error_at_switch_l1"]; }},
+      {"final_error_l1", [](const nlohmann::json& m) { return m["final_error_l1"]; }},
+      {"deviation_from_prediction_l1", [](const nlohmann::json& m) { return m["deviation_from_prediction_l1"]; }},
+      {"settle_time", [](const nlohmann::json& m) { return m["settle_time"]; }},
+      {"delta_q1", [](const nlohmann::json& m) { return m["fluctuation"][0]["delta"]; }},
+      {"delta_q2", [](const nlohmann::json& m) { return m["fluctuation"][1]["delta"]; }},
+      {"delta_q3", [](const nlohmann::json& m) { return m["fluctuation"][2]["delta"]; }},
+      {"peak_tracking_error", [](const nlohmann::json& m) { return m["peak_tracking_error"]; }},
+      {"peak_disturbed_error", [](const nlohmann::json& m) { return m["peak_disturbed_error"]; }},
+      {"recovery_time", [](const nlohmann::json& m) { return m["recovery_time"]; }},
+  };
+}
+
+// A failure message without its time ("... at t = 1.2 s"), so that failures group by kind.
+std::string failure_class(const std::string& f) {
+  const size_t at = f.find(" at t =");
+  return at == std::string::npos ? f : f.substr(0, at);
+}
+
+// One cell of summary.json from the manifest's cell entry and the cell's rows.
+nlohmann::json summarise_cell(const nlohmann::json& c, const std::vector<const nlohmann::json*>& rs,
+                              const Metrics& metrics) {
+  long ok = 0;
+  std::map<std::string, long> failures;
+  std::vector<std::vector<double>> values(metrics.size());
+  for (const nlohmann::json* r : rs) {
+    if (r->at("success").get<bool>()) ++ok;
+    else failures[failure_class(r->at("failure").get<std::string>())]++;
+    const nlohmann::json& m = r->at("metrics");
+    if (m.is_null()) continue;
+    for (size_t k = 0; k < metrics.size(); ++k) {
+      const nlohmann::json v = metrics[k].second(m);
+      if (v.is_number()) values[k].push_back(v.get<double>());
+    }
+  }
+  const long n = static_cast<long>(rs.size());
+  const auto ci = wilson95(ok, n);
+  nlohmann::json cell;
+  for (const char* k : {"id", "pipeline", "case", "parameter", "level", "scenario"}) cell[k] = c[k];
+  cell["trials"] = n;
+  cell["successes"] = ok;
+  cell["success_rate"] = n ? static_cast<double>(ok) / n : 0.0;
+  cell["ci95"] = {ci.first, ci.second};
+  nlohmann::json jm;
+  for (size_t k = 0; k < metrics.size(); ++k) {
+    auto pc = [&](double q) {
+      const double v = percentile(values[k], q);
+      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+    };
+    jm[metrics[k].first] = {{"p5", pc(5)}, {"p50", pc(50)}, {"p95", pc(95)}, {"n", values[k].size()}};
+  }
+  cell["metrics"] = jm;
+  cell["failures"] = failures;
+  return cell;
+}
+}  // namespace
+
+nlohmann::json summarise(const nlohmann::json& manifest, const std::vector<nlohmann::json>& rows) {
+  std::map<std::string, std::vector<const nlohmann::json*>> by_cell;
+  for (const auto& r : rows) by_cell[r.at("cell").get<std::string>()].push_back(&r);
+  const Metrics metrics = summarised_metrics();
+  nlohmann::json out;
+  out["seed"] = manifest["seed"];
+  out["config"] = manifest["config"];
+  out["git_revision"] = SWINGUP_GIT_REVISION;
+  out["interval"] = "Wilson score, 95 %";
+  nlohmann::json jc = nlohmann::json::array();
+  for (const nlohmann::json& c : manifest["cells"])
+    jc.push_back(summarise_cell(c, by_cell[c["id"].get<std::string>()], metrics));
+  out["cells"] = jc;
+  return out;
+}
+
+}  // namespace swingup::mc
