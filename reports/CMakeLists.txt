@@ -1,4 +1,5 @@
 # Report generation: HTML with inline SVG figures drawn by gnuplot.
-add_library(swingup_reports report.cpp gnuplot.cpp)
+add_library(swingup_reports report.cpp report_input.cpp html.cpp plot_data.cpp tables.cpp figures.cpp
+  distributions.cpp examples.cpp nightly_index.cpp gnuplot.cpp)
 target_include_directories(swingup_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swingup_reports PUBLIC swingup_montecarlo)

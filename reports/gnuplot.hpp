@@ -16,6 +16,10 @@ struct Series {
 std::string gnuplot_svg(const std::string& setup, const std::string& plot, const std::vector<Series>& series,
                         int width = 640, int height = 360);
 
+/// The same picture in fewer bytes: white space squeezed, empty groups and unused
+/// definitions dropped, paths in relative tenths of a pixel.
+std::string compact_svg(const std::string& svg);
+
 /// Escapes text for HTML.
 std::string html_escape(const std::string& s);
 

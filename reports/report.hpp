@@ -1,7 +1,7 @@
 #pragma once
 // The nightly report: one self-contained HTML file (inline SVG figures drawn by
 // gnuplot, no external fetches) from a sweep directory, optionally compared with a
-// baseline sweep (the previous night).
+// baseline sweep (the previous night); and an index page over the nights.
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -19,6 +19,12 @@ struct ReportOptions {
 /// the 95 % intervals do not overlap. Returns one object per common cell with "moved".
 nlohmann::json compare_with_baseline(const nlohmann::json& now, const nlohmann::json& baseline);
 
+/// Throws ConfigError naming the file and key on bad input; writes nothing then.
 void write_report(const ReportOptions& o);
+
+/// The index of a nightly folder (NIGHTS/YYYY-MM-DD/summary.json, as scripts/nightly.sh
+/// lays them out): a line per night with its revision, trials and success rate per
+/// pipeline, linking the night's report, and the success-rate trend per pipeline.
+void write_nightly_index(const std::string& nights_dir, const std::string& out);
 
 }  // namespace swingup::report

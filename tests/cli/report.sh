@@ -26,7 +26,7 @@ for sec in ("about", "trend", "success", "distributions", "roa", "smc-vs-nftsmc"
     assert f"<h2 id='{sec}'" in h, f"missing section {sec}"
 svgs = re.findall(r"<svg", h)
 assert len(svgs) >= 10, f"only {len(svgs)} figures"
-assert "Produced by GNUPLOT" in h, "figures not from gnuplot"
+assert "gnuplot_canvas" in h, "figures not from gnuplot"
 assert not re.search(r"(src|href)=['\"]https?:", h), "external reference"
 assert "<script" not in h
 assert h.count("class='moved'") == 1, "the moved cell is not flagged exactly once"

@@ -1,0 +1,156 @@
+#include "report_input.hpp"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <sstream>
+#include <tuple>
+
+#include "swingup/io/atomic_file.hpp"
+#include "swingup/io/config_reader.hpp"
+
+namespace swingup::report {
+
+using nlohmann::json;
+
+namespace {
+
+json parse_file(const std::string& path) {
+  std::string text;
+  try {
+    text = read_file(path);
+  } catch (const std::exception& e) {
+    throw ConfigError(path, "", std::string(e.what()) + " (is this a finished sweep directory?)");
+  }
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw ConfigError(path, "", std::string("cannot parse JSON: ") + e.what());
+  }
+}
+
+bool exists(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+template <class T>
+T need_as(const json& j, const std::string& key, const std::string& file, const std::string& where) {
+  const json& v = need(j, key, file, where);
+  try {
+    return v.get<T>();
+  } catch (const json::exception&) {
+    throw ConfigError(file, where + key, "has the wrong type (" + std::string(v.type_name()) + ")");
+  }
+}
+
+std::vector<std::string> names(const json& list, const std::string& file, const std::string& where) {
+  if (!list.is_array()) throw ConfigError(file, where, "must be an array");
+  std::vector<std::string> out;
+  for (size_t i = 0; i < list.size(); ++i)
+    out.push_back(need_as<std::string>(list[i], "name", file, where + "[" + std::to_string(i) + "]."));
+  return out;
+}
+
+CellInfo read_cell(const json& c, const std::string& file, const std::string& at) {
+  CellInfo k;
+  k.json = &c;
+  k.id = need_as<std::string>(c, "id", file, at);
+  k.pipeline = need_as<std::string>(c, "pipeline", file, at);
+  k.case_name = need_as<std::string>(c, "case", file, at);
+  k.parameter = need_as<std::string>(c, "parameter", file, at);
+  k.scenario = need_as<std::string>(c, "scenario", file, at);
+  k.level = need_as<double>(c, "level", file, at);
+  k.trials = need_as<long>(c, "trials", file, at);
+  k.successes = need_as<long>(c, "successes", file, at);
+  k.rate = need_as<double>(c, "success_rate", file, at);
+  const auto ci = need_as<std::vector<double>>(c, "ci95", file, at);
+  if (ci.size() != 2) throw ConfigError(file, at + "ci95", "must hold two numbers");
+  k.lo = ci[0];
+  k.hi = ci[1];
+  need(c, "metrics", file, at);
+  need(c, "failures", file, at);
+  return k;
+}
+
+void read_trials(SweepInput& in, const std::string& file) {
+  std::map<std::string, const CellInfo*> by_id;
+  for (const CellInfo& c : in.cells) by_id[c.id] = &c;
+  std::istringstream text(read_file(file));
+  long line_no = 0;
+  for (std::string line; std::getline(text, line);) {
+    ++line_no;
+    if (line.empty()) continue;
+    const std::string at = "line " + std::to_string(line_no) + ": ";
+    try {
+      in.rows.push_back(json::parse(line));
+    } catch (const json::parse_error& e) {
+      throw ConfigError(file, "", at + "cannot parse JSON: " + e.what());
+    }
+  }
+  in.trials.reserve(in.rows.size());
+  for (size_t i = 0; i < in.rows.size(); ++i) {
+    const json& r = in.rows[i];
+    const std::string at = "row " + std::to_string(i + 1) + ".";
+    const auto it = by_id.find(need_as<std::string>(r, "cell", file, at));
+    if (it == by_id.end()) throw ConfigError(file, at + "cell", "names a cell that summary.json does not hold");
+    const json& m = need(r, "metrics", file, at);
+    in.trials.push_back({it->second, need_as<bool>(r, "success", file, at), m.is_object() ? &m : nullptr});
+  }
+}
+
+int index_of(const std::vector<std::string>& v, const std::string& s) {
+  const auto it = std::find(v.begin(), v.end(), s);
+  return it == v.end() ? static_cast<int>(v.size()) : static_cast<int>(it - v.begin());
+}
+}  // namespace
+
+const json& need(const json& j, const std::string& key, const std::string& file, const std::string& where) {
+  if (key.empty()) return j;
+  if (!j.is_object() || !j.contains(key)) throw ConfigError(file, where + key, "missing");
+  return j.at(key);
+}
+
+json read_summary(const std::string& path) {
+  json s = parse_file(path);
+  const json& config = need(s, "config", path);
+  need_as<std::string>(config, "name", path, "config.");
+  need(s, "seed", path);
+  need_as<std::vector<std::string>>(config, "pipelines", path, "config.");
+  if (!need(s, "cells", path).is_array()) throw ConfigError(path, "cells", "must be an array");
+  for (size_t i = 0; i < s["cells"].size(); ++i) read_cell(s["cells"][i], path, "cells[" + std::to_string(i) + "].");
+  return s;
+}
+
+SweepInput load_sweep_input(const std::string& dir) {
+  SweepInput in;
+  in.dir = dir;
+  const std::string sp = dir + "/summary.json";
+  in.summary = read_summary(sp);
+  const json& config = in.summary["config"];
+  in.pipelines = config["pipelines"].get<std::vector<std::string>>();
+  in.cases = names(need(config, "cases", sp, "config."), sp, "config.cases");
+  in.scenarios = names(need(config, "scenarios", sp, "config."), sp, "config.scenarios");
+  for (size_t i = 0; i < in.summary["cells"].size(); ++i)
+    in.cells.push_back(read_cell(in.summary["cells"][i], sp, "cells[" + std::to_string(i) + "]."));
+  read_trials(in, dir + "/trials.jsonl");
+  if (exists(dir + "/run.json")) in.run = parse_file(dir + "/run.json");
+  if (exists(dir + "/roa.json")) {
+    in.roa = parse_file(dir + "/roa.json");
+    for (const char* k : {"radius_95", "radii", "per_direction"}) need(in.roa, k, dir + "/roa.json");
+  }
+  return in;
+}
+
+int SweepInput::case_index(const std::string& n) const { return index_of(cases, n); }
+int SweepInput::scenario_index(const std::string& n) const { return index_of(scenarios, n); }
+int SweepInput::pipeline_index(const std::string& n) const { return index_of(pipelines, n); }
+
+bool SweepInput::before(const CellInfo& a, const CellInfo& b) const {
+  return std::make_tuple(case_index(a.case_name), a.parameter, a.level, scenario_index(a.scenario),
+                         pipeline_index(a.pipeline)) <
+         std::make_tuple(case_index(b.case_name), b.parameter, b.level, scenario_index(b.scenario),
+                         pipeline_index(b.pipeline));
+}
+
+}  // namespace swingup::report

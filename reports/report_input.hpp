@@ -1,0 +1,57 @@
+#pragma once
+// What a report reads from a sweep directory, checked once up front so that a bad file
+// fails with its name and the offending key before anything is drawn.
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace swingup::report {
+
+/// One cell of summary.json with the keys every section relies on.
+struct CellInfo {
+  const nlohmann::json* json = nullptr;  ///< the whole cell (metrics percentiles, failures)
+  std::string id, pipeline, case_name, parameter, scenario;
+  double level = 0;
+  long trials = 0, successes = 0;
+  double rate = 0, lo = 0, hi = 1;  ///< success rate and its 95 % interval
+};
+
+/// One row of trials.jsonl.
+struct TrialInfo {
+  const CellInfo* cell = nullptr;
+  bool success = false;
+  const nlohmann::json* metrics = nullptr;  ///< null when the trial raised an error
+};
+
+struct SweepInput {
+  SweepInput() = default;
+  SweepInput(const SweepInput&) = delete;  // cells and trials point into the JSON held here
+  SweepInput(SweepInput&&) = default;
+  std::string dir;
+  nlohmann::json summary, run, roa;  ///< run, roa: null when the file is absent
+  std::vector<nlohmann::json> rows;
+  std::vector<std::string> pipelines, cases, scenarios;  ///< in the sweep config's order
+  std::vector<CellInfo> cells;
+  std::vector<TrialInfo> trials;
+
+  int case_index(const std::string& name) const;
+  int scenario_index(const std::string& name) const;
+  int pipeline_index(const std::string& name) const;
+  /// Cell order for tables: case, parameter, level (numerically), scenario, pipeline.
+  bool before(const CellInfo& a, const CellInfo& b) const;
+};
+
+/// Reads summary.json, trials.jsonl and, when present, run.json and roa.json.
+/// Throws ConfigError naming the file and the key on anything missing or malformed.
+SweepInput load_sweep_input(const std::string& dir);
+
+/// summary.json alone (the nightly index needs no trials): ConfigError as above.
+nlohmann::json read_summary(const std::string& path);
+
+/// `j[key]`, or ConfigError(file, where + key, "missing").
+const nlohmann::json& need(const nlohmann::json& j, const std::string& key, const std::string& file,
+                           const std::string& where = "");
+
+}  // namespace swingup::report

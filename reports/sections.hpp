@@ -1,0 +1,29 @@
+#pragma once
+// The sections of a sweep report, each appending to the page.
+#include <map>
+#include <string>
+
+#include "html.hpp"
+#include "report_input.hpp"
+
+namespace swingup::mc {
+struct SweepConfig;
+}
+
+namespace swingup::report {
+
+/// Per case name: the actuator limit |tau1| <= limit [N m] of its config (0: none).
+using TorqueLimits = std::map<std::string, double>;
+
+void about_section(Html& h, const SweepInput& in);
+void pipelines_table(Html& h, const SweepInput& in);
+void trend_section(Html& h, const SweepInput& in, const nlohmann::json& base, const std::string& base_dir);
+void success_section(Html& h, const SweepInput& in);
+void distributions_section(Html& h, const SweepInput& in, const TorqueLimits& limits);
+void roa_section(Html& h, const SweepInput& in);
+void comparison_section(Html& h, const SweepInput& in);
+void cells_section(Html& h, const SweepInput& in);
+/// Nominal runs of every case and pipeline; `sweep` is the sweep config, reloaded.
+void examples_section(Html& h, const SweepInput& in, const mc::SweepConfig& sweep);
+
+}  // namespace swingup::report
