@@ -28,6 +28,8 @@ add_test(NAME cli.sweep
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sweeps)
 add_test(NAME cli.report
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
+add_test(NAME cli.report_bad_input
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report_bad_input.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 add_test(NAME bench.compare_flags_regressions
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_compare.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.shards
