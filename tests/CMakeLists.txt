@@ -30,6 +30,15 @@ add_test(NAME cli.report
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 add_test(NAME cli.report_bad_input
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report_bad_input.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
+# The report as Chromium renders it: axis ranges and references (scripts/setup.sh
+# --with-browser installs Chromium; scripts/test.sh passes it).
+find_program(SWINGUP_CHROMIUM NAMES chromium chromium-browser)
+if(SWINGUP_CHROMIUM)
+  add_test(NAME cli.report_browser
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report_browser.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs ${SWINGUP_CHROMIUM})
+else()
+  message(STATUS "chromium not found: cli.report_browser is not registered (scripts/setup.sh --with-browser installs it)")
+endif()
 add_test(NAME bench.compare_flags_regressions
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_compare.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.shards
