@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The nightly job: the sweep of configs/nightly.toml into results/nightly/<date>/, then
-# its report against the previous night's sweep, if there is one.
+# its report against the previous night's sweep, if there is one, and the index of all
+# nights (results/nightly/index.html).
 #   scripts/nightly.sh [--config FILE] [--seed N] [--threads N]
 # The seed is fixed (default 1) so that night-to-night changes come from the code, not
 # from sampling. An interrupted night resumes when the script runs again the same day.
@@ -30,4 +31,5 @@ previous=$(ls -1d "$nights"/????-??-?? 2>/dev/null | grep -v "/$today\$" | while
 args=()
 [ -n "$previous" ] && args=(--baseline "$previous")
 "$bin" report "$out" "${args[@]}" --out "$out/report.html"
-echo "report: $out/report.html${previous:+ (against $previous)}"
+"$bin" report --index "$nights" --out "$nights/index.html" --quiet
+echo "report: $out/report.html${previous:+ (against $previous)}; index of the nights: $nights/index.html"
