@@ -1,5 +1,6 @@
 // The index over a nightly folder: a line per night and the success-rate trend.
 #include <algorithm>
+#include <cmath>
 #include <ctime>
 #include <filesystem>
 #include <map>
@@ -81,7 +82,11 @@ void trend_figure(Html& h, const std::vector<Night>& nights, const std::vector<s
             "' t '" + pipes[k] + "'";
     series.push_back(std::move(s));
   }
-  h.figure(gnuplot_svg("set xdata time\nset timefmt '%s'\nset format x '%Y-%m-%d'\nset xtics rotate by -30 font ',9'\n"
+  // Whole days between ticks, about eight ticks whatever the span.
+  const double days = nights.empty() ? 1 : (epoch(nights.back().date) - epoch(nights.front().date)) / 86400;
+  const std::string step = std::to_string(86400 * std::max(1, static_cast<int>(std::ceil(days / 8))));
+  h.figure(gnuplot_svg("set xdata time\nset timefmt '%s'\nset format x '%Y-%m-%d'\nset xtics " + step +
+                       " rotate by -30 font ',9'\n"
                        "set ylabel 'success rate'\nset yrange [-0.02:1.02]\nset offsets 43200, 43200, 0, 0",
                        plot, series, 640, 300),
            "success rate per pipeline, night by night", "data-x='date' data-y='rate'");
