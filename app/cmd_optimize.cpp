@@ -21,11 +21,16 @@ struct OptimizeOptions {
   int correction_terms = -1;
 };
 
-int run_optimize(const OptimizeOptions& o) {
-  Config cfg = load_config(o.common.config);
+// The config's [optimizer], overridden by the command line.
+OptimizerOptions optimizer_options(const OptimizeOptions& o, const Config& cfg) {
   OptimizerOptions opt = cfg.optimizer;
-  if (!o.mode.empty() && !parse_optimizer_mode(o.mode, opt.mode))
-    throw ConfigError("--mode", "", "= \"" + o.mode + "\" is not a mode; allowed: paper, hybrid");
+  if (!o.mode.empty()) {
+    const auto mode = parse_name(kOptimizerModeNames, o.mode);
+    if (!mode)
+      throw ConfigError("--mode", "", "= \"" + o.mode + "\" is not a mode; allowed: " +
+                                          join_names(names_of(kOptimizerModeNames), ", "));
+    opt.mode = *mode;
+  }
   if (o.correction_terms >= 0) opt.correction_terms = o.correction_terms;
   if (opt.correction_terms > 0 && opt.mode != OptimizerMode::Hybrid)
     throw ConfigError("--correction-terms", "", "needs the hybrid mode; allowed: 0 with --mode paper");
@@ -33,16 +38,11 @@ int run_optimize(const OptimizeOptions& o) {
   if (o.generations > 0) opt.ide.gmax = opt.hybrid_generations = o.generations;
   opt.ide.seed = o.common.seed;
   opt.ide.threads = o.common.threads > 0 ? o.common.threads : omp_get_max_threads();
-  const bool show = !o.common.quiet && stderr_is_terminal();
-  OptimizerMonitor monitor;
-  if (show)
-    monitor = [](const OptimizerProgress& p) {
-      std::fprintf(stderr, "\r%-4s generation %6d  best f %-12.6g  %9ld evaluations  %8.0f eval/s ", p.stage,
-                   p.generation, p.best_f, p.evaluations, p.evaluations / std::max(p.seconds, 1e-9));
-    };
-  const OptimizationResult r =
-      optimise_trajectory(cfg.problem, cfg.integrator, cfg.verify_integrator, opt, monitor);
-  if (show) std::fprintf(stderr, "\n");
+  return opt;
+}
+
+nlohmann::json result_json(const OptimizeOptions& o, const Config& cfg, const OptimizerOptions& opt,
+                           const OptimizationResult& r) {
   nlohmann::json j;
   j["params"] = params_to_json(r.params);
   j["f"] = r.cost.f;
@@ -72,20 +72,37 @@ int run_optimize(const OptimizeOptions& o) {
   j["history"] = r.history;
   j["log"] = r.log;
   j["config"] = cfg.path;
-  write_file_atomically(o.out, j.dump(2) + "\n");
-  if (!o.common.quiet) {
-    std::printf("%s %s%s seed %llu: f = %.6g (verified %.6g, wrapped %.6g), t_s = %.4f %s, %d generations, "
-                "%ld evaluations, %.1f s -> %s\n",
-                cfg.name.c_str(), to_string(opt.mode),
-                r.params.correction.terms > 0 ? " + terminal correction" : "", o.common.seed, r.cost.f, r.verified.f, r.verified.f_wrapped,
-                r.params.ts, r.ts_in_interval ? "(in interval)" : "(OUTSIDE interval)", r.generations, r.evaluations,
-                r.seconds, o.out.c_str());
-    // Only a verified f that is worse than the working one says the result is an
-    // artefact of the coarse tolerance; a better verified f is the coarse one's error.
-    if (r.verified.f > 1.1 * r.cost.f && r.verified.f - r.cost.f > 0.1 * opt.ide.target)
-      std::printf("warning: f rises from %.3g to %.3g at the verify tolerance: the result holds only "
-                  "at the coarse tolerance\n", r.cost.f, r.verified.f);
-  }
+  return j;
+}
+
+void print_result(const OptimizeOptions& o, const Config& cfg, const OptimizerOptions& opt, const OptimizationResult& r) {
+  std::printf("%s %s%s seed %llu: f = %.6g (verified %.6g, wrapped %.6g), t_s = %.4f %s, %d generations, "
+              "%ld evaluations, %.1f s -> %s\n",
+              cfg.name.c_str(), to_string(opt.mode), r.params.correction.terms > 0 ? " + terminal correction" : "",
+              o.common.seed, r.cost.f, r.verified.f, r.verified.f_wrapped, r.params.ts,
+              r.ts_in_interval ? "(in interval)" : "(OUTSIDE interval)", r.generations, r.evaluations, r.seconds,
+              o.out.c_str());
+  // Only a verified f that is worse than the working one says the result is an
+  // artefact of the coarse tolerance; a better verified f is the coarse one's error.
+  if (r.verified.f > 1.1 * r.cost.f && r.verified.f - r.cost.f > 0.1 * opt.ide.target)
+    std::printf("warning: f rises from %.3g to %.3g at the verify tolerance: the result holds only "
+                "at the coarse tolerance\n", r.cost.f, r.verified.f);
+}
+
+int run_optimize(const OptimizeOptions& o) {
+  const Config cfg = load_config(o.common.config);
+  const OptimizerOptions opt = optimizer_options(o, cfg);
+  const bool show = !o.common.quiet && stderr_is_terminal();
+  OptimizerMonitor monitor;
+  if (show)
+    monitor = [](const OptimizerProgress& p) {
+      std::fprintf(stderr, "\r%-4s generation %6d  best f %-12.6g  %9ld evaluations  %8.0f eval/s ", p.stage,
+                   p.generation, p.best_f, p.evaluations, p.evaluations / std::max(p.seconds, 1e-9));
+    };
+  const OptimizationResult r = optimise_trajectory(cfg.problem, cfg.integrator, cfg.verify_integrator, opt, monitor);
+  if (show) std::fprintf(stderr, "\n");
+  write_file_atomically(o.out, result_json(o, cfg, opt, r).dump(2) + "\n");
+  if (!o.common.quiet) print_result(o, cfg, opt, r);
   return 0;
 }
 }  // namespace
@@ -95,7 +112,7 @@ Runner register_optimize(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("optimize", "find t_s and the trajectory parameters (IDE, Algorithm 1; or hybrid)");
   add_common_options(*sub, o->common);
   sub->add_option("--out", o->out, "output JSON (params, f, f_verified, history, ...)")->required();
-  sub->add_option("--mode", o->mode, "paper | hybrid (default: the config's [optimizer].mode)");
+  sub->add_option("--mode", o->mode, join_names(names_of(kOptimizerModeNames)) + " (default: the config's [optimizer].mode)");
   sub->add_option("--target", o->target, "stop at f below this (default: [optimizer].target, 0.001)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--generations", o->generations, "override Gmax (paper) / generations per restart (hybrid)")

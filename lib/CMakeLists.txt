@@ -5,7 +5,6 @@ add_library(swingup_core
   swingup/trajectory/trajectory.cpp
   swingup/trajectory/passive_prediction.cpp
   swingup/optimisation/switching_cost.cpp
-  swingup/optimisation/ide.cpp
   swingup/optimisation/levenberg_marquardt.cpp
   swingup/optimisation/optimizer_options.cpp
   swingup/optimisation/objective.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <tuple>
 
 #include "swingup/io/config_reader.hpp"
 
@@ -36,26 +37,23 @@ double spread_of(const PerturbationSpread& s, const std::string& name) {
 }
 void set_spread(PerturbationSpread& s, const std::string& name, double v) { *field(s, name) = v; }
 
-SweepConfig load_sweep_config(const std::string& path) {
-  TomlDocument doc(path);
-  TableReader root = doc.root();
-  SweepConfig c;
-  c.path = path;
-  {
-    TableReader t = root.table("sweep");
-    c.name = t.string_or("name", "sweep");
-    c.trials = static_cast<int>(t.integer("trials", 1, 10000000));
-    c.rate_hz = t.number_or("rate_hz", -1.0, Range::closed(-1.0, 1e7));
-    c.one_at_a_time = t.choice_or("mode", "joint", {"joint", "one_at_a_time"}) == "one_at_a_time";
-    c.distribution = t.enum_or("distribution", Distribution::Uniform, kDistributionNames);
-    c.pipelines = t.strings_or("pipelines", {NftsmcController::name, SmcController::name}, controller_names(kSwingUp));
-    c.case_paths = t.strings_or("cases", {}, {});
-    if (c.case_paths.empty()) t.fail("cases", "is empty; expected at least one case config file");
-    c.levels = t.number_list("levels", Range::closed(0.0, 100.0));
-    std::sort(c.levels.begin(), c.levels.end());
-    if (c.levels.empty()) t.fail("levels", "is empty; expected perturbation levels in % (e.g. [0, 5, 10])");
-    t.finish();
-  }
+namespace {
+void parse_sweep_table(TableReader t, SweepConfig& c) {
+  c.name = t.string_or("name", "sweep");
+  c.trials = static_cast<int>(t.integer("trials", 1, 10000000));
+  c.rate_hz = t.number_or("rate_hz", -1.0, Range::closed(-1.0, 1e7));
+  c.one_at_a_time = t.choice_or("mode", "joint", {"joint", "one_at_a_time"}) == "one_at_a_time";
+  c.distribution = t.enum_or("distribution", Distribution::Uniform, kDistributionNames);
+  c.pipelines = t.strings_or("pipelines", {NftsmcController::name, SmcController::name}, controller_names(kSwingUp));
+  c.case_paths = t.strings_or("cases", {}, {});
+  if (c.case_paths.empty()) t.fail("cases", "is empty; expected at least one case config file");
+  c.levels = t.number_list("levels", Range::closed(0.0, 100.0));
+  std::sort(c.levels.begin(), c.levels.end());
+  if (c.levels.empty()) t.fail("levels", "is empty; expected perturbation levels in % (e.g. [0, 5, 10])");
+  t.finish();
+}
+
+void load_cases(const std::string& path, SweepConfig& c) {
   for (size_t i = 0; i < c.case_paths.size(); ++i) {
     const std::string& p = c.case_paths[i];
     const std::string file = !p.empty() && p[0] == '/' ? p : dir_of(path) + p;
@@ -64,55 +62,74 @@ SweepConfig load_sweep_config(const std::string& path) {
                         "names " + file + ", which cannot be read; expected a case config (relative to this file)");
     c.cases.push_back(load_config(file));
   }
-  {
-    TableReader t = root.table("perturbations", true);
-    for (const std::string& n : parameter_names()) set_spread(c.spread, n, t.number_or(n, 0.0, Range::non_negative()));
-    t.finish();
-    // A relative spread must not be able to zero or negate a physical parameter.
-    const double worst = c.levels.back() / 100.0 * (c.distribution == Distribution::Uniform ? 1.0 : 4.0);
-    for (const char* n : {"mass", "inertia", "com", "length", "gravity"})
-      if (spread_of(c.spread, n) * worst >= 1.0)
-        t.fail(n, "= " + std::to_string(spread_of(c.spread, n)) + " can make the parameter <= 0 at level " +
-                      std::to_string(c.levels.back()) + " %; allowed: spread x level / 100 < 1 (uniform), < 1/4 (normal)");
+}
+
+void parse_perturbations(TableReader t, SweepConfig& c) {
+  for (const std::string& n : parameter_names()) set_spread(c.spread, n, t.number_or(n, 0.0, Range::non_negative()));
+  t.finish();
+  // A relative spread must not be able to zero or negate a physical parameter.
+  const double worst = c.levels.back() / 100.0 * (c.distribution == Distribution::Uniform ? 1.0 : 4.0);
+  for (const char* n : {"mass", "inertia", "com", "length", "gravity"})
+    if (spread_of(c.spread, n) * worst >= 1.0)
+      t.fail(n, "= " + std::to_string(spread_of(c.spread, n)) + " can make the parameter <= 0 at level " +
+                    std::to_string(c.levels.back()) + " %; allowed: spread x level / 100 < 1 (uniform), < 1/4 (normal)");
+}
+
+// A [lo, hi] range of a [[scenario.step]].
+std::pair<double, double> draw_range(TableReader& d, const char* key, Range r) {
+  const auto v = d.numbers(key, 2, r);
+  if (v[0] > v[1]) d.fail(key, "is a reversed range; expected [lo, hi] with lo <= hi");
+  return {v[0], v[1]};
+}
+
+Scenario parse_scenario(TableReader& t) {
+  Scenario s;
+  s.name = t.string_or("name", "");
+  if (s.name.empty()) t.fail("name", "missing; expected a scenario name");
+  for (TableReader& d : t.array_of_tables("step")) {
+    DisturbanceDraw dd;
+    dd.joint = static_cast<int>(d.integer("joint", 1, 3)) - 1;
+    std::tie(dd.amplitude_lo, dd.amplitude_hi) = draw_range(d, "amplitude", Range::any());
+    std::tie(dd.onset_lo, dd.onset_hi) = draw_range(d, "onset", Range::non_negative());
+    std::tie(dd.duration_lo, dd.duration_hi) = draw_range(d, "duration", Range::positive());
+    s.steps.push_back(dd);
+    d.finish();
   }
-  for (TableReader& t : root.array_of_tables("scenario")) {
-    Scenario s;
-    s.name = t.string_or("name", "");
-    if (s.name.empty()) t.fail("name", "missing; expected a scenario name");
-    for (TableReader& d : t.array_of_tables("step")) {
-      DisturbanceDraw dd;
-      dd.joint = static_cast<int>(d.integer("joint", 1, 3)) - 1;
-      const auto a = d.numbers("amplitude", 2, Range::any());
-      const auto o = d.numbers("onset", 2, Range::non_negative());
-      const auto u = d.numbers("duration", 2, Range::positive());
-      if (a[0] > a[1]) d.fail("amplitude", "is a reversed range; expected [lo, hi] with lo <= hi");
-      if (o[0] > o[1]) d.fail("onset", "is a reversed range; expected [lo, hi] with lo <= hi");
-      if (u[0] > u[1]) d.fail("duration", "is a reversed range; expected [lo, hi] with lo <= hi");
-      dd.amplitude_lo = a[0];
-      dd.amplitude_hi = a[1];
-      dd.onset_lo = o[0];
-      dd.onset_hi = o[1];
-      dd.duration_lo = u[0];
-      dd.duration_hi = u[1];
-      s.steps.push_back(dd);
-      d.finish();
-    }
-    t.finish();
-    for (const Scenario& o : c.scenarios)
-      if (o.name == s.name) t.fail("name", "= \"" + s.name + "\" is used twice; scenario names must be unique");
-    c.scenarios.push_back(s);
-  }
-  if (c.scenarios.empty()) c.scenarios.push_back({"none", {}});
-  root.finish();
-  // What the simulator refuses must be refused now, before any trial runs.
+  t.finish();
+  return s;
+}
+
+// What the simulator refuses must be refused now, before any trial runs.
+void check_cases_can_run(const std::string& path, const SweepConfig& c) {
+  const bool digital_only = c.spread.q_noise > 0 || c.spread.dq_noise > 0 || c.spread.torque_noise > 0 ||
+                            c.spread.delay > 0 || c.spread.lag > 0;
   for (const Config& cc : c.cases) {
     const double rate = c.rate_hz >= 0 ? c.rate_hz : cc.closed_loop.rate_hz;
-    const bool digital_only = c.spread.q_noise > 0 || c.spread.dq_noise > 0 || c.spread.torque_noise > 0 ||
-                              c.spread.delay > 0 || c.spread.lag > 0;
     if (rate <= 0 && digital_only)
       throw ConfigError(path, "perturbations", "noise, delay and lag need a digital controller, but " + cc.path +
                                                    " runs a continuous one (rate_hz = 0)");
   }
+}
+}  // namespace
+
+SweepConfig load_sweep_config(const std::string& path) {
+  TomlDocument doc(path);
+  TableReader root = doc.root();
+  SweepConfig c;
+  c.path = path;
+  parse_sweep_table(root.table("sweep"), c);
+  load_cases(path, c);
+  parse_perturbations(root.table("perturbations", true), c);
+  for (TableReader& t : root.array_of_tables("scenario")) {
+    Scenario s = parse_scenario(t);
+    for (const Scenario& o : c.scenarios)
+      if (o.name == s.name) t.fail("name", "= \"" + s.name + "\" is used twice; scenario names must be unique");
+    c.scenarios.push_back(std::move(s));
+  }
+  if (c.scenarios.empty()) c.scenarios.push_back({"none", {}});
+  root.finish();
+  check_cases_can_run(path, c);
+  // Designed once per (pipeline, case) on the case's nominal model; trials share them.
   for (const std::string& name : c.pipelines)
     for (const Config& cc : c.cases) {
       PipelineSpec spec = cc.pipeline;

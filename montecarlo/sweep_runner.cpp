@@ -18,7 +18,6 @@
 namespace swingup::mc {
 
 namespace {
-const char* distribution_name(Distribution d) { return d == Distribution::Uniform ? "uniform" : "normal"; }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -31,7 +30,7 @@ nlohmann::json sweep_config_json(const SweepConfig& s) {
   j["path"] = s.path;
   j["trials"] = s.trials;
   j["mode"] = s.one_at_a_time ? "one_at_a_time" : "joint";
-  j["distribution"] = distribution_name(s.distribution);
+  j["distribution"] = name_of(kDistributionNames, s.distribution);
   j["levels"] = s.levels;
   j["rate_hz"] = s.rate_hz;
   j["pipelines"] = s.pipelines;

@@ -29,6 +29,10 @@ if(SWINGUP_CHROMIUM)
 else()
   message(STATUS "chromium not found: cli.report_browser is not registered (scripts/setup.sh --with-browser installs it)")
 endif()
+# No function over 60 lines in the library, the sweep driver, the report or the CLI.
+add_test(NAME lint.function_lengths
+  COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/function_lengths.py --limit 60
+          ${CMAKE_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/montecarlo ${CMAKE_SOURCE_DIR}/reports ${CMAKE_SOURCE_DIR}/app)
 add_test(NAME bench.compare_flags_regressions
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_compare.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.shards

@@ -99,7 +99,7 @@ void parse_ide(TableReader& t, IdeOptions& o) {  // Algorithm 1
   o.reset_period = static_cast<int>(t.integer_or("reset_period", 100, 0, 10000000));
   o.reset_fraction = t.number_or("reset_fraction", 0.2, Range::closed(0.0, 1.0));
   o.target = t.number_or("target", 1e-3, Range::positive());
-  parse_mutation(t.choice_or("mutation", "rand1", {"rand1", "best1", "current-to-best1"}), o.mutation);
+  o.mutation = t.enum_or("mutation", Mutation::Rand1, kMutationNames);
 }
 
 void parse_search_space(TableReader& t, OptimizerOptions& o) {
@@ -146,7 +146,7 @@ void parse_correction_stage(TableReader& t, OptimizerOptions& o) {
 }
 
 void parse_optimizer(TableReader t, OptimizerOptions& o) {
-  parse_optimizer_mode(t.choice_or("mode", "paper", {"paper", "hybrid"}), o.mode);
+  o.mode = t.enum_or("mode", OptimizerMode::Paper, kOptimizerModeNames);
   parse_ide(t, o.ide);
   parse_search_space(t, o);
   parse_hybrid(t, o);

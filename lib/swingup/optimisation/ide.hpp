@@ -21,11 +21,14 @@
 #include <string>
 #include <vector>
 
+#include "swingup/enum_names.hpp"
+
 namespace swingup {
 
 enum class Mutation { Rand1, Best1, CurrentToBest1 };  ///< all with binomial crossover
-const char* to_string(Mutation m);
-bool parse_mutation(const std::string& s, Mutation& out);
+inline constexpr Named<Mutation> kMutationNames[] = {
+    {Mutation::Rand1, "rand1"}, {Mutation::Best1, "best1"}, {Mutation::CurrentToBest1, "current-to-best1"}};
+inline const char* to_string(Mutation m) { return name_of(kMutationNames, m); }
 
 struct Bounds {
   std::vector<double> lo, hi;

@@ -6,19 +6,6 @@
 
 namespace swingup {
 
-const char* to_string(LmStop s) {
-  switch (s) {
-    case LmStop::NotRun: return "not run";
-    case LmStop::IterationLimit: return "iteration limit";
-    case LmStop::CostBelowTolerance: return "cost below tolerance";
-    case LmStop::StepBelowTolerance: return "step below tolerance";
-    case LmStop::NoDecrease: return "no decrease (local minimum of |r|)";
-    case LmStop::NotEvaluableAtStart: return "residual not evaluable at the start";
-    case LmStop::NotEvaluableNearIterate: return "residual not evaluable near the iterate";
-  }
-  return "?";
-}
-
 std::ostream& operator<<(std::ostream& os, LmStop s) { return os << to_string(s); }
 
 namespace {

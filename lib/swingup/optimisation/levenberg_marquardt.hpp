@@ -8,6 +8,8 @@
 #include <iosfwd>
 #include <vector>
 
+#include "swingup/enum_names.hpp"
+
 namespace swingup {
 
 struct LmOptions {
@@ -29,7 +31,15 @@ enum class LmStop {
   NotEvaluableAtStart,
   NotEvaluableNearIterate  ///< a forward-difference point could not be evaluated
 };
-const char* to_string(LmStop s);
+inline constexpr Named<LmStop> kLmStopNames[] = {
+    {LmStop::NotRun, "not run"},
+    {LmStop::IterationLimit, "iteration limit"},
+    {LmStop::CostBelowTolerance, "cost below tolerance"},
+    {LmStop::StepBelowTolerance, "step below tolerance"},
+    {LmStop::NoDecrease, "no decrease (local minimum of |r|)"},
+    {LmStop::NotEvaluableAtStart, "residual not evaluable at the start"},
+    {LmStop::NotEvaluableNearIterate, "residual not evaluable near the iterate"}};
+inline const char* to_string(LmStop s) { return name_of(kLmStopNames, s); }
 std::ostream& operator<<(std::ostream& os, LmStop s);
 
 struct LmResult {

@@ -2,15 +2,6 @@
 
 namespace swingup {
 
-const char* to_string(OptimizerMode m) { return m == OptimizerMode::Paper ? "paper" : "hybrid"; }
-
-bool parse_optimizer_mode(const std::string& s, OptimizerMode& out) {
-  if (s == "paper") out = OptimizerMode::Paper;
-  else if (s == "hybrid") out = OptimizerMode::Hybrid;
-  else return false;
-  return true;
-}
-
 Bounds make_bounds(const SwingUpProblem& pb, const OptimizerOptions& o) {
   TrajectoryParams lo, hi;
   lo.n_gauss = hi.n_gauss = o.n_gauss;

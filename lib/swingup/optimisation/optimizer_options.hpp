@@ -11,11 +11,14 @@
 #include "swingup/optimisation/levenberg_marquardt.hpp"
 #include "swingup/trajectory/trajectory.hpp"
 
+#include "swingup/enum_names.hpp"
+
 namespace swingup {
 
 enum class OptimizerMode { Paper, Hybrid };
-const char* to_string(OptimizerMode m);
-bool parse_optimizer_mode(const std::string& s, OptimizerMode& out);
+inline constexpr Named<OptimizerMode> kOptimizerModeNames[] = {{OptimizerMode::Paper, "paper"},
+                                                               {OptimizerMode::Hybrid, "hybrid"}};
+inline const char* to_string(OptimizerMode m) { return name_of(kOptimizerModeNames, m); }
 
 /// Box bounds of the decision vector (the paper does not print them: chosen).
 struct SearchBounds {
