@@ -1,8 +1,10 @@
-// Physics checks of the Lagrangian model against its own energy functions.
+// Physics checks of the Lagrangian model (eq. 1-5) against the energies of the links
+// themselves, computed independently of M, C and G.
 #include <catch2/catch.hpp>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <cmath>
 
 #include "swingup/simulation/integrator.hpp"
 #include "swingup/model/model.hpp"
@@ -27,39 +29,138 @@ TEST_CASE("M(q) is symmetric positive definite on random q", "[model]") {
   }
 }
 
-TEST_CASE("M(q) is the Hessian of the kinetic energy in dq", "[model]") {
+namespace {
+// The model computed from the links themselves, independently of M, G and the
+// coefficients: link i's centre of mass is at sum_{j<i} L_j u(theta_j) + l_i u(theta_i),
+// u(theta) = (-sin theta, cos theta) (theta from the upward vertical, counter-clockwise
+// positive), and it turns at omega_i = dtheta_i.
+struct LinkPoints {
+  Eigen::Matrix<double, 2, 3> p, v;  // centre-of-mass positions and velocities
+  Vec3 w;                            // angular velocities
+};
+LinkPoints link_points(const PlantParams& P, const Vec3& q, const Vec3& dq) {
+  LinkPoints r;
+  Eigen::Vector2d joint = Eigen::Vector2d::Zero(), vjoint = Eigen::Vector2d::Zero();
+  double th = 0.0, w = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    th += q(i);
+    w += dq(i);
+    const Eigen::Vector2d u(-std::sin(th), std::cos(th)), du(-std::cos(th) * w, -std::sin(th) * w);
+    r.p.col(i) = joint + P.l(i) * u;
+    r.v.col(i) = vjoint + P.l(i) * du;
+    r.w(i) = w;
+    joint += P.L(i) * u;
+    vjoint += P.L(i) * du;
+  }
+  return r;
+}
+// T = sum_i m_i |v_i|^2 / 2 + J_i omega_i^2 / 2 (J about the centre of mass).
+double link_kinetic_energy(const PlantParams& P, const Vec3& q, const Vec3& dq) {
+  const LinkPoints r = link_points(P, q, dq);
+  double T = 0.0;
+  for (int i = 0; i < 3; ++i) T += 0.5 * P.m(i) * r.v.col(i).squaredNorm() + 0.5 * P.J(i) * r.w(i) * r.w(i);
+  return T;
+}
+// V = g sum_i m_i y_i, heights above joint 1.
+double link_potential_energy(const PlantParams& P, const Vec3& q) {
+  const LinkPoints r = link_points(P, q, Vec3::Zero());
+  return P.g * P.m.dot(r.p.row(1).transpose());
+}
+// Central-difference gradient of a scalar function of a Vec3.
+template <class Fn>
+Vec3 central_gradient(const Fn& fn, const Vec3& x, double h) {
+  Vec3 g;
+  for (int i = 0; i < 3; ++i) {
+    Vec3 a = x, b = x;
+    a(i) += h;
+    b(i) -= h;
+    g(i) = (fn(a) - fn(b)) / (2 * h);
+  }
+  return g;
+}
+// Plants around Table 2, each parameter scaled in [0.5, 1.5], so that a coefficient
+// which happens to be right for one parameter set only is caught.
+PlantParams random_plant(std::mt19937_64& rng) {
+  PlantParams P;
+  P.m = P.m.cwiseProduct(random_vec3(rng, 0.5, 1.5));
+  P.L = P.L.cwiseProduct(random_vec3(rng, 0.5, 1.5));
+  P.l = P.l.cwiseProduct(random_vec3(rng, 0.5, 1.5));
+  P.J = P.J.cwiseProduct(random_vec3(rng, 0.5, 1.5));
+  P.g *= std::uniform_real_distribution<double>(0.5, 1.5)(rng);
+  return P;
+}
+}  // namespace
+
+TEST_CASE("M(q) is the Hessian in dq of the links' kinetic energy", "[model]") {
   std::mt19937_64 rng(2);
-  const double h = 1e-3;  // T is quadratic in dq: central differences are exact up to rounding
+  // T is exactly quadratic in dq, so the four-point second difference has no
+  // truncation error for any h; its rounding error is about 4 eps |T| / (4 h^2) with
+  // |T| < 1e3 here: below 1e-12 at h = 0.5, and 1e-10 leaves a wide margin.
+  const double h = 0.5;
   for (int n = 0; n < 50; ++n) {
+    const PlantParams P = n == 0 ? PlantParams{} : random_plant(rng);
+    const PlantCoefficients c = coefficients(P);
     const Vec3 q = random_vec3(rng, -7, 7), dq = random_vec3(rng, -5, 5);
-    const Mat3 M = mass_matrix(kC, q);
+    const Mat3 M = mass_matrix(c, q);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
         auto T = [&](double a, double b) {
           Vec3 v = dq;
           v(i) += a;
           v(j) += b;
-          return kinetic_energy(kC, q, v);
+          return link_kinetic_energy(P, q, v);
         };
         const double hess = (T(h, h) - T(h, -h) - T(-h, h) + T(-h, -h)) / (4 * h * h);
-        CHECK(hess == Approx(M(i, j)).margin(1e-7));
+        INFO("plant " << n << " entry (" << i << ", " << j << ")");
+        CHECK(hess == Approx(M(i, j)).margin(1e-10));
       }
+    // And the model's own energy function is that energy (same rounding argument).
+    CHECK(kinetic_energy(c, q, dq) == Approx(link_kinetic_energy(P, q, dq)).epsilon(1e-12).margin(1e-10));
   }
 }
 
-TEST_CASE("G(q) is the gradient of the potential energy", "[model]") {
+TEST_CASE("G(q) is the gradient of the links' potential energy", "[model]") {
   std::mt19937_64 rng(3);
+  // Central differences: truncation h^2 |d3V| / 6 and rounding eps |V| / h, with |V| and
+  // the third derivative d3V below 3e2 on these plants: about 5e-9 each at h = 1e-5;
+  // the margin is 1e-7.
   const double h = 1e-5;
   for (int n = 0; n < 50; ++n) {
+    const PlantParams P = n == 0 ? PlantParams{} : random_plant(rng);
+    const PlantCoefficients c = coefficients(P);
     const Vec3 q = random_vec3(rng, -7, 7);
-    const Vec3 G = gravity(kC, q);
+    const Vec3 G = gravity(c, q);
+    const Vec3 grad = central_gradient([&](const Vec3& qq) { return link_potential_energy(P, qq); }, q, h);
     for (int i = 0; i < 3; ++i) {
-      Vec3 a = q, b = q;
-      a(i) += h;
-      b(i) -= h;
-      const double grad = (potential_energy(kC, a) - potential_energy(kC, b)) / (2 * h);
-      CHECK(grad == Approx(G(i)).margin(1e-7));
+      INFO("plant " << n << " entry " << i);
+      CHECK(grad(i) == Approx(G(i)).margin(1e-7));
     }
+    CHECK(potential_energy(c, q) == Approx(link_potential_energy(P, q)).margin(1e-10));
+  }
+}
+
+TEST_CASE("C(q, dq) dq is the Lagrangian's velocity term of the links' energy", "[model]") {
+  // Eq. (1)-(2) from the links' kinetic energy: C dq = (d/dq (dT/ddq)) dq - dT/dq.
+  // dT/ddq by central differences in dq (exact for a quadratic; rounding eps |T| / h
+  // ~ 1e-13 at h = 0.5); the q-derivatives by central differences at h = 1e-5. With
+  // |dq_i| < 2 (|dq| < 3.5): |T| < 1e2, and T's q-dependent part (b_ij cos terms,
+  // below 40 J) has third derivatives below 40 |dq|^3 < 2e3, so the truncation
+  // h^2 |d3T| / 6 is below 4e-8 and the rounding eps |T| / h below 3e-9. Margin 1e-6.
+  std::mt19937_64 rng(6);
+  const double hv = 0.5, hq = 1e-5;
+  for (int n = 0; n < 30; ++n) {
+    const PlantParams P = n == 0 ? PlantParams{} : random_plant(rng);
+    const PlantCoefficients c = coefficients(P);
+    const Vec3 q = random_vec3(rng, -7, 7), dq = random_vec3(rng, -2, 2);
+    auto momentum = [&](const Vec3& qq) {  // dT/ddq at (qq, dq)
+      return central_gradient([&](const Vec3& v) { return link_kinetic_energy(P, qq, v); }, dq, hv);
+    };
+    const Vec3 dp = (momentum(q + hq * dq) - momentum(q - hq * dq)) / (2 * hq);
+    const Vec3 dTdq = central_gradient([&](const Vec3& qq) { return link_kinetic_energy(P, qq, dq); }, q, hq);
+    const Vec3 want = dp - dTdq, got = coriolis(c, q, dq);
+    INFO("plant " << n << ": C dq " << got.transpose() << ", Lagrangian " << want.transpose());
+    CHECK((got - want).norm() <= 1e-6);
+    CHECK(want.norm() > 1e-2);  // a test of something: the velocity term is not negligible
   }
 }
 
