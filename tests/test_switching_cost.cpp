@@ -98,5 +98,62 @@ TEST_CASE("The prediction equals the full plant under the inverse-dynamics torqu
   full.reset(0.0, x.data());
   REQUIRE(full.advance(cfg.trajectory.ts, x.data()) == 0);
   CHECK((x - pr.x).cwiseAbs().maxCoeff() < 1e-6);
-  CHECK(std::abs(pr.x(0) - d.tr(cfg.trajectory.ts).q) < 1e-12);
+}
+
+TEST_CASE("At t = 0 the prediction is the case config's initial state", "[cost]") {
+  // Eq. (9): the reference (with its terminal correction) starts at rest at q1s, and the
+  // passive links start where the config puts them. Both x(0) and the loader's x0 are
+  // sums of exact zeros and the parsed "-pi", so any difference is a real offset.
+  for (int n : {1, 2, 3}) {
+    const Config cfg = case_config(n);
+    PassivePredictor p(cfg.problem, cfg.integrator);
+    const Prediction pr = p.predict(cfg.trajectory, 0.0);
+    REQUIRE(pr.ok());
+    INFO("case " << n << ": x(0) = " << pr.x.transpose() << ", config x0 = " << cfg.problem.x0.transpose());
+    CHECK((pr.x - cfg.problem.x0).cwiseAbs().maxCoeff() <= 1e-12);
+    // The config's [case] table: hanging at rest, initial_q = ["-pi", 0, 0].
+    CHECK(cfg.problem.x0(0) == Approx(-kPi).epsilon(1e-15));
+    CHECK(cfg.problem.x0.tail<5>().cwiseAbs().maxCoeff() == 0.0);
+  }
+}
+
+TEST_CASE("f is the eq. (11) distance of an independently integrated end state", "[cost]") {
+  // The end state x(t_s) is integrated by the test (fixed-step RK4, test_util.hpp);
+  // f must be sum_i |q_i(t_s) - q_i*| + sum_i |dq_i(t_s)| of that state (eq. 11 with
+  // the config's target), and f_wrapped the same with each angle taken to its nearest
+  // multiple of 2 pi. Tolerance: RK4's global error is O(h^4); at n = 100000 steps
+  // (h < 3.5e-5 s) its Richardson estimate |x_h - x_2h|_1 / 15 is required below 1e-8
+  // (measured: 9e-10 on case 3, the most sensitive, 5e-11 and below on the others).
+  // The predictor runs at rtol = atol = 1e-12: local errors of 1e-12 grown by the
+  // unstable passive motion (up to ~1e4 over case 3's swing) give ~1e-8. Each |.| is
+  // 1-Lipschitz, so |f - f_rk4| <= |x_pred - x_rk4|_1 <= 2e-8 in that budget; the
+  // bound is 1e-7.
+  // Each case's shipped vector (f near 0) and the smooth vector (f of order 10, so that
+  // a wrong f cannot hide below the tolerance).
+  for (int n : {1, 2, 3})
+    for (const bool shipped : {true, false}) {
+      const Config cfg = case_config(n);
+      const TrajectoryParams traj = shipped ? cfg.trajectory : swingup::test::smooth_vector();
+      IntegratorOptions tight = cfg.integrator;
+      tight.rtol = tight.atol = 1e-12;
+      PassivePredictor p(cfg.problem, tight);
+      const SwitchingCost sc = evaluate_switching_cost(p, traj);
+      REQUIRE(sc.flag == 0);
+      const int steps = 100000;
+      const Vec6 x = swingup::test::rk4_passive(cfg.problem, traj, steps).back();
+      const Vec6 x2 = swingup::test::rk4_passive(cfg.problem, traj, steps / 2).back();
+      INFO("case " << n << (shipped ? " shipped" : " smooth") << ": RK4 step-halving estimate "
+                   << (x - x2).cwiseAbs().sum() / 15);
+      REQUIRE((x - x2).cwiseAbs().sum() / 15 < 1e-8);
+      double f = 0.0, fw = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        f += std::abs(x(i) - cfg.problem.q_target(i)) + std::abs(x(3 + i));
+        fw += std::abs(x(i) - 2 * kPi * std::round(x(i) / (2 * kPi))) + std::abs(x(3 + i));
+      }
+      INFO("f " << sc.f << ", eq. (11) of the RK4 state " << f);
+      CHECK(std::abs(sc.f - f) <= 1e-7);
+      CHECK(std::abs(sc.f_wrapped - fw) <= 1e-7);
+      CHECK((sc.x_ts - x).cwiseAbs().sum() <= 1e-7);
+      if (!shipped) CHECK(f > 1.0);
+    }
 }

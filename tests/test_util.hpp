@@ -1,10 +1,13 @@
 #pragma once
 #include <random>
-
 #include <string>
+#include <vector>
+
+#include <Eigen/LU>
 
 #include "swingup/io/config.hpp"
 #include "swingup/model/model.hpp"
+#include "swingup/model/problem.hpp"
 #include "swingup/trajectory/trajectory.hpp"
 
 namespace swingup::test {
@@ -40,6 +43,40 @@ inline Config case2_eq6() {
   p.s = {0.4067015479286486, 0.42498221895149746};
   p.k = 2.9085559298504697;
   return c;
+}
+
+/// Eq. (10) integrated by the test itself, independently of PassivePredictor and its
+/// ARKODE solver: classical fixed-step RK4 with n steps of h = t_s / n on
+/// y = [q2, q3, dq2, dq3], driven by the eq. (6) reference q1(t), dq1(t), ddq1(t); the
+/// passive rows of M ddq + H = 0 are solved for [ddq2, ddq3] by LU. Returns the full
+/// states [q, dq] at t_k = k h, k = 0..n.
+inline std::vector<Vec6> rk4_passive(const SwingUpProblem& pb, const TrajectoryParams& p, int n) {
+  const PlantCoefficients c = coefficients(pb.plant);
+  const ActiveTrajectory ref{p, pb.x0(0), pb.q_target(0)};
+  using Vec4 = Eigen::Matrix<double, 4, 1>;
+  auto full = [&](double t, const Vec4& y) {
+    const ReferenceSample r = ref(t);
+    return (Vec6() << r.q, y(0), y(1), r.dq, y(2), y(3)).finished();
+  };
+  auto rhs = [&](double t, const Vec4& y) {
+    const Vec6 x = full(t, y);
+    const Vec3 q = x.head<3>(), dq = x.tail<3>();
+    const Mat3 M = mass_matrix(c, q);
+    const Eigen::Vector2d b = -bias(c, q, dq).tail<2>() - M.block<2, 1>(1, 0) * ref(t).ddq;
+    const Eigen::Vector2d acc = M.block<2, 2>(1, 1).partialPivLu().solve(b);
+    return (Vec4() << y(2), y(3), acc).finished();
+  };
+  const double h = p.ts / n;
+  Vec4 y(pb.x0(1), pb.x0(2), pb.x0(4), pb.x0(5));
+  std::vector<Vec6> out{full(0.0, y)};
+  for (int k = 0; k < n; ++k) {
+    const double t = k * h;
+    const Vec4 k1 = rhs(t, y), k2 = rhs(t + h / 2, y + h / 2 * k1), k3 = rhs(t + h / 2, y + h / 2 * k2),
+               k4 = rhs(t + h, y + h * k3);
+    y += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    out.push_back(full((k + 1) * h, y));
+  }
+  return out;
 }
 
 }  // namespace swingup::test
