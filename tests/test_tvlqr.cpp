@@ -49,8 +49,52 @@ TEST_CASE("The gain schedule interpolates continuously and hits its grid values"
     const Row6 mid = g.gain(t + 0.5 * g.dt);
     CHECK((mid - 0.5 * (g.K[k] + g.K[k + 1])).norm() <= 1e-9 * (1 + g.K[k].norm()));
   }
-  // The nominal it follows ends at the eq. (10) prediction.
-  CHECK((tv.nominal.state(cfg.trajectory.ts) - tv.nominal.x.back()).norm() < 1e-12);
+}
+
+TEST_CASE("The TVLQR nominal is eq. (10) integrated independently and its torque is inverse dynamics", "[tvlqr]") {
+  // The nominal state against the test's own fixed-step RK4 integration of eq. (10)
+  // (test_util.hpp) at 8 times including t_s. Tolerance: RK4's global error is O(h^4);
+  // with 100000 steps (h < 3.5e-5 s) the Richardson estimate |x_h - x_2h|_1 / 15 is
+  // required below 1e-8 (checked; measured 9e-10 on case 3), make_nominal runs at
+  // rtol = atol = 1e-12 (local errors grown by up to ~1e4 over the swing: ~1e-8), and
+  // its cubic Hermite interpolation between 1 ms nodes errs by at most dt^4 / 384 |d4x|
+  // (2.6e-15 |d4x|, about 1e-10 here); measured in all: 3e-8 at most (case 3). The
+  // bound 1e-7 on |.|_1 covers that, and is far below any modelling error (a wrong
+  // coupling term moves the states by O(1)).
+  for (int n : {1, 2, 3}) {
+    const Config cfg = case_cfg(n);
+    const TrajectoryParams& traj = cfg.trajectory;
+    const PlantCoefficients c = coefficients(cfg.problem.plant);
+    const IntegratorOptions tight{1e-12, 1e-12, ErkMethod::DormandPrince45, 10000000};
+    const NominalTrajectory nom = make_nominal(c, cfg.problem, traj, tight, 1e-3);
+    const int steps = 100000;
+    const std::vector<Vec6> x = swingup::test::rk4_passive(cfg.problem, traj, steps);
+    const std::vector<Vec6> x2 = swingup::test::rk4_passive(cfg.problem, traj, steps / 2);
+    INFO("case " << n << ": RK4 step-halving estimate at t_s " << (x.back() - x2.back()).cwiseAbs().sum() / 15);
+    REQUIRE((x.back() - x2.back()).cwiseAbs().sum() / 15 < 1e-8);
+    const double h = traj.ts / steps;
+    for (int k : {1, 8042, 20000, 37503, 50000, 69442, 83333, steps}) {
+      const double t = k * h;
+      INFO("t = " << t << ": nominal " << nom.state(t).transpose() << ", RK4 " << x[k].transpose());
+      CHECK((nom.state(t) - x[k]).cwiseAbs().sum() <= 1e-7);
+    }
+    REQUIRE(nom.x.size() == nom.tau.size());
+    CHECK((nom.x.back() - x.back()).cwiseAbs().sum() <= 1e-7);  // the last node is at t_s
+    // The nominal torque, put through the forward dynamics at the nominal's node states,
+    // gives the reference's ddq1 (eq. 6) and the passive accelerations of the nominal's
+    // own derivative. forward_dynamics inverts M: a path independent of the torque's
+    // row-1 formula. Both sides are O(1e2) rad/s^2 at most; 1e-8 is a few thousand
+    // roundings of the 3x3 solve.
+    const ActiveTrajectory ref{traj, cfg.problem.x0(0), cfg.problem.q_target(0)};
+    for (size_t k = 0; k < nom.x.size(); k += nom.x.size() / 7) {
+      const double t = k * nom.dt;
+      const Vec6& xk = nom.x[k];
+      const Vec3 ddq = forward_dynamics(c, xk.head<3>(), xk.tail<3>(), nom.torque(t));
+      INFO("node " << k << " (t = " << t << "): tau " << nom.torque(t));
+      CHECK(std::abs(ddq(0) - ref(t).ddq) <= 1e-8 * (1 + std::abs(ref(t).ddq)));
+      CHECK((ddq.tail<2>() - nom.dx[k].tail<2>()).cwiseAbs().maxCoeff() <= 1e-8 * (1 + ddq.norm()));
+    }
+  }
 }
 
 TEST_CASE("With a perfect model, the TVLQR reproduces the nominal trajectory", "[tvlqr]") {
