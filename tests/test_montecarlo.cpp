@@ -1,6 +1,10 @@
 // Monte Carlo building blocks: the interval, percentiles, the counter-based draws.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "statistics.hpp"
 #include "sweep_config.hpp"
 #include "roa.hpp"
@@ -55,10 +59,76 @@ TEST_CASE("Trial draws depend on (seed, cell id, trial) only", "[montecarlo]") {
       CHECK(d.imperfections.viscous(i) >= 0.0);
       CHECK(d.imperfections.viscous(i) <= 0.01);
     }
-    CHECK(d.imperfections.q_noise == Approx(0.0005));
   }
   // Level 0 draws nothing.
   CHECK(draw_trial(s, cells[0], 0, 1).plant.m == s.cases[0].problem.plant.m);
+}
+
+TEST_CASE("Drawn perturbations have the configured spread", "[montecarlo]") {
+  // At level p the relative masses are m_i / m_i,0 - 1 = (p / 100) spread u with u
+  // uniform on [-1, 1] (sd (p/100) spread / sqrt 3) or standard normal (sd (p/100)
+  // spread); viscous friction is uniform on [0, (p/100) spread]. With N = 4000 draws
+  // per link, the sample sd's relative standard error is sqrt((kurtosis - 1) / (4 N)):
+  // 0.7 % (uniform) and 1.1 % (normal); the mean's is sd / sqrt N = 1.6 % of sd. The
+  // tolerances are 5 standard errors. A uniform sample of 4000 misses the top 1 % of
+  // its range with probability 0.99^4000 ~ 4e-18.
+  SweepConfig s = load_sweep_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/smoke.toml");
+  const std::vector<Cell> cells = enumerate_cells(s);
+  const Cell& c = cells[2];
+  REQUIRE(s.levels[c.level_index] == 5.0);
+  const double spread = 0.05 * s.spread.mass, fspread = 0.05 * s.spread.viscous;
+  const Vec3 m0 = s.cases[0].problem.plant.m;
+  const int N = 4000;
+  auto sd_mean = [](const std::vector<double>& v) {
+    double mean = 0, ss = 0;
+    for (double x : v) mean += x / v.size();
+    for (double x : v) ss += (x - mean) * (x - mean);
+    return std::make_pair(std::sqrt(ss / (v.size() - 1)), mean);
+  };
+  for (const Distribution dist : {Distribution::Uniform, Distribution::Normal}) {
+    s.distribution = dist;
+    const double sd_want = dist == Distribution::Uniform ? spread / std::sqrt(3.0) : spread;
+    const double sd_tol = dist == Distribution::Uniform ? 0.035 : 0.055;
+    std::vector<double> rel[3], fr;
+    for (int t = 0; t < N; ++t) {
+      const TrialDraw d = draw_trial(s, c, t, 11);
+      for (int i = 0; i < 3; ++i) rel[i].push_back(d.plant.m(i) / m0(i) - 1.0);
+      fr.push_back(d.imperfections.viscous(0));
+    }
+    for (int i = 0; i < 3; ++i) {
+      const auto [sd, mean] = sd_mean(rel[i]);
+      INFO((dist == Distribution::Uniform ? "uniform" : "normal") << " link " << i + 1 << ": sd " << sd
+                                                                   << " (want " << sd_want << "), mean " << mean);
+      CHECK(std::abs(sd / sd_want - 1.0) < sd_tol);
+      CHECK(std::abs(mean) < 5 * 0.016 * sd_want);
+      const auto [lo, hi] = std::minmax_element(rel[i].begin(), rel[i].end());
+      if (dist == Distribution::Uniform) {
+        CHECK(*hi <= spread * (1 + 1e-12));
+        CHECK(*lo >= -spread * (1 + 1e-12));
+        CHECK(*hi > 0.99 * spread);
+        CHECK(*lo < -0.99 * spread);
+      } else {
+        CHECK(*hi > 2.5 * spread);  // a normal tail: P(max of 4000 < 2.5 sd) = 0.99379^4000 ~ 2e-11
+      }
+    }
+    // The links draw independently: sample correlations within 5 / sqrt N = 0.08.
+    const auto [sd0, m0r] = sd_mean(rel[0]);
+    const auto [sd1, m1r] = sd_mean(rel[1]);
+    double cov = 0;
+    for (int t = 0; t < N; ++t) cov += (rel[0][t] - m0r) * (rel[1][t] - m1r) / (N - 1);
+    CHECK(std::abs(cov / (sd0 * sd1)) < 0.08);
+    // Friction is uniform on [0, spread]: mean spread / 2, sd spread / sqrt 12.
+    const auto [fsd, fmean] = sd_mean(fr);
+    CHECK(*std::min_element(fr.begin(), fr.end()) >= 0.0);
+    CHECK(*std::max_element(fr.begin(), fr.end()) <= fspread);
+    CHECK(std::abs(fmean / (0.5 * fspread) - 1.0) < 5 * 0.016 * (1 / std::sqrt(3.0)));
+    CHECK(std::abs(fsd / (fspread / std::sqrt(12.0)) - 1.0) < 0.035);
+  }
+  // A cell's draws are its own: another cell at the same level draws other values.
+  const Cell& other = cells[3];
+  REQUIRE(other.id != c.id);
+  REQUIRE(s.levels[other.level_index] == 5.0);
+  CHECK(draw_trial(s, other, 3, 7).plant.m != draw_trial(s, c, 3, 7).plant.m);
 }
 
 TEST_CASE("The LQR's region of attraction is mirror-symmetric and shrinks with the offset", "[montecarlo][roa]") {
