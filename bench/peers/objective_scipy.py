@@ -88,32 +88,37 @@ def make_rhs(p, q1s, q1f, counter):
     return rhs
 
 
-def evaluate(p, rtol, atol, q1s, q1f, target):
+def evaluate(p, rtol, atol, q1s, q1f, target, method="RK45"):
     counter = [0]
-    sol = solve_ivp(make_rhs(p, q1s, q1f, counter), (0.0, p["ts"]), [0.0, 0.0, 0.0, 0.0], method="RK45",
+    sol = solve_ivp(make_rhs(p, q1s, q1f, counter), (0.0, p["ts"]), [0.0, 0.0, 0.0, 0.0], method=method,
                     rtol=rtol, atol=atol)
+    if not sol.success:
+        raise SystemExit(f"objective_scipy.py: solve_ivp failed: {sol.message}")
     q1, dq1, _ = reference(p, p["ts"], q1s, q1f)
     q2, q3, dq2, dq3 = sol.y[:, -1]
     x = (q1, q2, q3, dq1, dq2, dq3)
     f = sum(abs(x[i] - target[i]) for i in range(3)) + sum(abs(v) for v in x[3:])
-    return f, counter[0]
+    return f, x, counter[0]
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("params")
     ap.add_argument("--rtol", type=float, default=1e-8)
+    ap.add_argument("--atol", type=float, default=None, help="default: the rtol")
+    ap.add_argument("--method", default="RK45", help="a solve_ivp explicit method: RK45, DOP853")
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--target", type=float, nargs=3, default=[0.0, 0.0, 0.0])
     args = ap.parse_args()
     p = json.load(open(args.params))["params"]
+    atol = args.rtol if args.atol is None else args.atol
     best = float("inf")
     for _ in range(args.repeat):
         t0 = time.perf_counter()
-        f, n = evaluate(p, args.rtol, args.rtol, -math.pi, args.target[0], args.target)
+        f, x, n = evaluate(p, args.rtol, atol, -math.pi, args.target[0], args.target, args.method)
         best = min(best, time.perf_counter() - t0)
-    print(json.dumps({"f": f, "seconds_per_evaluation": best, "rhs_evaluations": n, "method": "scipy RK45",
-                      "rtol": args.rtol}))
+    print(json.dumps({"f": f, "state_at_ts": list(map(float, x)), "seconds_per_evaluation": best,
+                      "rhs_evaluations": n, "method": "scipy " + args.method, "rtol": args.rtol, "atol": atol}))
 
 
 if __name__ == "__main__":
