@@ -139,7 +139,7 @@ TEST_CASE("G(q) is the gradient of the links' potential energy", "[model]") {
   }
 }
 
-TEST_CASE("C(q, dq) dq is the Lagrangian's velocity term of the links' energy", "[model]") {
+TEST_CASE("The Coriolis vector C dq is the Lagrangian velocity term of the links' energy", "[model]") {
   // Eq. (1)-(2) from the links' kinetic energy: C dq = (d/dq (dT/ddq)) dq - dT/dq.
   // dT/ddq by central differences in dq (exact for a quadratic; rounding eps |T| / h
   // ~ 1e-13 at h = 0.5); the q-derivatives by central differences at h = 1e-5. With
