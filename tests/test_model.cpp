@@ -255,7 +255,7 @@ TEST_CASE("The upright is unstable and controllable from joint 1", "[model][line
   Eigen::EigenSolver<Mat6> es(lin.A);
   const auto ev = es.eigenvalues();
   CHECK(ev.real().maxCoeff() > 1.0);
-  // An independent re-implementation (the notes) found +-18.7, +-7.0, +-3.8 1/s.
+  // docs/model.md, 'Linearisation at an upright': +-18.7, +-7.0, +-3.8 1/s.
   std::vector<double> mags;
   for (int i = 0; i < 6; ++i) {
     CHECK(std::abs(ev(i).imag()) < 1e-9);

@@ -147,7 +147,7 @@ TEST_CASE("The LQR's region of attraction is mirror-symmetric and shrinks with t
     CHECK(d["positive"].get<double>() < o.max_offset);
   }
   const auto& rr = r["radii"];
-  CHECK(rr[0]["recovered"].get<long>() == 30);  // the notes: every offset of size 0.1 recovered
+  CHECK(rr[0]["recovered"].get<long>() == 30);  // docs/results.md, 'Region of attraction': every offset of size 0.1 recovered
   CHECK(rr[1]["recovered"].get<long>() > rr[2]["recovered"].get<long>());
   CHECK(rr[2]["recovered"].get<long>() < 30);
 }

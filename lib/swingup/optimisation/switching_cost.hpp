@@ -1,6 +1,6 @@
 #pragma once
 // The switching cost f of eq. (11)-(12): the L1 distance of the state at t_s from an
-// upright equilibrium. n_i range over all integers (notes, item 4).
+// upright equilibrium. n_i range over all integers (docs/paper-deviations.md, 'Integers in eq. (11)').
 #include "swingup/trajectory/passive_prediction.hpp"
 
 namespace swingup {
