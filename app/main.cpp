@@ -36,7 +36,7 @@ int dispatch(int argc, char** argv) {
   const std::vector<std::pair<std::string, Runner>> runners = {
       {"evaluate", register_evaluate(app)}, {"optimize", register_optimize(app)}, {"simulate", register_simulate(app)},
       {"sweep", register_sweep(app)},       {"merge", register_merge(app)},       {"report", register_report(app)},
-      {"roa", register_roa(app)},
+      {"roa", register_roa(app)},           {"collocate", register_collocate(app)},
   };
   try {
     app.parse(argc, argv);

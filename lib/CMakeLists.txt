@@ -28,3 +28,7 @@ target_link_libraries(swingup_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
   PRIVATE SUNDIALS::arkode_shared tomlplusplus::tomlplusplus ${LAPACK_LIBRARIES})
 target_compile_features(swingup_core PUBLIC cxx_std_17)
+
+# Direct collocation (Ipopt) on its own, so only what plans trajectories links Ipopt.
+add_library(swingup_collocation swingup/optimisation/collocation.cpp)
+target_link_libraries(swingup_collocation PUBLIC swingup_core PkgConfig::IPOPT PRIVATE SUNDIALS::arkode_shared)

@@ -3,7 +3,7 @@ include(Catch)
 # Every tests/test_*.cpp: a new test file needs no edit here (docs/controllers.md).
 file(GLOB SWINGUP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(swingup_tests main.cpp ${SWINGUP_TEST_SOURCES})
-target_link_libraries(swingup_tests PRIVATE swingup_core swingup_montecarlo Catch2::Catch2)
+target_link_libraries(swingup_tests PRIVATE swingup_core swingup_collocation swingup_montecarlo Catch2::Catch2)
 target_compile_definitions(swingup_tests PRIVATE SWINGUP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 catch_discover_tests(swingup_tests)
 
@@ -35,6 +35,8 @@ add_test(NAME lint.function_lengths
           ${CMAKE_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/montecarlo ${CMAKE_SOURCE_DIR}/reports ${CMAKE_SOURCE_DIR}/app)
 add_test(NAME bench.compare_flags_regressions
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_compare.sh ${CMAKE_SOURCE_DIR})
+add_test(NAME cli.collocate
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/collocate.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 add_test(NAME cli.shards
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/shards.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 
