@@ -26,12 +26,12 @@ const std::string kKey = "set key outside bottom center horizontal\n";
 // of the controller interface touches the report here alone.
 ClosedLoopResult run_example(const Config& cfg, const std::string& pipeline, double rate_hz,
                              const std::vector<StepDisturbance>& disturbances) {
-  ClosedLoopOptions o = cfg.closed_loop;
-  if (rate_hz >= 0) o.rate_hz = rate_hz;
-  o.disturbances = disturbances;
-  PipelineSpec spec = cfg.pipeline;
+  Config c = cfg;
+  if (rate_hz >= 0) c.closed_loop.rate_hz = rate_hz;
+  c.closed_loop.disturbances = disturbances;
+  PipelineSpec spec = c.pipeline;
   spec.swing_up = pipeline;  // a registry name: design_pipeline refuses any other
-  return simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg, spec, cfg.trajectory), cfg.problem.x0, o);
+  return simulate_closed_loop(c.problem.plant, design_pipeline(c, spec, c.trajectory), c.problem.x0, c.closed_loop);
 }
 
 // Columns of a trace, optionally only up to `t_end`.

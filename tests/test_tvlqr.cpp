@@ -150,3 +150,33 @@ TEST_CASE("On perturbed plants the TVLQR succeeds where NFTSMC + LQR fails", "[t
   CHECK(successes[0] <= 3);
   CHECK(2.0 * median(dev[1]) < median(dev[0]));
 }
+
+TEST_CASE("The nominal's sample-mean torque is the mean of its interpolant", "[tvlqr]") {
+  const Config cfg = case_cfg(2);
+  const Tvlqr tv = design_tvlqr(cfg.problem.plant, cfg.problem, cfg.trajectory, cfg.controllers.of<Tvlqr>());
+  const NominalTrajectory& n = tv.nominal;
+  for (double t0 : {0.0, 0.3337, 1.2, 2.0, cfg.trajectory.ts - 1e-3}) {
+    const double t1 = t0 + 1e-3;
+    double avg = 0;  // midpoint rule on a fine grid: exact to O(h^2) on a linear interpolant's kinks
+    const int m = 20000;
+    for (int i = 0; i < m; ++i) avg += n.torque(t0 + (i + 0.5) * (t1 - t0) / m) / m;
+    CHECK(n.mean_torque(t0, t1) == Approx(avg).epsilon(1e-8).margin(1e-8));
+  }
+  CHECK(n.mean_torque(1.0, 1.0) == n.torque(1.0));
+}
+
+TEST_CASE("At 1 kHz the TVLQR's zero-order-hold feedforward brings the nominal plant to the target", "[tvlqr][regression]") {
+  // Holding the nominal torque of each sample's start lags the fast-changing torque by
+  // half a sample: on the shipped nominals the nominal plant then arrives 1.84 / 0.44 /
+  // 0.16 (L1) from the target at t_s. Holding the sample's mean torque (what the plant
+  // must receive over the sample) arrives 0.031 / 0.017 / 0.0004. 0.1 separates the two.
+  for (int c = 1; c <= 3; ++c) {
+    Config cfg = case_cfg(c);
+    cfg.pipeline.swing_up = Tvlqr::name;
+    cfg.closed_loop.rate_hz = 1000;
+    const ClosedLoopMetrics m = simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, cfg.closed_loop).metrics;
+    INFO("case " << c << ": |x - x*|_1 at the switch " << m.state_error_at_switch_l1);
+    CHECK(m.state_error_at_switch_l1 < 0.1);
+    CHECK(m.success);
+  }
+}

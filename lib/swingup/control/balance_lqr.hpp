@@ -42,7 +42,7 @@ struct BalanceLqr {
   static BalanceLqr design(const DesignContext& c, const Params& p) {
     return design(coefficients(c.nominal), c.problem.q_target, p);
   }
-  Command command(double, const Vec6& x) const { return {torque(x), 0.0}; }
+  Command command(double, const Vec6& x, double) const { return {torque(x), 0.0}; }
 
   /// Throws RiccatiError if the linearisation is not stabilisable/detectable.
   static BalanceLqr design(const PlantCoefficients& nominal, const Vec3& q_target, const LqrParams& p) {

@@ -8,7 +8,8 @@
 //   static constexpr unsigned stages;        which pipeline stages it may fill (Stage bits)
 //   static Params read(TableReader& t);      reads and validates its table (ConfigError)
 //   static C design(const DesignContext& c, const Params& p);   once, on the nominal model
-//   Command command(double t, const Vec6& x) const;             once per control sample
+//   Command command(double t, const Vec6& x, double hold) const;   once per control sample,
+//                                            held for `hold` seconds (0: continuous time)
 // and one entry in control/registry.hpp. Designs happen once per case (a sweep shares
 // them by const reference between threads), never per trial; command() is called once
 // per sample and its torque held over the sample (zero-order hold), so no dispatch

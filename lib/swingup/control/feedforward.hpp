@@ -31,7 +31,8 @@ struct Feedforward {
   static Feedforward design(const DesignContext& c, const Params& p) {
     return {make_nominal(coefficients(c.nominal), c.problem, c.trajectory, p.integrator, p.grid_step)};
   }
-  Command command(double t, const Vec6&) const { return {nominal.torque(t), 0.0}; }
+  /// The nominal torque's mean over the held sample (see Tvlqr::command).
+  Command command(double t, const Vec6&, double hold) const { return {nominal.mean_torque(t, t + hold), 0.0}; }
 };
 
 }  // namespace swingup

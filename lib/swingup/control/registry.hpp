@@ -55,8 +55,9 @@ ControllerSettings read_controller_tables(TableReader& root);
 AnyController design_controller(const std::string& name, Stage stage, const DesignContext& c,
                                 const ControllerSettings& s);
 
-inline Command command(const AnyController& c, double t, const Vec6& x) {
-  return std::visit([&](const auto& k) { return k.command(t, x); }, c);
+/// The command at t from the measured state x, to be held for `hold` seconds (0: continuous).
+inline Command command(const AnyController& c, double t, const Vec6& x, double hold) {
+  return std::visit([&](const auto& k) { return k.command(t, x, hold); }, c);
 }
 
 }  // namespace swingup

@@ -36,7 +36,7 @@ struct ActiveJointTracking {
   static ActiveJointTracking make(const DesignContext& c, const decltype(Law::p)& p) {
     return {Law{p}, coefficients(c.nominal), ActiveTrajectory{c.trajectory, c.problem.x0(0), c.problem.q_target(0)}};
   }
-  Command command(double t, const Vec6& x) const {
+  Command command(double t, const Vec6& x, double /*hold*/) const {
     const TrackingInput in = tracking_input(nominal, x, reference(t));
     return {law.torque(in), law.surface(in.e, in.de)};
   }

@@ -44,6 +44,21 @@ double NominalTrajectory::torque(double t) const {
   return (1 - u) * tau[i] + u * tau[i + 1];
 }
 
+double NominalTrajectory::mean_torque(double t0, double t1) const {
+  if (!(t1 > t0)) return torque(t0);
+  // The integral of the linear interpolant up to t; constant extension outside the grid.
+  auto integral = [this](double t) {
+    const double end = dt * static_cast<double>(tau.size() - 1);
+    if (t <= 0) return t * tau.front();
+    if (t >= end) return tau_integral.back() + (t - end) * tau.back();
+    size_t i;
+    double u;
+    locate(t, dt, tau.size(), i, u);
+    return tau_integral[i] + dt * (u * tau[i] + 0.5 * u * u * (tau[i + 1] - tau[i]));
+  };
+  return (integral(t1) - integral(t0)) / (t1 - t0);
+}
+
 NominalTrajectory make_nominal(const PlantCoefficients& c, const SwingUpProblem& problem, const TrajectoryParams& traj,
                                const IntegratorOptions& integ, double dt) {
   NominalTrajectory n;
@@ -68,6 +83,8 @@ NominalTrajectory make_nominal(const PlantCoefficients& c, const SwingUpProblem&
     n.dx.push_back((Vec6() << x.tail<3>(), ddq).finished());
     n.tau.push_back(mass_matrix(c, x.head<3>()).row(0).dot(ddq) + bias(c, x.head<3>(), x.tail<3>())(0));
   }
+  n.tau_integral.assign(n.tau.size(), 0.0);
+  for (size_t k = 1; k < n.tau.size(); ++k) n.tau_integral[k] = n.tau_integral[k - 1] + 0.5 * n.dt * (n.tau[k - 1] + n.tau[k]);
   return n;
 }
 

@@ -32,8 +32,12 @@ struct NominalTrajectory {
   double dt = 1e-3, ts = 0;
   std::vector<Vec6> x, dx;
   std::vector<double> tau;
+  std::vector<double> tau_integral;  ///< integral of torque() from 0 to each grid point
   Vec6 state(double t) const;
   double torque(double t) const;
+  /// Mean of torque() over [t0, t1]: what a zero-order hold over that sample must apply
+  /// for the plant to receive the nominal's impulse (torque(t0) if t1 <= t0).
+  double mean_torque(double t0, double t1) const;
 };
 
 /// Throws std::runtime_error if the prediction of eq. (10) fails.
@@ -78,7 +82,12 @@ struct Tvlqr {
     return design_tvlqr(c.nominal, c.problem, c.trajectory, p);
   }
   double torque(double t, const Vec6& x) const { return nominal.torque(t) - schedule.gain(t).dot(x - nominal.state(t)); }
-  Command command(double t, const Vec6& x) const { return {torque(t, x), 0.0}; }
+  /// The feedforward is the nominal torque's mean over the sample the command is held
+  /// for: holding the value at the sample's start instead lags a fast-changing torque by
+  /// half a sample, and the error grows along the swing-up (docs/controllers.md).
+  Command command(double t, const Vec6& x, double hold) const {
+    return {nominal.mean_torque(t, t + hold) - schedule.gain(t).dot(x - nominal.state(t)), 0.0};
+  }
 };
 
 }  // namespace swingup

@@ -29,8 +29,8 @@ struct Loop {
   }
 
   // The stage of phase ph, saturated at the torque limit.
-  Command control(double t, const Vec6& x, int ph) const {
-    Command c = command(ph == 0 ? pipe->swing_up : pipe->balance, t, x);
+  Command control(double t, const Vec6& x, int ph, double hold) const {
+    Command c = command(ph == 0 ? pipe->swing_up : pipe->balance, t, x, hold);
     if (o->torque_limit > 0) c.tau = std::clamp(c.tau, -o->torque_limit, o->torque_limit);
     return c;
   }
@@ -38,7 +38,7 @@ struct Loop {
   static int rhs(double t, const double* y, double* dy, void* self) {
     const Loop* L = static_cast<const Loop*>(self);
     const Eigen::Map<const Vec6> x(y);
-    const double tau = L->continuous ? L->control(t, x, L->phase).tau : L->applied(t);
+    const double tau = L->continuous ? L->control(t, x, L->phase, 0.0).tau : L->applied(t);
     const Imperfections& im = L->o->imperfections;
     Vec3 d = L->d;
     for (int j = 0; j < 3; ++j) {
@@ -170,6 +170,13 @@ void compute_metrics(const std::vector<TraceRow>& tr, const Vec6& xs, const Clos
   settling_metrics(tr, xs, o, m);
 }
 
+// How long a command issued at mark i is held: until the next control sample.
+double hold_after(const std::vector<Mark>& marks, size_t i) {
+  for (size_t j = i + 1; j < marks.size(); ++j)
+    if (marks[j].sample) return marks[j].t - marks[i].t;
+  return 0.0;
+}
+
 // One trial's state between marks: the loop, the delayed commands, the sample count.
 struct Run {
   Loop L;
@@ -188,7 +195,7 @@ struct Run {
 
   // A control sample at ta: the switch rule, the stage's command, the actuator's
   // noise and delay, the trace row. Returns true if the balance stage took over.
-  bool on_sample(double ta, const Vec6& x) {
+  bool on_sample(double ta, double hold, const Vec6& x) {
     const ClosedLoopOptions& o = *L.o;
     const Imperfections& im = o.imperfections;
     const Pipeline& p = *L.pipe;
@@ -202,7 +209,7 @@ struct Run {
       m.state_error_at_switch = x - p.x_star;
       m.state_error_at_switch_l1 = m.state_error_at_switch.cwiseAbs().sum();
     }
-    const Command c = L.control(ta, xm, L.phase);
+    const Command c = L.control(ta, xm, L.phase, L.continuous ? 0.0 : hold);
     if (!L.continuous) {
       pending[sample % pending.size()] = im.torque_noise > 0 ? c.tau + im.torque_noise * im.noise.normal(sample, 2) : c.tau;
       const long from = sample - im.delay_samples;
@@ -241,7 +248,7 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& 
   for (size_t i = 0; i < marks.size(); ++i) {
     const double ta = marks[i].t;
     bool restart = i == 0 || marks[i].restart;
-    if (marks[i].sample || i + 1 == marks.size()) restart = run.on_sample(ta, x) || restart;
+    if (marks[i].sample || i + 1 == marks.size()) restart = run.on_sample(ta, hold_after(marks, i), x) || restart;
     if (i + 1 == marks.size()) break;
     const double tb = marks[i + 1].t;
     if (restart) {
