@@ -18,6 +18,7 @@ struct SimulateOptions {
   CommonOptions common;
   std::string params, controller, switch_rule, trace, out;
   double rate = -1;
+  double torque_limit = -1;
 };
 
 // The stages the config names, overridden by the command line.
@@ -46,6 +47,8 @@ void print_summary(const Config& cfg, const Pipeline& p, const ClosedLoopOptions
               m.state_error_at_switch_l1, m.final_error_l1);
   std::printf("  max |tau| = %.4g N m (tracking %.4g), peak tracking error %.4g rad, settle %.4g s\n", m.max_torque,
               m.max_torque_tracking, m.peak_tracking_error, m.settle_time);
+  std::printf("  applied: max |u| = %.4g N m, at the limit in %.3g %% of the samples\n", m.max_applied_torque,
+              100 * m.saturated_fraction);
   std::printf("  fluctuation delta after the switch: %.4g, %.4g, %.4g rad\n", m.fluctuation[0].delta,
               m.fluctuation[1].delta, m.fluctuation[2].delta);
   if (const BalanceLqr* lqr = std::get_if<BalanceLqr>(&p.balance))
@@ -70,6 +73,7 @@ int run_simulate(const SimulateOptions& o) {
   Config cfg = load_config(o.common.config);
   ClosedLoopOptions& cl = cfg.closed_loop;
   if (o.rate >= 0) cl.rate_hz = o.rate;
+  if (o.torque_limit >= 0) cl.actuator.torque_limit = o.torque_limit;
   const TrajectoryParams params = o.params.empty() ? cfg.trajectory : load_params_file(o.params);
   const Pipeline pipeline = design_pipeline(cfg, pipeline_spec(o, cfg), params);
   const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, pipeline, cfg.problem.x0, cl);
@@ -101,7 +105,9 @@ Runner register_simulate(CLI::App& app) {
   sub->add_option("--switch", o->switch_rule, join_names(names_of(kSwitchRuleNames)) + " (default: [simulation].switch)");
   sub->add_option("--rate", o->rate, "controller rate in Hz, 0 = continuous (default: [simulation].rate_hz)")
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--trace", o->trace, "write the trace (t, q, dq, tau, reference, phase, s) as CSV");
+  sub->add_option("--torque-limit", o->torque_limit, "actuator limit in N m, 0 = none (default: [actuator].torque_limit)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--trace", o->trace, "write the trace (t, q, dq, tau, applied, reference, phase, s) as CSV");
   sub->add_option("--out", o->out, "write metrics and the LQR design as JSON");
   return [o] { return run_simulate(*o); };
 }

@@ -13,14 +13,16 @@ namespace swingup::mc {
 const std::vector<std::string>& parameter_names() {
   static const std::vector<std::string> n = {"mass",     "inertia",  "com",          "length", "gravity",
                                              "viscous",  "coulomb",  "q_noise",      "dq_noise",
-                                             "torque_noise", "delay", "lag",         "initial_error"};
+                                             "torque_noise", "delay", "lag",         "initial_error",
+                                             "torque_limit"};  // new groups here: the order keys the streams
   return n;
 }
 
 namespace {
 double* field(PerturbationSpread& s, const std::string& name) {
   double* f[] = {&s.mass,     &s.inertia,      &s.com,   &s.length, &s.gravity,       &s.viscous, &s.coulomb,
-                 &s.q_noise,  &s.dq_noise,     &s.torque_noise, &s.delay, &s.lag, &s.initial_error};
+                 &s.q_noise,  &s.dq_noise,     &s.torque_noise, &s.delay, &s.lag, &s.initial_error,
+                 &s.torque_limit};
   const auto& n = parameter_names();
   for (size_t i = 0; i < n.size(); ++i)
     if (n[i] == name) return f[i];
@@ -42,6 +44,9 @@ void parse_sweep_table(TableReader t, SweepConfig& c) {
   c.name = t.string_or("name", "sweep");
   c.trials = static_cast<int>(t.integer("trials", 1, 10000000));
   c.rate_hz = t.number_or("rate_hz", -1.0, Range::closed(-1.0, 1e7));
+  c.torque_limit = t.number_or("torque_limit", -1.0, Range::closed(-1.0, 1e300));
+  if (c.torque_limit < 0 && c.torque_limit != -1.0)
+    t.fail("torque_limit", "= " + std::to_string(c.torque_limit) + "; allowed: -1 (keep the cases'), 0 (none) or > 0 [N m]");
   c.one_at_a_time = t.choice_or("mode", "joint", {"joint", "one_at_a_time"}) == "one_at_a_time";
   c.distribution = t.enum_or("distribution", Distribution::Uniform, kDistributionNames);
   c.pipelines = t.strings_or("pipelines", {NftsmcController::name, SmcController::name}, controller_names(kSwingUp));
@@ -69,7 +74,7 @@ void parse_perturbations(TableReader t, SweepConfig& c) {
   t.finish();
   // A relative spread must not be able to zero or negate a physical parameter.
   const double worst = c.levels.back() / 100.0 * (c.distribution == Distribution::Uniform ? 1.0 : 4.0);
-  for (const char* n : {"mass", "inertia", "com", "length", "gravity"})
+  for (const char* n : {"mass", "inertia", "com", "length", "gravity", "torque_limit"})
     if (spread_of(c.spread, n) * worst >= 1.0)
       t.fail(n, "= " + std::to_string(spread_of(c.spread, n)) + " can make the parameter <= 0 at level " +
                     std::to_string(c.levels.back()) + " %; allowed: spread x level / 100 < 1 (uniform), < 1/4 (normal)");
@@ -108,6 +113,9 @@ void check_cases_can_run(const std::string& path, const SweepConfig& c) {
     if (rate <= 0 && digital_only)
       throw ConfigError(path, "perturbations", "noise, delay and lag need a digital controller, but " + cc.path +
                                                    " runs a continuous one (rate_hz = 0)");
+    if (rate <= 0 && cc.closed_loop.actuator.rate_limit > 0)
+      throw ConfigError(path, "sweep.rate_hz", "= 0 (continuous) cannot run " + cc.path +
+                                                   ", whose [actuator] rate_limit needs a digital controller");
   }
 }
 }  // namespace
@@ -137,6 +145,10 @@ SweepConfig load_sweep_config(const std::string& path) {
       c.designed.push_back(design_pipeline(cc, spec, cc.trajectory));
     }
   return c;
+}
+
+double torque_limit_of(const SweepConfig& s, const Config& c) {
+  return s.torque_limit >= 0 ? s.torque_limit : c.closed_loop.actuator.torque_limit;
 }
 
 std::vector<Cell> enumerate_cells(const SweepConfig& s) {

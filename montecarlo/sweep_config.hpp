@@ -29,6 +29,7 @@ struct PerturbationSpread {
   double delay = 0;         // [s], quantised to whole control periods
   double lag = 0;           // actuator time constant [s]
   double initial_error = 0; // [rad] on each q_i, +-
+  double torque_limit = 0;  // relative, of the case's [actuator] torque_limit (or the sweep's)
 };
 /// Names of the parameter groups, in the fixed order their random streams use.
 const std::vector<std::string>& parameter_names();
@@ -59,6 +60,7 @@ struct SweepConfig {
   std::vector<Scenario> scenarios;
   int trials = 20;
   double rate_hz = -1;                  ///< override of the cases' [simulation].rate_hz (-1: keep)
+  double torque_limit = -1;             ///< override of the cases' [actuator].torque_limit (-1: keep, 0: none)
   /// Designed once on each case's nominal model and shared read-only by all trials:
   /// designed[pipeline * cases.size() + case].
   std::vector<Pipeline> designed;
@@ -69,6 +71,8 @@ struct SweepConfig {
 
 /// Loads and validates the sweep and every case it names (ConfigError on any problem).
 SweepConfig load_sweep_config(const std::string& path);
+/// The torque limit a trial of case c starts from (before the torque_limit group's draw).
+double torque_limit_of(const SweepConfig& s, const Config& c);
 
 struct Cell {
   int index;

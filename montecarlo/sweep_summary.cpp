@@ -22,6 +22,8 @@ Metrics summarised_metrics() {
   return {
       {"max_torque", [](const nlohmann::json& m) { return m["max_torque"]; }},
       {"max_torque_tracking", [](const nlohmann::json& m) { return m["max_torque_tracking"]; }},
+      {"max_applied_torque", [](const nlohmann::json& m) { return m["max_applied_torque"]; }},
+      {"saturated_fraction", [](const nlohmann::json& m) { return m["saturated_fraction"]; }},
       {"state_error_at_switch_l1", [](const nlohmann::json& m) { return m["state_error_at_switch_l1"]; }},
       {"final_error_l1", [](const nlohmann::json& m) { return m["final_error_l1"]; }},
       {"deviation_from_prediction_l1", [](const nlohmann::json& m) { return m["deviation_from_prediction_l1"]; }},

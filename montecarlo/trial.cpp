@@ -53,6 +53,8 @@ struct Drawer {
       d.sampled["delay"] = d.imperfections.delay_samples / rate_hz;
     } else if (n == "lag") {
       d.sampled[n] = d.imperfections.lag = spread * rng.uniform(trial, stream(g, 0));
+    } else if (n == "torque_limit") {  // relative, like a mass; 0 (none) stays none
+      d.sampled[n] = d.torque_limit *= 1.0 + spread * rel(g, 0);
     } else if (n == "initial_error") {
       for (int i = 0; i < 3; ++i) {
         d.x0(i) += spread * rng.symmetric(trial, stream(g, i));
@@ -86,6 +88,7 @@ TrialDraw draw_trial(const SweepConfig& s, const Cell& cell, int trial, std::uin
   TrialDraw d;
   d.plant = cfg.problem.plant;
   d.x0 = cfg.problem.x0;
+  d.torque_limit = torque_limit_of(s, cfg);
   Drawer draw{s, CounterRng{seed, cell_key(cell.id)}, trial, d};
   const double rate = s.rate_hz >= 0 ? s.rate_hz : cfg.closed_loop.rate_hz;
   const auto& names = parameter_names();
@@ -106,6 +109,7 @@ nlohmann::json run_trial(const SweepConfig& s, const Cell& cell, int trial, std:
   ClosedLoopOptions o = cfg.closed_loop;
   if (s.rate_hz >= 0) o.rate_hz = s.rate_hz;
   o.imperfections = d.imperfections;
+  o.actuator.torque_limit = d.torque_limit;
   o.disturbances = d.disturbances;
   nlohmann::json row;
   row["cell"] = cell.id;

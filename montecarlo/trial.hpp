@@ -1,6 +1,6 @@
 #pragma once
-// One Monte Carlo trial: draw the perturbed plant, imperfections, initial error and
-// disturbances from the counter-based generator keyed by (seed, cell id, trial), run
+// One Monte Carlo trial: draw the perturbed plant, imperfections, torque limit, initial
+// error and disturbances from the counter-based generator keyed by (seed, cell id, trial), run
 // the closed loop, and return its row. A pure function of its arguments.
 #include <cstdint>
 
@@ -15,6 +15,7 @@ struct TrialDraw {
   Imperfections imperfections;
   Vec6 x0;
   std::vector<StepDisturbance> disturbances;
+  double torque_limit = 0;  ///< the actuator's [N m]; 0: none
   nlohmann::json sampled;  ///< every drawn value, by name
 };
 

@@ -175,7 +175,10 @@ void distributions_section(Html& h, const SweepInput& in, const TorqueLimits& li
   const std::vector<Metric> metrics = {
       {"Fluctuation delta of q2 after the switch", "delta q2 [rad]", true, true, false, fluct(1)},
       {"Fluctuation delta of q1 after the switch", "delta q1 [rad]", true, true, false, fluct(0)},
-      {"Max torque", "max |tau1| [N m]", true, true, true, [](const json& m) { return num_at(m, "max_torque"); }},
+      {"Max commanded torque", "max |tau1| commanded [N m]", true, true, true,
+       [](const json& m) { return num_at(m, "max_torque"); }},
+      {"Max applied torque (after the actuator's saturation)", "max |tau1| applied [N m]", true, true, true,
+       [](const json& m) { return num_at(m, "max_applied_torque"); }},
       {"State error at the switch", "|x - x*|_1 at t_s", true, false, false,
        [](const json& m) { return num_at(m, "state_error_at_switch_l1"); }},
       {"Settle time", "settle time after t_s [s]", false, true, false,

@@ -24,10 +24,12 @@ const std::string kKey = "set key outside bottom center horizontal\n";
 
 // The only place that turns a pipeline name into a controller and runs it, so a change
 // of the controller interface touches the report here alone.
-ClosedLoopResult run_example(const Config& cfg, const std::string& pipeline, double rate_hz,
+// The sweep's overrides (rate, torque limit) apply as in its trials.
+ClosedLoopResult run_example(const mc::SweepConfig& s, const Config& cfg, const std::string& pipeline,
                              const std::vector<StepDisturbance>& disturbances) {
   ClosedLoopOptions o = cfg.closed_loop;
-  if (rate_hz >= 0) o.rate_hz = rate_hz;
+  if (s.rate_hz >= 0) o.rate_hz = s.rate_hz;
+  o.actuator.torque_limit = mc::torque_limit_of(s, cfg);
   o.disturbances = disturbances;
   PipelineSpec spec = cfg.pipeline;
   spec.swing_up = pipeline;  // a registry name: design_pipeline refuses any other
@@ -86,11 +88,14 @@ void velocity_figure(Html& h, const ClosedLoopResult& r, double ts) {
            "velocities", "data-y='velocity'");
 }
 
-// With an actuator limit the axis shows the limit and a margin; without, 1.5 x the
-// swing-up maximum (the balancing phase's first samples may be clipped).
+// The command and the torque the actuator applied (saturated in the plant: docs/controllers.md,
+// 'The actuator'). With an actuator limit the axis shows the limit and a margin (the
+// command may run off it); without, 1.5 x the swing-up maximum (the balancing phase's
+// first samples may be clipped).
 void torque_figure(Html& h, const ClosedLoopResult& r, double limit, double ts) {
   const double range = limit > 0 ? 1.2 * limit : 1.5 * std::max(1.0, r.metrics.max_torque_tracking);
-  std::string plot = "plot $0 u 1:2 w l lw 2 lc rgb '" + colour(0) + "' t 'tau1'";
+  std::string plot = "plot $0 u 1:2 w l lw 1 lc rgb '" + colour(1) + "' t 'command', $1 u 1:2 w l lw 2 lc rgb '" +
+                     colour(0) + "' t 'applied'";
   std::string what = "torque (clipped to 1.5 x the swing-up maximum, " + fmt(r.metrics.max_torque_tracking) + " N m)";
   if (limit > 0) {
     const std::string l = std::to_string(limit);
@@ -99,14 +104,17 @@ void torque_figure(Html& h, const ClosedLoopResult& r, double limit, double ts) 
   }
   h.figure(gnuplot_svg(kKey + switch_mark(ts) + "set xlabel 't [s]'\nset ylabel 'tau1 [N m]'\nset yrange [" +
                            std::to_string(-range) + ":" + std::to_string(range) + "]",
-                       plot, {curve(r.trace, [](const TraceRow& x) { return x.tau; })}, kW, kH),
+                       plot,
+                       {curve(r.trace, [](const TraceRow& x) { return x.tau; }),
+                        curve(r.trace, [](const TraceRow& x) { return x.applied; })},
+                       kW, kH),
            what, "data-y='torque'" + (limit > 0 ? " data-limit='" + std::to_string(limit) + "'" : std::string()));
 }
 }  // namespace
 
 namespace {
-void example_panels(Html& h, const Config& cfg, const std::string& pipeline, double rate_hz) {
-  const ClosedLoopResult r = run_example(cfg, pipeline, rate_hz, {});
+void example_panels(Html& h, const mc::SweepConfig& s, const Config& cfg, const std::string& pipeline) {
+  const ClosedLoopResult r = run_example(s, cfg, pipeline, {});
   // Never switched: the reference still ends at the planned t_s.
   const double ts = r.metrics.switch_time >= 0 ? r.metrics.switch_time : cfg.trajectory.ts;
   const std::string name = cfg.name + ", " + pipeline + " + LQR: " +
@@ -114,7 +122,7 @@ void example_panels(Html& h, const Config& cfg, const std::string& pipeline, dou
   h.body << "<h3>" << html_escape(name) << "</h3>\n<div class='row'>";
   angle_figure(h, r, cfg, ts);
   velocity_figure(h, r, ts);
-  torque_figure(h, r, cfg.closed_loop.torque_limit, ts);
+  torque_figure(h, r, mc::torque_limit_of(s, cfg), ts);
   h.body << "</div>\n";
 }
 
@@ -129,7 +137,7 @@ void disturbance_panels(Html& h, const mc::SweepConfig& s, const std::vector<std
   std::vector<Series> err, sl;
   std::string pe = "plot ", ps = "plot ";
   for (size_t k = 0; k < pipelines.size(); ++k) {
-    const ClosedLoopResult r = run_example(cfg, pipelines[k], s.rate_hz, steps);
+    const ClosedLoopResult r = run_example(s, cfg, pipelines[k], steps);
     std::vector<TraceRow> tracking;
     std::copy_if(r.trace.begin(), r.trace.end(), std::back_inserter(tracking), [](const TraceRow& t) { return t.phase == 0; });
     err.push_back(curve(tracking, [](const TraceRow& t) { return t.x(0) - t.q_ref; }));
@@ -152,7 +160,7 @@ void disturbance_panels(Html& h, const mc::SweepConfig& s, const std::vector<std
 void examples_section(Html& h, const SweepInput& in, const mc::SweepConfig& sweep) {
   h.section("examples", "Example runs (nominal plant)");
   for (const Config& cfg : sweep.cases)
-    for (const std::string& p : in.pipelines) example_panels(h, cfg, p, sweep.rate_hz);
+    for (const std::string& p : in.pipelines) example_panels(h, sweep, cfg, p);
   disturbance_panels(h, sweep, in.pipelines);
 }
 

@@ -49,7 +49,7 @@ void write_report(const ReportOptions& o) {
   const std::optional<mc::SweepConfig> sweep = reload_sweep(in, why);
   TorqueLimits limits;
   if (sweep)
-    for (const Config& c : sweep->cases) limits[c.name] = c.closed_loop.torque_limit;
+    for (const Config& c : sweep->cases) limits[c.name] = mc::torque_limit_of(*sweep, c);
 
   Html h;
   about_section(h, in);

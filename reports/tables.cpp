@@ -155,7 +155,8 @@ void comparison_section(Html& h, const SweepInput& in) {
 void cells_section(Html& h, const SweepInput& in) {
   h.section("cells", "All cells");
   h.body << "<table><tr><th>cell</th><th>success</th><th>95 % interval</th><th>|x - x*|<sub>1</sub> at switch p50</th>"
-            "<th>max torque p50 [N m]</th><th>settle time p50 [s]</th><th>failures</th></tr>\n";
+            "<th>max torque p50 [N m]</th><th>applied p50 [N m]</th><th>saturated p50</th><th>settle time p50 [s]</th>"
+            "<th>failures</th></tr>\n";
   std::vector<const CellInfo*> cells = sorted_cells(in);
   std::stable_sort(cells.begin(), cells.end(), [&](const CellInfo* a, const CellInfo* b) {
     return in.pipeline_index(a->pipeline) < in.pipeline_index(b->pipeline);
@@ -167,6 +168,7 @@ void cells_section(Html& h, const SweepInput& in) {
     h.body << "<tr>" << td(html_escape(c->id)) << td(ratio(c->successes, c->trials), true)
            << td("[" + fmt(c->lo, "%.2f") + ", " + fmt(c->hi, "%.2f") + "]")
            << td(fmt(pct(*c, "state_error_at_switch_l1", "p50")), true) << td(fmt(pct(*c, "max_torque", "p50")), true)
+           << td(fmt(pct(*c, "max_applied_torque", "p50")), true) << td(fmt(pct(*c, "saturated_fraction", "p50")), true)
            << td(fmt(pct(*c, "settle_time", "p50")), true) << td(fails.empty() ? "&ndash;" : fails) << "</tr>\n";
   }
   h.body << "</table>\n";

@@ -12,7 +12,9 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 bin="${SWINGUP_BUILD_DIR:-$root/build}/app/swingup"
 out="$root/results/closed-loop"
 mkdir -p "$out"
-sim() { local name=$1; shift; "$bin" simulate --quiet --out "$out/$name.json" "$@"; }
+# The paper's studies fly the shipped nominals' 132-396 N m: the actuator limit (186 N m,
+# [actuator] of the case configs) is off here, as the paper's simulations had none.
+sim() { local name=$1; shift; "$bin" simulate --quiet --torque-limit 0 --out "$out/$name.json" "$@"; }
 for c in 1 2 3; do
   for law in nftsmc smc; do sim "A-case$c-$law" --config "$root/configs/case$c.toml" --controller "$law"; done
 done

@@ -84,7 +84,9 @@ TEST_CASE("The state-based switch waits for Remark 1's region", "[closed_loop]")
   // later than about t_s, and the LQR balances.
   Config shipped = case2();
   shipped.pipeline.rule = SwitchRule::State;
-  const ClosedLoopResult a = run(shipped, o, shipped.problem.x0);
+  ClosedLoopOptions unlimited = o;
+  unlimited.actuator.torque_limit = 0;  // its premise: the nominal's 396 N m, beyond [actuator]'s 186
+  const ClosedLoopResult a = run(shipped, unlimited, shipped.problem.x0);
   INFO("switch at " << a.metrics.switch_time << ", t_s = " << shipped.trajectory.ts);
   CHECK(a.metrics.switch_time > 0.5 * shipped.trajectory.ts);
   CHECK(a.metrics.switch_time <= shipped.trajectory.ts + 0.05);
@@ -128,6 +130,7 @@ TEST_CASE("Table 3 set-up at 1 kHz: NFTSMC tracks more tightly than SMC before t
   const Config cfg = case2();
   ClosedLoopOptions o = cfg.closed_loop;
   o.rate_hz = 1000;
+  o.actuator.torque_limit = 0;  // Table 3 flies the nominal's 396 N m peaks, beyond [actuator]'s 186
   const auto [n, s] = nftsmc_and_smc(cfg, o);
   CHECK(n.peak_tracking_error * 1.5 < s.peak_tracking_error);
   CHECK(n.state_error_at_switch_l1 < s.state_error_at_switch_l1);
@@ -173,6 +176,7 @@ TEST_CASE("Table 3 and Fig. 8 on the shipped case-2 nominal: NFTSMC fluctuates l
   // balances and SMC falls. The margins asked for: 3x and 20x.
   const Config cfg = case2();
   ClosedLoopOptions o = cfg.closed_loop;
+  o.actuator.torque_limit = 0;  // the premise: the nominal's 396 N m peaks, beyond [actuator]'s 186
   const auto [n, s] = nftsmc_and_smc(cfg, o);
   REQUIRE(n.success);
   REQUIRE(s.success);

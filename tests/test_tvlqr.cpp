@@ -123,7 +123,8 @@ TEST_CASE("On perturbed plants the TVLQR succeeds where NFTSMC + LQR fails", "[t
   // (Wilson 95 % interval [0.963, 1]), NFTSMC + LQR 1/100 ([0.002, 0.054]); the median
   // drift |x(t_s) - x_pred(t_s)|_1 is where they part. On these 12 plants the test asks
   // for at least 10 TVLQR successes, at most 3 NFTSMC ones (each far inside what those
-  // intervals allow), and the TVLQR's median drift below half of NFTSMC's.
+  // intervals allow), and the TVLQR's median drift below half of NFTSMC's. The sweep
+  // turns the actuator limit off ([sweep] torque_limit = 0): the nominal needs 396 N m.
   const std::string path = std::string(SWINGUP_SOURCE_DIR) + "/tests/data/tvlqr_sweep.toml";
   const mc::SweepConfig s = mc::load_sweep_config(path);
   const std::vector<mc::Cell> cells = mc::enumerate_cells(s);

@@ -15,12 +15,14 @@ trap 'rm -rf "$tmp"' EXIT
 limit=300
 # Every pipeline, numeric level order that string order would break (2 < 10), both
 # scenarios, and a case with an actuator limit next to one without.
-sed -e 's/^name = "case2"/name = "case2-limited"/' "$configs/case2.toml" > "$tmp/limited.toml"
-printf '\n[simulation]\ntorque_limit = %s\n' "$limit" >> "$tmp/limited.toml"
+printf 'include = "%s"\n[case]\nname = "case2-unlimited"\n[actuator]\ntorque_limit = 0.0\n' \
+  "$configs/case2.toml" > "$tmp/unlimited.toml"
+printf 'include = "%s"\n[case]\nname = "case2-limited"\n[actuator]\ntorque_limit = %s\n' \
+  "$configs/case2.toml" "$limit" > "$tmp/limited.toml"
 cat > "$tmp/sweep.toml" <<TOML
 [sweep]
 name = "browser"
-cases = ["$configs/case2.toml", "limited.toml"]
+cases = ["unlimited.toml", "limited.toml"]
 pipelines = ["nftsmc", "smc", "tvlqr"]
 levels = [0, 2, 10]
 trials = 3

@@ -19,6 +19,8 @@ nlohmann::json metrics_to_json(const ClosedLoopMetrics& m) {
   j["switch_time"] = m.switch_time >= 0 ? nlohmann::json(m.switch_time) : nlohmann::json(nullptr);
   j["max_torque"] = json_number(m.max_torque);
   j["max_torque_tracking"] = json_number(m.max_torque_tracking);
+  j["max_applied_torque"] = json_number(m.max_applied_torque);
+  j["saturated_fraction"] = json_number(m.saturated_fraction);
   j["state_error_at_switch"] = json_array(m.state_error_at_switch.data(), 6);
   j["state_error_at_switch_l1"] = json_number(m.state_error_at_switch_l1);
   j["deviation_from_prediction_l1"] = json_number(m.deviation_from_prediction_l1);
@@ -40,11 +42,11 @@ nlohmann::json metrics_to_json(const ClosedLoopMetrics& m) {
 std::string trace_csv(const std::vector<TraceRow>& tr) {
   std::ostringstream os;
   os.precision(10);
-  os << "t,q1,q2,q3,dq1,dq2,dq3,tau,q1_ref,dq1_ref,phase,s\n";
+  os << "t,q1,q2,q3,dq1,dq2,dq3,tau,applied,q1_ref,dq1_ref,phase,s\n";
   for (const TraceRow& r : tr) {
     os << r.t;
     for (int i = 0; i < 6; ++i) os << ',' << r.x(i);
-    os << ',' << r.tau << ',' << r.q_ref << ',' << r.dq_ref << ',' << (r.phase ? "balance" : "track") << ',' << r.s
+    os << ',' << r.tau << ',' << r.applied << ',' << r.q_ref << ',' << r.dq_ref << ',' << (r.phase ? "balance" : "track") << ',' << r.s
        << '\n';
   }
   return os.str();

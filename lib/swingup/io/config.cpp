@@ -161,7 +161,8 @@ void parse_simulation(TableReader t, PipelineSpec& p, ClosedLoopOptions& cl) {
   p.rule = t.enum_or("switch", p.rule, kSwitchRuleNames);
   cl.rate_hz = t.number_or("rate_hz", 1000.0, Range::closed(0.0, 1e7));
   cl.t_after = t.number_or("t_after", 5.0, Range::open_closed(0.0, 1000.0));
-  cl.torque_limit = t.number_or("torque_limit", 0.0, Range::non_negative());
+  if (t.has("torque_limit"))  // saturation is the actuator's physics (docs/controllers.md, 'The actuator')
+    t.fail("torque_limit", "has moved to [actuator] torque_limit; remove it from [simulation]");
   cl.region_q = t.number_or("region_q", 0.1, Range::positive());
   cl.region_dq = t.number_or("region_dq", 0.5, Range::positive());
   cl.success_tolerance = t.number_or("success_tolerance", 0.05, Range::positive());
@@ -173,6 +174,17 @@ void parse_simulation(TableReader t, PipelineSpec& p, ClosedLoopOptions& cl) {
   cl.integrator.atol = t.number_or("atol", 1e-8, Range::closed(1e-16, 1e-2));
   if (cl.success_window > cl.t_after) t.fail("success_window", "exceeds t_after; allowed: (0, t_after]");
   t.finish();
+}
+
+// [actuator]: required, so that every case says what its drive can deliver.
+ActuatorParams parse_actuator(TableReader t, const ClosedLoopOptions& cl) {
+  ActuatorParams a;
+  a.torque_limit = t.number("torque_limit", Range::non_negative());
+  a.rate_limit = t.number_or("rate_limit", 0.0, Range::non_negative());
+  if (a.rate_limit > 0 && cl.rate_hz <= 0)
+    t.fail("rate_limit", "needs a digital controller ([simulation] rate_hz > 0); allowed: 0 with rate_hz = 0");
+  t.finish();
+  return a;
 }
 
 std::vector<StepDisturbance> parse_disturbances(TableReader& root) {
@@ -205,6 +217,7 @@ Config load_config(const std::string& path) {
   }
   parse_optimizer(root.table("optimizer", true), c.optimizer);
   parse_simulation(root.table("simulation", true), c.pipeline, c.closed_loop);
+  c.closed_loop.actuator = parse_actuator(root.table("actuator"), c.closed_loop);
   c.controllers = read_controller_tables(root);
   c.closed_loop.disturbances = parse_disturbances(root);
   root.finish();

@@ -1,6 +1,6 @@
 #pragma once
 // A case config file (configs/case*.toml): [case], [plant], [integrator],
-// [trajectory], and the tables of later stages. One schema, validated on load.
+// [trajectory], [actuator], and the tables of later stages. One schema, validated on load.
 #include <string>
 
 #include "swingup/control/pipeline.hpp"
@@ -24,7 +24,7 @@ struct Config {
   OptimizerOptions optimizer;           ///< [optimizer], optional
   PipelineSpec pipeline;                ///< [simulation] controller, balance, switch
   ControllerSettings controllers;       ///< one table per registered controller ([nftsmc], [lqr], ...)
-  ClosedLoopOptions closed_loop;        ///< [simulation], [[disturbance]]
+  ClosedLoopOptions closed_loop;        ///< [simulation], [actuator], [[disturbance]]
 };
 
 /// Loads and validates a whole config file; every table of the format is checked,

@@ -17,28 +17,24 @@ struct Loop {
   const ClosedLoopOptions* o = nullptr;
   bool continuous = false;
   int phase = 0;
-  double tau_hold = 0.0;   // command applied over the segment (after noise and delay)
-  double u0 = 0.0;         // actuator output at the segment start (first-order lag)
-  double t0 = 0.0;         // segment start
+  ActuatorSegment act;     // actuator output over the current sample interval
   Vec3 d = Vec3::Zero();
 
-  // Torque the actuator delivers at t within the current segment.
-  double applied(double t) const {
-    const double lag = o->imperfections.lag;
-    return lag > 0 ? tau_hold + (u0 - tau_hold) * std::exp(-(t - t0) / lag) : tau_hold;
+  // The stage of phase ph: the controller's command, unsaturated (the actuator saturates).
+  Command control(double t, const Vec6& x, int ph) const {
+    return command(ph == 0 ? pipe->swing_up : pipe->balance, t, x);
   }
 
-  // The stage of phase ph, saturated at the torque limit.
-  Command control(double t, const Vec6& x, int ph) const {
-    Command c = command(ph == 0 ? pipe->swing_up : pipe->balance, t, x);
-    if (o->torque_limit > 0) c.tau = std::clamp(c.tau, -o->torque_limit, o->torque_limit);
-    return c;
+  // The continuous controller's actuator: saturation only (a rate limit needs samples).
+  double saturate(double tau) const {
+    const double lim = o->actuator.torque_limit;
+    return lim > 0 ? std::clamp(tau, -lim, lim) : tau;
   }
 
   static int rhs(double t, const double* y, double* dy, void* self) {
     const Loop* L = static_cast<const Loop*>(self);
     const Eigen::Map<const Vec6> x(y);
-    const double tau = L->continuous ? L->control(t, x, L->phase).tau : L->applied(t);
+    const double tau = L->continuous ? L->saturate(L->control(t, x, L->phase).tau) : L->act.at(t);
     const Imperfections& im = L->o->imperfections;
     Vec3 d = L->d;
     for (int j = 0; j < 3; ++j) {
@@ -157,9 +153,20 @@ void settling_metrics(const std::vector<TraceRow>& tr, const Vec6& xs, const Clo
   if (!window_ok) m.failure = "not settled";
 }
 
+// What the actuator delivered, at the samples: its peak and how often it sat at the limit.
+void actuator_metrics(const std::vector<TraceRow>& tr, const ActuatorParams& a, ClosedLoopMetrics& m) {
+  long saturated = 0;
+  for (const TraceRow& row : tr) {
+    m.max_applied_torque = std::max(m.max_applied_torque, std::abs(row.applied));
+    saturated += a.at_limit(row.applied);
+  }
+  m.saturated_fraction = tr.empty() ? 0.0 : static_cast<double>(saturated) / static_cast<double>(tr.size());
+}
+
 void compute_metrics(const std::vector<TraceRow>& tr, const Vec6& xs, const ClosedLoopOptions& o,
                      ClosedLoopMetrics& m) {
   tracking_metrics(tr, xs, o, m);
+  actuator_metrics(tr, o.actuator, m);
   if (tr.empty()) return;
   m.final_error_l1 = cost_to_target(tr.back().x, xs.head<3>());
   if (!m.failure.empty()) return;
@@ -206,14 +213,26 @@ struct Run {
     if (!L.continuous) {
       pending[sample % pending.size()] = im.torque_noise > 0 ? c.tau + im.torque_noise * im.noise.normal(sample, 2) : c.tau;
       const long from = sample - im.delay_samples;
-      L.u0 = L.applied(ta);  // the lagged actuator keeps its output across the switch of command
-      L.tau_hold = from >= 0 ? pending[from % pending.size()] : 0.0;
-      L.t0 = ta;
+      // The actuator keeps its output across the change of command (lag, rate limit).
+      L.act.start(ta, L.act.at(ta), from >= 0 ? pending[from % pending.size()] : 0.0, im.lag, o.actuator);
     }
     ++sample;
     const ReferenceSample rs = L.phase == 0 ? p.reference(ta) : ReferenceSample{p.x_star(0), 0.0, 0.0};
-    r.trace.push_back({ta, x, c.tau, rs.q, rs.dq, L.phase, c.s});
+    r.trace.push_back({ta, x, c.tau, L.continuous ? L.saturate(c.tau) : L.act.at(ta), rs.q, rs.dq, L.phase, c.s});
     return switched;
+  }
+
+  // Integrates x from ta to tb, restarting at the actuator's piece ends inside (ta, tb)
+  // (actuator.hpp): each piece is smooth, a kink between them is not.
+  int advance(ErkSolver& solver, double ta, double tb, Vec6& x) const {
+    for (int k = 0; k < L.act.kinks(); ++k) {
+      const double tk = L.act.kink(k);
+      if (tk - ta < 1e-12 || tb - tk < 1e-12) continue;  // at a mark already (the marks' merge distance)
+      if (const int flag = solver.advance(tk, x.data())) return flag;
+      solver.reset(tk, x.data(), tb - tk);
+      ta = tk;
+    }
+    return solver.advance(tb, x.data());
   }
 };
 
@@ -228,8 +247,8 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& 
   L.pipe = &pipeline;
   L.o = &o;
   L.continuous = o.rate_hz <= 0;
-  if (L.continuous && im.any_digital_only())
-    throw std::invalid_argument("measurement noise, torque noise, delay and actuator lag need a digital controller");
+  if (L.continuous && (im.any_digital_only() || o.actuator.rate_limit > 0))
+    throw std::invalid_argument("measurement noise, torque noise, delay, actuator lag and rate limit need a digital controller");
   run.pending.assign(static_cast<size_t>(im.delay_samples) + 1, 0.0);
 
   const double t_end = pipeline.ts() + o.t_after;
@@ -245,16 +264,12 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& 
     if (i + 1 == marks.size()) break;
     const double tb = marks[i + 1].t;
     if (restart) {
-      if (!marks[i].sample && im.lag > 0) {  // a disturbance edge: the lag carries on
-        L.u0 = L.applied(ta);
-        L.t0 = ta;
-      }
       L.d = disturbance_at(o, 0.5 * (ta + tb));
       // Try the whole segment as the first step: between samples the motion is smooth
       // and a 1 ms step passes the error test, where estimating one costs RHS calls.
       solver.reset(ta, x.data(), tb - ta);
     }
-    const int flag = solver.advance(tb, x.data());
+    const int flag = run.advance(solver, ta, tb, x);
     if (flag != 0) {
       m.failure = "integrator: " + integrator_error(flag) + " at t = " + std::to_string(ta);
       break;

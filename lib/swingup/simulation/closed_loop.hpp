@@ -3,10 +3,12 @@
 // swing-up stage until the switch, then its balance stage (paper section 5).
 //
 // Digital controller (rate_hz > 0): zero-order hold; the plant is integrated by ARKODE
-// between samples and restarted at every sample, at the switch and at every
-// disturbance edge (SUNDIALS' advice for known discontinuities). Continuous controller
-// (rate_hz = 0): the control law is inside the right-hand side, restarts at the switch
-// and the disturbance edges only; the state-based switch is checked every millisecond.
+// between samples and restarted at every sample, at the switch, at every disturbance
+// edge and where the actuator's output changes form (actuator.hpp) (SUNDIALS' advice
+// for known discontinuities). Continuous controller (rate_hz = 0): the control law is
+// inside the right-hand side, saturated there (a kink the error control resolves),
+// restarts at the switch and the disturbance edges only; the state-based switch is
+// checked every millisecond.
 //
 // The simulated plant may differ from the nominal model the controllers use (sweeps
 // perturb it); initial state and disturbances are inputs.
@@ -14,6 +16,7 @@
 #include <vector>
 
 #include "swingup/control/pipeline.hpp"
+#include "swingup/simulation/actuator.hpp"
 #include "swingup/simulation/counter_rng.hpp"
 #include "swingup/simulation/integrator.hpp"
 
@@ -47,7 +50,7 @@ struct Imperfections {
 struct ClosedLoopOptions {
   double rate_hz = 1000.0;        ///< controller rate; 0: continuous-time controller
   double t_after = 5.0;           ///< simulated time after t_s [s]
-  double torque_limit = 0.0;      ///< |tau1| saturation [N m]; 0: none
+  ActuatorParams actuator;        ///< [actuator]: saturation and rate limit of the applied torque
   std::vector<StepDisturbance> disturbances;
   double region_q = 0.1;          ///< Remark 1 (SwitchRule::State): |q_i - q_i*| < eps1 [rad]
   double region_dq = 0.5;         ///< Remark 1: |dq_i| < eps2 [rad/s]
@@ -63,7 +66,8 @@ struct ClosedLoopOptions {
 struct TraceRow {
   double t;
   Vec6 x;
-  double tau;     ///< commanded torque (before noise, delay and lag)
+  double tau;     ///< commanded torque (before noise, delay, lag and saturation)
+  double applied; ///< torque the actuator delivers at t (after them; digital: from t on)
   double q_ref, dq_ref;
   int phase;  ///< 0 tracking, 1 balancing
   double s;   ///< sliding variable (tracking phase), 0 after
@@ -78,8 +82,10 @@ struct ClosedLoopMetrics {
   bool success = false;
   std::string failure;              ///< empty on success: "diverged", "integrator: ...", "not settled", "never switched"
   double switch_time = -1;          ///< when the LQR took over (-1: never)
-  double max_torque = 0;            ///< max |tau1| over the run
+  double max_torque = 0;            ///< max |tau1| commanded over the run
   double max_torque_tracking = 0;   ///< before the switch
+  double max_applied_torque = 0;    ///< max |u| the actuator delivered (at the samples)
+  double saturated_fraction = 0;    ///< fraction of the samples with u at +-torque_limit
   Vec6 state_error_at_switch = Vec6::Constant(NAN);  ///< x - x* at the switch
   double state_error_at_switch_l1 = NAN;
   double deviation_from_prediction_l1 = NAN;  ///< |x(t_s) - x_pred(t_s)|_1, x_pred of eq. (10) (time switch)
@@ -101,8 +107,8 @@ struct ClosedLoopResult {
 
 /// Runs one closed-loop trial of `pipeline` (designed on the nominal model) on the
 /// simulated `plant`, from x0. Throws std::invalid_argument for digital-only
-/// imperfections with a continuous controller; numerical trouble in the trial itself
-/// is reported in metrics.failure.
+/// imperfections (and a rate limit) with a continuous controller; numerical trouble in
+/// the trial itself is reported in metrics.failure.
 ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& pipeline, const Vec6& x0,
                                       const ClosedLoopOptions& o);
 
