@@ -47,6 +47,9 @@ TEST_CASE("Every bad config in tests/data/bad is refused with its key named", "[
       {"bad_target.toml", "case.target_q[1]"},  {"bad_method.toml", "integrator.method"},
       {"bad_disturbance.toml", "disturbance[0].joint"}, {"bad_nftsmc.toml", "nftsmc.r1"},
       {"bad_correction.toml", "trajectory.correction_power"},
+      {"negative_torque_limit.toml", "actuator.torque_limit"}, {"negative_rate_limit.toml", "actuator.rate_limit"},
+      {"simulation_torque_limit.toml", "simulation.torque_limit"}, {"missing_actuator.toml", "actuator"},
+      {"rate_limit_continuous.toml", "actuator.rate_limit"},
   };
   for (const auto& [file, key] : cases) {
     const std::string path = src("tests/data/bad/" + file);
@@ -60,6 +63,15 @@ TEST_CASE("Every bad config in tests/data/bad is refused with its key named", "[
       CHECK(std::string(e.what()).find(path) != std::string::npos);
     }
   }
+}
+
+TEST_CASE("The old [simulation] torque_limit says where the limit went", "[config][actuator]") {
+  CHECK_THROWS_WITH(load_config(src("tests/data/bad/simulation_torque_limit.toml")),
+                    Catch::Contains("moved to [actuator] torque_limit"));
+  // Every shipped case carries the paper's 186 N m; the Fig. 8 study turns it off.
+  for (const char* f : {"case1", "case2", "case3", "balance", "robust/case1", "robust/case2"})
+    CHECK(load_config(src(std::string("configs/") + f + ".toml")).closed_loop.actuator.torque_limit == 186.0);
+  CHECK(load_config(src("configs/studies/fig8-disturbance.toml")).closed_loop.actuator.torque_limit == 0.0);
 }
 
 TEST_CASE("Angles in configs accept multiples of pi", "[config]") {

@@ -38,6 +38,12 @@ for delay in 0.05 0.15; do
   "$bin" sweep --config "$configs/smoke.toml" --out "$d" --threads 2 --seed 11 --quiet
   check_same "$tmp/t1" "$d" "kill after ${delay}s and resume"
 done
+# The torque_limit group, a rate-limited case, lag and torque noise: 1 and 2 threads agree too.
+tl="$bad/../torque_limit_sweep.toml"
+"$bin" sweep --config "$tl" --out "$tmp/l1" --threads 1 --seed 3 --quiet || { echo "FAIL torque_limit sweep 1 thread"; exit 1; }
+"$bin" sweep --config "$tl" --out "$tmp/l2" --threads 2 --seed 3 --quiet || { echo "FAIL torque_limit sweep 2 threads"; exit 1; }
+check_same "$tmp/l1" "$tmp/l2" "torque_limit sweep, 1 vs 2 threads"
+grep -q '"torque_limit"' "$tmp/l1/trials.jsonl" || { echo "FAIL torque_limit sweep: no drawn torque_limit"; fail=1; }
 # A finished sweep rerun does nothing and changes nothing.
 "$bin" sweep --config "$configs/smoke.toml" --out "$tmp/t1" --threads 2 --seed 11 --quiet
 check_same "$tmp/t2" "$tmp/t1" "rerun of a finished sweep"
