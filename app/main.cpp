@@ -1,5 +1,8 @@
 // swingup: reproduce, stress and time the APP swing-up pipeline.
+#include <cerrno>
+#include <cstring>
 #include <iostream>
+#include <stdexcept>
 #include <vector>
 
 #include <unistd.h>
@@ -13,17 +16,27 @@
 
 namespace swingup::cli {
 
-void add_common_options(CLI::App& sub, CommonOptions& o, bool config_required) {
-  auto* c = sub.add_option("--config", o.config, "config file (TOML), e.g. configs/case2.toml");
-  if (config_required) c->required();
-  sub.add_option("--seed", o.seed, "random seed (same seed, same numbers)")->capture_default_str();
-  sub.add_option("--threads", o.threads, "OpenMP threads (0: all cores)")
-      ->check(CLI::Range(0, 1024))
-      ->capture_default_str();
-  sub.add_flag("--quiet", o.quiet, "no progress or summary on the terminal");
+// `swingup collocate` runs in a program of its own, swingup-collocate beside this one:
+// Ipopt's sequential MUMPS exports stub MPI_Init, MPI_Comm_rank, ... that would take
+// the place of OpenMPI's in a process that also runs MPI sweeps.
+Runner register_collocate_forward(CLI::App& app, int argc, char** argv) {
+  CLI::App* sub = app.add_subcommand("collocate", "torque-limited swing-up by direct collocation (Hermite-Simpson, "
+                                                  "Ipopt), written as a nominal file (swingup collocate --help)");
+  sub->prefix_command();
+  sub->set_help_flag();
+  return [argc, argv]() -> int {
+    char self[4096];
+    const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+    std::string dir = n > 0 ? std::string(self, static_cast<size_t>(n)) : std::string(argv[0]);
+    dir = dir.substr(0, dir.find_last_of('/') + 1);
+    const std::string helper = dir + "swingup-collocate";
+    std::vector<char*> args{const_cast<char*>(helper.c_str())};
+    for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+    args.push_back(nullptr);
+    ::execv(helper.c_str(), args.data());
+    throw std::runtime_error("cannot run " + helper + ": " + std::strerror(errno));
+  };
 }
-
-bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
 
 }  // namespace swingup::cli
 
@@ -36,7 +49,7 @@ int dispatch(int argc, char** argv) {
   const std::vector<std::pair<std::string, Runner>> runners = {
       {"evaluate", register_evaluate(app)}, {"optimize", register_optimize(app)}, {"simulate", register_simulate(app)},
       {"sweep", register_sweep(app)},       {"merge", register_merge(app)},       {"report", register_report(app)},
-      {"roa", register_roa(app)},           {"collocate", register_collocate(app)},
+      {"roa", register_roa(app)},           {"collocate", register_collocate_forward(app, argc, argv)},
   };
   try {
     app.parse(argc, argv);

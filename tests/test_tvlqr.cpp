@@ -123,7 +123,8 @@ TEST_CASE("On perturbed plants the TVLQR succeeds where NFTSMC + LQR fails", "[t
   // (Wilson 95 % interval [0.963, 1]), NFTSMC + LQR 1/100 ([0.002, 0.054]); the median
   // drift |x(t_s) - x_pred(t_s)|_1 is where they part. On these 12 plants the test asks
   // for at least 10 TVLQR successes, at most 3 NFTSMC ones (each far inside what those
-  // intervals allow), and the TVLQR's median drift below half of NFTSMC's.
+  // intervals allow), and the TVLQR's median drift below half of NFTSMC's. The sweep
+  // turns the actuator limit off ([sweep] torque_limit = 0): the nominal needs 396 N m.
   const std::string path = std::string(SWINGUP_SOURCE_DIR) + "/tests/data/tvlqr_sweep.toml";
   const mc::SweepConfig s = mc::load_sweep_config(path);
   const std::vector<mc::Cell> cells = mc::enumerate_cells(s);
@@ -174,6 +175,7 @@ TEST_CASE("At 1 kHz the TVLQR's zero-order-hold feedforward brings the nominal p
     Config cfg = case_cfg(c);
     cfg.pipeline.swing_up = Tvlqr::name;
     cfg.closed_loop.rate_hz = 1000;
+    cfg.closed_loop.actuator.torque_limit = 0;  // the shipped nominals need 221-396 N m
     const ClosedLoopMetrics m = simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, cfg.closed_loop).metrics;
     INFO("case " << c << ": |x - x*|_1 at the switch " << m.state_error_at_switch_l1);
     CHECK(m.state_error_at_switch_l1 < 0.1);
