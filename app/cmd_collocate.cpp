@@ -1,5 +1,5 @@
-// swingup collocate: a torque-limited swing-up by direct collocation (beyond the
-// paper), verified by re-integration, written as a nominal file.
+// swingup collocate: a torque-limited swing-up by direct multiple shooting (beyond the
+// paper), verified by re-integration, written as a nominal file (docs/collocation.md).
 #include <cstdio>
 #include <memory>
 
@@ -8,6 +8,8 @@
 #include "commands.hpp"
 #include "swingup/io/atomic_file.hpp"
 #include "swingup/io/config.hpp"
+#include "swingup/io/nominal_file.hpp"
+#include "swingup/io/params_json.hpp"
 #include "swingup/optimisation/collocation.hpp"
 
 namespace swingup::cli {
@@ -15,84 +17,122 @@ namespace swingup::cli {
 namespace {
 struct CollocateOptions {
   CommonOptions common;
-  std::string out;
-  double torque_limit = 186.0;
-  int intervals = 200;
+  std::string out, params, summary;
+  double torque_limit = -1;  ///< -1: the case's [actuator] torque_limit
+  double rate_hz = -1;       ///< -1: the case's [simulation] rate_hz
+  int steps = 4;
+  int segment = 10;
+  std::string objective = "effort";
+  double smoothness = 0;
+  double guess_noise = 0;
   double max_defect = 1e-6;
   double max_seconds = 600;
   bool keep_failed = false;
+  int print_level = 0;
 };
 
-nlohmann::json nominal_json(const Config& cfg, const CollocateOptions& o, const CollocationResult& r) {
-  const collocation::Knots<6>& k = r.knots;
+nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, double guess_noise, unsigned long long seed,
+                         const CollocationOptions& co, const CollocationResult& r) {
   nlohmann::json j;
-  j["kind"] = "swingup nominal";
-  j["scheme"] = "hermite-simpson";
-  j["interpolation"] = "torque: quadratic through knot, midpoint and knot of each interval; state: cubic Hermite "
-                       "through the knot states and their derivatives";
   j["case"] = cfg.name;
   j["config"] = cfg.path;
-  j["torque_limit"] = o.torque_limit;
-  j["objective"] = "effort";
-  j["effort"] = r.solve.objective;
+  j["start"] = {{"params", params_to_json(start)}, {"guess_noise", guess_noise}, {"seed", seed}};
+  j["scheme"] = "multiple shooting on the control grid";
+  j["integration"] = {{"method", "rk4"}, {"steps_per_sample", co.steps}, {"samples_per_segment", co.segment}};
+  j["interpolation"] = "torque: tau[k] held on [k h, (k+1) h); state: cubic Hermite through the sample states "
+                       "with the derivatives of the sample's own torque at both ends";
+  j["torque_limit"] = co.torque_limit;
+  j["objective"] = {{"kind", name_of(collocation::kObjectiveNames, co.objective.kind)}, {"smoothness", co.objective.smoothness},
+                    {"effort", r.solve.effort}, {"peak", r.solve.peak}};
   j["solver"] = {{"name", "ipopt"}, {"status", r.solve.status}, {"success", r.solve.success},
-                 {"iterations", r.solve.iterations}, {"seconds", r.seconds},
+                 {"iterations", r.solve.iterations}, {"seconds", r.seconds}, {"ts_free", r.ts_free},
                  {"max_transcription_defect", r.solve.max_defect}};
-  j["check"] = {{"integrator", std::string(to_string(CollocationOptions{}.verify.method)) + " rtol 1e-12"},
-                {"max_defect", r.check.max_defect}, {"worst_interval", r.check.worst_interval},
+  j["check"] = {{"integrator", std::string("ARKODE ") + to_string(co.verify.method) + " rtol 1e-12"},
+                {"max_defect", r.check.max_defect}, {"worst_sample", r.check.worst_sample},
                 {"terminal_error_l1", r.check.terminal_error_l1}, {"max_torque", r.check.max_torque}};
-  j["ts"] = k.T;
-  j["intervals"] = k.intervals();
-  for (int i = 0; i <= k.intervals(); ++i) {
-    j["t"].push_back(k.T * i / k.intervals());
-    j["x"].push_back(std::vector<double>(k.x[i].data(), k.x[i].data() + 6));
-  }
-  j["tau"] = k.u;
-  j["tau_mid"] = k.u_mid;
   return j;
+}
+
+CollocationOptions solver_options(const Config& cfg, const CollocateOptions& o) {
+  CollocationOptions co;
+  co.torque_limit = o.torque_limit >= 0 ? o.torque_limit : cfg.closed_loop.actuator.torque_limit;
+  co.rate_hz = o.rate_hz >= 0 ? o.rate_hz : cfg.closed_loop.rate_hz;
+  co.steps = o.steps;
+  co.segment = o.segment;
+  co.objective.kind = *parse_name(collocation::kObjectiveNames, o.objective);
+  co.objective.smoothness = o.smoothness;
+  co.solver.max_seconds = o.max_seconds;
+  co.solver.print_level = o.print_level;
+  return co;
 }
 
 int run_collocate(const CollocateOptions& o) {
   const Config cfg = load_config(o.common.config);
-  CollocationOptions co;
-  co.intervals = o.intervals;
-  co.torque_limit = o.torque_limit;
-  co.solver.max_seconds = o.max_seconds;
-  const CollocationResult r =
-      collocate_swing_up(cfg.problem, guess_from_trajectory(cfg.problem, cfg.trajectory, o.intervals), co);
+  const TrajectoryParams start = o.params.empty() ? cfg.trajectory : load_params_file(o.params);
+  const CollocationOptions co = solver_options(cfg, o);
+  const double rate = co.rate_hz > 0 ? co.rate_hz : 1000.0;
+  const int samples = std::max(4, static_cast<int>(std::lround(std::clamp(start.ts, cfg.problem.ts_min,
+                                                                           cfg.problem.ts_max) * rate)));
+  Samples6 guess = guess_from_trajectory(cfg.problem, start, samples);
+  if (o.guess_noise > 0) perturb_guess(guess, o.common.seed, o.guess_noise);
+  const CollocationResult r = collocate_swing_up(cfg.problem, guess, co);
   const bool verified = r.solve.success && r.check.max_defect <= o.max_defect;
+  const nlohmann::json meta = meta_json(cfg, start, o.guess_noise, o.common.seed, co, r);
   if (!o.common.quiet)
-    std::printf("%s: Ipopt %s after %d iterations, %.1f s; t_s = %.4f s, effort %.6g N^2 m^2 s, max |tau1| %.4g N m\n"
-                "  re-integrated: max interval defect %.3g (interval %d), open-loop terminal error %.3g (L1)\n",
-                cfg.name.c_str(), r.solve.status.c_str(), r.solve.iterations, r.seconds, r.knots.T, r.solve.objective,
-                r.check.max_torque, r.check.max_defect, r.check.worst_interval, r.check.terminal_error_l1);
-  if (verified || o.keep_failed) write_file_atomically(o.out, nominal_json(cfg, o, r).dump(2) + "\n");
+    std::printf("%s: Ipopt %s after %d iterations (both solves), %.1f s; t_s = %.4f s (free: %.4f), %d samples, effort %.6g N^2 m^2 s, "
+                "max |tau1| %.4g N m\n  re-integrated: max sample defect %.3g (sample %d), open-loop terminal error "
+                "%.3g (L1)\n",
+                cfg.name.c_str(), r.solve.status.c_str(), r.solve.iterations, r.seconds, r.samples.T, r.ts_free,
+                r.samples.samples(), r.solve.effort, r.check.max_torque, r.check.max_defect, r.check.worst_sample,
+                r.check.terminal_error_l1);
+  if (!o.summary.empty()) write_file_atomically(o.summary, meta.dump(2) + "\n");
+  if (verified || o.keep_failed) write_file_atomically(o.out, nominal_json(meta, r.samples).dump(1) + "\n");
+  const std::string kept = o.keep_failed ? "" : "; no nominal written";
   if (!r.solve.success)
-    throw std::runtime_error("collocation failed: Ipopt " + r.solve.status + ", smallest constraint violation " +
-                             std::to_string(r.solve.max_defect) + (o.keep_failed ? "" : "; no nominal written"));
+    throw std::runtime_error("collocation failed: Ipopt " + r.solve.status + ", constraint violation at its last iterate " +
+                             std::to_string(r.solve.max_defect) + kept);
   if (!verified)
-    throw std::runtime_error("the re-integrated defect " + std::to_string(r.check.max_defect) + " exceeds --max-defect " +
-                             std::to_string(o.max_defect) + (o.keep_failed ? "" : "; no nominal written"));
+    throw std::runtime_error("the re-integrated defect " + std::to_string(r.check.max_defect) +
+                             " exceeds --max-defect " + std::to_string(o.max_defect) + kept);
   return 0;
+}
+
+void add_options(CLI::App& sub, CollocateOptions& o) {
+  sub.add_option("--out", o.out, "nominal file (JSON) to write")->required();
+  sub.add_option("--summary", o.summary, "also write the solve's figures (JSON, no samples)");
+  sub.add_option("--params", o.params, "start from this eq. (6) vector (JSON \"params\") instead of [trajectory]");
+  sub.add_option("--torque-limit", o.torque_limit, "|tau1| bound [N m] on every sample; 0: none (default: [actuator])")
+      ->check(CLI::Range(0.0, 1e5));
+  sub.add_option("--rate", o.rate_hz, "control rate [Hz]: the sample grid (default: [simulation] rate_hz)")
+      ->check(CLI::Range(10.0, 1e5));
+  sub.add_option("--steps", o.steps, "RK4 steps per sample")->check(CLI::Range(1, 64))->capture_default_str();
+  sub.add_option("--segment", o.segment, "samples per shooting segment (the torque is linear between segment ends)")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+  sub.add_option("--objective", o.objective, "effort (integral of tau1^2) | peak (max |tau1|)")
+      ->check(CLI::IsMember(names_of(collocation::kObjectiveNames)))->capture_default_str();
+  sub.add_option("--smoothness", o.smoothness, "weight [s^2] of the integral of (dtau1/dt)^2")
+      ->check(CLI::Range(0.0, 1e3))->capture_default_str();
+  sub.add_option("--guess-noise", o.guess_noise,
+                 "amplitude [N m] of a seeded smooth perturbation of the initial torque guess (a restart)")
+      ->check(CLI::Range(0.0, 1e4))->capture_default_str();
+  sub.add_option("--max-defect", o.max_defect, "refuse a nominal whose re-integrated sample defect exceeds this")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  sub.add_option("--max-seconds", o.max_seconds, "Ipopt's time limit per solve [s]")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  sub.add_option("--print-level", o.print_level, "Ipopt's own output (0 to 12)")->check(CLI::Range(0, 12));
+  sub.add_flag("--keep-failed", o.keep_failed, "write the nominal even when the solve or the check fails");
 }
 }  // namespace
 
 Runner register_collocate(CLI::App& app) {
   auto o = std::make_shared<CollocateOptions>();
   CLI::App* sub = app.add_subcommand(
-      "collocate", "torque-limited swing-up by direct collocation (Hermite-Simpson, Ipopt), written as a nominal file");
+      "collocate", "torque-limited swing-up by direct multiple shooting (RK4, Ipopt), written as a nominal file");
   add_common_options(*sub, o->common);
-  sub->add_option("--out", o->out, "nominal file (JSON) to write")->required();
-  sub->add_option("--torque-limit", o->torque_limit, "|tau1| bound [N m] at every knot and midpoint; 0: none")
-      ->check(CLI::Range(0.0, 1e5))->capture_default_str();
-  sub->add_option("--intervals", o->intervals, "collocation intervals on [0, t_s]")
-      ->check(CLI::Range(4, 100000))->capture_default_str();
-  sub->add_option("--max-defect", o->max_defect, "refuse a nominal whose re-integrated interval defect exceeds this")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--max-seconds", o->max_seconds, "Ipopt's time limit [s]")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_flag("--keep-failed", o->keep_failed, "write the nominal even when the solve or the check fails");
-  sub->footer("Starts from the config's [trajectory] (eq. 6 with its correction), t_s free in [case] ts_interval.\n"
-              "Exit 1 with Ipopt's status when the problem is infeasible or the check fails; no file then.");
+  add_options(*sub, *o);
+  sub->footer("Starts from the config's [trajectory] (eq. 6 with its correction), t_s free in [case] ts_interval,\n"
+              "then t_s snapped to whole control samples and re-solved. Exit 1 with Ipopt's status when the\n"
+              "problem is infeasible or the re-integration check fails; no file then. docs/collocation.md.");
   return [o] { return run_collocate(*o); };
 }
 

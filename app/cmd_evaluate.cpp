@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "swingup/io/atomic_file.hpp"
 #include "swingup/io/config.hpp"
+#include "swingup/io/nominal_file.hpp"
 #include "swingup/io/params_json.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
 
@@ -27,6 +28,25 @@ std::string vec_text(const double* v, int n) {
   return s + "]";
 }
 
+// A case with a nominal file: its re-integrated defect, open-loop terminal error and
+// peak torque at the verify tolerance (docs/collocation.md, 'Verification').
+nlohmann::json evaluate_nominal(const Config& cfg, bool quiet) {
+  const NominalFile f = read_nominal_file(cfg.nominal_path);
+  const Vec6 target = (Vec6() << cfg.problem.q_target, Vec3::Zero()).finished();
+  const NominalCheck c = check_nominal(coefficients(cfg.problem.plant), f.samples, target, cfg.verify_integrator);
+  if (!quiet) {
+    std::printf("  nominal    = %s (%d samples of %.6g s, t_s = %.6f s): what the pipelines follow\n",
+                cfg.nominal_path.c_str(), f.samples.samples(), f.samples.T / f.samples.samples(), f.samples.T);
+    std::printf("    max |tau1| = %.6g N m; re-integrated (ARKODE %s, rtol %g): max sample defect %.3g (sample %d),\n"
+                "    open-loop terminal error %.3g (L1)\n",
+                c.max_torque, to_string(cfg.verify_integrator.method), cfg.verify_integrator.rtol, c.max_defect,
+                c.worst_sample, c.terminal_error_l1);
+  }
+  return {{"file", cfg.nominal_path}, {"ts", f.samples.T}, {"samples", f.samples.samples()},
+          {"max_torque", c.max_torque}, {"max_defect", c.max_defect}, {"worst_sample", c.worst_sample},
+          {"terminal_error_l1", c.terminal_error_l1}};
+}
+
 int run_evaluate(const EvaluateOptions& o) {
   const Config cfg = load_config(o.common.config);
   TrajectoryParams params = o.params.empty() ? cfg.trajectory : load_params_file(o.params);
@@ -40,6 +60,7 @@ int run_evaluate(const EvaluateOptions& o) {
     std::printf("%s (%s)\n", cfg.name.empty() ? "case" : cfg.name.c_str(), cfg.path.c_str());
     std::printf("  t_s        = %.6f s  (%s the interval [%g, %g])\n", params.ts, in ? "inside" : "OUTSIDE",
                 cfg.problem.ts_min, cfg.problem.ts_max);
+    if (cfg.nominal) std::printf("  [trajectory] below is eq. (6), the start of `collocate`; the pipelines follow the nominal\n");
     if (params.correction.terms > 0)
       std::printf("  trajectory = eq. (6) + terminal correction (%d Chebyshev terms, (t/t_s)^%d): beyond the paper\n",
                   params.correction.terms, params.correction.power);
@@ -50,8 +71,10 @@ int run_evaluate(const EvaluateOptions& o) {
     std::printf("  integrator = ARKODE ERK %s, rtol %g, atol %g, %ld right-hand sides\n",
                 to_string(cfg.integrator.method), cfg.integrator.rtol, cfg.integrator.atol, c.rhs_evals);
   }
+  const nlohmann::json nominal = cfg.nominal ? evaluate_nominal(cfg, o.common.quiet) : nlohmann::json();
   if (!o.out.empty()) {
     nlohmann::json j;
+    if (cfg.nominal) j["nominal"] = nominal;
     j["f"] = c.f;
     j["f_wrapped"] = c.f_wrapped;
     j["ts"] = params.ts;

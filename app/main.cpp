@@ -20,7 +20,7 @@ namespace swingup::cli {
 // Ipopt's sequential MUMPS exports stub MPI_Init, MPI_Comm_rank, ... that would take
 // the place of OpenMPI's in a process that also runs MPI sweeps.
 Runner register_collocate_forward(CLI::App& app, int argc, char** argv) {
-  CLI::App* sub = app.add_subcommand("collocate", "torque-limited swing-up by direct collocation (Hermite-Simpson, "
+  CLI::App* sub = app.add_subcommand("collocate", "torque-limited swing-up by direct multiple shooting (RK4, "
                                                   "Ipopt), written as a nominal file (swingup collocate --help)");
   sub->prefix_command();
   sub->set_help_flag();

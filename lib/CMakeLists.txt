@@ -4,6 +4,7 @@ add_library(swingup_core
   swingup/model/model.cpp
   swingup/trajectory/trajectory.cpp
   swingup/trajectory/passive_prediction.cpp
+  swingup/trajectory/nominal.cpp
   swingup/optimisation/switching_cost.cpp
   swingup/optimisation/levenberg_marquardt.cpp
   swingup/optimisation/optimizer_options.cpp
@@ -22,6 +23,7 @@ add_library(swingup_core
   swingup/io/params_json.cpp
   swingup/io/atomic_file.cpp
   swingup/io/closed_loop_io.cpp
+  swingup/io/nominal_file.cpp
 )
 target_include_directories(swingup_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swingup_core

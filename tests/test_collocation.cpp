@@ -1,37 +1,68 @@
-// Hermite-Simpson collocation (optimisation/hermite_simpson.hpp) on the double
-// integrator p'' = u, from rest at 0 to rest at 1, where minimum effort (integral of
-// u^2) has closed forms: on [0, T] u = 6/T^2 - 12 t/T^3 and the effort is 12/T^3; under
-// |u| <= a the optimum is u = sat_a(b (T/2 - t)) (Pontryagin: the costate of v is
-// linear in t; symmetry puts its zero at T/2). The transcription represents a linear
-// input and a cubic state exactly, so the unbounded answers are met to the solver's
-// tolerance, not to a discretisation error.
+// Direct multiple shooting (optimisation/multiple_shooting.hpp) on the double
+// integrator p'' = u, from rest at 0 to rest at 1. RK4 is exact for it (the motion
+// under a held input is a quadratic), so the transcription's optimum is the optimum of
+// the discrete problem, which has a closed form: the end state is linear in the knots,
+// x_N = G v, and minimum effort h |L v|^2 subject to G v = x_f is a least-norm problem.
+// As the grid refines it tends to the continuous optimum u = 6 - 12 t (effort 12).
 #include <catch2/catch.hpp>
 
+#include <Eigen/Dense>
 #include <cmath>
 
-#include "swingup/optimisation/hermite_simpson.hpp"
+#include "swingup/optimisation/multiple_shooting.hpp"
 
 using namespace swingup::collocation;
 using V2 = Eigen::Vector2d;
 
 namespace {
 struct DoubleIntegrator {
-  V2 operator()(const V2& x, double u) const { return V2(x(1), u); }
+  V2 derivative(const V2& x, double u) const { return V2(x(1), u); }
+  void linearise(const V2&, double, Eigen::Matrix2d& A, V2& B) const {
+    A << 0, 1, 0, 0;
+    B << 0, 1;
+  }
 };
 
-Knots<2> straight_line(int N, double T) {
-  Knots<2> k;
-  k.T = T;
-  for (int i = 0; i <= N; ++i) k.x.push_back(V2(static_cast<double>(i) / N, 0.0));
-  k.u.assign(N + 1, 0.0);
-  k.u_mid.assign(N, 0.0);
-  return k;
+Samples<2> straight_line(int N, double T) {
+  Samples<2> s;
+  s.T = T;
+  for (int i = 0; i <= N; ++i) s.x.push_back(V2(static_cast<double>(i) / N, 0.0));
+  s.u.assign(N, 0.0);
+  return s;
 }
 
-SolveReport run(const Bounds& b, int N, Knots<2>& out) {
+SolveReport run(const ShootingSetup& setup, int N, Samples<2>& out) {
   SolveOptions o;
   o.tolerance = 1e-10;
-  return solve<2>(DoubleIntegrator{}, V2(0, 0), V2(1, 0), b, straight_line(N, b.T_max), 6.0, o, out);
+  return solve_shooting<2>(DoubleIntegrator{}, V2(0, 0), V2(1, 0), setup, straight_line(N, setup.bounds.T_max), o, out);
+}
+
+ShootingSetup setup_of(double limit, double T_min, double T_max, int segment) {
+  ShootingSetup s;
+  s.bounds = {limit, T_min, T_max};
+  s.segment = segment;
+  s.steps = 1;
+  s.input_scale = 6.0;
+  return s;
+}
+
+// The discrete optimum: held inputs u = L v (knots v at segment ends, each sample the
+// knot interpolant at its midpoint), end state G L v.
+double discrete_optimum(int N, int M, double T, Eigen::VectorXd& v) {
+  const int K = (N + M - 1) / M;
+  const double h = T / N;
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(N, K + 1), G(2, N);
+  for (int j = 0; j < N; ++j) {
+    const int k = j / M, len = std::min(M, N - k * M);
+    const double c = (j - k * M + 0.5) / len;
+    L(j, k) = 1 - c, L(j, k + 1) = c;
+    const double rest = T - (j + 1) * h;  // time from the sample's end to T
+    G(0, j) = h * h / 2 + h * rest, G(1, j) = h;
+  }
+  const Eigen::MatrixXd A = G * L, W = L.transpose() * L;
+  const Eigen::MatrixXd Winv_At = W.ldlt().solve(A.transpose());
+  v = Winv_At * (A * Winv_At).ldlt().solve(V2(1, 0));
+  return h * (L * v).squaredNorm();
 }
 
 // Effort of u = sat_a(b (1/2 - t)) on [0, 1] with b chosen so that p(1) = 1.
@@ -57,46 +88,79 @@ double bounded_effort(double a) {
 }
 }  // namespace
 
-TEST_CASE("Collocation meets the minimum-effort double integrator's closed form", "[collocation]") {
-  Knots<2> k;
-  const SolveReport r = run({0.0, 1.0, 1.0}, 20, k);
-  INFO(r.status << ", effort " << r.objective);
-  REQUIRE(r.success);
-  CHECK(r.objective == Approx(12.0).epsilon(1e-6));
-  for (int i = 0; i <= 20; ++i) CHECK(k.u[i] == Approx(6.0 - 12.0 * i / 20.0).margin(1e-5));
-  CHECK(r.max_defect < 1e-9);
+TEST_CASE("Shooting meets the discrete minimum-effort optimum of the double integrator", "[collocation]") {
+  for (const int M : {1, 4, 7}) {  // 7 does not divide 40: a shorter last segment
+    Samples<2> s;
+    const SolveReport r = run(setup_of(0.0, 1.0, 1.0, M), 40, s);
+    Eigen::VectorXd v;
+    const double exact = discrete_optimum(40, M, 1.0, v);
+    INFO("segment " << M << ": " << r.status << ", effort " << r.effort << ", closed form " << exact);
+    REQUIRE(r.success);
+    CHECK(r.effort == Approx(exact).epsilon(1e-7));
+    CHECK(r.max_defect < 1e-9);
+    CHECK((s.x.back() - V2(1, 0)).norm() < 1e-12);
+    // The first sample holds the knot interpolant at its midpoint.
+    const double c = 0.5 / std::min(M, 40);
+    CHECK(s.u[0] == Approx((1 - c) * v(0) + c * v(1)).epsilon(1e-6));
+  }
 }
 
-TEST_CASE("Collocation chooses the free final time: effort 12 / T^3 is least at the window's end", "[collocation]") {
-  Knots<2> k;
-  const SolveReport r = run({0.0, 1.0, 2.0}, 20, k);
+TEST_CASE("As the grid refines, shooting tends to the continuous optimum", "[collocation]") {
+  // Held midpoint values of a linear input lose (h^2 / 12) of the integral of u'^2 =
+  // 144 h^2 / 12 in effort: at N = 200, 3e-4 of 12. 1e-3 is asked.
+  Samples<2> s;
+  const SolveReport r = run(setup_of(0.0, 1.0, 1.0, 5), 200, s);
   REQUIRE(r.success);
-  CHECK(k.T == Approx(2.0).epsilon(1e-6));
-  CHECK(r.objective == Approx(1.5).epsilon(1e-5));
+  CHECK(r.effort == Approx(12.0).epsilon(1e-3));
+  CHECK(s.u[100] == Approx(6.0 - 12.0 * 100.5 / 200).margin(1e-2));
 }
 
-TEST_CASE("Under an input bound collocation meets the saturated optimum and never exceeds the bound",
+TEST_CASE("Shooting chooses the free final time: effort 12 / T^3 is least at the window's end", "[collocation]") {
+  Samples<2> s;
+  const SolveReport r = run(setup_of(0.0, 1.0, 2.0, 4), 100, s);
+  REQUIRE(r.success);
+  CHECK(s.T == Approx(2.0).epsilon(1e-6));
+  CHECK(r.effort == Approx(1.5).epsilon(1e-3));
+}
+
+TEST_CASE("Under an input bound shooting meets the saturated optimum and never exceeds the bound",
           "[collocation]") {
-  // a = 4.5 < 6: the bound is active near both ends. The transcription's quadratic input
-  // cannot follow the kink of sat() exactly, an O(h^2) error in the effort: at 200
-  // intervals about 1e-4 relative; 1e-3 is asked.
-  Knots<2> k;
+  // a = 4.5 < 6: the bound is active near both ends. The piecewise-linear input with
+  // knots every 4 of 400 samples rounds the kink of sat() within one knot interval
+  // (0.01 s): about 1e-4 relative in effort; 1e-3 is asked.
+  Samples<2> s;
   const double a = 4.5;
-  const SolveReport r = run({a, 1.0, 1.0}, 200, k);
+  const SolveReport r = run(setup_of(a, 1.0, 1.0, 4), 400, s);
   REQUIRE(r.success);
   const double exact = bounded_effort(a);
-  INFO("effort " << r.objective << ", closed form " << exact);
-  CHECK(r.objective == Approx(exact).epsilon(1e-3));
-  CHECK(r.objective > 12.0);  // the bound costs effort
-  for (double u : k.u) CHECK(std::abs(u) <= a + 1e-9);
-  for (double u : k.u_mid) CHECK(std::abs(u) <= a + 1e-9);
+  INFO("effort " << r.effort << ", closed form " << exact);
+  CHECK(r.effort == Approx(exact).epsilon(1e-3));
+  CHECK(r.effort > 12.0);  // the bound costs effort
+  for (double u : s.u) CHECK(std::abs(u) <= a + 1e-9);
+}
+
+TEST_CASE("The peak objective finds the bang-bang minimum of max |u|", "[collocation]") {
+  // Rest to rest over distance 1 in time 1 needs |u| >= 4 (bang-bang, switching at 1/2).
+  // A linear knot interval (0.02 s here) has to cross from +4 to -4, which costs at most
+  // about 2 % of the peak.
+  ShootingSetup setup = setup_of(0.0, 1.0, 1.0, 4);
+  setup.objective.kind = Objective::Peak;
+  Samples<2> s;
+  const SolveReport r = run(setup, 200, s);
+  INFO(r.status << ", peak " << r.peak);
+  REQUIRE(r.success);
+  CHECK(r.peak >= 4.0 - 1e-9);
+  CHECK(r.peak < 4.0 * 1.02);
+  Samples<2> e;
+  const SolveReport effort = run(setup_of(0.0, 1.0, 1.0, 4), 200, e);
+  CHECK(effort.peak > 5.5);  // minimum effort peaks near 6: the objectives differ
 }
 
 TEST_CASE("An infeasible bound is reported, not returned as a solution", "[collocation]") {
   // From rest to rest over distance 1 under |u| <= a takes at least 2 / sqrt(a): with
   // a = 1 and T = 1 there is no solution.
-  Knots<2> k;
-  const SolveReport r = run({1.0, 1.0, 1.0}, 20, k);
+  Samples<2> s;
+  const SolveReport r = run(setup_of(1.0, 1.0, 1.0, 4), 40, s);
   INFO(r.status << ", defect " << r.max_defect);
   CHECK_FALSE(r.success);
   CHECK(r.max_defect > 1e-3);
@@ -105,25 +169,62 @@ TEST_CASE("An infeasible bound is reported, not returned as a solution", "[collo
 #include "swingup/io/config.hpp"
 #include "swingup/optimisation/collocation.hpp"
 
-TEST_CASE("The re-integration check finds a corrupted knot", "[collocation]") {
-  // Knots sampled from the shipped case-2 trajectory (a dynamically consistent motion:
-  // eq. 6 with its eq. 10 prediction and inverse-dynamics torque) have small interval
-  // defects; one knot's dq2 moved by 1e-3 rad/s shows up in the interval that starts
-  // there, at about that size (one interval of 3 ms barely amplifies it).
+TEST_CASE("The RK4 map's propagated derivatives match finite differences on the plant", "[collocation]") {
+  // The shooting Jacobian: d x_end / d [x, u, h] through one step, from the analytic
+  // linearisation, against central differences of the step itself.
+  using namespace swingup;
+  const PlantCoefficients c = coefficients(PlantParams{});
+  const PlantModel plant{&c};
+  Vec6 x0;
+  x0 << -2.0, 1.5, -0.7, 8.0, -25.0, 30.0;
+  const double u0 = 40.0, h0 = 2.5e-4;
+  using Row = Eigen::Matrix<double, 1, 8>;
+  Row du = Row::Zero(), dh = Row::Zero();
+  du(6) = 1, dh(7) = 1;
+  auto step = [&](const Vec6& x, double u, double h) {
+    Vec6 y = x;
+    Eigen::Matrix<double, 6, 8> S = Eigen::Matrix<double, 6, 8>::Zero();
+    S.leftCols<6>().setIdentity();
+    rk4::step_with_sensitivity<6, 8>(plant, y, u, h, du, dh, S);
+    return std::make_pair(y, S);
+  };
+  const auto [y, S] = step(x0, u0, h0);
+  Eigen::Matrix<double, 6, 8> fd;
+  for (int j = 0; j < 8; ++j) {
+    Vec6 xp = x0, xm = x0;
+    double up = u0, um = u0, hp = h0, hm = h0;
+    const double e = j < 6 ? 1e-6 : (j == 6 ? 1e-4 : 1e-9);
+    if (j < 6) xp(j) += e, xm(j) -= e;
+    if (j == 6) up += e, um -= e;
+    if (j == 7) hp += e, hm -= e;
+    fd.col(j) = (step(xp, up, hp).first - step(xm, um, hm).first) / (2 * e);
+  }
+  INFO("propagated\n" << S << "\ndifferenced\n" << fd);
+  CHECK((S - fd).norm() < 1e-6 * S.norm());
+  Vec6 plain = x0;
+  rk4::integrate<6>(plant, plain, u0, h0, 1);
+  CHECK((plain - y).norm() == 0.0);  // the same arithmetic as the plain step
+}
+
+TEST_CASE("The re-integration check finds a corrupted sample", "[collocation]") {
+  // Samples of the shipped case-2 trajectory (a dynamically consistent motion: eq. 6
+  // with its eq. 10 prediction and the inverse-dynamics torque averaged over each
+  // sample) have small defects; one state's dq2 moved by 1e-3 rad/s shows up in the
+  // sample that starts there, at about that size (one 0.7 ms sample barely amplifies it).
   const swingup::Config cfg = swingup::load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml");
-  const int N = 1000;
-  Knots<6> k = swingup::guess_from_trajectory(cfg.problem, cfg.trajectory, N);
+  const int N = 4000;
+  swingup::Samples6 s = swingup::guess_from_trajectory(cfg.problem, cfg.trajectory, N);
   const swingup::PlantCoefficients c = swingup::coefficients(cfg.problem.plant);
   swingup::Vec6 target;
   target << cfg.problem.q_target, swingup::Vec3::Zero();
   const swingup::IntegratorOptions verify{1e-12, 1e-12, swingup::ErkMethod::Fehlberg78, 10000000};
-  const swingup::CollocationCheck clean = swingup::check_knots(c, k, target, verify);
-  k.x[400](4) += 1e-3;
-  const swingup::CollocationCheck bad = swingup::check_knots(c, k, target, verify);
-  INFO("clean " << clean.max_defect << " at " << clean.worst_interval << ", corrupted " << bad.max_defect << " at "
-                << bad.worst_interval);
+  const swingup::NominalCheck clean = swingup::check_nominal(c, s, target, verify);
+  s.x[1600](4) += 1e-3;
+  const swingup::NominalCheck bad = swingup::check_nominal(c, s, target, verify);
+  INFO("clean " << clean.max_defect << " at " << clean.worst_sample << ", corrupted " << bad.max_defect << " at "
+                << bad.worst_sample);
   CHECK(clean.max_defect < 1e-4);
-  CHECK((bad.worst_interval == 399 || bad.worst_interval == 400));
+  CHECK((bad.worst_sample == 1599 || bad.worst_sample == 1600));
   CHECK(bad.max_defect > 5e-4);
   CHECK(bad.max_defect < 5e-3);
 }

@@ -2,6 +2,8 @@
 // themselves, computed independently of M, C and G.
 #include <catch2/catch.hpp>
 
+#include <random>
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>
@@ -248,6 +250,37 @@ TEST_CASE("The linearisation matches finite differences of the nonlinear dynamic
     CHECK((A - lin.A).norm() < 1e-6 * lin.A.norm());
     CHECK((B - lin.B).norm() < 1e-6 * lin.B.norm());
   }
+}
+
+TEST_CASE("The linearisation away from equilibrium matches finite differences", "[model][linear]") {
+  // Random states with swing-up-sized velocities (the passive links reach 40 rad/s) and
+  // torques; central differences with a step of 1e-6 are accurate to ~1e-9 relative here.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> angle(-4.0, 4.0), rate(-40.0, 40.0), torque(-300.0, 300.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    Vec6 x;
+    x << angle(rng), angle(rng), angle(rng), rate(rng), rate(rng), rate(rng);
+    const double u = torque(rng);
+    const Linearisation lin = linearise(kC, x, u);
+    Mat6 A;
+    for (int j = 0; j < 6; ++j) {
+      const double h = 1e-6 * std::max(1.0, std::abs(x(j)));
+      Vec6 a = x, b = x;
+      a(j) += h;
+      b(j) -= h;
+      A.col(j) = (state_derivative(kC, a, u) - state_derivative(kC, b, u)) / (2 * h);
+    }
+    // dx/dt is affine in the torque, so a large step has no truncation error and keeps
+    // the rounding error (eps |dx/dt| / step) far below the tolerance.
+    const Vec6 B = (state_derivative(kC, x, u + 1.0) - state_derivative(kC, x, u - 1.0)) / 2.0;
+    INFO("state " << x.transpose() << ", torque " << u);
+    CHECK((A - lin.A).norm() < 1e-7 * lin.A.norm());
+    CHECK((B - lin.B).norm() < 1e-9 * lin.B.norm());
+  }
+  // At an equilibrium it is the equilibrium linearisation.
+  const Linearisation eq = linearise_at_equilibrium(kC, Vec3(0, -2 * kPi, 2 * kPi));
+  const Linearisation any = linearise(kC, (Vec6() << 0, -2 * kPi, 2 * kPi, 0, 0, 0).finished(), 0.0);
+  CHECK((eq.A - any.A).norm() < 1e-12 * eq.A.norm());
 }
 
 TEST_CASE("The upright is unstable and controllable from joint 1", "[model][linear]") {

@@ -1,34 +1,78 @@
 #!/usr/bin/env bash
-# swingup collocate refuses what it cannot stand behind: an infeasible torque limit
-# (exit 1, Ipopt's status, no file) and a solution whose re-integrated defect exceeds
-# --max-defect (exit 1 with the figure, no file unless --keep-failed, which records it).
+# swingup collocate refuses what it cannot stand behind, and a nominal file is read
+# back exactly or refused by name:
+#  - an infeasible torque limit: exit 1, Ipopt's status and its constraint violation, no file;
+#  - a grid too coarse for the dynamics (10 ms samples, one RK4 step each): Ipopt converges
+#    on its transcription, the independent re-integration does not agree: exit 1 with the
+#    figure, no file unless --keep-failed, which records it;
+#  - the shipped nominals verify (evaluate re-integrates them) within the torque limit;
+#  - a missing or corrupt nominal file: exit 2 naming the file and the field.
 set -u
 bin=$1 configs=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
-"$bin" collocate --config "$configs/case2.toml" --out "$tmp/inf.json" --torque-limit 1 --intervals 50 --quiet 2>"$tmp/err"
+coarse=(--rate 100 --steps 1 --segment 2 --quiet)
+"$bin" collocate --config "$configs/case2.toml" --out "$tmp/inf.json" --torque-limit 1 "${coarse[@]}" --max-seconds 3 2>"$tmp/err"
 rc=$?
 [ "$rc" -eq 1 ] || { echo "FAIL infeasible: exit $rc"; fail=1; }
-grep -q "Ipopt .*infeasib" "$tmp/err" || { echo "FAIL infeasible: no Ipopt status: $(cat "$tmp/err")"; fail=1; }
+grep -q "collocation failed: Ipopt .*constraint violation" "$tmp/err" || { echo "FAIL infeasible: $(cat "$tmp/err")"; fail=1; }
 [ -e "$tmp/inf.json" ] && { echo "FAIL infeasible: wrote a nominal"; fail=1; }
-# 50 intervals of 60 ms cannot follow the passive links' 30-40 rad/s: Ipopt converges
-# on the transcription, the independent re-integration does not agree.
-"$bin" collocate --config "$configs/case2.toml" --out "$tmp/coarse.json" --intervals 50 --quiet 2>"$tmp/err"
+"$bin" collocate --config "$configs/case2.toml" --out "$tmp/coarse.json" "${coarse[@]}" 2>"$tmp/err"
 rc=$?
 [ "$rc" -eq 1 ] || { echo "FAIL coarse: exit $rc"; fail=1; }
 grep -q "exceeds --max-defect" "$tmp/err" || { echo "FAIL coarse: $(cat "$tmp/err")"; fail=1; }
 [ -e "$tmp/coarse.json" ] && { echo "FAIL coarse: wrote a nominal"; fail=1; }
-"$bin" collocate --config "$configs/case2.toml" --out "$tmp/kept.json" --intervals 50 --quiet --keep-failed 2>/dev/null
+"$bin" collocate --config "$configs/case2.toml" --out "$tmp/kept.json" "${coarse[@]}" --keep-failed 2>/dev/null
 python3 - "$tmp/kept.json" <<'PY' || fail=1
 import json, sys
 j = json.load(open(sys.argv[1]))
-n = j["intervals"]
-assert j["scheme"] == "hermite-simpson" and j["solver"]["success"], j["solver"]
-assert len(j["t"]) == n + 1 and len(j["x"]) == n + 1 and len(j["tau"]) == n + 1 and len(j["tau_mid"]) == n
-assert all(abs(u) <= j["torque_limit"] + 1e-9 for u in j["tau"] + j["tau_mid"]), "torque bound violated"
+n = j["samples"]
+assert j["kind"] == "swingup nominal" and j["solver"]["success"], j["solver"]
+assert len(j["x"]) == n + 1 and len(j["tau"]) == n, "sizes"
+assert abs(j["sample_period"] - 0.01) < 1e-12 and abs(j["ts"] - n * 0.01) < 1e-9, "not on the 100 Hz grid"
+assert all(abs(u) <= j["torque_limit"] + 1e-9 for u in j["tau"]), "torque bound violated"
 assert j["check"]["max_defect"] > 1e-6, j["check"]
 assert 2.5 <= j["ts"] <= 3.0, j["ts"]
 print("ok kept nominal: ts", j["ts"], "max |tau|", j["check"]["max_torque"], "defect", j["check"]["max_defect"])
 PY
+for c in 1 2 3; do
+  "$bin" evaluate --config "$configs/limited/case$c.toml" --out "$tmp/ev$c.json" --quiet || { echo "FAIL evaluate case $c"; fail=1; }
+  python3 - "$tmp/ev$c.json" "$configs/nominals/case$c.json" <<'PY' || fail=1
+import json, sys
+n = json.load(open(sys.argv[1]))["nominal"]
+limit = json.load(open(sys.argv[2]))["torque_limit"]
+assert n["max_defect"] <= 1e-6, n
+assert n["max_torque"] <= limit, (n, limit)
+print("ok", sys.argv[2], "defect", n["max_defect"], "max |tau|", n["max_torque"])
+PY
+done
+# Corrupt nominals: each is refused with exit 2, the file and the field named.
+python3 - "$configs/nominals/case2.json" "$tmp" <<'PY'
+import json, sys
+src, tmp = sys.argv[1], sys.argv[2]
+good = json.load(open(src))
+def write(name, j):
+    open(f"{tmp}/{name}.json", "w").write(j if isinstance(j, str) else json.dumps(j))
+write("truncated", open(src).read()[:5000])
+j = dict(good); j["x"] = good["x"][:-1]; write("short-x", j)
+j = dict(good); j["tau"] = good["tau"][:10] + ["a"] + good["tau"][11:]; write("string-tau", j)
+j = dict(good); j["x"] = [[0, 0, 0, 0, 0, 0]] + good["x"][1:]; write("wrong-start", j)
+j = dict(good); del j["sample_period"]; write("no-period", j)
+j = dict(good); j["kind"] = "something else"; write("kind", j)
+PY
+check_bad() {  # name, expected field
+  printf 'include = "%s"\n[trajectory]\nnominal = "%s"\n' "$configs/limited/case2.toml" "$tmp/$1.json" > "$tmp/$1.toml"
+  "$bin" simulate --config "$tmp/$1.toml" --quiet 2>"$tmp/err"
+  local rc=$?
+  [ "$rc" -eq 2 ] || { echo "FAIL $1: exit $rc"; fail=1; }
+  grep -q "$tmp/$1.json" "$tmp/err" && grep -q "$2" "$tmp/err" || { echo "FAIL $1: $(cat "$tmp/err")"; fail=1; }
+}
+check_bad missing "trajectory.nominal.*cannot be opened"
+check_bad truncated "not valid JSON"
+check_bad short-x "'x'"
+check_bad string-tau "tau\[10\]"
+check_bad wrong-start "x\[0\]"
+check_bad no-period "sample_period"
+check_bad kind "kind"
 exit $fail

@@ -17,7 +17,7 @@
 #include "swingup/io/config_reader.hpp"
 #include "swingup/model/model.hpp"
 #include "swingup/model/problem.hpp"
-#include "swingup/trajectory/trajectory.hpp"
+#include "swingup/trajectory/nominal.hpp"
 
 namespace swingup {
 
@@ -30,8 +30,15 @@ enum Stage : unsigned { kSwingUp = 1u, kBalance = 2u };
 struct DesignContext {
   const PlantParams& nominal;
   const SwingUpProblem& problem;
-  const TrajectoryParams& trajectory;  ///< eq. (6), with its terminal correction if any
+  const SwingUpReference& reference;  ///< eq. (6) with its correction, or a nominal file
 };
+
+/// The full-state nominal a design follows: the nominal file's, or eq. (6) with its
+/// eq. (10) prediction on the nominal model, sampled every ~dt.
+inline NominalTrajectory nominal_of(const DesignContext& c, const IntegratorOptions& integ, double dt) {
+  if (c.reference.sampled) return *c.reference.sampled;
+  return make_nominal(coefficients(c.nominal), c.problem, c.reference.eq6.p, integ, dt);
+}
 
 /// One sample's output.
 struct Command {

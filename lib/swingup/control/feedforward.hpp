@@ -29,7 +29,7 @@ struct Feedforward {
     return p;
   }
   static Feedforward design(const DesignContext& c, const Params& p) {
-    return {make_nominal(coefficients(c.nominal), c.problem, c.trajectory, p.integrator, p.grid_step)};
+    return {nominal_of(c, p.integrator, p.grid_step)};
   }
   /// The nominal torque's mean over the held sample (see Tvlqr::command).
   Command command(double t, const Vec6&, double hold) const { return {nominal.mean_torque(t, t + hold), 0.0}; }

@@ -9,15 +9,18 @@ Pipeline design_pipeline(const PipelineSpec& spec, const DesignContext& c, const
   Pipeline p{spec,
              design_controller(spec.swing_up, kSwingUp, c, s),
              design_controller(spec.balance, kBalance, c, s),
-             ActiveTrajectory{c.trajectory, c.problem.x0(0), c.problem.q_target(0)},
+             c.reference,
              (Vec6() << c.problem.q_target, Vec3::Zero()).finished()};
-  if (spec.rule == SwitchRule::Time) {
+  if (spec.rule == SwitchRule::Time && c.reference.sampled) {
+    p.has_prediction = true;
+    p.predicted_at_switch = c.reference.sampled->x.back();
+  } else if (spec.rule == SwitchRule::Time) {
     // How far a trial ends at t_s from what eq. (10) predicts for the nominal model:
     // the open-loop amplification that the paper's pipeline leaves to the passive links.
     SwingUpProblem nominal_problem = c.problem;
     nominal_problem.plant = c.nominal;
     PassivePredictor pred(nominal_problem, prediction);
-    const Prediction x = pred.predict(c.trajectory);
+    const Prediction x = pred.predict(c.reference.eq6.p);
     p.has_prediction = x.ok();
     if (x.ok()) p.predicted_at_switch = x.x;
   }

@@ -26,13 +26,14 @@ struct PipelineSpec {
 struct Pipeline {
   PipelineSpec spec;
   AnyController swing_up, balance;
-  ActiveTrajectory reference;  ///< eq. (6): the q1 that traces and tracking metrics compare with
+  SwingUpReference reference;  ///< eq. (6) or the nominal file: the q1 that traces and tracking metrics compare with
   Vec6 x_star;                 ///< the balance target (q_target, 0)
-  /// eq. (10) on the nominal model at t_s, for the deviation metric (time switch only).
+  /// eq. (10) on the nominal model at t_s, for the deviation metric (time switch only);
+  /// a nominal file's own end state.
   bool has_prediction = false;
   Vec6 predicted_at_switch = Vec6::Constant(NAN);
 
-  double ts() const { return reference.p.ts; }
+  double ts() const { return reference.ts(); }
 };
 
 /// Designs both stages on `c.nominal`; `prediction` integrates eq. (10) for the

@@ -1,6 +1,6 @@
 #pragma once
 // What a tracking controller sees at one sample: the measured state, the nominal
-// model's F and B (eq. 5) at that state, and the reference (eq. 6).
+// model's F and B (eq. 5) at that state, and the reference (eq. 6, or a nominal file's q1).
 #include "swingup/control/controller.hpp"
 #include "swingup/model/model.hpp"
 #include "swingup/trajectory/trajectory.hpp"
@@ -31,10 +31,10 @@ template <class Law>
 struct ActiveJointTracking {
   Law law;
   PlantCoefficients nominal;
-  ActiveTrajectory reference;
+  SwingUpReference reference;
 
   static ActiveJointTracking make(const DesignContext& c, const decltype(Law::p)& p) {
-    return {Law{p}, coefficients(c.nominal), ActiveTrajectory{c.trajectory, c.problem.x0(0), c.problem.q_target(0)}};
+    return {Law{p}, coefficients(c.nominal), c.reference};
   }
   Command command(double t, const Vec6& x, double /*hold*/) const {
     const TrackingInput in = tracking_input(nominal, x, reference(t));

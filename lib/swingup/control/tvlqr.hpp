@@ -16,7 +16,7 @@
 #include "swingup/simulation/integrator.hpp"
 #include "swingup/model/model.hpp"
 #include "swingup/model/problem.hpp"
-#include "swingup/trajectory/trajectory.hpp"
+#include "swingup/trajectory/nominal.hpp"
 
 namespace swingup {
 
@@ -26,26 +26,6 @@ struct TvlqrParams {
   double grid_step = 1e-3;  ///< [s] nominal and gain samples
   IntegratorOptions integrator{1e-8, 1e-8, ErkMethod::DormandPrince45, 2000000};
 };
-
-/// The nominal state and torque on a uniform grid, with cubic Hermite interpolation.
-struct NominalTrajectory {
-  double dt = 1e-3, ts = 0;
-  std::vector<Vec6> x, dx;
-  std::vector<double> tau;
-  std::vector<double> tau_integral;  ///< integral of torque() from 0 to each grid point
-  Vec6 state(double t) const;
-  double torque(double t) const;
-  /// Mean of torque() over [t0, t1]: what a zero-order hold over that sample must apply
-  /// for the plant to receive the nominal's impulse (torque(t0) if t1 <= t0).
-  double mean_torque(double t0, double t1) const;
-};
-
-/// Throws std::runtime_error if the prediction of eq. (10) fails.
-NominalTrajectory make_nominal(const PlantCoefficients& nominal, const SwingUpProblem& problem,
-                               const TrajectoryParams& traj, const IntegratorOptions& integ, double dt);
-
-/// Linearisation of the state equation about (x, tau), by central differences.
-void linearise(const PlantCoefficients& c, const Vec6& x, double tau, Mat6& A, Vec6& B);
 
 using Row6 = Eigen::Matrix<double, 1, 6>;
 
@@ -66,6 +46,9 @@ struct Tvlqr;
 /// Designs the TVLQR for a case and a trajectory on the nominal model.
 Tvlqr design_tvlqr(const PlantParams& nominal, const SwingUpProblem& problem, const TrajectoryParams& traj,
                    const TvlqrParams& p);
+/// Designs the TVLQR along a given nominal (its own grid).
+Tvlqr design_tvlqr(const PlantParams& nominal, const SwingUpProblem& problem, NominalTrajectory n,
+                   const TvlqrParams& p);
 
 /// The registered controller: nominal, schedule, and the torque law.
 struct Tvlqr {
@@ -79,7 +62,7 @@ struct Tvlqr {
 
   static Params read(TableReader& t);
   static Tvlqr design(const DesignContext& c, const Params& p) {
-    return design_tvlqr(c.nominal, c.problem, c.trajectory, p);
+    return design_tvlqr(c.nominal, c.problem, nominal_of(c, p.integrator, p.grid_step), p);
   }
   double torque(double t, const Vec6& x) const { return nominal.torque(t) - schedule.gain(t).dot(x - nominal.state(t)); }
   /// The feedforward is the nominal torque's mean over the sample the command is held

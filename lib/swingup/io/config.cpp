@@ -1,6 +1,9 @@
 #include "swingup/io/config.hpp"
 
 #include <cmath>
+#include <fstream>
+
+#include "swingup/io/nominal_file.hpp"
 
 namespace swingup {
 
@@ -202,6 +205,27 @@ std::vector<StepDisturbance> parse_disturbances(TableReader& root) {
 }
 }  // namespace
 
+namespace {
+// [trajectory] nominal, relative to the config file; the file must be this case's.
+void parse_nominal(TableReader& t, Config& c) {
+  const std::string name = t.string_or("nominal", "");
+  const auto slash = c.path.find_last_of('/');
+  c.nominal_path = name.empty() || name[0] == '/' || slash == std::string::npos ? name : c.path.substr(0, slash + 1) + name;
+  if (name.empty()) t.fail("nominal", "is empty; expected a nominal file's name");
+  if (!std::ifstream(c.nominal_path)) t.fail("nominal", "names '" + c.nominal_path + "', which cannot be opened");
+  const NominalFile f = read_nominal_file(c.nominal_path);
+  const collocation::Samples<6>& s = f.samples;
+  const Vec6 target = (Vec6() << c.problem.q_target, Vec3::Zero()).finished();
+  if ((s.x.front() - c.problem.x0).cwiseAbs().maxCoeff() > 1e-9)
+    throw ConfigError(c.nominal_path, "x[0]", "is not the case's initial state ([case] initial_q, initial_dq)");
+  if ((s.x.back() - target).cwiseAbs().maxCoeff() > 1e-9)
+    throw ConfigError(c.nominal_path, "x[" + std::to_string(s.samples()) + "]", "is not the case's target at rest");
+  if (s.T < c.problem.ts_min - 1e-9 || s.T > c.problem.ts_max + 1e-9)
+    throw ConfigError(c.nominal_path, "ts", "is outside the case's [case] ts_interval");
+  c.nominal = std::make_shared<const NominalTrajectory>(nominal_from_samples(coefficients(c.problem.plant), s));
+}
+}  // namespace
+
 Config load_config(const std::string& path) {
   TomlDocument doc(path);
   TableReader root = doc.root();
@@ -213,6 +237,7 @@ Config load_config(const std::string& path) {
   {
     TableReader t = root.table("trajectory");
     c.trajectory = parse_trajectory(t);
+    if (t.has("nominal")) parse_nominal(t, c);
     t.finish();
   }
   parse_optimizer(root.table("optimizer", true), c.optimizer);
@@ -224,8 +249,13 @@ Config load_config(const std::string& path) {
   return c;
 }
 
+SwingUpReference reference_of(const Config& c, const TrajectoryParams& traj) {
+  return {ActiveTrajectory{traj, c.problem.x0(0), c.problem.q_target(0)}, c.nominal};
+}
+
 Pipeline design_pipeline(const Config& c, const PipelineSpec& spec, const TrajectoryParams& traj) {
-  return design_pipeline(spec, DesignContext{c.problem.plant, c.problem, traj}, c.controllers, c.closed_loop.integrator);
+  const SwingUpReference ref = reference_of(c, traj);
+  return design_pipeline(spec, DesignContext{c.problem.plant, c.problem, ref}, c.controllers, c.closed_loop.integrator);
 }
 
 }  // namespace swingup

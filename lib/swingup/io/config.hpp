@@ -1,6 +1,7 @@
 #pragma once
 // A case config file (configs/case*.toml): [case], [plant], [integrator],
 // [trajectory], [actuator], and the tables of later stages. One schema, validated on load.
+#include <memory>
 #include <string>
 
 #include "swingup/control/pipeline.hpp"
@@ -21,6 +22,10 @@ struct Config {
   IntegratorOptions integrator;         ///< the optimiser's (working) tolerance
   IntegratorOptions verify_integrator;  ///< tighter tolerance that results are re-checked at
   TrajectoryParams trajectory;
+  /// [trajectory] nominal: a nominal file (docs/collocation.md) that the pipelines follow
+  /// instead of eq. (6); eq. (6) stays the optimiser's and the collocation's start.
+  std::string nominal_path;
+  std::shared_ptr<const NominalTrajectory> nominal;
   OptimizerOptions optimizer;           ///< [optimizer], optional
   PipelineSpec pipeline;                ///< [simulation] controller, balance, switch
   ControllerSettings controllers;       ///< one table per registered controller ([nftsmc], [lqr], ...)
@@ -31,7 +36,10 @@ struct Config {
 /// whichever subcommand asked, so a bad key never goes unnoticed. Throws ConfigError.
 Config load_config(const std::string& path);
 
-/// The case's pipeline `spec`, designed on its nominal model for `traj`.
+/// What the case's swing-up follows: its nominal file if it has one, else eq. (6) `traj`.
+SwingUpReference reference_of(const Config& c, const TrajectoryParams& traj);
+
+/// The case's pipeline `spec`, designed on its nominal model for reference_of(c, traj).
 Pipeline design_pipeline(const Config& c, const PipelineSpec& spec, const TrajectoryParams& traj);
 /// The pipeline the case config names, for its own [trajectory].
 inline Pipeline design_pipeline(const Config& c) { return design_pipeline(c, c.pipeline, c.trajectory); }

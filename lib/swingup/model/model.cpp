@@ -27,7 +27,7 @@ namespace {
 // addition (the right-hand side of eq. 10 is the optimiser's inner loop).
 struct Trig {
   double c2, s2, c3, s3, c23, s23;  // of q2, q3, q2 + q3
-  Vec3 sth;                         // sin(theta_i)
+  Vec3 sth, cth;                    // sin(theta_i), cos(theta_i)
 };
 inline Trig trig(const Vec3& q) {
   Trig t;
@@ -40,6 +40,7 @@ inline Trig trig(const Vec3& q) {
   t.s23 = t.s2 * t.c3 + t.c2 * t.s3;
   const double cth2 = c1 * t.c2 - s1 * t.s2, sth2 = s1 * t.c2 + c1 * t.s2;
   t.sth = Vec3(s1, sth2, sth2 * t.c3 + cth2 * t.s3);
+  t.cth = Vec3(c1, cth2, cth2 * t.c3 - sth2 * t.s3);
   return t;
 }
 
@@ -140,6 +141,51 @@ Linearisation linearise_at_equilibrium(const PlantCoefficients& c, const Vec3& q
   lin.A.setZero();
   lin.A.topRightCorner<3, 3>().setIdentity();
   lin.A.bottomLeftCorner<3, 3>() = -Minv * dG;
+  lin.B.setZero();
+  lin.B.tail<3>() = Minv.col(0);
+  return lin;
+}
+
+namespace {
+// M's pattern in D12, D13, D23 (mass_matrix above) without the constant diagonal.
+Mat3 mass_matrix_variation(double dD12, double dD13, double dD23) {
+  Mat3 dM;
+  dM << 2 * (dD12 + dD13 + dD23), 2 * dD23 + dD12 + dD13, dD23 + dD13,  //
+      2 * dD23 + dD12 + dD13, 2 * dD23, dD23,                            //
+      dD23 + dD13, dD23, 0;
+  return dM;
+}
+// Suffix sums S^T v (generalised forces from absolute to joint coordinates), applied to
+// columns; prefix sums for d(theta or w)/d(q or dq).
+const Mat3 kT = (Mat3() << 1, 0, 0, 1, 1, 0, 1, 1, 1).finished();
+}  // namespace
+
+Linearisation linearise(const PlantCoefficients& c, const Vec6& x, double tau1) {
+  const Trig t = trig(x.head<3>());
+  const Vec3 dq = x.tail<3>();
+  const double w1 = dq(0), w2 = w1 + dq(1), w3 = w2 + dq(2);
+  const Mat3 Minv = mass_matrix(c, t).inverse();
+  const Vec3 ddq = Minv * (Vec3(tau1, 0, 0) - coriolis(c, t, dq) - gravity(c, t));
+  // Coriolis in absolute rates (coriolis above): dc/dw, then dH/d dq = T^T dc/dw T.
+  Mat3 dcdw;
+  dcdw << 0, -2 * c.b12 * t.s2 * w2, -2 * c.b13 * t.s23 * w3,  //
+      2 * c.b12 * t.s2 * w1, 0, -2 * c.b23 * t.s3 * w3,          //
+      2 * c.b13 * t.s23 * w1, 2 * c.b23 * t.s3 * w2, 0;
+  // dc/dq: q2 enters through s2, s23; q3 through s3, s23; q1 not at all.
+  Mat3 dcdq = Mat3::Zero();
+  dcdq.col(1) << -c.b12 * t.c2 * w2 * w2 - c.b13 * t.c23 * w3 * w3, c.b12 * t.c2 * w1 * w1, c.b13 * t.c23 * w1 * w1;
+  dcdq.col(2) << -c.b13 * t.c23 * w3 * w3, -c.b23 * t.c3 * w3 * w3, c.b13 * t.c23 * w1 * w1 + c.b23 * t.c3 * w2 * w2;
+  // Gravity: dG/dq = T^T diag(-g a_i cos(theta_i)) T.
+  const Vec3 dg = (-c.g * c.a.array() * t.cth.array()).matrix();
+  Mat3 dHdq = kT.transpose() * (dcdq + dg.asDiagonal() * kT);
+  // dM/dq_j ddq: D12 = b12 cos q2, D13 = b13 cos(q2 + q3), D23 = b23 cos q3.
+  dHdq.col(1) += mass_matrix_variation(-c.b12 * t.s2, -c.b13 * t.s23, 0) * ddq;
+  dHdq.col(2) += mass_matrix_variation(0, -c.b13 * t.s23, -c.b23 * t.s3) * ddq;
+  Linearisation lin;
+  lin.A.setZero();
+  lin.A.topRightCorner<3, 3>().setIdentity();
+  lin.A.bottomLeftCorner<3, 3>() = -Minv * dHdq;
+  lin.A.bottomRightCorner<3, 3>() = -Minv * (kT.transpose() * dcdw * kT);
   lin.B.setZero();
   lin.B.tail<3>() = Minv.col(0);
   return lin;

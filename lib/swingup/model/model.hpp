@@ -79,6 +79,12 @@ struct Linearisation {
 };
 Linearisation linearise_at_equilibrium(const PlantCoefficients& c, const Vec3& q_star);
 
+/// Linearisation of the state equation (eq. 4) about any (x, tau1):
+/// A = d(dx/dt)/dx, B = d(dx/dt)/dtau1. Analytic: with ddq = M^-1 (tau - H),
+///   d ddq/d dq = -M^-1 dH/d dq,   d ddq/d q_j = -M^-1 (dM/dq_j ddq + dH/dq_j).
+/// The TVLQR's Riccati equation and the shooting transcription's Jacobian use it.
+Linearisation linearise(const PlantCoefficients& c, const Vec6& x, double tau1);
+
 /// Passive-link accelerations from the coupling rows (3b)-(3c), i.e. eq. (10):
 /// given the active joint's acceleration ddq1, returns [ddq2, ddq3].
 Eigen::Vector2d passive_accelerations(const PlantCoefficients& c, const Vec3& q, const Vec3& dq,

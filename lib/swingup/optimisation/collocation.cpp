@@ -2,87 +2,103 @@
 
 #include <chrono>
 
-#include "swingup/control/tvlqr.hpp"
-#include "swingup/optimisation/hermite_simpson.hpp"
+#include "swingup/optimisation/multiple_shooting.hpp"
+#include "swingup/simulation/counter_rng.hpp"
+#include "swingup/trajectory/nominal.hpp"
 
 namespace swingup {
 
-namespace {
-struct PlantDynamics {
-  const PlantCoefficients* c;
-  Vec6 operator()(const Vec6& x, double u) const { return state_derivative(*c, x, u); }
-};
-
-// One interval under the transcription's quadratic torque, for ARKODE.
-struct IntervalRhs {
-  const PlantCoefficients* c;
-  double t0, h, ua, uc, ub;
-  static int rhs(double t, const double* y, double* dy, void* self) {
-    const auto* r = static_cast<const IntervalRhs*>(self);
-    const double u = collocation::quadratic_input(r->ua, r->uc, r->ub, (t - r->t0) / r->h);
-    Eigen::Map<Vec6> d(dy);
-    d = state_derivative(*r->c, Eigen::Map<const Vec6>(y), u);
-    return d.allFinite() ? 0 : -1;
+namespace collocation {
+std::string solver_return_name(Ipopt::SolverReturn s) {
+  switch (s) {
+    case Ipopt::SUCCESS: return "solved";
+    case Ipopt::STOP_AT_ACCEPTABLE_POINT: return "solved to acceptable level";
+    case Ipopt::MAXITER_EXCEEDED: return "maximum iterations exceeded";
+    case Ipopt::CPUTIME_EXCEEDED: return "maximum time exceeded";
+    case Ipopt::LOCAL_INFEASIBILITY: return "converged to a point of local infeasibility";
+    case Ipopt::RESTORATION_FAILURE: return "restoration phase failed";
+    case Ipopt::STOP_AT_TINY_STEP: return "search direction becomes too small";
+    case Ipopt::DIVERGING_ITERATES: return "iterates diverging";
+    case Ipopt::ERROR_IN_STEP_COMPUTATION: return "error in step computation";
+    case Ipopt::INVALID_NUMBER_DETECTED: return "invalid number in NLP function or derivative";
+    default: return "Ipopt error " + std::to_string(static_cast<int>(s));
   }
-};
+}
+}  // namespace collocation
 
+namespace {
 Vec6 target_state(const SwingUpProblem& p) { return (Vec6() << p.q_target, Vec3::Zero()).finished(); }
+
+// `s` on a grid of n samples over [0, T] (states linearly interpolated, each input
+// taken at its sample's midpoint), the boundary states kept exact.
+Samples6 regrid(const Samples6& s, int n, double T) {
+  Samples6 r;
+  r.T = T;
+  const int N = s.samples();
+  for (int k = 0; k <= n; ++k) {
+    const double f = static_cast<double>(k) * N / n;
+    const int i = std::min(static_cast<int>(f), N - 1);
+    r.x.push_back(s.x[i] + (f - i) * (s.x[i + 1] - s.x[i]));
+  }
+  for (int k = 0; k < n; ++k) r.u.push_back(s.u[std::min(static_cast<int>((k + 0.5) * N / n), N - 1)]);
+  r.x.front() = s.x.front();
+  r.x.back() = s.x.back();
+  return r;
+}
 }  // namespace
 
-collocation::Knots<6> guess_from_trajectory(const SwingUpProblem& p, const TrajectoryParams& traj, int intervals) {
+Samples6 guess_from_trajectory(const SwingUpProblem& p, const TrajectoryParams& traj, int samples) {
   TrajectoryParams t = traj;
   t.ts = std::clamp(t.ts, p.ts_min, p.ts_max);
   const PlantCoefficients c = coefficients(p.plant);
   const IntegratorOptions integ{1e-10, 1e-10, ErkMethod::DormandPrince45, 2000000};
-  const NominalTrajectory n = make_nominal(c, p, t, integ, t.ts / (4 * intervals));
-  collocation::Knots<6> k;
-  k.T = t.ts;
-  const double h = t.ts / intervals;
-  for (int i = 0; i <= intervals; ++i) {
-    k.x.push_back(n.state(i * h));
-    k.u.push_back(n.torque(i * h));
-  }
-  for (int i = 0; i < intervals; ++i) k.u_mid.push_back(n.torque((i + 0.5) * h));
-  k.x.front() = p.x0;
-  k.x.back() = target_state(p);  // the boundary conditions, whatever the guess reached
-  return k;
+  const NominalTrajectory n = make_nominal(c, p, t, integ, t.ts / (4 * samples));
+  Samples6 s;
+  s.T = t.ts;
+  const double h = t.ts / samples;
+  for (int i = 0; i <= samples; ++i) s.x.push_back(n.state(i * h));
+  for (int i = 0; i < samples; ++i) s.u.push_back(n.mean_torque(i * h, (i + 1) * h));
+  s.x.front() = p.x0;
+  s.x.back() = target_state(p);  // the boundary conditions, whatever the guess reached
+  return s;
 }
 
-CollocationCheck check_knots(const PlantCoefficients& c, const collocation::Knots<6>& k, const Vec6& target,
-                             const IntegratorOptions& verify) {
-  CollocationCheck r;
-  const int N = k.intervals();
-  const double h = k.T / N;
-  IntervalRhs rhs{&c, 0, h, 0, 0, 0};
-  ErkSolver solver(6, verify, &IntervalRhs::rhs, &rhs);
-  r.max_defect = 0;
-  r.max_torque = 0;
-  Vec6 open = k.x.front();  // the open-loop run, never reset to a knot
-  for (int i = 0; i < N; ++i) {
-    rhs.t0 = i * h;
-    rhs.ua = k.u[i], rhs.uc = k.u_mid[i], rhs.ub = k.u[i + 1];
-    r.max_torque = std::max({r.max_torque, std::abs(rhs.ua), std::abs(rhs.uc), std::abs(rhs.ub)});
-    Vec6 x = k.x[i];
-    solver.reset(rhs.t0, x.data());
-    const bool ok = solver.advance(rhs.t0 + h, x.data()) == 0;
-    const double d = ok ? (x - k.x[i + 1]).cwiseAbs().maxCoeff() : INFINITY;
-    if (d > r.max_defect) r.max_defect = d, r.worst_interval = i;
-    solver.reset(rhs.t0, open.data());
-    if (solver.advance(rhs.t0 + h, open.data()) != 0) open.setConstant(NAN);
+void perturb_guess(Samples6& guess, unsigned long long seed, double amplitude) {
+  const CounterRng rng{seed, 0x636f6c6cULL};  // the second key word names this stream
+  double a[8];
+  for (int m = 0; m < 8; ++m) a[m] = amplitude * rng.symmetric(static_cast<std::uint64_t>(m), 0);
+  const int N = guess.samples();
+  for (int j = 0; j < N; ++j) {
+    const double t = (j + 0.5) / N;
+    for (int m = 0; m < 8; ++m) guess.u[j] += a[m] * std::sin((m + 1) * 3.14159265358979323846 * t);
   }
-  r.terminal_error_l1 = (open - target).cwiseAbs().sum();
-  return r;
 }
 
-CollocationResult collocate_swing_up(const SwingUpProblem& p, const collocation::Knots<6>& guess,
-                                     const CollocationOptions& o) {
+CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& guess, const CollocationOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const PlantCoefficients c = coefficients(p.plant);
-  const collocation::Bounds b{o.torque_limit, p.ts_min, p.ts_max};
-  const double input_scale = o.torque_limit > 0 ? o.torque_limit : 100.0;
+  collocation::ShootingSetup setup;
+  setup.bounds = {o.torque_limit, p.ts_min, p.ts_max};
+  setup.objective = o.objective;
+  setup.steps = o.steps;
+  setup.segment = o.segment;
+  setup.input_scale = o.torque_limit > 0 ? o.torque_limit : 100.0;
   CollocationResult r;
-  r.solve = collocation::solve<6>(PlantDynamics{&c}, p.x0, target_state(p), b, guess, input_scale, o.solver, r.knots);
-  if (!r.knots.x.empty()) r.check = check_knots(c, r.knots, target_state(p), o.verify);
+  r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, target_state(p), setup, guess, o.solver, r.samples);
+  r.ts_free = r.samples.T;
+  if (r.solve.success && o.rate_hz > 0) {
+    // The snap: t_s to whole control samples inside the window, then t_s fixed.
+    const double dt = 1.0 / o.rate_hz;
+    int n = static_cast<int>(std::lround(r.samples.T / dt));
+    if (n * dt < p.ts_min - 1e-12) ++n;
+    if (n * dt > p.ts_max + 1e-12) --n;
+    setup.bounds.T_min = setup.bounds.T_max = n * dt;
+    const Samples6 first = regrid(r.samples, n, n * dt);
+    const int first_iterations = r.solve.iterations;
+    r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, target_state(p), setup, first, o.solver, r.samples);
+    r.solve.iterations += first_iterations;
+  }
+  if (!r.samples.x.empty()) r.check = check_nominal(c, r.samples, target_state(p), o.verify);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -1,58 +1,67 @@
 #pragma once
-// Torque-limited swing-up by direct collocation (beyond the paper): the full state and
-// the torque at the knots of [0, t_s], t_s free inside the case's window, the exact
-// start and target as boundary conditions, |tau1| <= the actuator limit at every knot
-// and collocation point, minimum effort. The transcription is Hermite-Simpson
-// (hermite_simpson.hpp), solved by Ipopt. Where eq. (6) with a terminal correction is a
-// thin family of torque histories, this searches all of them.
+// Torque-limited swing-up by direct multiple shooting (beyond the paper): the state at
+// every control sample of [0, t_s] and the torque held over each sample, t_s inside
+// the case's window, the exact start and target as boundary conditions, |tau1| <= the
+// actuator limit on every sample; minimum effort, or minimum peak torque, with an
+// optional smoothness term. The transcription is multiple_shooting.hpp, solved by Ipopt
+// with the model's analytic linearisation (docs/collocation.md).
 //
-// Every solution is verified independently of the collocation: each knot interval is
-// re-integrated by ARKODE at a tight tolerance from its knot state under the
-// transcription's own torque, and the open-loop run from the start is integrated
-// through all of them to the target.
-#include <string>
-#include <vector>
-
+// Two solves: t_s free, then t_s moved to the nearest whole number of control samples
+// inside the window and the grid re-solved with t_s fixed, so that the nominal's torque
+// is piecewise constant on the controllers' own sample grid and a zero-order hold
+// applies it exactly.
+//
+// Every solution is verified independently of the transcription: each sample is
+// re-integrated by ARKODE at a tight tolerance from its state under its torque, and the
+// open-loop run from the start is integrated through all of them to the target.
 #include "swingup/model/problem.hpp"
 #include "swingup/optimisation/collocation_types.hpp"
 #include "swingup/simulation/integrator.hpp"
-#include "swingup/trajectory/trajectory.hpp"
+#include "swingup/trajectory/nominal.hpp"
 
 namespace swingup {
 
 struct CollocationOptions {
-  int intervals = 200;
+  double rate_hz = 1000.0;      ///< the control grid: one sample is 1 / rate_hz (after the snap)
+  int steps = 4;                ///< RK4 steps per sample
+  int segment = 10;             ///< samples per shooting segment and torque knot interval
   double torque_limit = 186.0;  ///< [N m] |tau1| bound; 0: none
+  collocation::ObjectiveOptions objective;
   collocation::SolveOptions solver;
   IntegratorOptions verify{1e-12, 1e-12, ErkMethod::Fehlberg78, 10000000};
 };
 
-/// Independent check of a transcription (ARKODE at `verify`).
-struct CollocationCheck {
-  double max_defect = NAN;        ///< max over intervals of |x(t_k+1) - x_k+1|_inf, each from its knot
-  int worst_interval = -1;
-  double terminal_error_l1 = NAN; ///< |x(t_s) - x*|_1 of the open-loop run from x0 through all intervals
-  double max_torque = NAN;        ///< max |tau1| over knots and midpoints
+using Samples6 = collocation::Samples<6>;
+
+/// The plant as rk4.hpp's model type: eq. (4) and its analytic linearisation.
+struct PlantModel {
+  const PlantCoefficients* c;
+  Vec6 derivative(const Vec6& x, double u) const { return state_derivative(*c, x, u); }
+  void linearise(const Vec6& x, double u, Mat6& A, Vec6& B) const {
+    const Linearisation lin = swingup::linearise(*c, x, u);
+    A = lin.A, B = lin.B;
+  }
 };
 
 struct CollocationResult {
-  collocation::SolveReport solve;
-  collocation::Knots<6> knots;
-  CollocationCheck check;
+  collocation::SolveReport solve;  ///< of the last solve (iterations: of both)
+  Samples6 samples;
+  NominalCheck check;
   double seconds = 0;
+  double ts_free = NAN;            ///< t_s the free-time solve chose, before the snap
 };
 
 /// Initial guess: the eq. (6) trajectory `traj` (with its correction, if any), its
-/// passive links' eq. (10) prediction and the inverse-dynamics torque, sampled at the
-/// knots of [0, traj.ts] (t_s clamped into the case's window).
-collocation::Knots<6> guess_from_trajectory(const SwingUpProblem& p, const TrajectoryParams& traj, int intervals);
+/// passive links' eq. (10) prediction and the inverse-dynamics torque averaged over
+/// each of `samples` samples of [0, traj.ts] (t_s clamped into the case's window).
+Samples6 guess_from_trajectory(const SwingUpProblem& p, const TrajectoryParams& traj, int samples);
 
-/// Solves the case's swing-up from `guess` (its knot count sets the mesh).
-CollocationResult collocate_swing_up(const SwingUpProblem& p, const collocation::Knots<6>& guess,
-                                     const CollocationOptions& o);
+/// Adds sum_m a_m sin(m pi t / t_s), m = 1..8, a_m uniform in [-amplitude, amplitude]
+/// from `seed`, to the guess's torque: a deterministic restart that leads Ipopt to
+/// another local optimum (the swing-up has many; docs/collocation.md, 'Restarts').
+void perturb_guess(Samples6& guess, unsigned long long seed, double amplitude);
 
-/// Re-integrates every interval of `k` on the plant `c` (see CollocationCheck).
-CollocationCheck check_knots(const PlantCoefficients& c, const collocation::Knots<6>& k, const Vec6& target,
-                             const IntegratorOptions& verify);
+/// Solves the case's swing-up from `guess` (see the header comment).
+CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& guess, const CollocationOptions& o);
 
 }  // namespace swingup

@@ -1,26 +1,42 @@
 #pragma once
-// The value types of a collocation: bounds, knots, solver options and report
-// (hermite_simpson.hpp transcribes and solves; this header needs no Ipopt).
+// The value types of a transcription: bounds, samples, objective, solver options and
+// report (multiple_shooting.hpp transcribes and solves; this header needs no Ipopt).
 #include <Eigen/Core>
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include "swingup/enum_names.hpp"
+
 namespace swingup::collocation {
 
 struct Bounds {
-  double u_limit = 0.0;       ///< |u| <= u_limit at knots and midpoints; 0: none
+  double u_limit = 0.0;       ///< |u| <= u_limit on every sample; 0: none
   double T_min = 1, T_max = 1;
 };
 
-/// One transcribed trajectory (knots, midpoint inputs, final time).
+/// A trajectory under a zero-order-hold input: N samples of h = T / N, the state at
+/// the N + 1 sample boundaries and the input held over each sample.
 template <int NX>
-struct Knots {
+struct Samples {
   using Vec = Eigen::Matrix<double, NX, 1>;
   double T = 0;
-  std::vector<Vec> x;            ///< N + 1 states
-  std::vector<double> u, u_mid;  ///< N + 1 knot inputs, N midpoint inputs
-  int intervals() const { return static_cast<int>(u_mid.size()); }
+  std::vector<Vec> x;    ///< N + 1 states
+  std::vector<double> u; ///< N inputs, u[k] on [k h, (k + 1) h)
+  int samples() const { return static_cast<int>(u.size()); }
+};
+
+/// What the solver minimises. Effort is the integral of u^2 (exact for the held input);
+/// Peak minimises max |u| (an epigraph variable s with -s <= u_k <= s) plus
+/// `peak_effort_weight` times the scaled effort, which picks one of the many inputs
+/// with the least peak. `smoothness` [s^2] adds that weight times the integral of
+/// (du/dt)^2, as the sum of (u_k+1 - u_k)^2 / h.
+enum class Objective { Effort, Peak };
+inline constexpr Named<Objective> kObjectiveNames[] = {{Objective::Effort, "effort"}, {Objective::Peak, "peak"}};
+struct ObjectiveOptions {
+  Objective kind = Objective::Effort;
+  double smoothness = 0.0;           ///< [s^2]
+  double peak_effort_weight = 1e-3;  ///< relative weight of the effort under Peak
 };
 
 struct SolveOptions {
@@ -36,13 +52,8 @@ struct SolveReport {
   std::string status;          ///< Ipopt's return status, in words
   int iterations = 0;
   double max_defect = NAN;     ///< of the returned transcription
-  double objective = NAN;      ///< effort, unscaled: integral of u^2 dt
+  double effort = NAN;         ///< integral of u^2 dt
+  double peak = NAN;           ///< max |u|
 };
-
-/// The input of a Hermite-Simpson interval at fraction s in [0, 1]: the quadratic
-/// through (u_a, u_c, u_b) at s = 0, 1/2, 1.
-inline double quadratic_input(double ua, double uc, double ub, double s) {
-  return ua * (1 - s) * (1 - 2 * s) + 4 * uc * s * (1 - s) + ub * s * (2 * s - 1);
-}
 
 }  // namespace swingup::collocation

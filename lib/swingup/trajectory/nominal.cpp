@@ -1,0 +1,150 @@
+#include "swingup/trajectory/nominal.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "swingup/trajectory/passive_prediction.hpp"
+
+namespace swingup {
+
+void locate_on_grid(double t, double dt, size_t n, size_t& i, double& u) {
+  const double s = std::clamp(t / dt, 0.0, static_cast<double>(n - 1));
+  i = std::min(static_cast<size_t>(s), n - 2);
+  u = s - static_cast<double>(i);
+}
+
+namespace {
+// The derivative at the end of interval i.
+const Vec6& end_rate(const NominalTrajectory& n, size_t i) { return n.dx_end.empty() ? n.dx[i + 1] : n.dx_end[i]; }
+}  // namespace
+
+Vec6 NominalTrajectory::state(double t) const {
+  size_t i;
+  double u;
+  locate_on_grid(t, dt, x.size(), i, u);
+  // Cubic Hermite with the exact derivatives at both ends of the interval.
+  const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u), h01 = u * u * (3 - 2 * u),
+               h11 = u * u * (u - 1);
+  return h00 * x[i] + h10 * dt * dx[i] + h01 * x[i + 1] + h11 * dt * end_rate(*this, i);
+}
+
+Vec6 NominalTrajectory::rate(double t) const {
+  size_t i;
+  double u;
+  locate_on_grid(t, dt, x.size(), i, u);
+  const double d00 = 6 * u * (u - 1), d10 = (1 - u) * (1 - 3 * u), d01 = -d00, d11 = u * (3 * u - 2);
+  return (d00 * x[i] + d01 * x[i + 1]) / dt + d10 * dx[i] + d11 * end_rate(*this, i);
+}
+
+double NominalTrajectory::torque(double t) const {
+  if (held) {
+    const double s = std::clamp(t / dt, 0.0, static_cast<double>(tau.size()) - 1.0);
+    return tau[std::min(static_cast<size_t>(s), tau.size() - 1)];
+  }
+  size_t i;
+  double u;
+  locate_on_grid(t, dt, tau.size(), i, u);
+  return (1 - u) * tau[i] + u * tau[i + 1];
+}
+
+double NominalTrajectory::mean_torque(double t0, double t1) const {
+  if (!(t1 > t0)) return torque(t0);
+  // The integral of torque() up to t; constant extension outside the grid.
+  auto integral = [this](double t) {
+    const double end = dt * static_cast<double>(tau_integral.size() - 1);
+    if (t <= 0) return t * tau.front();
+    if (t >= end) return tau_integral.back() + (t - end) * tau.back();
+    size_t i;
+    double u;
+    locate_on_grid(t, dt, tau_integral.size(), i, u);
+    if (held) return tau_integral[i] + dt * u * tau[i];
+    return tau_integral[i] + dt * (u * tau[i] + 0.5 * u * u * (tau[i + 1] - tau[i]));
+  };
+  return (integral(t1) - integral(t0)) / (t1 - t0);
+}
+
+NominalTrajectory make_nominal(const PlantCoefficients& c, const SwingUpProblem& problem, const TrajectoryParams& traj,
+                               const IntegratorOptions& integ, double dt) {
+  NominalTrajectory n;
+  n.ts = traj.ts;
+  const size_t steps = static_cast<size_t>(std::ceil(traj.ts / dt - 1e-9));
+  n.dt = traj.ts / steps;  // the grid ends exactly at t_s
+  PassivePredictor pred(problem, integ);
+  const ActiveTrajectory ref{traj, problem.x0(0), problem.q_target(0)};
+  double y[4] = {problem.x0(1), problem.x0(2), problem.x0(4), problem.x0(5)}, y1[4];
+  for (size_t k = 0; k <= steps; ++k) {
+    const double t = k * n.dt;
+    if (k > 0) {
+      if (pred.segment(traj, (k - 1) * n.dt, y, t, y1) != 0) throw std::runtime_error("nominal: eq. (10) failed");
+      std::copy(y1, y1 + 4, y);
+    }
+    const ReferenceSample r = ref(t);
+    Vec6 x;
+    x << r.q, y[0], y[1], r.dq, y[2], y[3];
+    const Eigen::Vector2d pa = passive_accelerations(c, x.head<3>(), x.tail<3>(), r.ddq);
+    const Vec3 ddq(r.ddq, pa(0), pa(1));
+    n.x.push_back(x);
+    n.dx.push_back((Vec6() << x.tail<3>(), ddq).finished());
+    n.tau.push_back(mass_matrix(c, x.head<3>()).row(0).dot(ddq) + bias(c, x.head<3>(), x.tail<3>())(0));
+  }
+  n.tau_integral.assign(n.tau.size(), 0.0);
+  for (size_t k = 1; k < n.tau.size(); ++k) n.tau_integral[k] = n.tau_integral[k - 1] + 0.5 * n.dt * (n.tau[k - 1] + n.tau[k]);
+  return n;
+}
+
+NominalTrajectory nominal_from_samples(const PlantCoefficients& c, const collocation::Samples<6>& s) {
+  NominalTrajectory n;
+  const size_t N = s.u.size();
+  n.ts = s.T;
+  n.dt = s.T / static_cast<double>(N);
+  n.held = true;
+  n.x = s.x;
+  n.tau = s.u;
+  for (size_t k = 0; k <= N; ++k) n.dx.push_back(state_derivative(c, s.x[k], s.u[std::min(k, N - 1)]));
+  for (size_t k = 0; k < N; ++k) n.dx_end.push_back(state_derivative(c, s.x[k + 1], s.u[k]));
+  n.tau_integral.assign(N + 1, 0.0);
+  for (size_t k = 0; k < N; ++k) n.tau_integral[k + 1] = n.tau_integral[k] + n.dt * s.u[k];
+  return n;
+}
+
+namespace {
+// One sample under its held torque, for ARKODE.
+struct HeldRhs {
+  const PlantCoefficients* c;
+  double u;
+  static int rhs(double, const double* y, double* dy, void* self) {
+    const auto* r = static_cast<const HeldRhs*>(self);
+    Eigen::Map<Vec6> d(dy);
+    d = state_derivative(*r->c, Eigen::Map<const Vec6>(y), r->u);
+    return d.allFinite() ? 0 : -1;
+  }
+};
+}  // namespace
+
+NominalCheck check_nominal(const PlantCoefficients& c, const collocation::Samples<6>& s, const Vec6& target,
+                               const IntegratorOptions& verify) {
+  NominalCheck r;
+  const int N = s.samples();
+  const double h = s.T / N;
+  HeldRhs rhs{&c, 0};
+  ErkSolver solver(6, verify, &HeldRhs::rhs, &rhs);
+  r.max_defect = 0;
+  r.max_torque = 0;
+  Vec6 open = s.x.front();  // the open-loop run, never reset to a sample's state
+  for (int i = 0; i < N; ++i) {
+    rhs.u = s.u[i];
+    r.max_torque = std::max(r.max_torque, std::abs(rhs.u));
+    Vec6 x = s.x[i];
+    solver.reset(i * h, x.data());
+    const bool ok = solver.advance((i + 1) * h, x.data()) == 0;
+    const double d = ok ? (x - s.x[i + 1]).cwiseAbs().maxCoeff() : INFINITY;
+    if (d > r.max_defect) r.max_defect = d, r.worst_sample = i;
+    solver.reset(i * h, open.data());
+    if (solver.advance((i + 1) * h, open.data()) != 0) open.setConstant(NAN);
+  }
+  r.terminal_error_l1 = (open - target).cwiseAbs().sum();
+  return r;
+}
+
+}  // namespace swingup

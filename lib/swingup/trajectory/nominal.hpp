@@ -1,0 +1,75 @@
+#pragma once
+// The nominal trajectory a swing-up follows, as the full state and the torque on a
+// uniform grid: either eq. (6) on the active link with the passive links' eq. (10)
+// prediction and the inverse-dynamics torque (make_nominal), or a nominal file's
+// samples, the torque held over each sample (nominal_from_samples, docs/collocation.md).
+// The TVLQR and the feedforward follow the full state; NFTSMC and SMC follow its q1
+// through SwingUpReference.
+#include <memory>
+#include <vector>
+
+#include "swingup/model/model.hpp"
+#include "swingup/model/problem.hpp"
+#include "swingup/optimisation/collocation_types.hpp"
+#include "swingup/simulation/integrator.hpp"
+#include "swingup/trajectory/trajectory.hpp"
+
+namespace swingup {
+
+/// The nominal state and torque on a uniform grid, the state by cubic Hermite
+/// interpolation through the grid states and their derivatives.
+struct NominalTrajectory {
+  double dt = 1e-3, ts = 0;
+  std::vector<Vec6> x, dx;   ///< at the grid points; dx from the right where the torque jumps
+  std::vector<Vec6> dx_end;  ///< derivative at the end of each interval (from the left); empty: dx
+  std::vector<double> tau;
+  bool held = false;  ///< false: torque linear between grid points; true: tau[i] held on [t_i, t_i+1)
+  std::vector<double> tau_integral;  ///< integral of torque() from 0 to each grid point
+  Vec6 state(double t) const;
+  Vec6 rate(double t) const;  ///< d state / dt of the interpolant
+  double torque(double t) const;
+  /// Mean of torque() over [t0, t1]: what a zero-order hold over that sample must apply
+  /// for the plant to receive the nominal's impulse (torque(t0) if t1 <= t0).
+  double mean_torque(double t0, double t1) const;
+};
+
+/// Index i <= n - 2 and fraction u of t on a uniform grid of n points from 0 (clamped).
+void locate_on_grid(double t, double dt, size_t n, size_t& i, double& u);
+
+/// Eq. (6) with the eq. (10) prediction on `nominal`, sampled every ~dt (the grid ends
+/// exactly at t_s). Throws std::runtime_error if the prediction of eq. (10) fails.
+NominalTrajectory make_nominal(const PlantCoefficients& nominal, const SwingUpProblem& problem,
+                               const TrajectoryParams& traj, const IntegratorOptions& integ, double dt);
+
+/// A nominal file's samples on the plant `nominal`: the grid is the samples', the torque
+/// held, and the derivatives at both ends of each sample from its own torque.
+NominalTrajectory nominal_from_samples(const PlantCoefficients& nominal, const collocation::Samples<6>& s);
+
+/// Independent check of a nominal's samples (ARKODE at `verify`).
+struct NominalCheck {
+  double max_defect = NAN;         ///< max over samples of |x(t_k+1) - x_k+1|_inf, each from its own state
+  int worst_sample = -1;
+  double terminal_error_l1 = NAN;  ///< |x(t_s) - x*|_1 of the open-loop run from x0 through all samples
+  double max_torque = NAN;         ///< max |tau1|
+};
+
+/// Re-integrates every sample of `s` on the plant `c` under its held torque, each from
+/// its own state and, separately, all in one open-loop run from the first state.
+NominalCheck check_nominal(const PlantCoefficients& c, const collocation::Samples<6>& s, const Vec6& target,
+                           const IntegratorOptions& verify);
+
+/// What the swing-up stage follows on the active link: eq. (6) (with its terminal
+/// correction), or the q1 of a nominal file's trajectory when `sampled` is set.
+struct SwingUpReference {
+  ActiveTrajectory eq6;
+  std::shared_ptr<const NominalTrajectory> sampled;
+
+  double ts() const { return sampled ? sampled->ts : eq6.p.ts; }
+  ReferenceSample operator()(double t) const {
+    if (!sampled) return eq6(t);
+    const Vec6 x = sampled->state(t), dx = sampled->rate(t);
+    return {x(0), x(3), dx(3)};
+  }
+};
+
+}  // namespace swingup

@@ -1,0 +1,99 @@
+// Nominal files (io/nominal_file.hpp) and the trajectory built from them
+// (trajectory/nominal.hpp): exact round trip, an interpolant consistent with the held
+// torque and the plant, and the pipelines flying it.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+
+#include "sweep_config.hpp"
+#include "trial.hpp"
+#include "swingup/io/atomic_file.hpp"
+#include "swingup/io/config.hpp"
+#include "swingup/io/nominal_file.hpp"
+#include "swingup/simulation/closed_loop.hpp"
+
+using namespace swingup;
+
+namespace {
+const std::string kSource = SWINGUP_SOURCE_DIR;
+NominalFile shipped(int c) { return read_nominal_file(kSource + "/configs/nominals/case" + std::to_string(c) + ".json"); }
+}  // namespace
+
+TEST_CASE("A nominal file round-trips exactly", "[nominal]") {
+  const NominalFile a = shipped(2);
+  const std::string path = "nominal_roundtrip_test.json";
+  write_file_atomically(path, nominal_json(a.meta, a.samples).dump() + "\n");
+  const NominalFile b = read_nominal_file(path);
+  std::remove(path.c_str());
+  REQUIRE(b.samples.samples() == a.samples.samples());
+  CHECK(b.samples.T == a.samples.T);
+  CHECK(b.samples.u == a.samples.u);
+  for (size_t k = 0; k < a.samples.x.size(); ++k) CHECK(b.samples.x[k] == a.samples.x[k]);
+  CHECK(b.meta == a.meta);
+}
+
+TEST_CASE("The held nominal's interpolant agrees with its samples, its torque and the plant", "[nominal]") {
+  const Config cfg = load_config(kSource + "/configs/limited/case2.toml");
+  const NominalFile f = shipped(2);
+  const PlantCoefficients c = coefficients(cfg.problem.plant);
+  const NominalTrajectory n = nominal_from_samples(c, f.samples);
+  const double h = n.dt;
+  for (const int k : {0, 1, 777, 1500, f.samples.samples() - 1}) {
+    const double t = k * h, u = f.samples.u[k];
+    CHECK((n.state(t) - f.samples.x[k]).norm() < 1e-12);
+    CHECK(n.torque(t + 0.3 * h) == u);
+    CHECK(n.mean_torque(t, t + h) == Approx(u).epsilon(1e-9));
+    // Straddling two samples: the time-weighted mean of their torques.
+    if (k + 1 < f.samples.samples())
+      CHECK(n.mean_torque(t + 0.75 * h, t + 1.25 * h) == Approx(0.5 * (u + f.samples.u[k + 1])).epsilon(1e-9));
+    // The interpolant's slope at a sample's start is the plant's derivative under its torque.
+    CHECK((n.rate(t) - state_derivative(c, f.samples.x[k], u)).norm() < 1e-9 * (1 + n.rate(t).norm()));
+    // Inside the sample the slope is the derivative of the state (central differences).
+    const double tm = t + 0.5 * h, e = 1e-6 * h;
+    const Vec6 fd = (n.state(tm + e) - n.state(tm - e)) / (2 * e);
+    CHECK((n.rate(tm) - fd).norm() < 1e-5 * (1 + fd.norm()));
+    // ...and close to the plant's own: the cubic through both ends of a 1 ms sample.
+    CHECK((n.rate(tm) - state_derivative(c, n.state(tm), u)).norm() < 1e-3 * (1 + fd.norm()));
+  }
+  // The active-link reference of NFTSMC and SMC is the nominal's q1.
+  const SwingUpReference ref = reference_of(cfg, cfg.trajectory);
+  REQUIRE(ref.sampled);
+  CHECK(ref.ts() == f.samples.T);
+  CHECK(ref(1.2345).q == n.state(1.2345)(0));
+  CHECK(ref(1.2345).ddq == n.rate(1.2345)(3));
+}
+
+TEST_CASE("On the nominal plant at 1 kHz the TVLQR flies the collocation nominal to the target", "[nominal][tvlqr]") {
+  // The nominal's torque is held on the control grid, so the feedforward is exact and
+  // the feedback sees only the nominal's own defects (<= 1e-6 per sample, re-integrated):
+  // measured 2e-9 (L1) at t_s on case 2. 1e-6 is asked; the eq. (6) nominal arrives
+  // 0.017 from the target (docs/controllers.md).
+  for (int k = 1; k <= 3; ++k) {
+    const Config cfg = load_config(kSource + "/configs/limited/case" + std::to_string(k) + ".toml");
+    const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, cfg.closed_loop);
+    INFO("case " << k << ": error at the switch " << r.metrics.state_error_at_switch_l1 << ", max applied "
+                 << r.metrics.max_applied_torque);
+    CHECK(r.metrics.success);
+    CHECK(r.metrics.state_error_at_switch_l1 < 1e-6);
+    CHECK(r.metrics.saturated_fraction == 0.0);
+    CHECK(r.metrics.max_applied_torque <= cfg.closed_loop.actuator.torque_limit);
+  }
+}
+
+TEST_CASE("With the actuator limit, the TVLQR on the collocation nominal succeeds more often than on eq. (6)",
+          "[nominal][tvlqr][regression]") {
+  // Measured with 100 plants per nominal at +-5 % mass and inertia and the 186 N m limit
+  // in the plant: collocation nominal 99/100 (Wilson 95 % [0.946, 0.998]), corrected
+  // eq. (6) nominal 0/100 ([0, 0.037]): it needs 396 N m. On these 10 plants the test
+  // asks for at least 7 collocation successes (probability below 0.3 % at the interval's
+  // lower end) and at least 5 more than eq. (6).
+  const mc::SweepConfig s = mc::load_sweep_config(kSource + "/tests/data/limited_sweep.toml");
+  int successes[2] = {0, 0};
+  for (const mc::Cell& c : mc::enumerate_cells(s)) {
+    const int which = s.cases[c.case_index].nominal ? 1 : 0;
+    for (int t = 0; t < s.trials; ++t) successes[which] += mc::run_trial(s, c, t, 1)["success"].get<bool>() ? 1 : 0;
+  }
+  INFO("eq. (6) " << successes[0] << "/10, collocation " << successes[1] << "/10");
+  CHECK(successes[1] >= 7);
+  CHECK(successes[1] >= successes[0] + 5);
+}
