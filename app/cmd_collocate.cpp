@@ -17,7 +17,7 @@ namespace swingup::cli {
 namespace {
 struct CollocateOptions {
   CommonOptions common;
-  std::string out, params, summary;
+  std::string out, params, summary, from;
   double torque_limit = -1;  ///< -1: the case's [actuator] torque_limit
   double rate_hz = -1;       ///< -1: the case's [simulation] rate_hz
   int steps = 4;
@@ -31,12 +31,13 @@ struct CollocateOptions {
   int print_level = 0;
 };
 
-nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, double guess_noise, unsigned long long seed,
-                         const CollocationOptions& co, const CollocationResult& r) {
+nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const std::string& from, double guess_noise,
+                         unsigned long long seed, const CollocationOptions& co, const CollocationResult& r) {
   nlohmann::json j;
   j["case"] = cfg.name;
   j["config"] = cfg.path;
   j["start"] = {{"params", params_to_json(start)}, {"guess_noise", guess_noise}, {"seed", seed}};
+  if (!from.empty()) j["start"] = {{"nominal", from}, {"guess_noise", guess_noise}, {"seed", seed}};
   j["scheme"] = "multiple shooting on the control grid";
   j["integration"] = {{"method", "rk4"}, {"steps_per_sample", co.steps}, {"samples_per_segment", co.segment}};
   j["interpolation"] = "torque: tau[k] held on [k h, (k+1) h); state: cubic Hermite through the sample states "
@@ -73,11 +74,12 @@ int run_collocate(const CollocateOptions& o) {
   const double rate = co.rate_hz > 0 ? co.rate_hz : 1000.0;
   const int samples = std::max(4, static_cast<int>(std::lround(std::clamp(start.ts, cfg.problem.ts_min,
                                                                            cfg.problem.ts_max) * rate)));
-  Samples6 guess = guess_from_trajectory(cfg.problem, start, samples);
+  Samples6 guess = o.from.empty() ? guess_from_trajectory(cfg.problem, start, samples)
+                                  : read_nominal_file(o.from).samples;
   if (o.guess_noise > 0) perturb_guess(guess, o.common.seed, o.guess_noise);
   const CollocationResult r = collocate_swing_up(cfg.problem, guess, co);
   const bool verified = r.solve.success && r.check.max_defect <= o.max_defect;
-  const nlohmann::json meta = meta_json(cfg, start, o.guess_noise, o.common.seed, co, r);
+  const nlohmann::json meta = meta_json(cfg, start, o.from, o.guess_noise, o.common.seed, co, r);
   if (!o.common.quiet)
     std::printf("%s: Ipopt %s after %d iterations (both solves), %.1f s; t_s = %.4f s (free: %.4f), %d samples, effort %.6g N^2 m^2 s, "
                 "max |tau1| %.4g N m\n  re-integrated: max sample defect %.3g (sample %d), open-loop terminal error "
@@ -100,6 +102,8 @@ int run_collocate(const CollocateOptions& o) {
 void add_options(CLI::App& sub, CollocateOptions& o) {
   sub.add_option("--out", o.out, "nominal file (JSON) to write")->required();
   sub.add_option("--summary", o.summary, "also write the solve's figures (JSON, no samples)");
+  sub.add_option("--from", o.from, "start from this nominal file (a continuation: e.g. a lower --torque-limit)")
+      ->check(CLI::ExistingFile);
   sub.add_option("--params", o.params, "start from this eq. (6) vector (JSON \"params\") instead of [trajectory]");
   sub.add_option("--torque-limit", o.torque_limit, "|tau1| bound [N m] on every sample; 0: none (default: [actuator])")
       ->check(CLI::Range(0.0, 1e5));
