@@ -74,6 +74,9 @@ int run_simulate(const SimulateOptions& o) {
   ClosedLoopOptions& cl = cfg.closed_loop;
   if (o.rate >= 0) cl.rate_hz = o.rate;
   if (o.torque_limit >= 0) cl.actuator.torque_limit = o.torque_limit;
+  if (cfg.nominal && !o.params.empty())  // the pipeline would follow the file, not --params
+    throw ConfigError(cfg.path, "trajectory.nominal",
+                      "the case follows the nominal file " + cfg.nominal_path + "; --params applies to eq. (6) cases only");
   const TrajectoryParams params = o.params.empty() ? cfg.trajectory : load_params_file(o.params);
   const Pipeline pipeline = design_pipeline(cfg, pipeline_spec(o, cfg), params);
   const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, pipeline, cfg.problem.x0, cl);

@@ -15,7 +15,7 @@ packages=(
   libcli11-dev              # CLI11: the swingup command line
   librandom123-dev          # Random123: counter-based RNG (Philox) for sweeps
   liblapack-dev             # LAPACK: ordered Schur for the Riccati equation
-  coinor-libipopt-dev       # Ipopt: the direct-collocation NLP (sparse interior point, MUMPS)
+  coinor-libipopt-dev       # Ipopt: the multiple-shooting NLP of collocate (sparse interior point, MUMPS)
   pkg-config                # finds Ipopt for CMake
   python3                   # test helpers read the JSON outputs
   gnuplot-nox               # report figures (SVG)

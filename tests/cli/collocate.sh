@@ -47,6 +47,10 @@ assert n["max_torque"] <= limit, (n, limit)
 print("ok", sys.argv[2], "defect", n["max_defect"], "max |tau|", n["max_torque"])
 PY
 done
+# --params cannot steer a case that follows a nominal file: refused, not ignored.
+"$bin" simulate --config "$configs/limited/case2.toml" --params "$tmp/ev2.json" --quiet 2>"$tmp/err"
+rc=$?
+[ "$rc" -eq 2 ] && grep -q "trajectory.nominal" "$tmp/err" || { echo "FAIL --params on a nominal case: exit $rc $(cat "$tmp/err")"; fail=1; }
 # Corrupt nominals: each is refused with exit 2, the file and the field named.
 python3 - "$configs/nominals/case2.json" "$tmp" <<'PY'
 import json, sys
