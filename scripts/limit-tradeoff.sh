@@ -12,8 +12,9 @@ trials=${3:-100}
 bin="${SWINGUP_BUILD_DIR:-$root/build}/app/swingup"
 mkdir -p "$dir/tradeoff"
 cases=""
-for f in "$dir"/limit-*.summary.json; do
-  limit=$(basename "$f" .summary.json); limit=${limit#limit-}
+for f in "$dir"/limit-*.json; do  # the verified nominals (a failed step leaves only its summary)
+  [[ $f == *.summary.json ]] && continue
+  limit=$(basename "$f" .json); limit=${limit#limit-}
   printf 'include = "%s"\n[case]\nname = "case%s-L%s"\n[trajectory]\nnominal = "%s"\n[actuator]\ntorque_limit = %s\n' \
     "$root/configs/limited/case$case_id.toml" "$case_id" "$limit" "$dir/limit-$limit.json" "$limit" > "$dir/tradeoff/L$limit.toml"
   cases+="\"tradeoff/L$limit.toml\", "
