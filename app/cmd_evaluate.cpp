@@ -1,4 +1,5 @@
 // swingup evaluate: the switching cost f (eq. 11) of one trajectory vector.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -35,6 +36,7 @@ int run_evaluate(const EvaluateOptions& o) {
   if (c.flag != 0)
     throw std::runtime_error("integration of eq. (10) failed before t_s = " + std::to_string(params.ts) +
                              ": " + integrator_error(c.flag));
+  if (!std::isfinite(c.f)) throw std::runtime_error("f is not finite at t_s = " + std::to_string(params.ts) + " (the state left the range of double)");
   if (!o.common.quiet) {
     const bool in = params.ts >= cfg.problem.ts_min && params.ts <= cfg.problem.ts_max;
     std::printf("%s (%s)\n", cfg.name.empty() ? "case" : cfg.name.c_str(), cfg.path.c_str());

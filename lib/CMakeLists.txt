@@ -21,6 +21,7 @@ add_library(swingup_core
   swingup/io/config.cpp
   swingup/io/params_json.cpp
   swingup/io/atomic_file.cpp
+  swingup/io/json_file.cpp
   swingup/io/closed_loop_io.cpp
 )
 target_include_directories(swingup_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -2,8 +2,7 @@
 
 #include <cmath>
 
-#include "swingup/io/atomic_file.hpp"
-#include "swingup/io/config_reader.hpp"
+#include "swingup/io/json_file.hpp"
 
 namespace swingup {
 
@@ -19,21 +18,18 @@ nlohmann::json params_to_json(const TrajectoryParams& p) {
   return j;
 }
 
-TrajectoryParams params_from_json(const nlohmann::json& j, const std::string& file) {
-  if (!j.is_object()) throw ConfigError(file, "params", "is not a JSON object");
-  int n = 0;
-  while (n < kMaxGaussians && j.contains("A" + std::to_string(n + 1))) ++n;
-  if (n == 0) throw ConfigError(file, "params.A1", "missing; expected a number");
-  double v[3 * kMaxGaussians + 2];
-  const int size = 3 * n + 2;
-  for (int i = 0; i < size; ++i) {
-    const std::string name = param_name(i, n);
-    if (!j.contains(name)) throw ConfigError(file, "params." + name, "missing; expected a number");
-    const auto& e = j.at(name);
-    if (!e.is_number() || !std::isfinite(e.get<double>()))
-      throw ConfigError(file, "params." + name, "is not a finite number");
-    v[i] = e.get<double>();
+Range trajectory_param_range(int i, int n_gauss) {
+  if (i == 0) return Range::open_closed(0.0, 100.0);             // ts [s]
+  if (i == 3 * n_gauss + 1) return Range::open_closed(0.0, 1000.0);  // k
+  switch ((i - 1) / n_gauss) {
+    case 0: return Range::closed(-1e4, 1e4);      // A_i [rad]
+    case 1: return Range::closed(-100.0, 100.0);  // t_i [s]
+    default: return Range::open_closed(0.0, 100.0);  // s_i [s]
   }
+}
+
+namespace {
+TerminalCorrection correction_from_json(const nlohmann::json& j, const std::string& file) {
   TerminalCorrection corr;
   if (j.contains("correction")) {
     const auto& c = j.at("correction");
@@ -41,19 +37,23 @@ TrajectoryParams params_from_json(const nlohmann::json& j, const std::string& fi
       throw ConfigError(file, "params.correction",
                         "is not an array of 1 to " + std::to_string(kMaxCorrectionTerms) + " numbers");
     corr.terms = static_cast<int>(c.size());
-    for (size_t i = 0; i < c.size(); ++i) {
-      if (!c[i].is_number() || !std::isfinite(c[i].get<double>()) || std::abs(c[i].get<double>()) > 1e3)
-        throw ConfigError(file, "params.correction[" + std::to_string(i) + "]",
-                          "is not a finite number; allowed: [-1000, 1000]");
-      corr.c[i] = c[i].get<double>();
-    }
+    for (size_t i = 0; i < c.size(); ++i)
+      corr.c[i] = need_number(c[i], "", correction_range(), file, "params.correction[" + std::to_string(i) + "]");
   }
-  if (j.contains("correction_power")) {
-    const auto& m = j.at("correction_power");
-    if (!m.is_number_integer() || m.get<long>() < 2 || m.get<long>() > 16)
-      throw ConfigError(file, "params.correction_power", "is not an integer; allowed: 2 to 16");
-    corr.power = m.get<int>();
-  }
+  if (j.contains("correction_power")) corr.power = static_cast<int>(need_integer(j, "correction_power", 2, 16, file, "params."));
+  return corr;
+}
+}  // namespace
+
+TrajectoryParams params_from_json(const nlohmann::json& j, const std::string& file) {
+  if (!j.is_object()) throw ConfigError(file, "params", "is not a JSON object");
+  int n = 0;
+  while (n < kMaxGaussians && j.contains("A" + std::to_string(n + 1))) ++n;
+  if (n == 0) throw ConfigError(file, "params.A1", "missing; expected a number");
+  double v[3 * kMaxGaussians + 2];
+  const int size = 3 * n + 2;
+  for (int i = 0; i < size; ++i) v[i] = need_number(j, param_name(i, n), trajectory_param_range(i, n), file, "params.");
+  const TerminalCorrection corr = correction_from_json(j, file);
   for (auto it = j.begin(); it != j.end(); ++it) {
     bool known = it.key() == "correction" || it.key() == "correction_power";
     for (int i = 0; i < size; ++i) known = known || it.key() == param_name(i, n);
@@ -61,25 +61,12 @@ TrajectoryParams params_from_json(const nlohmann::json& j, const std::string& fi
   }
   TrajectoryParams p = unpack(v, n);
   p.correction = corr;
-  if (!(p.ts > 0.0)) throw ConfigError(file, "params.ts", "must be > 0; allowed: (0, 100]");
-  if (!(p.k > 0.0)) throw ConfigError(file, "params.k", "must be > 0; allowed: (0, 1000]");
-  for (int i = 0; i < n; ++i)
-    if (!(p.s[i] > 0.0))
-      throw ConfigError(file, "params.s" + std::to_string(i + 1), "must be > 0; allowed: (0, 100]");
   return p;
 }
 
 TrajectoryParams load_params_file(const std::string& path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_file(path));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ConfigError(path, "", std::string("cannot parse JSON: ") + e.what());
-  } catch (const std::runtime_error& e) {
-    throw ConfigError(path, "", e.what());
-  }
-  if (!j.is_object() || !j.contains("params")) throw ConfigError(path, "params", "missing; expected an object");
-  return params_from_json(j.at("params"), path);
+  const nlohmann::json j = read_json_file(path);
+  return params_from_json(need(j, "params", path), path);
 }
 
 }  // namespace swingup

@@ -6,9 +6,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "swingup/io/config_reader.hpp"
 #include "swingup/trajectory/trajectory.hpp"
 
 namespace swingup {
+
+/// Allowed range of packed entry i ("ts", "A1", ..., "k"): the config's [trajectory]
+/// table and a params file share it.
+Range trajectory_param_range(int i, int n_gauss);
+/// Allowed range of each terminal-correction coefficient.
+inline Range correction_range() { return Range::closed(-1e3, 1e3); }
 
 nlohmann::json params_to_json(const TrajectoryParams& p);
 /// Validates like the config's [trajectory] table; throws ConfigError naming
