@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "trial.hpp"
+#include "swingup/parallel.hpp"
 
 namespace swingup::mc {
 
@@ -53,8 +54,7 @@ std::string run_chunk(const SweepConfig& s, const std::vector<Cell>& cells, cons
                       std::uint64_t seed, int threads) {
   const int n = static_cast<int>(pairs.size() / 2);
   std::vector<std::string> lines(n);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (int i = 0; i < n; ++i) lines[i] = run_trial(s, cells[pairs[2 * i]], pairs[2 * i + 1], seed).dump() + "\n";
+  parallel_for(n, threads, [&](long i) { lines[i] = run_trial(s, cells[pairs[2 * i]], pairs[2 * i + 1], seed).dump() + "\n"; });
   std::string out;
   for (const std::string& l : lines) out += l;
   return out;

@@ -1,10 +1,12 @@
 #include "roa.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "statistics.hpp"
 #include "swingup/simulation/closed_loop.hpp"
 #include "swingup/simulation/counter_rng.hpp"
+#include "swingup/parallel.hpp"
 
 namespace swingup::mc {
 
@@ -31,8 +33,7 @@ nlohmann::json region_of_attraction(const Config& cfg, const RoaOptions& o) {
   nlohmann::json out;
   std::vector<double> pos(6), neg(6);
   const Pipeline p = balance_only(cfg);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(o.threads)
-  for (int k = 0; k < 12; ++k) {
+  parallel_for(12, o.threads, [&](long k) {
     const int i = k / 2;
     const double sign = k % 2 ? -1.0 : 1.0;
     double lo = 0.0, hi = o.max_offset;
@@ -45,24 +46,24 @@ nlohmann::json region_of_attraction(const Config& cfg, const RoaOptions& o) {
         (recovers(cfg, p, mid * e) ? lo : hi) = mid;
       }
     (k % 2 ? neg : pos)[i] = lo;
-  }
+  });
   for (int i = 0; i < 6; ++i) out["per_direction"].push_back({{"state", names[i]}, {"positive", pos[i]}, {"negative", neg[i]}});
   const CounterRng rng{o.seed, 0x524F41ULL};  // "ROA"
   out["radii"] = nlohmann::json::array();
   nlohmann::json r95 = nullptr;
   for (size_t ri = 0; ri < o.radii.size(); ++ri) {
     const double r = o.radii[ri];
-    long ok = 0;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(o.threads) reduction(+ : ok)
-    for (int s = 0; s < o.samples; ++s) {
+    std::vector<char> back(static_cast<size_t>(o.samples), 0);
+    parallel_for(o.samples, o.threads, [&](long s) {
       // Uniform on the L1 sphere: exponential magnitudes, normalised, random signs.
       Vec6 d;
       for (int j = 0; j < 6; ++j) {
         const auto w = rng.words(ri * 1000003ULL + s, j);
         d(j) = -std::log(CounterRng::to_unit(w[0])) * (w[1] & 1 ? 1.0 : -1.0);
       }
-      ok += recovers(cfg, p, r * d / d.cwiseAbs().sum());
-    }
+      back[s] = recovers(cfg, p, r * d / d.cwiseAbs().sum());
+    });
+    const long ok = std::count(back.begin(), back.end(), 1);
     const auto ci = wilson95(ok, o.samples);
     out["radii"].push_back({{"radius", r}, {"samples", o.samples}, {"recovered", ok}, {"ci95", {ci.first, ci.second}}});
     if (ci.first >= 0.95) r95 = r;

@@ -10,6 +10,7 @@
 
 #include "swingup/optimisation/objective.hpp"
 #include "swingup/optimisation/terminal_correction.hpp"
+#include "swingup/parallel.hpp"
 
 namespace swingup {
 
@@ -100,8 +101,8 @@ IdeResult Search::ide_round(const IdeOptions& io) {
 std::vector<LmResult> Search::polish(const IdeResult& r) {
   const std::vector<std::vector<double>> cand = distinct_candidates(r.population, b_, s_.o.polish_candidates);
   std::vector<LmResult> polished(cand.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(s_.threads)
-  for (int i = 0; i < static_cast<int>(cand.size()); ++i) polished[i] = polish_one(cand[i], omp_get_thread_num());
+  parallel_for(static_cast<long>(cand.size()), s_.threads,
+               [&](long i) { polished[i] = polish_one(cand[i], omp_get_thread_num()); });
   return polished;
 }
 

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "swingup/parallel.hpp"
 #include "swingup/enum_names.hpp"
 
 namespace swingup {
@@ -126,14 +127,12 @@ class IdeRun {
 
   // The only parallel part: f of the marked members of P (NaN counts as +inf).
   long evaluate_batch(const std::vector<std::vector<double>>& P, std::vector<double>& fP) {
-    long n = 0;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(o_.threads) reduction(+ : n)
-    for (int i = 0; i < NP_; ++i) {
-      if (!evaluate_[i]) continue;
+    const long n = std::count(evaluate_.begin(), evaluate_.end(), 1);
+    parallel_for(NP_, o_.threads, [&](long i) {  // an objective's exception is rethrown here, not std::terminate
+      if (!evaluate_[i]) return;
       const double f = obj_(P[i].data(), omp_get_thread_num());
       fP[i] = std::isnan(f) ? std::numeric_limits<double>::infinity() : f;
-      ++n;
-    }
+    });
     return n;
   }
 

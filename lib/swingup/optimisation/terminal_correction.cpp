@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "swingup/optimisation/objective.hpp"
+#include "swingup/parallel.hpp"
 
 namespace swingup {
 
@@ -116,11 +117,10 @@ CorrectionOutcome CorrectionStage::run(const std::vector<LmResult>& polished) {
   lo.max_iterations = o_.correction_iterations;
   LmOptions polish = o_.lm;
   polish.max_iterations = 30;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
-  for (int i = 0; i < static_cast<int>(att.size()); ++i) {
+  parallel_for(static_cast<long>(att.size()), threads_, [&](long i) {
     const int th = omp_get_thread_num();
     solve_attempt(att[i], correctors_[th], verifiers_[th], lo, polish, o_.ide.target);
-  }
+  });
   CorrectionOutcome out;
   for (const Attempt& a : att) {
     out.evaluations += a.evals;
