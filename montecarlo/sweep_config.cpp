@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <set>
 #include <tuple>
 
 #include "swingup/io/config_reader.hpp"
@@ -34,12 +36,43 @@ std::string dir_of(const std::string& p) {
 }
 }  // namespace
 
+std::string level_id(double level) {
+  char lv[32];
+  std::snprintf(lv, sizeof lv, "%g", level);
+  return lv;
+}
+
+double max_absolute_spread(const std::string& name) {
+  static const std::map<std::string, double> max = {{"viscous", 100.0},     {"coulomb", 1000.0},     {"q_noise", 3.15},
+                                                    {"dq_noise", 100.0},    {"torque_noise", 1e4},   {"delay", 1.0},
+                                                    {"lag", 10.0},          {"initial_error", 3.15}};
+  const auto it = max.find(name);
+  return it == max.end() ? 1e300 : it->second;
+}
+
 double spread_of(const PerturbationSpread& s, const std::string& name) {
   return *field(const_cast<PerturbationSpread&>(s), name);
 }
 void set_spread(PerturbationSpread& s, const std::string& name, double v) { *field(s, name) = v; }
 
 namespace {
+std::string case_id(const SweepConfig& s, size_t c) {
+  return s.cases[c].name.empty() ? "case" + std::to_string(c) : s.cases[c].name;
+}
+
+// Cell ids must be unique: each pipeline once, levels distinct as the ids print them.
+void check_distinct(TableReader& t, const SweepConfig& c) {
+  if (c.pipelines.empty()) t.fail("pipelines", "is empty; expected at least one swing-up controller, e.g. [\"nftsmc\"]");
+  for (size_t i = 1; i < c.pipelines.size(); ++i)
+    if (std::find(c.pipelines.begin(), c.pipelines.begin() + static_cast<long>(i), c.pipelines[i]) !=
+        c.pipelines.begin() + static_cast<long>(i))
+      t.fail("pipelines", "names \"" + c.pipelines[i] + "\" twice; allowed: each pipeline once");
+  for (size_t i = 1; i < c.levels.size(); ++i)
+    if (level_id(c.levels[i]) == level_id(c.levels[i - 1]))
+      t.fail("levels", "holds two levels that are both \"" + level_id(c.levels[i]) +
+                           "\" in cell ids; allowed: distinct levels that differ in their first 6 significant digits");
+}
+
 void parse_sweep_table(TableReader t, SweepConfig& c) {
   c.name = t.string_or("name", "sweep");
   c.trials = static_cast<int>(t.integer("trials", 1, 10000000));
@@ -55,6 +88,7 @@ void parse_sweep_table(TableReader t, SweepConfig& c) {
   c.levels = t.number_list("levels", Range::closed(0.0, 100.0));
   std::sort(c.levels.begin(), c.levels.end());
   if (c.levels.empty()) t.fail("levels", "is empty; expected perturbation levels in % (e.g. [0, 5, 10])");
+  check_distinct(t, c);
   t.finish();
 }
 
@@ -66,14 +100,23 @@ void load_cases(const std::string& path, SweepConfig& c) {
       throw ConfigError(path, "sweep.cases[" + std::to_string(i) + "]",
                         "names " + file + ", which cannot be read; expected a case config (relative to this file)");
     c.cases.push_back(load_config(file));
+    const std::string key = "sweep.cases[" + std::to_string(i) + "]", name = case_id(c, i);
+    if (name.find('/') != std::string::npos)
+      throw ConfigError(path, key, "names " + file + ", whose [case] name \"" + name +
+                                       "\" contains '/'; allowed: a name without '/' (cell ids are separated by '/')");
+    for (size_t j = 0; j < i; ++j)
+      if (case_id(c, j) == name)
+        throw ConfigError(path, key, "is the case \"" + name + "\" again (sweep.cases[" + std::to_string(j) +
+                                         "]); allowed: each case once, with distinct [case] names");
   }
 }
 
 void parse_perturbations(TableReader t, SweepConfig& c) {
-  for (const std::string& n : parameter_names()) set_spread(c.spread, n, t.number_or(n, 0.0, Range::non_negative()));
+  for (const std::string& n : parameter_names())
+    set_spread(c.spread, n, t.number_or(n, 0.0, Range::closed(0.0, max_absolute_spread(n))));
   t.finish();
   // A relative spread must not be able to zero or negate a physical parameter.
-  const double worst = c.levels.back() / 100.0 * (c.distribution == Distribution::Uniform ? 1.0 : 4.0);
+  const double worst = c.levels.back() / 100.0 * (c.distribution == Distribution::Uniform ? 1.0 : kNormalLimit);
   for (const char* n : {"mass", "inertia", "com", "length", "gravity", "torque_limit"})
     if (spread_of(c.spread, n) * worst >= 1.0)
       t.fail(n, "= " + std::to_string(spread_of(c.spread, n)) + " can make the parameter <= 0 at level " +
@@ -91,6 +134,8 @@ Scenario parse_scenario(TableReader& t) {
   Scenario s;
   s.name = t.string_or("name", "");
   if (s.name.empty()) t.fail("name", "missing; expected a scenario name");
+  if (s.name.find('/') != std::string::npos)
+    t.fail("name", "= \"" + s.name + "\" contains '/'; allowed: a name without '/' (cell ids are separated by '/')");
   for (TableReader& d : t.array_of_tables("step")) {
     DisturbanceDraw dd;
     dd.joint = static_cast<int>(d.integer("joint", 1, 3)) - 1;
@@ -116,7 +161,30 @@ void check_cases_can_run(const std::string& path, const SweepConfig& c) {
     if (rate <= 0 && cc.closed_loop.actuator.rate_limit > 0)
       throw ConfigError(path, "sweep.rate_hz", "= 0 (continuous) cannot run " + cc.path +
                                                    ", whose [actuator] rate_limit needs a digital controller");
+    if (c.rate_hz >= 0) check_trial_length(path, "sweep.rate_hz", c.rate_hz, cc.trajectory.ts, cc.closed_loop.t_after);
   }
+}
+
+// Unique cell ids, and the sweep's size within the bounds, before anything is allocated.
+void check_cells_and_work(const std::string& path, const SweepConfig& c) {
+  const std::vector<Cell> cells = enumerate_cells(c);
+  std::set<std::string> ids;
+  for (const Cell& x : cells)
+    if (!ids.insert(x.id).second)
+      throw ConfigError(path, "", "two cells have the id \"" + x.id + "\"; allowed: distinct pipelines, cases, levels and scenarios");
+  const double trials = static_cast<double>(cells.size()) * c.trials;
+  double samples = 0;
+  for (const Cell& x : cells) {
+    const Config& cc = c.cases[x.case_index];
+    samples += c.trials * (c.rate_hz >= 0 ? c.rate_hz : cc.closed_loop.rate_hz) * (cc.trajectory.ts + cc.closed_loop.t_after);
+  }
+  const std::string size = std::to_string(c.trials) + " over " + std::to_string(cells.size()) + " cells is ";
+  if (trials > kMaxSweepTrials)
+    throw ConfigError(path, "sweep.trials", "= " + size + std::to_string(static_cast<long>(trials)) +
+                                                " trials; allowed: cells x trials <= 1e6 (split the grid into several sweeps)");
+  if (samples > kMaxSweepSamples)
+    throw ConfigError(path, "sweep.trials", "= " + size + std::to_string(samples) +
+                                                " control samples; allowed: at most 1e11 per sweep (fewer trials, a lower rate_hz or a shorter t_after)");
 }
 }  // namespace
 
@@ -137,6 +205,7 @@ SweepConfig load_sweep_config(const std::string& path) {
   if (c.scenarios.empty()) c.scenarios.push_back({"none", {}});
   root.finish();
   check_cases_can_run(path, c);
+  check_cells_and_work(path, c);
   // Designed once per (pipeline, case) on the case's nominal model; trials share them.
   for (const std::string& name : c.pipelines)
     for (const Config& cc : c.cases) {
@@ -166,11 +235,8 @@ std::vector<Cell> enumerate_cells(const SweepConfig& s) {
       for (const std::string& par : params)
         for (size_t l = 0; l < s.levels.size(); ++l)
           for (size_t sc = 0; sc < s.scenarios.size(); ++sc) {
-            char lv[32];
-            std::snprintf(lv, sizeof lv, "%g", s.levels[l]);
-            const std::string case_name = s.cases[c].name.empty() ? "case" + std::to_string(c) : s.cases[c].name;
             Cell cell{static_cast<int>(cells.size()),
-                      s.pipelines[p] + "/" + case_name + "/" + par + "/" + lv + "/" +
+                      s.pipelines[p] + "/" + case_id(s, c) + "/" + par + "/" + level_id(s.levels[l]) + "/" +
                           s.scenarios[sc].name,
                       static_cast<int>(p), static_cast<int>(c), static_cast<int>(l), static_cast<int>(sc), par};
             cells.push_back(cell);

@@ -11,7 +11,8 @@
 
 namespace swingup::mc {
 
-enum class Distribution { Uniform, Normal };  ///< +-p % uniform, or normal with sigma p %
+enum class Distribution { Uniform, Normal };  ///< +-p % uniform, or normal with sigma p %, truncated at kNormalLimit sigma
+inline constexpr double kNormalLimit = 4.0;   ///< normal draws lie within +-4 sigma (redrawn beyond)
 inline constexpr Named<Distribution> kDistributionNames[] = {{Distribution::Uniform, "uniform"},
                                                              {Distribution::Normal, "normal"}};
 
@@ -73,6 +74,17 @@ struct SweepConfig {
 SweepConfig load_sweep_config(const std::string& path);
 /// The torque limit a trial of case c starts from (before the torque_limit group's draw).
 double torque_limit_of(const SweepConfig& s, const Config& c);
+
+/// Bounds checked before any work starts: trials of a sweep (cells x trials; the runner
+/// keeps every row until the final write) and control samples of a sweep (the sum over
+/// its trials of rate_hz x (t_s + t_after)).
+inline constexpr long kMaxSweepTrials = 1000000;
+inline constexpr double kMaxSweepSamples = 1e11;
+/// Largest spread at level 100 % of each absolute perturbation group; relative groups are
+/// bounded by the level (spread x level / 100 < 1, or < 1/4 for normal draws).
+double max_absolute_spread(const std::string& name);
+/// A level as it appears in cell ids ("%g": 6 significant digits).
+std::string level_id(double level);
 
 struct Cell {
   int index;

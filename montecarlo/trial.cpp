@@ -24,7 +24,7 @@ struct Drawer {
 
   std::uint64_t stream(size_t g, int i) const { return static_cast<std::uint64_t>(16 * g + i); }
   double rel(size_t g, int i) const {
-    return s.distribution == Distribution::Uniform ? rng.symmetric(trial, stream(g, i)) : rng.normal(trial, stream(g, i));
+    return s.distribution == Distribution::Uniform ? rng.symmetric(trial, stream(g, i)) : rng.normal_within(trial, stream(g, i), kNormalLimit);
   }
   void per_joint(const std::string& n, Vec3& v, const std::function<double(int)>& value) {
     for (int i = 0; i < 3; ++i) {

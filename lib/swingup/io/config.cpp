@@ -1,5 +1,7 @@
 #include "swingup/io/config.hpp"
 
+#include "swingup/io/params_json.hpp"
+
 #include <cmath>
 
 namespace swingup {
@@ -36,19 +38,14 @@ IntegratorOptions parse_integrator(TableReader& t) {
 TrajectoryParams parse_trajectory(TableReader& t) {
   TrajectoryParams p;
   p.n_gauss = static_cast<int>(t.integer_or("gaussians", kPaperGaussians, 1, kMaxGaussians));
-  p.ts = t.number("ts", Range::open_closed(0.0, 100.0));
-  for (int i = 0; i < p.n_gauss; ++i) {
-    const std::string n = std::to_string(i + 1);
-    p.A[i] = t.number("A" + n, Range::closed(-1e4, 1e4));
-    p.t[i] = t.number("t" + n, Range::closed(-100.0, 100.0));
-    p.s[i] = t.number("s" + n, Range::open_closed(0.0, 100.0));
-  }
-  p.k = t.number("k", Range::open_closed(0.0, 1000.0));
+  double v[3 * kMaxGaussians + 2];
+  for (int i = 0; i < p.size(); ++i) v[i] = t.number(param_name(i, p.n_gauss), trajectory_param_range(i, p.n_gauss));
+  p = unpack(v, p.n_gauss);
   // Terminal correction (beyond the paper): written by `optimize` when its
   // terminal-correction stage ran; absent for eq. (6) as printed.
   if (t.has("correction")) {
     // An empty list says "none": a config that includes a corrected case can drop it.
-    const std::vector<double> c = t.number_list("correction", Range::closed(-1e3, 1e3));
+    const std::vector<double> c = t.number_list("correction", correction_range());
     if (c.size() > static_cast<size_t>(kMaxCorrectionTerms))
       t.fail("correction", "has " + std::to_string(c.size()) + " entries; allowed: 0 to " +
                                std::to_string(kMaxCorrectionTerms) + " numbers");
@@ -202,6 +199,14 @@ std::vector<StepDisturbance> parse_disturbances(TableReader& root) {
 }
 }  // namespace
 
+void check_trial_length(const std::string& file, const std::string& key, double rate_hz, double ts, double t_after) {
+  const double samples = rate_hz * (ts + t_after);
+  if (samples > kMaxSamplesPerTrial)
+    throw ConfigError(file, key, "= " + std::to_string(rate_hz) + " Hz over t_s + t_after = " + std::to_string(ts + t_after) +
+                                     " s is " + std::to_string(samples) +
+                                     " control samples per trial; allowed: rate_hz x (t_s + t_after) <= 1e6");
+}
+
 Config load_config(const std::string& path) {
   TomlDocument doc(path);
   TableReader root = doc.root();
@@ -221,6 +226,7 @@ Config load_config(const std::string& path) {
   c.controllers = read_controller_tables(root);
   c.closed_loop.disturbances = parse_disturbances(root);
   root.finish();
+  check_trial_length(c.path, "simulation.rate_hz", c.closed_loop.rate_hz, c.trajectory.ts, c.closed_loop.t_after);
   return c;
 }
 

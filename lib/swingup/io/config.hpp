@@ -30,6 +30,8 @@ struct Config {
 /// Loads and validates a whole config file; every table of the format is checked,
 /// whichever subcommand asked, so a bad key never goes unnoticed. Throws ConfigError.
 Config load_config(const std::string& path);
+/// ConfigError(file, key) unless rate_hz x (ts + t_after) <= kMaxSamplesPerTrial.
+void check_trial_length(const std::string& file, const std::string& key, double rate_hz, double ts, double t_after);
 
 /// The case's pipeline `spec`, designed on its nominal model for `traj`.
 Pipeline design_pipeline(const Config& c, const PipelineSpec& spec, const TrajectoryParams& traj);

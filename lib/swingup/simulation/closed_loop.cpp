@@ -257,9 +257,14 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& 
   L.continuous = o.rate_hz <= 0;
   if (L.continuous && (im.any_digital_only() || o.actuator.rate_limit > 0))
     throw std::invalid_argument("measurement noise, torque noise, delay, actuator lag and rate limit need a digital controller");
+  const double t_end = pipeline.ts() + o.t_after;
+  if (!L.continuous && !(o.rate_hz * t_end <= kMaxSamplesPerTrial))
+    throw std::invalid_argument("rate_hz x (t_s + t_after) = " + std::to_string(o.rate_hz * t_end) +
+                                " control samples; allowed: at most 1e6 per trial");
+  if (im.delay_samples < 0 || im.delay_samples > kMaxSamplesPerTrial)
+    throw std::invalid_argument("a delay of " + std::to_string(im.delay_samples) + " samples; allowed: 0 to 1e6");
   run.pending.assign(static_cast<size_t>(im.delay_samples) + 1, 0.0);
 
-  const double t_end = pipeline.ts() + o.t_after;
   const std::vector<Mark> marks = event_marks(o, pipeline.ts(), t_end);
   run.r.trace.reserve(marks.size());
   ErkSolver solver(6, o.integrator, &Loop::rhs, &L);

@@ -46,6 +46,11 @@ struct Imperfections {
   }
 };
 
+/// The most control samples one trial may simulate, rate_hz x (t_s + t_after): 1 kHz over
+/// 1000 s, or 100 kHz over 10 s. Configs are checked against it before any work starts;
+/// simulate_closed_loop refuses more (its trace is reserved up front).
+inline constexpr double kMaxSamplesPerTrial = 1e6;
+
 /// How a trial is simulated and judged; the controllers are the Pipeline's.
 struct ClosedLoopOptions {
   double rate_hz = 1000.0;        ///< controller rate; 0: continuous-time controller

@@ -27,7 +27,24 @@ struct CounterRng {
   /// Standard normal (Box-Muller on two words of the same counter).
   double normal(std::uint64_t a, std::uint64_t b) const {
     const auto w = words(a, b);
-    return std::sqrt(-2.0 * std::log(to_unit(w[0]))) * std::cos(6.28318530717958647692 * to_unit(w[1]));
+    return box_muller(w[0], w[1]);
+  }
+  /// Standard normal truncated to [-limit, limit] (limit >= 1) by rejection: the first
+  /// candidate is normal(a, b), the next the same counter's other two words, then those
+  /// of counters (a, b + k 2^32). A pure function of (key, a, b) like every draw here;
+  /// within the limit it equals normal(a, b).
+  double normal_within(std::uint64_t a, std::uint64_t b, double limit) const {
+    for (std::uint64_t k = 0; k < 64; ++k) {  // each candidate misses with p < 0.32
+      const auto w = words(a, b + (k << 32));
+      for (int h = 0; h < 4; h += 2) {
+        const double z = box_muller(w[h], w[h + 1]);
+        if (std::abs(z) <= limit) return z;
+      }
+    }
+    return 0.0;
+  }
+  static double box_muller(std::uint64_t u, std::uint64_t v) {
+    return std::sqrt(-2.0 * std::log(to_unit(u))) * std::cos(6.28318530717958647692 * to_unit(v));
   }
 };
 
