@@ -1,5 +1,6 @@
 #include "sweep_merge.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 
@@ -10,28 +11,42 @@
 namespace swingup::mc {
 
 namespace {
-// The shards of one split: their common manifest (without "shard") and directory by
-// shard number.
+// The shards of one split: their common manifest (without "shard" and the revision) and
+// directory by shard number.
 struct ShardSet {
   nlohmann::json common;
   int n = 0;
   std::vector<std::string> by_shard;  ///< [1..n]
+  std::vector<std::string> revisions;  ///< distinct code revisions, in the order met
 };
 
+// A shard's manifest with its [K, N] checked: 1 <= K <= N <= the directories given (so
+// a forged N allocates nothing).
+nlohmann::json read_shard_manifest(const std::string& d, size_t dirs, int& k, int& n) {
+  const std::string mp = d + "/manifest.json";
+  nlohmann::json m = read_json_file(mp);
+  check_manifest(m, mp);
+  if (!m.contains("shard")) throw ConfigError(mp, "shard", "missing: this is not a shard (run with --shard K/N)");
+  const nlohmann::json& sh = m["shard"];
+  if (!sh.is_array() || sh.size() != 2) throw ConfigError(mp, "shard", "must be [K, N]");
+  n = static_cast<int>(need_integer(sh[1], "", 1, 1000000, mp, "shard[1]"));
+  k = static_cast<int>(need_integer(sh[0], "", 1, n, mp, "shard[0]"));
+  if (static_cast<size_t>(n) > dirs)
+    throw ConfigError(mp, "shard", "= [" + std::to_string(k) + ", " + std::to_string(n) + "]: the sweep splits into " +
+                                       std::to_string(n) + " shards, but only " + std::to_string(dirs) +
+                                       " directories are given (shards are missing)");
+  m.erase("shard");
+  return m;
+}
+
 // Reads every shard's manifest; throws unless they are the n shards of one sweep, each once.
-ShardSet read_shards(const std::vector<std::string>& dirs) {
+ShardSet read_shards(const std::vector<std::string>& dirs, bool allow_mixed) {
   ShardSet set;
   for (const std::string& d : dirs) {
-    nlohmann::json m;
-    try {
-      m = nlohmann::json::parse(read_file(d + "/manifest.json"));
-    } catch (const std::exception& e) {
-      throw ConfigError(d, "manifest.json", std::string("cannot read a sweep manifest: ") + e.what());
-    }
-    if (!m.contains("shard")) throw ConfigError(d, "manifest.json", "is not a shard (run with --shard K/N)");
-    const int k = m["shard"][0], nn = m["shard"][1];
-    nlohmann::json rest = m;
-    rest.erase("shard");
+    int k = 0, nn = 0;
+    nlohmann::json rest = read_shard_manifest(d, dirs.size(), k, nn);
+    const std::string rev = rest.value("code_revision", "none");
+    rest.erase("code_revision");
     if (set.common.is_null()) {
       set.common = rest;
       set.n = nn;
@@ -42,6 +57,10 @@ ShardSet read_shards(const std::vector<std::string>& dirs) {
       throw ConfigError(d, "manifest.json", "is shard " + std::to_string(k) + "/" + std::to_string(nn) + ", but " +
                                                 dirs.front() + " splits into " + std::to_string(set.n));
     }
+    if (std::find(set.revisions.begin(), set.revisions.end(), rev) == set.revisions.end()) set.revisions.push_back(rev);
+    if (set.revisions.size() > 1 && !allow_mixed)
+      throw ConfigError(d + "/manifest.json", "code_revision", "= \"" + rev + "\", but " + dirs.front() + " has \"" +
+                                                  set.revisions.front() + "\": shards of two builds; pass --allow-mixed-revisions to merge them");
     if (!set.by_shard[k].empty())
       throw ConfigError(d, "manifest.json", "repeats shard " + std::to_string(k) + "/" + std::to_string(set.n) +
                                                 " of " + set.by_shard[k]);
@@ -54,25 +73,37 @@ ShardSet read_shards(const std::vector<std::string>& dirs) {
   return set;
 }
 
+// The merged manifest: the shards' common one with their revision ("mixed" and the list
+// when several were allowed).
+nlohmann::json merged_manifest(const ShardSet& set) {
+  nlohmann::json m = set.common;
+  m["code_revision"] = set.revisions.size() == 1 ? set.revisions.front() : "mixed";
+  if (set.revisions.size() > 1) m["code_revisions"] = set.revisions;
+  return m;
+}
+
 // Every trial's row in (cell, trial) order; throws unless each shard holds exactly its own trials.
 std::vector<nlohmann::json> gather_rows(ShardSet& set) {
-  const int trials = set.common["config"]["trials"], n = set.n;
+  const long trials = set.common["config"]["trials"].get<long>();
+  const int n = set.n;
   std::map<std::string, int> cell_index;
   for (const nlohmann::json& c : set.common["cells"]) cell_index[c["id"]] = static_cast<int>(cell_index.size());
   std::vector<nlohmann::json> rows(cell_index.size() * trials);
   std::vector<char> have(rows.size(), 0);
   for (int k = 1; k <= n; ++k) {
     const std::string& d = set.by_shard[k];
-    for (nlohmann::json& r : read_rows(d + "/trials.jsonl")) {
-      const auto it = cell_index.find(r.value("cell", ""));
-      const int t = r.value("trial", -1);
-      if (it == cell_index.end() || t < 0 || t >= trials)
-        throw ConfigError(d, "trials.jsonl", "holds a row of no cell of this sweep: " + r.value("cell", "?"));
+    JsonLines lines = read_rows(d + "/trials.jsonl", TornTail::Refuse);
+    for (size_t i = 0; i < lines.rows.size(); ++i) {
+      nlohmann::json& r = lines.rows[i];
+      const std::string at = line_of(d + "/trials.jsonl", lines.lines[i]), cell = r["cell"];
+      const auto it = cell_index.find(cell);
+      const long t = r["trial"].get<long>();
+      if (it == cell_index.end() || t >= trials)
+        throw ConfigError(at, "", "holds a row of no cell or trial of this sweep: " + cell);
       const long g = static_cast<long>(it->second) * trials + t;
       if (!in_shard(g, k, n))
-        throw ConfigError(d, "trials.jsonl", "holds trial " + std::to_string(t) + " of " + it->first +
-                                                 ", which belongs to another shard");
-      if (have[g]) throw ConfigError(d, "trials.jsonl", "repeats trial " + std::to_string(t) + " of " + it->first);
+        throw ConfigError(at, "", "holds trial " + std::to_string(t) + " of " + cell + ", which belongs to another shard");
+      if (have[g]) throw ConfigError(at, "", "repeats trial " + std::to_string(t) + " of " + cell);
       have[g] = 1;
       rows[g] = std::move(r);
     }
@@ -88,14 +119,17 @@ std::vector<nlohmann::json> gather_rows(ShardSet& set) {
 }
 }  // namespace
 
-SweepOutcome merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_dir) {
+SweepOutcome merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_dir, bool allow_mixed_revisions) {
   const auto t0 = std::chrono::steady_clock::now();
   if (dirs.empty()) throw ConfigError("merge", "", "no shard directories given");
-  ShardSet set = read_shards(dirs);
+  ShardSet set = read_shards(dirs, allow_mixed_revisions);
   const std::vector<nlohmann::json> rows = gather_rows(set);
+  const nlohmann::json manifest = merged_manifest(set);
+  const FinalFiles files = render_final(manifest, rows, true);  // every check before --out is touched
   ensure_dir(out_dir);
-  write_file_atomically(out_dir + "/manifest.json", set.common.dump(2) + "\n");
-  write_final(out_dir, set.common, rows, true);
+  const DirLock lock(out_dir);
+  write_file_atomically(out_dir + "/manifest.json", manifest.dump(2) + "\n");
+  write_final(out_dir, files);
   SweepOutcome out;
   out.trials_total = static_cast<long>(rows.size());
   for (const nlohmann::json& r : rows) out.successes += r.value("success", false);

@@ -10,7 +10,10 @@ struct SweepOutcome;  // sweep_runner.hpp
 
 /// Merges shard directories into out_dir, with files equal to a single-process run's.
 /// Throws ConfigError naming the directory when configs or seeds differ, a shard is
-/// missing or given twice, or a trial is missing, repeated or in the wrong shard.
-SweepOutcome merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_dir);
+/// missing or given twice, a trial is missing, repeated or in the wrong shard, a file is
+/// malformed, or the shards come from two code revisions (unless allowed); nothing is
+/// written to out_dir then.
+SweepOutcome merge_sweeps(const std::vector<std::string>& dirs, const std::string& out_dir,
+                          bool allow_mixed_revisions = false);
 
 }  // namespace swingup::mc

@@ -5,15 +5,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <stdexcept>
 
 #include "swingup/io/atomic_file.hpp"
+#include "swingup/io/json_file.hpp"
 #include "swingup/io/params_json.hpp"
 #include "sweep_files.hpp"
 #include "trial.hpp"
+#include "swingup/parallel.hpp"
 
 namespace swingup::mc {
 
@@ -65,7 +66,7 @@ nlohmann::json sweep_manifest(const SweepConfig& s, std::uint64_t seed, int shar
                      {"parameter", c.parameter},
                      {"level", s.levels[c.level_index]},
                      {"scenario", s.scenarios[c.scenario_index].name}});
-  nlohmann::json m = {{"seed", seed}, {"config", sweep_config_json(s)}, {"cells", cells}};
+  nlohmann::json m = {{"seed", seed}, {"code_revision", code_revision()}, {"config", sweep_config_json(s)}, {"cells", cells}};
   if (shards > 1) m["shard"] = {shard, shards};
   return m;
 }
@@ -73,31 +74,42 @@ nlohmann::json sweep_manifest(const SweepConfig& s, std::uint64_t seed, int shar
 void run_trials_locally(const SweepConfig& s, const std::vector<std::pair<int, int>>& pending, std::uint64_t seed,
                         int threads, const RowSink& sink) {
   const std::vector<Cell> cells = enumerate_cells(s);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (long i = 0; i < static_cast<long>(pending.size()); ++i) {
+  // The sink throws when the journal cannot be written: the loop stops and rethrows.
+  parallel_for(static_cast<long>(pending.size()), threads, [&](long i) {
     const auto [ci, t] = pending[i];
     sink(ci, t, run_trial(s, cells[ci], t, seed));
-  }
+  });
 }
 
 namespace {
-// A resume must find the manifest it would write; a new directory gets it.
-void check_or_write_manifest(const std::string& out_dir, const nlohmann::json& manifest) {
+std::string without_revision(nlohmann::json m) {
+  m.erase("code_revision");
+  m.erase("code_revisions");
+  return m.dump();
+}
+
+// A resume must find the manifest it would write; a new directory gets it. Rows of
+// another code revision are refused unless allowed, and then recorded as mixed.
+void check_or_write_manifest(const std::string& out_dir, const nlohmann::json& manifest, bool allow_mixed) {
   const std::string path = out_dir + "/manifest.json";
-  std::ifstream in(path);
-  if (!in) {
+  if (::access(path.c_str(), F_OK) != 0) {
     write_file_atomically(path, manifest.dump(2) + "\n");
     return;
   }
-  nlohmann::json old;
-  try {
-    in >> old;
-  } catch (...) {
-    old = nullptr;
-  }
-  if (old != manifest)
+  nlohmann::json old = read_json_file(path);
+  if (without_revision(old) != without_revision(manifest))
     throw ConfigError(out_dir, "", "holds a sweep of another config, seed or shard (manifest.json differs); use "
                                    "another --out directory or remove this one");
+  const std::string was = old.is_object() ? old.value("code_revision", "none") : "none", now = manifest["code_revision"];
+  if (was == now) return;
+  if (!allow_mixed)
+    throw ConfigError(path, "code_revision", "= \"" + was + "\": its rows come from another build than this one (\"" + now +
+                                                 "\"); resume with that build, use another --out, or pass --allow-mixed-revisions");
+  nlohmann::json seen = old.contains("code_revisions") ? old["code_revisions"] : nlohmann::json::array({was});
+  if (std::find(seen.begin(), seen.end(), now) == seen.end()) seen.push_back(now);
+  old["code_revision"] = "mixed";
+  old["code_revisions"] = seen;
+  write_file_atomically(path, old.dump(2) + "\n");
 }
 
 // The trials of this process's shard: each one's row once done, and what is left.
@@ -106,10 +118,27 @@ struct Ledger {
   std::vector<std::pair<int, int>> pending;       ///< (cell, trial) still to run
   std::vector<long> left;                         ///< per cell: owned trials not done
   long total = 0, finished = 0, ran = 0, cells_done = 0;
+  size_t journal_bytes = 0;                       ///< the journal's complete lines
+  bool journal_torn = false;                      ///< its last line was cut short (a kill)
 };
 
 bool owned(const SweepConfig& s, const SweepRunOptions& o, int ci, int t) {
   return in_shard(static_cast<long>(ci) * s.trials + t, o.shard, o.shards);
+}
+
+// Rows of an earlier run into the ledger; a row of no cell or trial of this shard is an error.
+void take_rows(const SweepConfig& s, const SweepRunOptions& o, const std::map<std::string, int>& cell_index,
+               const std::string& path, JsonLines& rows, Ledger& L, std::vector<std::vector<char>>& have) {
+  for (size_t i = 0; i < rows.rows.size(); ++i) {
+    nlohmann::json& r = rows.rows[i];
+    const auto it = cell_index.find(r["cell"].get<std::string>());
+    const long t = r["trial"].get<long>();
+    if (it == cell_index.end() || t >= s.trials || !owned(s, o, it->second, static_cast<int>(t)))
+      throw ConfigError(line_of(path, rows.lines[i]), "", "trial " + std::to_string(t) + " of " +
+                                                              r["cell"].get<std::string>() + " is not a trial of this sweep or shard");
+    L.done[it->second][t] = std::move(r);
+    have[it->second][t] = 1;
+  }
 }
 
 // What is already done: the final rows of an earlier complete run, and the journal.
@@ -119,14 +148,12 @@ Ledger load_ledger(const SweepConfig& s, const SweepRunOptions& o, const std::ve
   Ledger L;
   L.done.assign(cells.size(), std::vector<nlohmann::json>(s.trials));
   std::vector<std::vector<char>> have(cells.size(), std::vector<char>(s.trials, 0));
-  for (const std::string& p : {o.out_dir + "/trials.jsonl", o.out_dir + "/journal.jsonl"})
-    for (nlohmann::json& r : read_rows(p)) {
-      const auto it = cell_index.find(r.value("cell", ""));
-      const int t = r.value("trial", -1);
-      if (it == cell_index.end() || t < 0 || t >= s.trials || !owned(s, o, it->second, t)) continue;
-      L.done[it->second][t] = std::move(r);
-      have[it->second][t] = 1;
-    }
+  JsonLines final_rows = read_rows(o.out_dir + "/trials.jsonl", TornTail::Refuse);
+  take_rows(s, o, cell_index, o.out_dir + "/trials.jsonl", final_rows, L, have);
+  JsonLines journal = read_rows(o.out_dir + "/journal.jsonl", TornTail::Drop);
+  take_rows(s, o, cell_index, o.out_dir + "/journal.jsonl", journal, L, have);
+  L.journal_bytes = journal.complete_bytes;
+  L.journal_torn = journal.torn_tail;
   L.left.assign(cells.size(), 0);
   for (const Cell& c : cells)
     for (int t = 0; t < s.trials; ++t) {
@@ -142,20 +169,17 @@ Ledger load_ledger(const SweepConfig& s, const SweepRunOptions& o, const std::ve
   return L;
 }
 
-// Runs the pending trials, appending each row to journal.jsonl as it ends (flushed, so
-// a crash loses no finished trial) and reporting progress.
+// Runs the pending trials, appending each row to journal.jsonl as it ends (a crash loses
+// no finished trial; a failed write stops the sweep at once) and reporting progress.
 void run_pending(const SweepConfig& s, const SweepRunOptions& o, Ledger& L, std::chrono::steady_clock::time_point t0) {
-  const std::string journal_path = o.out_dir + "/journal.jsonl";
-  std::FILE* journal = std::fopen(journal_path.c_str(), "a");
-  if (!journal) throw std::runtime_error("cannot append to " + journal_path);
+  Journal journal(o.out_dir + "/journal.jsonl", L.journal_bytes, L.journal_torn);
   const long cells = static_cast<long>(L.left.size());
   std::mutex mu;
   if (o.progress) o.progress({L.finished, L.total, L.cells_done, cells, 0, 0.0});
   const RowSink sink = [&](int ci, int t, nlohmann::json row) {
     const std::string line = row.dump() + "\n";
     std::lock_guard<std::mutex> lock(mu);
-    std::fwrite(line.data(), 1, line.size(), journal);
-    std::fflush(journal);
+    journal.append(line);  // throws on a failed write: the executor stops and rethrows
     L.done[ci][t] = std::move(row);
     ++L.finished;
     ++L.ran;
@@ -163,8 +187,7 @@ void run_pending(const SweepConfig& s, const SweepRunOptions& o, Ledger& L, std:
     if (o.progress) o.progress({L.finished, L.total, L.cells_done, cells, L.ran, seconds_since(t0)});
   };
   (o.executor ? o.executor : TrialExecutor(run_trials_locally))(s, L.pending, o.seed, o.threads, sink);
-  ::fsync(::fileno(journal));
-  std::fclose(journal);
+  journal.close();
 }
 }  // namespace
 
@@ -173,8 +196,9 @@ SweepOutcome run_sweep(const SweepConfig& s, const SweepRunOptions& o) {
   if (o.shards < 1 || o.shard < 1 || o.shard > o.shards)
     throw ConfigError("--shard", "", std::to_string(o.shard) + "/" + std::to_string(o.shards) + " is not a shard; allowed: K/N with 1 <= K <= N");
   ensure_dir(o.out_dir);
+  const DirLock lock(o.out_dir);  // one process writes a directory at a time
   const nlohmann::json manifest = sweep_manifest(s, o.seed, o.shard, o.shards);
-  check_or_write_manifest(o.out_dir, manifest);
+  check_or_write_manifest(o.out_dir, manifest, o.allow_mixed_revisions);
   const std::vector<Cell> cells = enumerate_cells(s);
   Ledger L = load_ledger(s, o, cells);
   run_pending(s, o, L, t0);
@@ -188,7 +212,7 @@ SweepOutcome run_sweep(const SweepConfig& s, const SweepRunOptions& o) {
         out.successes += L.done[c.index][t].value("success", false);
         rows.push_back(std::move(L.done[c.index][t]));
       }
-  write_final(o.out_dir, manifest, rows, o.shards == 1);
+  write_final(o.out_dir, render_final(manifest, rows, o.shards == 1));
   out.trials_total = L.total;
   out.trials_run = L.ran;
   out.seconds = seconds_since(t0);

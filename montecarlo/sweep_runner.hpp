@@ -1,11 +1,12 @@
 #pragma once
 // Runs a sweep into a directory, resumably:
-//   manifest.json  seed and the resolved config (a resume must match it)
+//   manifest.json  seed, code revision and the resolved config (a resume must match it)
 //   journal.jsonl  one line per finished trial, appended as trials end (crash-safe:
 //                  a torn last line is ignored on resume)
 //   trials.jsonl   the final rows, sorted by (cell, trial)
 //   summary.json   per cell: success rate, Wilson 95 % interval, metric percentiles
 //   run.json       this run's timing, threads, machine and git revision
+//   .lock          held (flock) by the process writing the directory
 // The final files are a pure function of (config, seed): thread count, interruptions,
 // resumes, shards merged afterwards, or MPI ranks do not change a byte of trials.jsonl
 // or summary.json. A shard's directory holds its own rows and no summary.
@@ -46,6 +47,7 @@ struct SweepRunOptions {
   int shard = 1, shards = 1;  ///< run the shard-th (1-based) of `shards` disjoint, interleaved subsets
   std::function<void(const SweepProgress&)> progress;  ///< called on the calling thread or under a lock
   TrialExecutor executor;     ///< empty: run_trials_locally
+  bool allow_mixed_revisions = false;  ///< resume rows of another code revision (recorded as "mixed")
 };
 
 struct SweepOutcome {
@@ -55,12 +57,14 @@ struct SweepOutcome {
 
 /// The resolved config as JSON (what summary.json calls "config").
 nlohmann::json sweep_config_json(const SweepConfig& s);
-/// manifest.json: seed, config, the cell list, and for a shard its [k, n].
+/// manifest.json: seed, code revision, config, the cell list, and for a shard its [k, n].
 nlohmann::json sweep_manifest(const SweepConfig& s, std::uint64_t seed, int shard = 1, int shards = 1);
 /// Whether global trial index (cell x trials + trial) belongs to shard k of n.
 inline bool in_shard(long global, int k, int n) { return global % n == k - 1; }
 
-/// Throws ConfigError if out_dir holds a sweep of another config or seed.
+/// Throws ConfigError if out_dir holds a sweep of another config, seed or code revision
+/// (unless allow_mixed_revisions), or another process is writing it (DIR/.lock);
+/// std::runtime_error at the first journal write that fails.
 SweepOutcome run_sweep(const SweepConfig& s, const SweepRunOptions& o);
 
 }  // namespace swingup::mc

@@ -7,34 +7,34 @@
 #include <utility>
 
 #include "statistics.hpp"
+#include "sweep_files.hpp"
 
-#ifndef SWINGUP_GIT_REVISION
-#define SWINGUP_GIT_REVISION "unknown"
-#endif
 
 namespace swingup::mc {
 
 namespace {
-// metric name -> how to read it from a row's metrics object
+// metric name -> how to read it from a row's metrics object (null where it is absent:
+// rows read back from files are checked for their keys, not for every metric).
 using Metrics = std::vector<std::pair<std::string, std::function<nlohmann::json(const nlohmann::json&)>>>;
 
+nlohmann::json field(const nlohmann::json& m, const char* key) {
+  return m.is_object() && m.contains(key) ? m.at(key) : nlohmann::json();
+}
+nlohmann::json delta(const nlohmann::json& m, size_t joint) {
+  const nlohmann::json f = field(m, "fluctuation");
+  return f.is_array() && f.size() > joint ? field(f.at(joint), "delta") : nlohmann::json();
+}
+
 Metrics summarised_metrics() {
-  return {
-      {"max_torque", [](const nlohmann::json& m) { return m["max_torque"]; }},
-      {"max_torque_tracking", [](const nlohmann::json& m) { return m["max_torque_tracking"]; }},
-      {"max_applied_torque", [](const nlohmann::json& m) { return m["max_applied_torque"]; }},
-      {"saturated_fraction", [](const nlohmann::json& m) { return m["saturated_fraction"]; }},
-      {"state_error_at_switch_l1", [](const nlohmann::json& m) { return m["state_error_at_switch_l1"]; }},
-      {"final_error_l1", [](const nlohmann::json& m) { return m["final_error_l1"]; }},
-      {"deviation_from_prediction_l1", [](const nlohmann::json& m) { return m["deviation_from_prediction_l1"]; }},
-      {"settle_time", [](const nlohmann::json& m) { return m["settle_time"]; }},
-      {"delta_q1", [](const nlohmann::json& m) { return m["fluctuation"][0]["delta"]; }},
-      {"delta_q2", [](const nlohmann::json& m) { return m["fluctuation"][1]["delta"]; }},
-      {"delta_q3", [](const nlohmann::json& m) { return m["fluctuation"][2]["delta"]; }},
-      {"peak_tracking_error", [](const nlohmann::json& m) { return m["peak_tracking_error"]; }},
-      {"peak_disturbed_error", [](const nlohmann::json& m) { return m["peak_disturbed_error"]; }},
-      {"recovery_time", [](const nlohmann::json& m) { return m["recovery_time"]; }},
-  };
+  Metrics out;
+  for (const char* k : {"max_torque", "max_torque_tracking", "max_applied_torque", "saturated_fraction",
+                        "state_error_at_switch_l1", "final_error_l1", "deviation_from_prediction_l1", "settle_time"})
+    out.emplace_back(k, [k](const nlohmann::json& m) { return field(m, k); });
+  for (size_t j = 0; j < 3; ++j)
+    out.emplace_back("delta_q" + std::to_string(j + 1), [j](const nlohmann::json& m) { return delta(m, j); });
+  for (const char* k : {"peak_tracking_error", "peak_disturbed_error", "recovery_time"})
+    out.emplace_back(k, [k](const nlohmann::json& m) { return field(m, k); });
+  return out;
 }
 
 // A failure message without its time ("... at t = 1.2 s"), so that failures group by kind.
@@ -62,7 +62,7 @@ nlohmann::json summarise_cell(const nlohmann::json& c, const std::vector<const n
   const long n = static_cast<long>(rs.size());
   const auto ci = wilson95(ok, n);
   nlohmann::json cell;
-  for (const char* k : {"id", "pipeline", "case", "parameter", "level", "scenario"}) cell[k] = c[k];
+  for (const char* k : {"id", "pipeline", "case", "parameter", "level", "scenario"}) cell[k] = c.at(k);
   cell["trials"] = n;
   cell["successes"] = ok;
   cell["success_rate"] = n ? static_cast<double>(ok) / n : 0.0;
@@ -86,13 +86,13 @@ nlohmann::json summarise(const nlohmann::json& manifest, const std::vector<nlohm
   for (const auto& r : rows) by_cell[r.at("cell").get<std::string>()].push_back(&r);
   const Metrics metrics = summarised_metrics();
   nlohmann::json out;
-  out["seed"] = manifest["seed"];
-  out["config"] = manifest["config"];
-  out["git_revision"] = SWINGUP_GIT_REVISION;
+  out["seed"] = manifest.at("seed");
+  out["config"] = manifest.at("config");
+  out["git_revision"] = code_revision();
   out["interval"] = "Wilson score, 95 %";
   nlohmann::json jc = nlohmann::json::array();
-  for (const nlohmann::json& c : manifest["cells"])
-    jc.push_back(summarise_cell(c, by_cell[c["id"].get<std::string>()], metrics));
+  for (const nlohmann::json& c : manifest.at("cells"))
+    jc.push_back(summarise_cell(c, by_cell[c.at("id").get<std::string>()], metrics));
   out["cells"] = jc;
   return out;
 }

@@ -34,7 +34,7 @@ Night read_night(const fs::path& dir, const fs::path& out_dir) {
   if (!fs::exists(dir / "summary.json")) return n;
   const json s = read_summary((dir / "summary.json").string());
   n.finished = true;
-  n.revision = s.value("git_revision", "?");
+  n.revision = s.contains("git_revision") && s["git_revision"].is_string() ? s["git_revision"].get<std::string>() : "?";
   for (const json& c : s["cells"]) {
     auto& p = n.by_pipeline[c["pipeline"].get<std::string>()];
     p.first += c["successes"].get<long>();

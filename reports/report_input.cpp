@@ -3,11 +3,11 @@
 #include <sys/stat.h>
 
 #include <algorithm>
-#include <sstream>
 #include <tuple>
 
 #include "swingup/io/atomic_file.hpp"
-#include "swingup/io/config_reader.hpp"
+#include "swingup/io/json_file.hpp"
+#include "sweep_files.hpp"
 
 namespace swingup::report {
 
@@ -22,26 +22,12 @@ json parse_file(const std::string& path) {
   } catch (const std::exception& e) {
     throw ConfigError(path, "", std::string(e.what()) + " (is this a finished sweep directory?)");
   }
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw ConfigError(path, "", std::string("cannot parse JSON: ") + e.what());
-  }
+  return parse_json(text, path);
 }
 
 bool exists(const std::string& path) {
   struct stat st;
   return ::stat(path.c_str(), &st) == 0;
-}
-
-template <class T>
-T need_as(const json& j, const std::string& key, const std::string& file, const std::string& where) {
-  const json& v = need(j, key, file, where);
-  try {
-    return v.get<T>();
-  } catch (const json::exception&) {
-    throw ConfigError(file, where + key, "has the wrong type (" + std::string(v.type_name()) + ")");
-  }
 }
 
 std::vector<std::string> names(const json& list, const std::string& file, const std::string& where) {
@@ -76,27 +62,34 @@ CellInfo read_cell(const json& c, const std::string& file, const std::string& at
 void read_trials(SweepInput& in, const std::string& file) {
   std::map<std::string, const CellInfo*> by_id;
   for (const CellInfo& c : in.cells) by_id[c.id] = &c;
-  std::istringstream text(read_file(file));
-  long line_no = 0;
-  for (std::string line; std::getline(text, line);) {
-    ++line_no;
-    if (line.empty()) continue;
-    const std::string at = "line " + std::to_string(line_no) + ": ";
-    try {
-      in.rows.push_back(json::parse(line));
-    } catch (const json::parse_error& e) {
-      throw ConfigError(file, "", at + "cannot parse JSON: " + e.what());
-    }
-  }
+  JsonLines lines = mc::read_rows(file, TornTail::Refuse);  // each row checked, a cut-short last line refused
+  in.rows = std::move(lines.rows);
   in.trials.reserve(in.rows.size());
   for (size_t i = 0; i < in.rows.size(); ++i) {
     const json& r = in.rows[i];
-    const std::string at = "row " + std::to_string(i + 1) + ".";
-    const auto it = by_id.find(need_as<std::string>(r, "cell", file, at));
-    if (it == by_id.end()) throw ConfigError(file, at + "cell", "names a cell that summary.json does not hold");
-    const json& m = need(r, "metrics", file, at);
-    in.trials.push_back({it->second, need_as<bool>(r, "success", file, at), m.is_object() ? &m : nullptr});
+    const auto it = by_id.find(r["cell"].get<std::string>());
+    if (it == by_id.end())
+      throw ConfigError(line_of(file, lines.lines[i]), "cell", "names a cell that summary.json does not hold");
+    const json& m = r["metrics"];
+    in.trials.push_back({it->second, r["success"].get<bool>(), m.is_object() ? &m : nullptr});
   }
+}
+
+// roa.json (swingup roa --out): what the roa section reads, with the types it assumes.
+void check_roa(const json& roa, const std::string& file) {
+  need(roa, "radius_95", file);
+  const json& radii = need(roa, "radii", file);
+  const json& dirs = need(roa, "per_direction", file);
+  if (!radii.is_array()) throw ConfigError(file, "radii", "must be an array");
+  if (!dirs.is_array()) throw ConfigError(file, "per_direction", "must be an array");
+  for (size_t i = 0; i < radii.size(); ++i) {
+    const std::string at = "radii[" + std::to_string(i) + "].";
+    if (!radii[i].is_object()) throw ConfigError(file, at, "must be an object");
+    if (radii[i].contains("ci95") && need_as<std::vector<double>>(radii[i], "ci95", file, at).size() != 2)
+      throw ConfigError(file, at + "ci95", "must hold two numbers");
+  }
+  for (size_t i = 0; i < dirs.size(); ++i) need_as<std::string>(dirs[i], "state", file, "per_direction[" + std::to_string(i) + "].");
+  if (roa.contains("norm")) need_as<std::string>(roa, "norm", file);
 }
 
 int index_of(const std::vector<std::string>& v, const std::string& s) {
@@ -104,12 +97,6 @@ int index_of(const std::vector<std::string>& v, const std::string& s) {
   return it == v.end() ? static_cast<int>(v.size()) : static_cast<int>(it - v.begin());
 }
 }  // namespace
-
-const json& need(const json& j, const std::string& key, const std::string& file, const std::string& where) {
-  if (key.empty()) return j;
-  if (!j.is_object() || !j.contains(key)) throw ConfigError(file, where + key, "missing");
-  return j.at(key);
-}
 
 json read_summary(const std::string& path) {
   json s = parse_file(path);
@@ -137,7 +124,7 @@ SweepInput load_sweep_input(const std::string& dir) {
   if (exists(dir + "/run.json")) in.run = parse_file(dir + "/run.json");
   if (exists(dir + "/roa.json")) {
     in.roa = parse_file(dir + "/roa.json");
-    for (const char* k : {"radius_95", "radii", "per_direction"}) need(in.roa, k, dir + "/roa.json");
+    check_roa(in.roa, dir + "/roa.json");
   }
   return in;
 }

@@ -50,8 +50,4 @@ SweepInput load_sweep_input(const std::string& dir);
 /// summary.json alone (the nightly index needs no trials): ConfigError as above.
 nlohmann::json read_summary(const std::string& path);
 
-/// `j[key]`, or ConfigError(file, where + key, "missing").
-const nlohmann::json& need(const nlohmann::json& j, const std::string& key, const std::string& file,
-                           const std::string& where = "");
-
 }  // namespace swingup::report

@@ -32,8 +32,14 @@ variant bad_level 's["cells"][0]["level"] = "five"'
 expect_failure "$tmp/bad_level" "key 'cells[0].level'" "wrong type"
 variant bad_row 'open(d + "/trials.jsonl", "a").write("{not json\n")'
 expect_failure "$tmp/bad_row" "bad_row/trials.jsonl" "line "
-variant stray_row 'open(d + "/trials.jsonl", "a").write(json.dumps({"cell": "nope", "success": True, "metrics": None}) + "\n")'
-expect_failure "$tmp/stray_row" "trials.jsonl" "cell" "summary.json does not hold"
+variant stray_row 'open(d + "/trials.jsonl", "a").write(json.dumps({"cell": "nope", "trial": 0, "success": True, "failure": "", "metrics": None}) + "\n")'
+expect_failure "$tmp/stray_row" "trials.jsonl line 33" "cell" "summary.json does not hold"
+variant row_without_success 'open(d + "/trials.jsonl", "a").write(json.dumps({"cell": "nftsmc/case2/all/0/none", "trial": 0, "failure": "", "metrics": None}) + "\n")'
+expect_failure "$tmp/row_without_success" "trials.jsonl line 33" "key 'success'" "missing"
+variant cut_row 'open(d + "/trials.jsonl", "a").write("{\"cell\": \"nftsmc/case2/all/0/none\", \"tri")'
+expect_failure "$tmp/cut_row" "trials.jsonl line 33" "cut short"
+variant no_cells_key 's["cells_renamed"] = s.pop("cells")'
+expect_failure "$tmp/no_cells_key" "key 'cells'" "missing"
 variant bad_roa 'open(d + "/roa.json", "w").write("{")'
 expect_failure "$tmp/bad_roa" "bad_roa/roa.json" "cannot parse JSON"
 mkdir -p "$tmp/empty"
