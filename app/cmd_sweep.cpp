@@ -18,6 +18,7 @@ namespace {
 struct SweepOptions {
   CommonOptions common;
   std::string out, shard;
+  bool allow_mixed = false;
 };
 
 // "K/N" with 1 <= K <= N.
@@ -47,6 +48,7 @@ int run_sweep_command(const SweepOptions& o) {
   mc::SweepRunOptions ro;
   ro.out_dir = o.out;
   ro.seed = o.common.seed;
+  ro.allow_mixed_revisions = o.allow_mixed;
   ro.threads = o.common.threads > 0 ? o.common.threads : omp_get_max_threads();
   if (!o.shard.empty()) parse_shard(o.shard, ro.shard, ro.shards);
 #ifdef SWINGUP_HAVE_MPI
@@ -87,6 +89,8 @@ Runner register_sweep(CLI::App& app) {
   sub->add_option("--out", o->out, "output directory (trials.jsonl, summary.json; rerun to resume)")->required();
   sub->add_option("--shard", o->shard, "run only the K-th of N disjoint, balanced subsets of the trials (K/N); "
                                        "combine the shard directories with `swingup merge`");
+  sub->add_flag("--allow-mixed-revisions", o->allow_mixed,
+                "resume a directory whose rows come from another code revision (recorded as mixed)");
   return [o] { return run_sweep_command(*o); };
 }
 
@@ -94,15 +98,16 @@ Runner register_merge(CLI::App& app) {
   struct MergeOptions {
     std::vector<std::string> dirs;
     std::string out;
-    bool quiet = false;
+    bool quiet = false, allow_mixed = false;
   };
   auto o = std::make_shared<MergeOptions>();
   CLI::App* sub = app.add_subcommand("merge", "merge shard directories into one sweep directory (validated)");
   sub->add_option("dirs", o->dirs, "shard directories (swingup sweep --shard K/N)")->required();
   sub->add_option("--out", o->out, "merged sweep directory (equal to a single-process run's)")->required();
   sub->add_flag("--quiet", o->quiet, "no summary line");
+  sub->add_flag("--allow-mixed-revisions", o->allow_mixed, "merge shards run by different code revisions");
   return [o] {
-    const mc::SweepOutcome r = mc::merge_sweeps(o->dirs, o->out);
+    const mc::SweepOutcome r = mc::merge_sweeps(o->dirs, o->out, o->allow_mixed);
     if (!o->quiet)
       std::printf("merged %zu shards: %ld trials, %ld successes, %.2f s -> %s/summary.json\n", o->dirs.size(),
                   r.trials_total, r.successes, r.seconds, o->out.c_str());

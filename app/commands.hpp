@@ -17,6 +17,8 @@ struct CommonOptions {
   bool quiet = false;
 };
 void add_common_options(CLI::App& sub, CommonOptions& o, bool config_required = true);
+/// --seed's check: a decimal integer from 0 to 2^64 - 1 (CLI11 alone wraps -1 and 2^64).
+CLI::Validator seed_range();
 
 using Runner = std::function<int()>;
 Runner register_evaluate(CLI::App& app);

@@ -5,10 +5,22 @@
 
 namespace swingup::cli {
 
+CLI::Validator seed_range() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.size() <= 20 && text.find_first_not_of("0123456789") == std::string::npos;
+        if (digits && (text.size() < 20 || text <= "18446744073709551615")) return "";
+        return "= " + text + " is out of range; allowed: an integer from 0 to 18446744073709551615 (2^64 - 1)";
+      },
+      "0 to 2^64-1");
+}
+
 void add_common_options(CLI::App& sub, CommonOptions& o, bool config_required) {
   auto* c = sub.add_option("--config", o.config, "config file (TOML), e.g. configs/case2.toml");
   if (config_required) c->required();
-  sub.add_option("--seed", o.seed, "random seed (same seed, same numbers)")->capture_default_str();
+  sub.add_option("--seed", o.seed, "random seed (same seed, same numbers), 0 to 2^64 - 1")
+      ->check(seed_range())
+      ->capture_default_str();
   sub.add_option("--threads", o.threads, "OpenMP threads (0: all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
