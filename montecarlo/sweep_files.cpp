@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -104,6 +105,14 @@ DirLock::DirLock(const std::string& dir) {
       throw ConfigError(dir, "", "is in use by another swingup sweep or merge (it holds " + p +
                                      "); wait for it to end, or use another --out");
     throw std::runtime_error("cannot lock " + p + ": " + std::strerror(err));
+  }
+  // Temporaries of a writer killed mid-write (write_file_atomically's FILE.tmp.PID):
+  // nobody else writes here now, so they can go.
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    for (const char* f : {"manifest.json.tmp.", "trials.jsonl.tmp.", "summary.json.tmp.", "run.json.tmp."})
+      if (name.rfind(f, 0) == 0) std::filesystem::remove(e.path(), ec);
   }
 }
 DirLock::~DirLock() { ::close(fd_); }  // closing releases the lock

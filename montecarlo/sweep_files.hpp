@@ -31,6 +31,7 @@ void ensure_dir(const std::string& d);
 
 /// An exclusive lock on DIR/.lock (flock), held while the object lives; the kernel
 /// releases it on any exit, kill -9 included. ConfigError if another process holds it.
+/// Once held, it removes the temporaries (FILE.tmp.PID) a writer killed mid-write left.
 class DirLock {
  public:
   explicit DirLock(const std::string& dir);
