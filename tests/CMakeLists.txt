@@ -39,6 +39,14 @@ add_test(NAME cli.collocate
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/collocate.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 add_test(NAME cli.shards
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/shards.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
+# Hardening: bad --seed and --out, the output lock, write failures (file-size limit, a
+# full tmpfs where it can be mounted), read-only output, code revisions, forged shards, bad rows.
+add_test(NAME cli.hardening
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hardening.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
+# kill -9 at random moments of a sweep and of a merge, then the same command again: the
+# files equal an uninterrupted run's (scripts/fault-inject.sh; 3 cycles each here).
+add_test(NAME cli.kill_cycles
+  COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/fault-inject.sh --bin $<TARGET_FILE:swingup> --cycles 3)
 
 # The independent Python model of the objective (bench/peers/objective_scipy.py), when
 # a python3 with scipy is present (scripts/setup.sh --with-bench-tools installs it).
