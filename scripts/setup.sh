@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs exactly the Debian packages that swingup's build, tests and reports need.
 # Idempotent: when everything is present it only checks (dpkg-query) and returns.
-# Usage: scripts/setup.sh [--with-mpi] [--with-bench-tools] [--with-peers] [--with-browser]
+# Usage: scripts/setup.sh [--with-mpi] [--with-bench-tools] [--with-peers] [--with-browser] [--with-fuzz]
 set -euo pipefail
 
 packages=(
@@ -26,7 +26,8 @@ for arg in "$@"; do
     --with-bench-tools) packages+=(libbenchmark-tools python3-scipy python3-numpy) ;;  # compare.py
     --with-peers) packages+=(python3-scipy python3-numpy libpagmo-dev) ;;
     --with-browser) packages+=(chromium) ;;  # tests/cli/report_browser.sh renders the report
-    *) echo "setup.sh: unknown option '$arg' (allowed: --with-mpi, --with-bench-tools, --with-peers, --with-browser)" >&2; exit 2 ;;
+    --with-fuzz) packages+=(clang libclang-rt-14-dev) ;;  # scripts/fuzz.sh: libFuzzer, ASan, UBSan
+    *) echo "setup.sh: unknown option '$arg' (allowed: --with-mpi, --with-bench-tools, --with-peers, --with-browser, --with-fuzz)" >&2; exit 2 ;;
   esac
 done
 

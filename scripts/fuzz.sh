@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Fuzzes every reader (fuzz/fuzz_*.cpp) with libFuzzer under AddressSanitizer and
+# UndefinedBehaviorSanitizer: builds them with clang into build-fuzz/ (SWINGUP_FUZZ=ON,
+# SWINGUP_SANITIZE=ON), then runs each for --seconds from its seed corpus (fuzz/CMakeLists.txt)
+# with a 1 s timeout per input. Crashes, leaks and timeouts are saved in
+# build-fuzz/fuzz/artifacts/NAME/; add them to the harness's corpus once fixed.
+# Usage: scripts/fuzz.sh [--seconds 60] [--only NAME] [--jobs N]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+seconds=60 only="" jobs=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --seconds) seconds=$2; shift 2 ;;
+    --only) only=$2; shift 2 ;;
+    --jobs) jobs=$2; shift 2 ;;
+    *) echo "fuzz.sh: unknown option '$1' (allowed: --seconds N, --only NAME, --jobs N)" >&2; exit 2 ;;
+  esac
+done
+command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (apt-get install clang libclang-rt-14-dev)" >&2; exit 2; }
+build="${SWINGUP_FUZZ_BUILD_DIR:-$root/build-fuzz}"
+CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSWINGUP_FUZZ=ON \
+  -DSWINGUP_SANITIZE=ON -DSWINGUP_BUILD_TESTS=OFF -DSWINGUP_BUILD_BENCH=OFF -DSWINGUP_FUZZ_SECONDS="$seconds" >/dev/null
+harnesses=(case_config sweep_config params sweep_rows report_input)
+[ -n "$only" ] && harnesses=("$only")
+cmake --build "$build" -j "$jobs" --target "${harnesses[@]/#/fuzz_}"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+fail=0
+for h in "${harnesses[@]}"; do
+  IFS=';' read -r -a seeds < "$build/fuzz/seeds_$h.txt"  # written by fuzz/CMakeLists.txt
+  work="$build/fuzz/corpus_$h" art="$build/fuzz/artifacts/$h/"
+  mkdir -p "$work" "$art"
+  log="$build/fuzz/$h.log"
+  if "$build/fuzz/fuzz_$h" -max_total_time="$seconds" -timeout=1 -rss_limit_mb=2048 -print_final_stats=1 \
+       -artifact_prefix="$art" "$work" "${seeds[@]}" >"$log" 2>&1; then
+    status=ok
+  else
+    status=FAILED fail=1
+  fi
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  echo "$status $h: ${runs:-?} executions in $seconds s; log $log; artifacts $(ls "$art" | wc -l)"
+done
+exit $fail
