@@ -75,6 +75,7 @@ int run_simulate(const SimulateOptions& o) {
   if (o.rate >= 0) cl.rate_hz = o.rate;
   if (o.torque_limit >= 0) cl.actuator.torque_limit = o.torque_limit;
   const TrajectoryParams params = o.params.empty() ? cfg.trajectory : load_params_file(o.params);
+  check_trial_length(o.rate >= 0 ? "--rate" : cfg.path, o.rate >= 0 ? "" : "simulation.rate_hz", cl.rate_hz, params.ts, cl.t_after);
   const Pipeline pipeline = design_pipeline(cfg, pipeline_spec(o, cfg), params);
   const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, pipeline, cfg.problem.x0, cl);
   if (!o.common.quiet) print_summary(cfg, pipeline, cl, r.metrics);

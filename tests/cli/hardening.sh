@@ -142,6 +142,9 @@ expect "params k a string" 2 "key 'params.k'" -- "$bin" evaluate --config "$conf
 expect "params 1e999" 2 "inf.json" "cannot parse JSON" -- "$bin" evaluate --config "$configs/case2.toml" --params "$tmp/inf.json" --out "$tmp/o.json"
 [ -e "$tmp/o.json" ] && { echo "FAIL a refused evaluate wrote its --out"; fail=1; }
 
+# A simulation beyond 1e6 control samples (rate x time) is refused before it allocates.
+expect "simulate --rate 1e6" 2 "--rate" "<= 1e6" -- "$bin" simulate --config "$configs/case2.toml" --rate 1e6 --quiet
+
 # A case whose name holds '/', and two case files of one name: refused before any trial.
 mkdir -p "$tmp/cfg"; sed 's/^name = .*/name = "case\/2"/' "$configs/case2.toml" > "$tmp/cfg/slash.toml"
 cp "$configs/case2.toml" "$tmp/cfg/a.toml"; cp "$configs/case2.toml" "$tmp/cfg/b.toml"
