@@ -181,7 +181,7 @@ void check_cells_and_work(const std::string& path, const SweepConfig& c) {
   const std::string size = std::to_string(c.trials) + " over " + std::to_string(cells.size()) + " cells is ";
   if (trials > kMaxSweepTrials)
     throw ConfigError(path, "sweep.trials", "= " + size + std::to_string(static_cast<long>(trials)) +
-                                                " trials; allowed: cells x trials <= 1e6 (split the grid into several sweeps)");
+                                                " trials; allowed: cells x trials <= 500000 (split the grid into several sweeps)");
   if (samples > kMaxSweepSamples)
     throw ConfigError(path, "sweep.trials", "= " + size + std::to_string(samples) +
                                                 " control samples; allowed: at most 1e11 per sweep (fewer trials, a lower rate_hz or a shorter t_after)");

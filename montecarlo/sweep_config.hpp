@@ -78,7 +78,7 @@ double torque_limit_of(const SweepConfig& s, const Config& c);
 /// Bounds checked before any work starts: trials of a sweep (cells x trials; the runner
 /// keeps every row until the final write) and control samples of a sweep (the sum over
 /// its trials of rate_hz x (t_s + t_after)).
-inline constexpr long kMaxSweepTrials = 1000000;
+inline constexpr long kMaxSweepTrials = 500000;  // about 5 KB of memory each until the final write
 inline constexpr double kMaxSweepSamples = 1e11;
 /// Largest spread at level 100 % of each absolute perturbation group; relative groups are
 /// bounded by the level (spread x level / 100 < 1, or < 1/4 for normal draws).

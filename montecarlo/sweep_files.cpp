@@ -71,7 +71,7 @@ void check_manifest(const nlohmann::json& m, const std::string& file) {
   const nlohmann::json& cells = need(m, "cells", file);
   if (!cells.is_array() || cells.empty()) throw ConfigError(file, "cells", "must be a non-empty array");
   if (static_cast<double>(cells.size()) * trials > kMaxSweepTrials)
-    throw ConfigError(file, "config.trials", "x the number of cells exceeds 1e6 trials");
+    throw ConfigError(file, "config.trials", "x the number of cells exceeds 500000 trials");
   std::set<std::string> ids;
   for (size_t i = 0; i < cells.size(); ++i) {
     const std::string at = "cells[" + std::to_string(i) + "].";
