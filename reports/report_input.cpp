@@ -75,6 +75,16 @@ void read_trials(SweepInput& in, const std::string& file) {
   }
 }
 
+// Keys the report reads with a default (value()): each, when present, of the type it is read as.
+void check_optional(const json& j, const std::string& file, std::initializer_list<const char*> strings,
+                    std::initializer_list<const char*> numbers) {
+  if (!j.is_object()) throw ConfigError(file, "", "must be a JSON object");
+  for (const char* k : strings)
+    if (j.contains(k)) need_as<std::string>(j, k, file);
+  for (const char* k : numbers)
+    if (j.contains(k)) need_as<double>(j, k, file);
+}
+
 // roa.json (swingup roa --out): what the roa section reads, with the types it assumes.
 void check_roa(const json& roa, const std::string& file) {
   need(roa, "radius_95", file);
@@ -102,6 +112,8 @@ json read_summary(const std::string& path) {
   json s = parse_file(path);
   const json& config = need(s, "config", path);
   need_as<std::string>(config, "name", path, "config.");
+  if (config.contains("path")) need_as<std::string>(config, "path", path, "config.");  // the report shows and reloads it
+  check_optional(s, path, {"git_revision", "interval"}, {});
   need(s, "seed", path);
   need_as<std::vector<std::string>>(config, "pipelines", path, "config.");
   if (!need(s, "cells", path).is_array()) throw ConfigError(path, "cells", "must be an array");
@@ -121,7 +133,10 @@ SweepInput load_sweep_input(const std::string& dir) {
   for (size_t i = 0; i < in.summary["cells"].size(); ++i)
     in.cells.push_back(read_cell(in.summary["cells"][i], sp, "cells[" + std::to_string(i) + "]."));
   read_trials(in, dir + "/trials.jsonl");
-  if (exists(dir + "/run.json")) in.run = parse_file(dir + "/run.json");
+  if (exists(dir + "/run.json")) {
+    in.run = parse_file(dir + "/run.json");
+    check_optional(in.run, dir + "/run.json", {"machine"}, {"trials_run", "seconds", "threads", "trials_per_second"});
+  }
   if (exists(dir + "/roa.json")) {
     in.roa = parse_file(dir + "/roa.json");
     check_roa(in.roa, dir + "/roa.json");

@@ -40,6 +40,10 @@ variant cut_row 'open(d + "/trials.jsonl", "a").write("{\"cell\": \"nftsmc/case2
 expect_failure "$tmp/cut_row" "trials.jsonl line 33" "cut short"
 variant no_cells_key 's["cells_renamed"] = s.pop("cells")'
 expect_failure "$tmp/no_cells_key" "key 'cells'" "missing"
+variant number_revision 's["git_revision"] = 5'
+expect_failure "$tmp/number_revision" "summary.json" "key 'git_revision'" "wrong type"
+variant string_threads 'r = json.load(open(d + "/run.json")); r["threads"] = "two"; json.dump(r, open(d + "/run.json", "w"))'
+expect_failure "$tmp/string_threads" "run.json" "key 'threads'" "wrong type"
 variant bad_roa 'open(d + "/roa.json", "w").write("{")'
 expect_failure "$tmp/bad_roa" "bad_roa/roa.json" "cannot parse JSON"
 mkdir -p "$tmp/empty"
