@@ -1,14 +1,17 @@
 # The Monte Carlo sweep driver: sweep configs, per-trial draws, the resumable runner.
-execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} rev-parse --short=12 HEAD
-                OUTPUT_VARIABLE SWINGUP_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SWINGUP_GIT_REVISION)
-  set(SWINGUP_GIT_REVISION unknown)
-endif()
 add_library(swingup_montecarlo sweep_config.cpp trial.cpp sweep_runner.cpp sweep_summary.cpp sweep_merge.cpp
             sweep_files.cpp roa.cpp)
 target_include_directories(swingup_montecarlo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swingup_montecarlo PUBLIC swingup_core)
-target_compile_definitions(swingup_montecarlo PRIVATE SWINGUP_GIT_REVISION="${SWINGUP_GIT_REVISION}")
+# The code revision that manifests record, refreshed at every build (a commit without a
+# reconfigure must not leave the old one): a resume or a merge compares it.
+set(SWINGUP_REVISION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/swingup_revision.hpp)
+add_custom_target(swingup_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${SWINGUP_REVISION_HEADER}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/revision.cmake
+  BYPRODUCTS ${SWINGUP_REVISION_HEADER})
+add_dependencies(swingup_montecarlo swingup_revision)
+target_include_directories(swingup_montecarlo PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 # MPI (OpenMPI from Debian): on when found, unless SWINGUP_WITH_MPI=OFF.
 option(SWINGUP_WITH_MPI "Spread sweeps over MPI ranks when MPI is installed" ON)

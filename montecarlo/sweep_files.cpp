@@ -18,9 +18,7 @@
 #include "sweep_config.hpp"
 #include "sweep_summary.hpp"
 
-#ifndef SWINGUP_GIT_REVISION
-#define SWINGUP_GIT_REVISION "unknown"
-#endif
+#include "swingup_revision.hpp"  // generated at every build: SWINGUP_GIT_REVISION
 
 namespace swingup::mc {
 

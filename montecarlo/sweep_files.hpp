@@ -12,8 +12,9 @@
 
 namespace swingup::mc {
 
-/// The build's code revision (git, at configure time): manifests, summaries and run.json
-/// record it, and a resume or a merge refuses rows of another revision unless told.
+/// The build's code revision (git, refreshed at every build; "-dirty" with uncommitted
+/// changes): manifests, summaries and run.json record it, and a resume or a merge
+/// refuses rows of another revision unless told.
 std::string code_revision();
 
 /// Checks a row of journal.jsonl or trials.jsonl: "cell" a string, "trial" an integer
