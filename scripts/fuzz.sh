@@ -26,7 +26,7 @@ cmake --build "$build" -j "$jobs" --target "${harnesses[@]/#/fuzz_}"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 fail=0
 for h in "${harnesses[@]}"; do
-  IFS=';' read -r -a seeds < "$build/fuzz/seeds_$h.txt"  # written by fuzz/CMakeLists.txt
+  IFS=";" read -r -a seeds < "$build/fuzz/seeds_$h.txt" || true  # written by fuzz/CMakeLists.txt (no newline)
   work="$build/fuzz/corpus_$h" art="$build/fuzz/artifacts/$h/"
   mkdir -p "$work" "$art"
   log="$build/fuzz/$h.log"
