@@ -1,5 +1,6 @@
-// libFuzzer harness: the sweep config reader (load_sweep_config), with the shipped case
-// configs beside the input so that valid sweeps reach the cell and bound checks.
+// libFuzzer harness: the sweep config reader (load_sweep_config without the pipelines'
+// design), with the shipped case configs beside the input so that valid sweeps reach the
+// cell and bound checks.
 #include <filesystem>
 
 #include "fuzz_util.hpp"
@@ -19,6 +20,6 @@ void link_cases() {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   link_cases();
   const std::string path = swingup::fuzz::write_scratch("sweep.toml", data, size);
-  swingup::fuzz::bad_input_is_config_error([&] { swingup::mc::enumerate_cells(swingup::mc::load_sweep_config(path)); });
+  swingup::fuzz::bad_input_is_config_error([&] { swingup::mc::enumerate_cells(swingup::mc::load_sweep_config(path, false)); });
   return 0;
 }

@@ -188,7 +188,7 @@ void check_cells_and_work(const std::string& path, const SweepConfig& c) {
 }
 }  // namespace
 
-SweepConfig load_sweep_config(const std::string& path) {
+SweepConfig load_sweep_config(const std::string& path, bool design) {
   TomlDocument doc(path);
   TableReader root = doc.root();
   SweepConfig c;
@@ -206,6 +206,7 @@ SweepConfig load_sweep_config(const std::string& path) {
   root.finish();
   check_cases_can_run(path, c);
   check_cells_and_work(path, c);
+  if (!design) return c;
   // Designed once per (pipeline, case) on the case's nominal model; trials share them.
   for (const std::string& name : c.pipelines)
     for (const Config& cc : c.cases) {

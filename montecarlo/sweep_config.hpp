@@ -70,8 +70,10 @@ struct SweepConfig {
   }
 };
 
-/// Loads and validates the sweep and every case it names (ConfigError on any problem).
-SweepConfig load_sweep_config(const std::string& path);
+/// Loads and validates the sweep and every case it names (ConfigError on any problem),
+/// then designs its pipelines (design = false skips that: the fuzz harness checks the
+/// reader alone, since a TVLQR design takes seconds under the sanitizers).
+SweepConfig load_sweep_config(const std::string& path, bool design = true);
 /// The torque limit a trial of case c starts from (before the torque_limit group's draw).
 double torque_limit_of(const SweepConfig& s, const Config& c);
 
