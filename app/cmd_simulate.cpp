@@ -78,6 +78,7 @@ int run_simulate(const SimulateOptions& o) {
     throw ConfigError(cfg.path, "trajectory.nominal",
                       "the case follows the nominal file " + cfg.nominal_path + "; --params applies to eq. (6) cases only");
   const TrajectoryParams params = o.params.empty() ? cfg.trajectory : load_params_file(o.params);
+  check_trial_length(o.rate >= 0 ? "--rate" : cfg.path, o.rate >= 0 ? "" : "simulation.rate_hz", cl.rate_hz, params.ts, cl.t_after);
   const Pipeline pipeline = design_pipeline(cfg, pipeline_spec(o, cfg), params);
   const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, pipeline, cfg.problem.x0, cl);
   if (!o.common.quiet) print_summary(cfg, pipeline, cl, r.metrics);

@@ -22,6 +22,7 @@ add_library(swingup_core
   swingup/io/config.cpp
   swingup/io/params_json.cpp
   swingup/io/atomic_file.cpp
+  swingup/io/json_file.cpp
   swingup/io/closed_loop_io.cpp
   swingup/io/nominal_file.cpp
 )

@@ -35,6 +35,8 @@ struct Config {
 /// Loads and validates a whole config file; every table of the format is checked,
 /// whichever subcommand asked, so a bad key never goes unnoticed. Throws ConfigError.
 Config load_config(const std::string& path);
+/// ConfigError(file, key) unless rate_hz x (ts + t_after) <= kMaxSamplesPerTrial.
+void check_trial_length(const std::string& file, const std::string& key, double rate_hz, double ts, double t_after);
 
 /// What the case's swing-up follows: its nominal file if it has one, else eq. (6) `traj`.
 SwingUpReference reference_of(const Config& c, const TrajectoryParams& traj);
