@@ -73,7 +73,7 @@ check_bad() {  # name, expected field
   grep -q "$tmp/$1.json" "$tmp/err" && grep -q "$2" "$tmp/err" || { echo "FAIL $1: $(cat "$tmp/err")"; fail=1; }
 }
 check_bad missing "trajectory.nominal.*cannot be opened"
-check_bad truncated "not valid JSON"
+check_bad truncated "cannot parse JSON"
 check_bad short-x "'x'"
 check_bad string-tau "tau\[10\]"
 check_bad wrong-start "x\[0\]"

@@ -1,56 +1,33 @@
 #include "swingup/io/nominal_file.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "swingup/io/config_reader.hpp"
+#include "swingup/io/json_file.hpp"
 #include "swingup/model/model.hpp"
 
 namespace swingup {
 
 namespace {
-const nlohmann::json& field(const nlohmann::json& j, const std::string& file, const std::string& key) {
-  if (!j.contains(key)) throw ConfigError(file, key, "missing");
-  return j.at(key);
-}
-
 double finite(const nlohmann::json& v, const std::string& file, const std::string& key) {
   if (!v.is_number() || !std::isfinite(v.get<double>())) throw ConfigError(file, key, "is not a finite number");
   return v.get<double>();
 }
-
-nlohmann::json parse(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, "", "cannot be opened");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, false);
-  if (j.is_discarded()) throw ConfigError(path, "", "is not valid JSON (a truncated or corrupt nominal file?)");
-  if (!j.is_object()) throw ConfigError(path, "", "is not a JSON object");
-  return j;
-}
 }  // namespace
 
 NominalFile read_nominal_file(const std::string& path) {
-  const nlohmann::json j = parse(path);
-  if (!field(j, path, "kind").is_string() || j.at("kind") != "swingup nominal")
-    throw ConfigError(path, "kind", "is not \"swingup nominal\"");
-  if (!field(j, path, "version").is_number_integer() || j.at("version") != 1)
-    throw ConfigError(path, "version", "is not 1 (the only version this build reads)");
+  const nlohmann::json j = read_json_file(path);  // missing, unreadable, not JSON: ConfigError
+  if (!j.is_object()) throw ConfigError(path, "", "is not a JSON object");
+  if (need_as<std::string>(j, "kind", path) != "swingup nominal") throw ConfigError(path, "kind", "is not \"swingup nominal\"");
+  need_integer(j, "version", 1, 1, path);
   NominalFile n;
   n.path = path;
-  const double ts = finite(field(j, path, "ts"), path, "ts");
-  const auto& N = field(j, path, "samples");
-  if (!N.is_number_integer() || N.get<long>() < 1 || N.get<long>() > 10000000)
-    throw ConfigError(path, "samples", "is not an integer in [1, 10000000]");
-  const size_t samples = N.get<size_t>();
-  if (!(ts > 0) || ts > 100) throw ConfigError(path, "ts", "is outside (0, 100] s");
-  const double h = finite(field(j, path, "sample_period"), path, "sample_period");
-  if (std::abs(h * samples - ts) > 1e-9 * ts)
-    throw ConfigError(path, "sample_period", "times samples is not ts");
-  const auto& x = field(j, path, "x");
-  const auto& tau = field(j, path, "tau");
+  const double ts = need_number(j, "ts", Range::open_closed(0.0, 100.0), path);
+  const size_t samples = static_cast<size_t>(need_integer(j, "samples", 1, 10000000, path));
+  const double h = need_number(j, "sample_period", Range::positive(), path);
+  if (std::abs(h * samples - ts) > 1e-9 * ts) throw ConfigError(path, "sample_period", "times samples is not ts");
+  const auto& x = need(j, "x", path);
+  const auto& tau = need(j, "tau", path);
   if (!x.is_array() || x.size() != samples + 1) throw ConfigError(path, "x", "is not an array of samples + 1 states");
   if (!tau.is_array() || tau.size() != samples) throw ConfigError(path, "tau", "is not an array of samples numbers");
   n.samples.T = ts;
