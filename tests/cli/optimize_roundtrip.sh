@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A short case-2 optimisation improves f, writes the documented JSON, and its output
-# round-trips through `evaluate --params` to the same f within 1e-9.
+# round-trips through `evaluate --params`: the same f_verified (evaluate's headline f) and
+# the same working f within 1e-9.
 set -eu
 bin=$1 configs=$2
 tmp=$(mktemp -d)
@@ -18,7 +19,9 @@ assert len(h) == o["generations"] + 1, (len(h), o["generations"])
 assert all(b <= a for a, b in zip(h, h[1:])), "history must not increase"
 assert h[-1] < h[0], f"no improvement: {h[0]} -> {h[-1]}"
 assert o["mode"] == "paper" and o["seed"] == 3 and o["threads"] == 2
-assert abs(o["f"] - e["f"]) <= 1e-9, (o["f"], e["f"])
+# evaluate's headline f is the converged one, optimize's f_verified; its working f is optimize's f.
+assert abs(o["f_verified"] - e["f"]) <= 1e-12 * max(1.0, abs(e["f"])), (o["f_verified"], e["f"])
+assert abs(o["f"] - e["f_working"]) <= 1e-9, (o["f"], e["f_working"])
 assert abs(o["f"] - h[-1]) <= 1e-9, (o["f"], h[-1])
 print(f"ok: f {h[0]:.4f} -> {h[-1]:.4f}, evaluate --params gives {e['f']:.12g}")
 PY
