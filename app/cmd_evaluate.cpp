@@ -7,7 +7,6 @@
 #include "commands.hpp"
 #include "swingup/io/atomic_file.hpp"
 #include "swingup/io/config.hpp"
-#include "swingup/io/nominal_file.hpp"
 #include "swingup/io/params_json.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
 
@@ -32,18 +31,20 @@ std::string vec_text(const double* v, int n) {
 // A case with a nominal file: its re-integrated defect, open-loop terminal error and
 // peak torque at the verify tolerance (docs/collocation.md, 'Verification').
 nlohmann::json evaluate_nominal(const Config& cfg, bool quiet) {
-  const NominalFile f = read_nominal_file(cfg.nominal_path);
+  const NominalTrajectory& n = *cfg.nominal;  // its grid states and held torques are the file's samples
+  collocation::Samples<6> samples;
+  samples.T = n.ts, samples.x = n.x, samples.u = n.tau;
   const Vec6 target = (Vec6() << cfg.problem.q_target, Vec3::Zero()).finished();
-  const NominalCheck c = check_nominal(coefficients(cfg.problem.plant), f.samples, target, cfg.verify_integrator);
+  const NominalCheck c = check_nominal(coefficients(cfg.problem.plant), samples, target, cfg.verify_integrator);
   if (!quiet) {
     std::printf("  nominal    = %s (%d samples of %.6g s, t_s = %.6f s): what the pipelines follow\n",
-                cfg.nominal_path.c_str(), f.samples.samples(), f.samples.T / f.samples.samples(), f.samples.T);
+                cfg.nominal_path.c_str(), samples.samples(), samples.T / samples.samples(), samples.T);
     std::printf("    max |tau1| = %.6g N m; re-integrated (ARKODE %s, rtol %g): max sample defect %.3g (sample %d),\n"
                 "    open-loop terminal error %.3g (L1)\n",
                 c.max_torque, to_string(cfg.verify_integrator.method), cfg.verify_integrator.rtol, c.max_defect,
                 c.worst_sample, c.terminal_error_l1);
   }
-  return {{"file", cfg.nominal_path}, {"ts", f.samples.T}, {"samples", f.samples.samples()},
+  return {{"file", cfg.nominal_path}, {"ts", samples.T}, {"samples", samples.samples()},
           {"max_torque", c.max_torque}, {"max_defect", c.max_defect}, {"worst_sample", c.worst_sample},
           {"terminal_error_l1", c.terminal_error_l1}};
 }

@@ -6,34 +6,21 @@
 # DIR: the output folder of scripts/least-limit.sh; writes DIR/tradeoff.md.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+source "$root/scripts/lib/mass_inertia_sweep.sh"
 case_id=${1:?case 1, 2 or 3}
 dir=$(cd "${2:?least-limit output folder}" && pwd)
 trials=${3:-100}
 bin="${SWINGUP_BUILD_DIR:-$root/build}/app/swingup"
 mkdir -p "$dir/tradeoff"
-cases=""
+cases=()
 for f in "$dir"/limit-*.json; do  # the verified nominals (a failed step leaves only its summary)
   [[ $f == *.summary.json ]] && continue
   limit=$(basename "$f" .json); limit=${limit#limit-}
   printf 'include = "%s"\n[case]\nname = "case%s-L%s"\n[trajectory]\nnominal = "%s"\n[actuator]\ntorque_limit = %s\n' \
     "$root/configs/limited/case$case_id.toml" "$case_id" "$limit" "$dir/limit-$limit.json" "$limit" > "$dir/tradeoff/L$limit.toml"
-  cases+="\"tradeoff/L$limit.toml\", "
+  cases+=("tradeoff/L$limit.toml")
 done
-cat > "$dir/tradeoff.toml" <<TOML
-[sweep]
-name = "tradeoff-case$case_id"
-cases = [${cases%, }]
-pipelines = ["tvlqr"]
-levels = [5, 10]
-trials = $trials
-mode = "joint"
-distribution = "uniform"
-[perturbations]
-mass = 1.0
-inertia = 1.0
-[[scenario]]
-name = "none"
-TOML
+write_mass_inertia_sweep "tradeoff-case$case_id" "$trials" "$dir/tradeoff.toml" "${cases[@]}"
 "$bin" sweep --config "$dir/tradeoff.toml" --out "$dir/tradeoff-sweep" --quiet
 python3 - "$dir" <<'PY'
 import json, sys

@@ -10,6 +10,7 @@
 # a 30 N m torque perturbation). Deterministic: the same CASE and build give the same table.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+source "$root/scripts/lib/mass_inertia_sweep.sh"
 case_id=${1:?case 1, 2 or 3}
 out=$(mkdir -p "${2:?output folder}" && cd "$2" && pwd)
 trials=${3:-100}
@@ -33,22 +34,9 @@ for smooth in 0 0.01; do
   done
 done
 [ ${#names[@]} -gt 0 ] || { echo "no candidate verified" >&2; exit 1; }
-cases=$(printf '"candidates/%s.toml", ' "${names[@]}")
-cat > "$out/sweep.toml" <<TOML
-[sweep]
-name = "select-case$case_id"
-cases = [${cases%, }]
-pipelines = ["tvlqr"]
-levels = [5, 10]
-trials = $trials
-mode = "joint"
-distribution = "uniform"
-[perturbations]
-mass = 1.0
-inertia = 1.0
-[[scenario]]
-name = "none"
-TOML
+cands=()
+for n in "${names[@]}"; do cands+=("candidates/$n.toml"); done
+write_mass_inertia_sweep "select-case$case_id" "$trials" "$out/sweep.toml" "${cands[@]}"
 "$bin/swingup" sweep --config "$out/sweep.toml" --out "$out/sweep" --quiet
 python3 - "$out" "${names[@]}" <<'PY'
 import json, shutil, sys

@@ -81,15 +81,14 @@ class ShootingNlp : public Ipopt::TNLP {
   /// Weight of v_k+1 in the held torque of sample j of segment k.
   double weight(int k, int j) const { return (j + 0.5) / length(k); }
 
-  /// The held torques of all samples.
-  std::vector<double> held(const Number* z) const {
-    std::vector<double> u(N_);
+  /// The held torques of all samples, into `u` (size N).
+  void held(const Number* z, std::vector<double>& u) const {
+    u.resize(N_);
     for (int k = 0; k < K_; ++k)
       for (int j = 0; j < length(k); ++j) {
         const double c = weight(k, j);
         u[first(k) + j] = (1 - c) * z[iv(k)] + c * z[iv(k + 1)];
       }
-    return u;
   }
 
   /// Segment k from state x under the knots va, vb for a horizon T; `out` (if given)
@@ -139,7 +138,8 @@ class ShootingNlp : public Ipopt::TNLP {
   }
 
   bool eval_f(Index, const Number* z, bool, Number& J) override {
-    const std::vector<double> u = held(z);
+    std::vector<double>& u = u_;
+    held(z, u);
     J = effort_scale_ * effort(u, z[iT()]) + smooth_weight() * roughness(u, z[iT()]) +
         (peak_ ? z[is()] / s_.input_scale : 0.0);
     return true;
@@ -147,9 +147,10 @@ class ShootingNlp : public Ipopt::TNLP {
 
   bool eval_grad_f(Index n, const Number* z, bool, Number* g) override {
     std::fill(g, g + n, 0.0);
-    const std::vector<double> u = held(z);
+    std::vector<double>&u = u_, &du = du_;  // du: dJ / du_j, then mapped to the knots
+    held(z, u);
+    du.resize(N_);
     const double T = z[iT()], h = T / N_, ws = smooth_weight() / h;
-    std::vector<double> du(N_);  // dJ / du_j, then mapped to the knots
     for (int j = 0; j < N_; ++j) du[j] = 2 * effort_scale_ * h * u[j];
     for (int j = 0; j + 1 < N_; ++j) du[j + 1] += 2 * ws * (u[j + 1] - u[j]), du[j] -= 2 * ws * (u[j + 1] - u[j]);
     for (int k = 0; k < K_; ++k)
@@ -230,7 +231,7 @@ class ShootingNlp : public Ipopt::TNLP {
   Samples<NX> unpack(const double* z) {
     Samples<NX> s;
     s.T = z[iT()];
-    s.u = held(z);
+    held(z, s.u);
     max_defect_ = 0;
     for (int k = 0; k < K_; ++k) {
       s.x.push_back(Eigen::Map<const Vec>(z + ix(k)));
@@ -302,6 +303,7 @@ class ShootingNlp : public Ipopt::TNLP {
   int N_, M_, K_;
   bool peak_;
   double base_scale_ = 1, effort_scale_ = 1, max_defect_ = NAN;
+  std::vector<double> u_, du_;  // the objective's work space, sized once
 };
 
 std::string solver_return_name(Ipopt::SolverReturn s);
