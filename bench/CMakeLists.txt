@@ -1,5 +1,6 @@
-add_executable(swingup_bench bench_main.cpp)
-target_link_libraries(swingup_bench PRIVATE swingup_core swingup_montecarlo benchmark::benchmark)
+add_executable(swingup_bench bench_main.cpp bench_steppers.cpp)
+target_link_libraries(swingup_bench PRIVATE swingup_core swingup_montecarlo benchmark::benchmark
+                                            SUNDIALS::arkode_shared Boost::headers)
 target_compile_definitions(swingup_bench PRIVATE SWINGUP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Peers (scripts/bench-peers.sh): built only when pagmo2 is installed.

@@ -2,6 +2,7 @@
 // scripts/bench.sh), never asserted in tests.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <random>
 
 #include "swingup/control/balance_lqr.hpp"
@@ -26,6 +27,17 @@ std::vector<Vec6> random_states(int n) {
   std::vector<Vec6> xs(n);
   for (auto& x : xs) x << q(rng), q(rng), q(rng), dq(rng), dq(rng), dq(rng);
   return xs;
+}
+// One right-hand side of the closed loop's plant (state_derivative), timed here so that
+// trial costs can be given in right-hand-side equivalents measured in the same run.
+double rhs_nanoseconds(const PlantCoefficients& c) {
+  const std::vector<Vec6> xs = random_states(1024);
+  Vec6 acc = Vec6::Zero();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int rep = 0; rep < 200; ++rep)
+    for (const Vec6& x : xs) acc += state_derivative(c, x, 1.0, Vec3::Zero());
+  benchmark::DoNotOptimize(acc);
+  return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / (200.0 * 1024);
 }
 const Config& case2() {
   static const Config c = load_config(SWINGUP_SOURCE_DIR "/configs/case2.toml");
@@ -170,27 +182,46 @@ static void BM_Ide_Case2_10Generations(benchmark::State& st) {
 BENCHMARK(BM_Ide_Case2_10Generations)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // One closed-loop trial at 1 kHz: arg 0 the balance canary (1 ms + 5 s, runs to the
-// end), arg 1 case 2 with NFTSMC (falls after the switch and stops at the divergence check).
+// end), 1 case 2 with NFTSMC (falls after the switch and stops at the divergence check),
+// 2 case 2's torque-limited nominal flown by the TVLQR (succeeds: the full 8.3 s); second
+// arg the plant integrator (0 fixed, the fast path; 1 reference). rhs_equivalents: the
+// trial's time over one right-hand side's, timed in the same run.
 static void BM_ClosedLoopTrial(benchmark::State& st) {
   static const Config balance = load_config(SWINGUP_SOURCE_DIR "/configs/balance.toml");
-  const Config& cfg = st.range(0) == 0 ? balance : case2();
+  static const Config limited = load_config(SWINGUP_SOURCE_DIR "/configs/limited/case2.toml");
+  const Config& cfg = st.range(0) == 0 ? balance : st.range(0) == 1 ? case2() : limited;
   const Pipeline p = design_pipeline(cfg);  // once per case, as sweeps do
+  ClosedLoopOptions o = cfg.closed_loop;
+  o.plant_integrator = st.range(1) == 0 ? PlantIntegrator::Fixed : PlantIntegrator::Reference;
+  const double rhs_ns = rhs_nanoseconds(coefficients(cfg.problem.plant));
   long samples = 0;
+  const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : st) {
-    const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, p, cfg.problem.x0, cfg.closed_loop);
+    const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, p, cfg.problem.x0, o);
     samples = r.metrics.samples;
     benchmark::DoNotOptimize(r.metrics.final_error_l1);
   }
-  st.SetLabel(st.range(0) == 0 ? "balance, full 5 s" : "case 2, until divergence");
+  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+  st.SetLabel(std::string(st.range(0) == 0 ? "balance, full 5 s" : st.range(0) == 1 ? "case 2 NFTSMC, until divergence"
+                                                                                    : "limited case 2 TVLQR, full run") +
+              (st.range(1) == 0 ? ", fixed" : ", reference"));
   st.counters["samples"] = static_cast<double>(samples);
+  st.counters["rhs_equivalents"] = ns / static_cast<double>(st.iterations()) / rhs_ns;
 }
-BENCHMARK(BM_ClosedLoopTrial)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoopTrial)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 
-// Monte Carlo throughput: 64 trials spread over the nightly sweep's cells, whole trials in parallel.
+// Monte Carlo throughput: 64 trials spread over the nightly sweep's cells, whole trials
+// in parallel; second arg the plant integrator (0 fixed, the fast path; 1 reference).
 static void BM_MonteCarlo_Nightly(benchmark::State& st) {
   const int threads = static_cast<int>(st.range(0));
-  static const mc::SweepConfig s = mc::load_sweep_config(SWINGUP_SOURCE_DIR "/configs/nightly.toml");
-  static const std::vector<mc::Cell> cells = mc::enumerate_cells(s);
+  static const mc::SweepConfig fixed = mc::load_sweep_config(SWINGUP_SOURCE_DIR "/configs/nightly.toml");
+  static const mc::SweepConfig reference = [] {
+    mc::SweepConfig s = fixed;
+    for (Config& c : s.cases) c.closed_loop.plant_integrator = PlantIntegrator::Reference;
+    return s;
+  }();
+  const mc::SweepConfig& s = st.range(1) == 0 ? fixed : reference;
+  static const std::vector<mc::Cell> cells = mc::enumerate_cells(fixed);
   long trials = 0;
   for (auto _ : st) {
     const int n = 64;
@@ -203,6 +234,10 @@ static void BM_MonteCarlo_Nightly(benchmark::State& st) {
   }
   st.counters["trials_per_s"] = benchmark::Counter(static_cast<double>(trials), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_MonteCarlo_Nightly)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MonteCarlo_Nightly)
+    ->ArgNames({"threads", "reference"})
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -80,6 +80,11 @@ void parse_sweep_table(TableReader t, SweepConfig& c) {
   c.torque_limit = t.number_or("torque_limit", -1.0, Range::closed(-1.0, 1e300));
   if (c.torque_limit < 0 && c.torque_limit != -1.0)
     t.fail("torque_limit", "= " + std::to_string(c.torque_limit) + "; allowed: -1 (keep the cases'), 0 (none) or > 0 [N m]");
+  if (t.has("integrator")) c.plant_integrator = t.enum_or("integrator", PlantIntegrator::Fixed, kPlantIntegratorNames);
+  c.steps_per_sample = static_cast<int>(t.integer_or("steps_per_sample", -1, 1, kMaxStepsPerSample));
+  c.balance_steps_per_sample = static_cast<int>(t.integer_or("balance_steps_per_sample", -1, 1, kMaxStepsPerSample));
+  c.rtol = t.number_or("rtol", -1.0, Range::closed(1e-14, 1e-2));
+  c.atol = t.number_or("atol", -1.0, Range::closed(1e-16, 1e-2));
   c.one_at_a_time = t.choice_or("mode", "joint", {"joint", "one_at_a_time"}) == "one_at_a_time";
   c.distribution = t.enum_or("distribution", Distribution::Uniform, kDistributionNames);
   c.pipelines = t.strings_or("pipelines", {NftsmcController::name, SmcController::name}, controller_names(kSwingUp));
@@ -195,6 +200,13 @@ SweepConfig load_sweep_config(const std::string& path, bool design) {
   c.path = path;
   parse_sweep_table(root.table("sweep"), c);
   load_cases(path, c);
+  for (Config& cc : c.cases) {  // the sweep's integrator overrides the cases' (the fast-vs-reference study)
+    if (c.plant_integrator) cc.closed_loop.plant_integrator = *c.plant_integrator;
+    if (c.steps_per_sample > 0) cc.closed_loop.steps_per_sample = c.steps_per_sample;
+    if (c.balance_steps_per_sample > 0) cc.closed_loop.balance_steps_per_sample = c.balance_steps_per_sample;
+    if (c.rtol > 0) cc.closed_loop.integrator.rtol = c.rtol;
+    if (c.atol > 0) cc.closed_loop.integrator.atol = c.atol;
+  }
   parse_perturbations(root.table("perturbations", true), c);
   for (TableReader& t : root.array_of_tables("scenario")) {
     Scenario s = parse_scenario(t);

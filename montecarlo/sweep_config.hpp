@@ -4,6 +4,7 @@
 // with N trials each. Perturbations apply to the simulated plant only; the
 // controllers keep the nominal model of the case config.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,10 @@ struct SweepConfig {
   int trials = 20;
   double rate_hz = -1;                  ///< override of the cases' [simulation].rate_hz (-1: keep)
   double torque_limit = -1;             ///< override of the cases' [actuator].torque_limit (-1: keep, 0: none)
+  std::optional<PlantIntegrator> plant_integrator;  ///< override of the cases' [simulation].integrator
+  int steps_per_sample = -1;            ///< override of the cases' [simulation].steps_per_sample (-1: keep)
+  int balance_steps_per_sample = -1;    ///< override of the cases' [simulation].balance_steps_per_sample (-1: keep)
+  double rtol = -1, atol = -1;          ///< override of the cases' [simulation].rtol, atol (-1: keep)
   /// Designed once on each case's nominal model and shared read-only by all trials:
   /// designed[pipeline * cases.size() + case].
   std::vector<Pipeline> designed;

@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev             # Eigen 3.4: fixed-size linear algebra
   libsundials-dev           # SUNDIALS 6.4: ARKODE integrators
   libbenchmark-dev          # Google Benchmark 1.7
+  libboost-dev              # Boost.Odeint (header-only): RK4 of the closed loop's fast path
   catch2                    # Catch2 2.13 (v2 single header)
   libtomlplusplus-dev       # toml++: config files
   nlohmann-json3-dev        # nlohmann-json: machine-readable outputs

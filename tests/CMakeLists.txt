@@ -35,6 +35,9 @@ add_test(NAME lint.function_lengths
           ${CMAKE_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/montecarlo ${CMAKE_SOURCE_DIR}/reports ${CMAKE_SOURCE_DIR}/app)
 add_test(NAME bench.compare_flags_regressions
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_compare.sh ${CMAKE_SOURCE_DIR})
+# The closed loop's fast path classifies trials as the reference integrator does.
+add_test(NAME cli.fast_vs_reference
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/fast_vs_reference.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.collocate
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/collocate.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 add_test(NAME cli.shards

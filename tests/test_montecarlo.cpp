@@ -64,6 +64,23 @@ TEST_CASE("Trial draws depend on (seed, cell id, trial) only", "[montecarlo]") {
   CHECK(draw_trial(s, cells[0], 0, 1).plant.m == s.cases[0].problem.plant.m);
 }
 
+// Designs are shared by every trial of a (pipeline, case) and never depend on the trial:
+// a trial run on a design made just for it gives the same bytes.
+TEST_CASE("A trial's row is the same on the shared design as on a design of its own", "[montecarlo]") {
+  const SweepConfig s = load_sweep_config(std::string(SWINGUP_SOURCE_DIR) + "/tests/data/tvlqr_sweep.toml");
+  const std::vector<Cell> cells = enumerate_cells(s);
+  for (const Cell& c : {cells.front(), cells.back()}) {
+    const std::string shared_before = run_trial(s, c, 1, 3).dump();
+    SweepConfig own = s;  // the same sweep, with this cell's design redone
+    const Config& cc = s.cases[c.case_index];
+    PipelineSpec spec = cc.pipeline;
+    spec.swing_up = s.pipelines[c.pipeline];
+    own.designed[static_cast<size_t>(c.pipeline) * s.cases.size() + c.case_index] = design_pipeline(cc, spec, cc.trajectory);
+    CHECK(run_trial(own, c, 1, 3).dump() == shared_before);
+    CHECK(run_trial(s, c, 1, 3).dump() == shared_before);  // and running it did not change the shared design
+  }
+}
+
 TEST_CASE("Drawn perturbations have the configured spread", "[montecarlo]") {
   // At level p the relative masses are m_i / m_i,0 - 1 = (p / 100) spread u with u
   // uniform on [-1, 1] (sd (p/100) spread / sqrt 3) or standard normal (sd (p/100)

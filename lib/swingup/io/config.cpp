@@ -154,6 +154,21 @@ void parse_optimizer(TableReader t, OptimizerOptions& o) {
   t.finish();
 }
 
+// [simulation] integrator, steps_per_sample, rtol, atol: the fast path by default
+// (docs/performance.md, 'The fast closed-loop path'); a continuous controller has no
+// samples to step between, so it runs on the reference integrator only.
+void parse_plant_integrator(TableReader& t, ClosedLoopOptions& cl) {
+  const PlantIntegrator def = cl.rate_hz > 0 ? PlantIntegrator::Fixed : PlantIntegrator::Reference;
+  cl.plant_integrator = t.enum_or("integrator", def, kPlantIntegratorNames);
+  if (cl.plant_integrator == PlantIntegrator::Fixed && cl.rate_hz <= 0)
+    t.fail("integrator", "= \"fixed\" steps between control samples, but rate_hz = 0 (continuous); allowed: \"reference\"");
+  cl.steps_per_sample = static_cast<int>(t.integer_or("steps_per_sample", kDefaultStepsPerSample, 1, kMaxStepsPerSample));
+  cl.balance_steps_per_sample =
+      static_cast<int>(t.integer_or("balance_steps_per_sample", kDefaultBalanceStepsPerSample, 1, kMaxStepsPerSample));
+  cl.integrator.rtol = t.number_or("rtol", 1e-8, Range::closed(1e-14, 1e-2));
+  cl.integrator.atol = t.number_or("atol", 1e-8, Range::closed(1e-16, 1e-2));
+}
+
 // [simulation]: which registered controllers fill the pipeline, and how a trial runs.
 void parse_simulation(TableReader t, PipelineSpec& p, ClosedLoopOptions& cl) {
   p.swing_up = t.choice_or("controller", p.swing_up, controller_names(kSwingUp));
@@ -170,8 +185,7 @@ void parse_simulation(TableReader t, PipelineSpec& p, ClosedLoopOptions& cl) {
   cl.fluctuation_window = t.number_or("fluctuation_window", 2.0, Range::positive());
   cl.recovery_threshold = t.number_or("recovery_threshold", 0.01, Range::positive());
   cl.divergence_limit = t.number_or("divergence_limit", 1e3, Range::positive());
-  cl.integrator.rtol = t.number_or("rtol", 1e-8, Range::closed(1e-14, 1e-2));
-  cl.integrator.atol = t.number_or("atol", 1e-8, Range::closed(1e-16, 1e-2));
+  parse_plant_integrator(t, cl);
   if (cl.success_window > cl.t_after) t.fail("success_window", "exceeds t_after; allowed: (0, t_after]");
   t.finish();
 }

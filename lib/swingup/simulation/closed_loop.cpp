@@ -2,7 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
+
+#include <boost/numeric/odeint/algebra/vector_space_algebra.hpp>
+#include <boost/numeric/odeint/external/eigen/eigen_algebra.hpp>
+#include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 
 #include "swingup/optimisation/switching_cost.hpp"
 
@@ -32,21 +37,30 @@ struct Loop {
     return lim > 0 ? std::clamp(tau, -lim, lim) : tau;
   }
 
-  static int rhs(double t, const double* y, double* dy, void* self) {
-    const Loop* L = static_cast<const Loop*>(self);
-    const Eigen::Map<const Vec6> x(y);
-    const double tau = L->continuous ? L->saturate(L->control(t, x, L->phase, 0.0).tau) : L->act.at(t);
-    const Imperfections& im = L->o->imperfections;
-    Vec3 d = L->d;
+  // The plant under the actuator's output (or the continuous law), friction and the
+  // disturbance: both integrators' right-hand side.
+  Vec6 derivative(double t, const Vec6& x) const {
+    const double tau = continuous ? saturate(control(t, x, phase, 0.0).tau) : act.at(t);
+    const Imperfections& im = o->imperfections;
+    Vec3 dist = d;
     for (int j = 0; j < 3; ++j) {
-      d(j) -= im.viscous(j) * x(3 + j);
-      if (im.coulomb(j) != 0) d(j) -= im.coulomb(j) * std::tanh(x(3 + j) / im.coulomb_width);  // tanh is costly
+      dist(j) -= im.viscous(j) * x(3 + j);
+      if (im.coulomb(j) != 0) dist(j) -= im.coulomb(j) * std::tanh(x(3 + j) / im.coulomb_width);  // tanh is costly
     }
+    return state_derivative(plant, x, tau, dist);
+  }
+
+  static int rhs(double t, const double* y, double* dy, void* self) {
     Eigen::Map<Vec6> dx(dy);
-    dx = state_derivative(L->plant, x, tau, d);
+    dx = static_cast<const Loop*>(self)->derivative(t, Eigen::Map<const Vec6>(y));
     return dx.allFinite() ? 0 : -1;
   }
 };
+
+// The fast path's stepper: the classical RK4 method from Boost.Odeint on the fixed-size
+// state (measured at the arithmetic limit of its right-hand sides: bench_steppers.cpp).
+using FixedStepper = boost::numeric::odeint::runge_kutta4<Vec6, double, Vec6, double,
+                                                          boost::numeric::odeint::vector_space_algebra>;
 
 Vec3 disturbance_at(const ClosedLoopOptions& o, double t) {
   Vec3 d = Vec3::Zero();
@@ -230,8 +244,9 @@ struct Run {
     return switched;
   }
 
-  // Integrates x from ta to tb, restarting at the actuator's piece ends inside (ta, tb)
-  // (actuator.hpp): each piece is smooth, a kink between them is not.
+  // Integrates x from ta to tb piece by piece, split at the actuator's piece ends inside
+  // (ta, tb) (actuator.hpp): each piece is smooth, a kink between them is not.
+  // Reference: ARKODE restarted at each piece end; returns its flag.
   int advance(ErkSolver& solver, double ta, double tb, Vec6& x) const {
     for (int k = 0; k < L.act.kinks(); ++k) {
       const double tk = L.act.kink(k);
@@ -241,6 +256,26 @@ struct Run {
       ta = tk;
     }
     return solver.advance(tb, x.data());
+  }
+  // Fixed: RK4 steps of at most period / steps_per_sample (balance_steps_per_sample after
+  // the switch) on each piece, at least one. Returns 0: a non-finite state is the
+  // caller's divergence check.
+  int advance(FixedStepper& stepper, double ta, double tb, Vec6& x) const {
+    const auto f = [this](const Vec6& y, Vec6& dy, double t) { dy = L.derivative(t, y); };
+    const double per_second = (L.phase == 0 ? L.o->steps_per_sample : L.o->balance_steps_per_sample) * L.o->rate_hz;
+    const auto piece = [&](double t0, double t1) {
+      const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) * per_second - 1e-9)));
+      const double h = (t1 - t0) / n;
+      for (int i = 0; i < n; ++i) stepper.do_step(f, x, t0 + i * h, h);
+    };
+    for (int k = 0; k < L.act.kinks(); ++k) {
+      const double tk = L.act.kink(k);
+      if (tk - ta < 1e-12 || tb - tk < 1e-12) continue;
+      piece(ta, tk);
+      ta = tk;
+    }
+    piece(ta, tb);
+    return 0;
   }
 };
 
@@ -267,7 +302,13 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& 
 
   const std::vector<Mark> marks = event_marks(o, pipeline.ts(), t_end);
   run.r.trace.reserve(marks.size());
-  ErkSolver solver(6, o.integrator, &Loop::rhs, &L);
+  const bool fixed = !L.continuous && o.plant_integrator == PlantIntegrator::Fixed;
+  for (const int n : {o.steps_per_sample, o.balance_steps_per_sample})
+    if (fixed && !(n >= 1 && n <= kMaxStepsPerSample))
+      throw std::invalid_argument("steps per sample = " + std::to_string(n) + "; allowed: 1 to 64");
+  std::optional<ErkSolver> solver;  // the reference path only: its set-up is not free
+  if (!fixed) solver.emplace(6, o.integrator, &Loop::rhs, &L);
+  FixedStepper stepper;
   ClosedLoopMetrics& m = run.r.metrics;
   Vec6 x = x0;
   for (size_t i = 0; i < marks.size(); ++i) {
@@ -280,9 +321,9 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& 
       L.d = disturbance_at(o, 0.5 * (ta + tb));
       // Try the whole segment as the first step: between samples the motion is smooth
       // and a 1 ms step passes the error test, where estimating one costs RHS calls.
-      solver.reset(ta, x.data(), tb - ta);
+      if (solver) solver->reset(ta, x.data(), tb - ta);
     }
-    const int flag = run.advance(solver, ta, tb, x);
+    const int flag = solver ? run.advance(*solver, ta, tb, x) : run.advance(stepper, ta, tb, x);
     if (flag != 0) {
       m.failure = "integrator: " + integrator_error(flag) + " at t = " + std::to_string(ta);
       break;

@@ -2,13 +2,18 @@
 // Closed-loop simulation of the full 6-state plant under a control pipeline: its
 // swing-up stage until the switch, then its balance stage (paper section 5).
 //
-// Digital controller (rate_hz > 0): zero-order hold; the plant is integrated by ARKODE
-// between samples and restarted at every sample, at the switch, at every disturbance
-// edge and where the actuator's output changes form (actuator.hpp) (SUNDIALS' advice
-// for known discontinuities). Continuous controller (rate_hz = 0): the control law is
-// inside the right-hand side, saturated there (a kink the error control resolves),
-// restarts at the switch and the disturbance edges only; the state-based switch is
-// checked every millisecond.
+// Digital controller (rate_hz > 0): zero-order hold. Between two marks (the samples,
+// the switch, the disturbance edges, and where the actuator's output changes form:
+// actuator.hpp) the right-hand side is smooth, so the plant is integrated piece by piece:
+//   fixed (the default, the fast path): steps_per_sample steps of the classical RK4
+//     method per control period (Boost.Odeint's runge_kutta4 on a fixed-size state; no
+//     start-up cost, no allocation; docs/performance.md, 'The fast closed-loop path');
+//   reference: ARKODE's adaptive pair at rtol/atol, restarted at every mark (SUNDIALS'
+//     advice for known discontinuities): the accuracy yardstick of the fast path.
+// Continuous controller (rate_hz = 0): the control law is inside the right-hand side,
+// saturated there (a kink the error control resolves), so it always runs on the
+// reference integrator, restarted at the switch and the disturbance edges only; the
+// state-based switch is checked every millisecond.
 //
 // The simulated plant may differ from the nominal model the controllers use (sweeps
 // perturb it); initial state and disturbances are inputs.
@@ -51,6 +56,17 @@ struct Imperfections {
 /// simulate_closed_loop refuses more (its trace is reserved up front).
 inline constexpr double kMaxSamplesPerTrial = 1e6;
 
+/// How the plant is integrated between control samples ([simulation] integrator).
+enum class PlantIntegrator { Fixed, Reference };
+inline constexpr Named<PlantIntegrator> kPlantIntegratorNames[] = {{PlantIntegrator::Fixed, "fixed"},
+                                                                   {PlantIntegrator::Reference, "reference"}};
+inline const char* to_string(PlantIntegrator k) { return name_of(kPlantIntegratorNames, k); }
+/// Default RK4 steps per control sample before and after the switch, chosen by the
+/// fast-vs-reference study (docs/performance.md, 'Steps per sample').
+inline constexpr int kDefaultStepsPerSample = 4;
+inline constexpr int kDefaultBalanceStepsPerSample = 1;
+inline constexpr int kMaxStepsPerSample = 64;
+
 /// How a trial is simulated and judged; the controllers are the Pipeline's.
 struct ClosedLoopOptions {
   double rate_hz = 1000.0;        ///< controller rate; 0: continuous-time controller
@@ -64,7 +80,10 @@ struct ClosedLoopOptions {
   double fluctuation_window = 2.0;///< after the switch [s]
   double recovery_threshold = 0.01;  ///< |e| [rad] counted as recovered
   double divergence_limit = 1e3;  ///< |x_i| beyond which the run is abandoned
-  IntegratorOptions integrator{1e-8, 1e-8, ErkMethod::DormandPrince45, 100000};
+  PlantIntegrator plant_integrator = PlantIntegrator::Fixed;  ///< continuous controllers: always Reference
+  int steps_per_sample = kDefaultStepsPerSample;              ///< Fixed: RK4 steps per control period, swing-up
+  int balance_steps_per_sample = kDefaultBalanceStepsPerSample;  ///< Fixed: the same after the switch
+  IntegratorOptions integrator{1e-8, 1e-8, ErkMethod::DormandPrince45, 100000};  ///< Reference
   Imperfections imperfections;
 };
 
