@@ -1,13 +1,12 @@
 // The index over a nightly folder: a line per night and the success-rate trend.
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <filesystem>
 #include <map>
-#include <regex>
 
 #include "gnuplot.hpp"
 #include "html.hpp"
+#include "nights.hpp"
 #include "report.hpp"
 #include "report_input.hpp"
 #include "swingup/io/atomic_file.hpp"
@@ -46,13 +45,8 @@ Night read_night(const fs::path& dir, const fs::path& out_dir) {
 }
 
 std::vector<Night> read_nights(const std::string& nights_dir, const std::string& out) {
-  if (!fs::is_directory(nights_dir)) throw ConfigError(nights_dir, "", "is not a directory");
+  const std::vector<fs::path> dirs = night_dirs(nights_dir);
   const fs::path out_dir = fs::weakly_canonical(fs::absolute(out)).parent_path();
-  const std::regex date(R"(\d{4}-\d{2}-\d{2})");
-  std::vector<fs::path> dirs;
-  for (const auto& e : fs::directory_iterator(nights_dir))
-    if (e.is_directory() && std::regex_match(e.path().filename().string(), date)) dirs.push_back(e.path());
-  std::sort(dirs.begin(), dirs.end());
   std::vector<Night> nights;
   for (const fs::path& d : dirs) nights.push_back(read_night(d, out_dir));
   return nights;
@@ -60,14 +54,6 @@ std::vector<Night> read_nights(const std::string& nights_dir, const std::string&
 
 std::string rate(const std::pair<long, long>& p) {
   return p.second ? fmt(100.0 * p.first / p.second, "%.1f %%") : "&ndash;";
-}
-
-double epoch(const std::string& date) {
-  std::tm tm{};
-  tm.tm_year = std::stoi(date.substr(0, 4)) - 1900;
-  tm.tm_mon = std::stoi(date.substr(5, 2)) - 1;
-  tm.tm_mday = std::stoi(date.substr(8, 2));
-  return static_cast<double>(timegm(&tm));
 }
 
 void trend_figure(Html& h, const std::vector<Night>& nights, const std::vector<std::string>& pipes) {
@@ -82,12 +68,9 @@ void trend_figure(Html& h, const std::vector<Night>& nights, const std::vector<s
             "' t '" + pipes[k] + "'";
     series.push_back(std::move(s));
   }
-  // Whole days between ticks, about eight ticks whatever the span.
-  const double days = nights.empty() ? 1 : (epoch(nights.back().date) - epoch(nights.front().date)) / 86400;
-  const std::string step = std::to_string(86400 * std::max(1, static_cast<int>(std::ceil(days / 8))));
-  h.figure(gnuplot_svg("set xdata time\nset timefmt '%s'\nset format x '%Y-%m-%d'\nset xtics " + step +
-                       " rotate by -30 font ',9'\n"
-                       "set ylabel 'success rate'\nset yrange [-0.02:1.02]\nset offsets 43200, 43200, 0, 0",
+  const std::string first = nights.empty() ? "1970-01-01" : nights.front().date;
+  h.figure(gnuplot_svg(date_axis(first, nights.empty() ? first : nights.back().date) +
+                       "set ylabel 'success rate'\nset yrange [-0.02:1.02]",
                        plot, series, 640, 300),
            "success rate per pipeline, night by night", "data-x='date' data-y='rate'");
 }
