@@ -23,7 +23,7 @@ packages=(
 for arg in "$@"; do
   case "$arg" in
     --with-mpi) packages+=(libopenmpi-dev openmpi-bin) ;;
-    --with-bench-tools) packages+=(libbenchmark-tools python3-scipy python3-numpy) ;;  # compare.py
+    --with-bench-tools) packages+=(libbenchmark-tools python3-scipy python3-numpy) ;;  # compare.py, the reference of swingup bench-compare
     --with-peers) packages+=(python3-scipy python3-numpy libpagmo-dev) ;;
     --with-browser) packages+=(chromium) ;;  # tests/cli/report_browser.sh renders the report
     --with-fuzz) packages+=(clang libclang-rt-14-dev) ;;  # scripts/fuzz.sh: libFuzzer, ASan, UBSan

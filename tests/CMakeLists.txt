@@ -3,7 +3,7 @@ include(Catch)
 # Every tests/test_*.cpp: a new test file needs no edit here (docs/controllers.md).
 file(GLOB SWINGUP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(swingup_tests main.cpp ${SWINGUP_TEST_SOURCES})
-target_link_libraries(swingup_tests PRIVATE swingup_core swingup_collocation swingup_montecarlo Catch2::Catch2)
+target_link_libraries(swingup_tests PRIVATE swingup_core swingup_collocation swingup_montecarlo swingup_reports Catch2::Catch2)
 target_compile_definitions(swingup_tests PRIVATE SWINGUP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 catch_discover_tests(swingup_tests)
 
@@ -34,7 +34,18 @@ add_test(NAME lint.function_lengths
   COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/function_lengths.py --limit 60
           ${CMAKE_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/montecarlo ${CMAKE_SOURCE_DIR}/reports ${CMAKE_SOURCE_DIR}/app)
 add_test(NAME bench.compare_flags_regressions
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_compare.sh ${CMAKE_SOURCE_DIR})
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_compare.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:swingup>)
+# swingup bench-compare's p-values and changes against compare.py's own (Debian's
+# libbenchmark-tools with python3-scipy; scripts/setup.sh --with-bench-tools).
+if(EXISTS /usr/share/benchmark/compare.py)
+  execute_process(COMMAND /usr/bin/python3 -c "import scipy" RESULT_VARIABLE compare_py_rc OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(EXISTS /usr/share/benchmark/compare.py AND compare_py_rc EQUAL 0)
+  add_test(NAME bench.criterion_vs_compare_py
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_criterion_vs_compare_py.sh $<TARGET_FILE:swingup>)
+else()
+  message(STATUS "bench.criterion_vs_compare_py: not registered (no compare.py with scipy; scripts/setup.sh --with-bench-tools)")
+endif()
 add_test(NAME cli.collocate
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/collocate.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 add_test(NAME cli.shards
