@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <map>
 
+#include "bench_trend.hpp"
 #include "gnuplot.hpp"
 #include "html.hpp"
 #include "nights.hpp"
@@ -98,8 +99,9 @@ void nights_table(Html& h, const std::vector<Night>& nights, const std::vector<s
 }
 }  // namespace
 
-void write_nightly_index(const std::string& nights_dir, const std::string& out) {
+void write_nightly_index(const std::string& nights_dir, const std::string& out, size_t bench_nights) {
   const std::vector<Night> nights = read_nights(nights_dir, out);
+  const std::vector<BenchNight> bench = read_bench_nights(nights_dir, "", bench_nights);
   std::vector<std::string> pipes;
   for (const Night& n : nights)
     for (const auto& [p, v] : n.by_pipeline)
@@ -114,6 +116,7 @@ void write_nightly_index(const std::string& nights_dir, const std::string& out) 
     h.body << "<p>No finished night yet.</p>\n";
   else
     trend_figure(h, nights, pipes);
+  bench_section(h, bench, bench_nights, SlowdownCriterion{});
   write_file_atomically(out, html_page("swingup nightly index", h));
 }
 

@@ -1,9 +1,12 @@
 #include "report.hpp"
 
+#include <filesystem>
 #include <map>
 #include <optional>
 
+#include "bench_trend.hpp"
 #include "gnuplot.hpp"
+#include "nights.hpp"
 #include "report_input.hpp"
 #include "sections.hpp"
 #include "sweep_config.hpp"
@@ -11,6 +14,7 @@
 
 namespace swingup::report {
 
+namespace fs = std::filesystem;
 using nlohmann::json;
 
 json compare_with_baseline(const json& now, const json& baseline) {
@@ -29,6 +33,19 @@ json compare_with_baseline(const json& now, const json& baseline) {
 }
 
 namespace {
+// The benchmarks of the night: inside a nightly folder (DIR named YYYY-MM-DD) the last
+// nights up to it; elsewhere the baseline's bench.json, if any, and DIR's.
+std::vector<BenchNight> bench_history(const ReportOptions& o) {
+  const fs::path dir = fs::absolute(o.sweep_dir).lexically_normal();
+  const std::string name = (dir.has_filename() ? dir : dir.parent_path()).filename().string();
+  if (is_night_name(name)) return read_bench_nights((dir / "..").lexically_normal().string(), name, o.bench_nights);
+  std::vector<BenchNight> nights;
+  const fs::path base = fs::path(o.baseline_dir) / "bench.json";
+  if (!o.baseline_dir.empty() && fs::exists(base)) nights.push_back({o.baseline_dir, read_bench_json(base.string())});
+  nights.push_back({o.sweep_dir, read_bench_json((fs::path(o.sweep_dir) / "bench.json").string())});
+  return nights;
+}
+
 // The sweep config named in the summary, for the example runs and the cases' actuator
 // limits; the report still renders (without them) when it has moved or changed.
 std::optional<mc::SweepConfig> reload_sweep(const SweepInput& in, std::string& why) {
@@ -47,6 +64,8 @@ void write_report(const ReportOptions& o) {
   if (!o.baseline_dir.empty()) base = read_summary(o.baseline_dir + "/summary.json");
   std::string why;
   const std::optional<mc::SweepConfig> sweep = reload_sweep(in, why);
+  const bool bench = fs::exists(fs::path(o.sweep_dir) / "bench.json");
+  const std::vector<BenchNight> bench_nights = bench ? bench_history(o) : std::vector<BenchNight>{};
   TorqueLimits limits;
   if (sweep)
     for (const Config& c : sweep->cases) limits[c.name] = mc::torque_limit_of(*sweep, c);
@@ -63,6 +82,7 @@ void write_report(const ReportOptions& o) {
     h.section("examples", "Example runs (nominal plant)");
     h.body << "<p>Example runs skipped: " << html_escape(why) << "</p>\n";
   }
+  if (bench) bench_section(h, bench_nights, o.bench_nights, SlowdownCriterion{});
   cells_section(h, in);
   h.section("config", "Configuration");
   h.body << "<pre>" << html_escape(in.summary["config"].dump(2)) << "</pre>\n";

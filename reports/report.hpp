@@ -13,6 +13,7 @@ struct ReportOptions {
   std::string baseline_dir;  ///< empty: no trend section
   std::string out;           ///< HTML file, written atomically
   bool examples = true;      ///< simulate the nominal runs for the example figures
+  size_t bench_nights = 14;  ///< nights in the benchmark trend (when sweep_dir has a bench.json)
 };
 
 /// Cells whose success rate moved beyond their intervals between baseline and now:
@@ -24,7 +25,8 @@ void write_report(const ReportOptions& o);
 
 /// The index of a nightly folder (NIGHTS/YYYY-MM-DD/summary.json, as scripts/nightly.sh
 /// lays them out): a line per night with its revision, trials and success rate per
-/// pipeline, linking the night's report, and the success-rate trend per pipeline.
-void write_nightly_index(const std::string& nights_dir, const std::string& out);
+/// pipeline, linking the night's report, the success-rate trend per pipeline, and the
+/// benchmarks of the last `bench_nights` nights that have a bench.json.
+void write_nightly_index(const std::string& nights_dir, const std::string& out, size_t bench_nights = 14);
 
 }  // namespace swingup::report

@@ -35,6 +35,9 @@ add_test(NAME lint.function_lengths
           ${CMAKE_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/montecarlo ${CMAKE_SOURCE_DIR}/reports ${CMAKE_SOURCE_DIR}/app)
 add_test(NAME bench.compare_flags_regressions
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_compare.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:swingup>)
+# The nightly pages' benchmark trend from synthetic nights (no benchmark runs), and a bad bench.json.
+add_test(NAME cli.bench_trend
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_trend.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 # swingup bench-compare's p-values and changes against compare.py's own (Debian's
 # libbenchmark-tools with python3-scipy; scripts/setup.sh --with-bench-tools).
 if(EXISTS /usr/share/benchmark/compare.py)

@@ -1,5 +1,6 @@
 // The slow-down criterion of scripts/bench-compare.sh and the nightly pages
-// (reports/bench_compare.hpp), on synthetic Google Benchmark JSON: no benchmark runs here.
+// (reports/bench_compare.hpp) and the benchmark trend section, on synthetic Google
+// Benchmark JSON: no benchmark runs here.
 #include <stdlib.h>
 
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_compare.hpp"
+#include "bench_trend.hpp"
 #include "swingup/io/config_reader.hpp"
 
 using namespace swingup::report;
@@ -111,5 +113,39 @@ TEST_CASE("A bad bench.json names the file and the key", "[bench]") {
   CHECK_THROWS_AS(run_of(nlohmann::json{{"context", {}}}, d, "bench.json"), swingup::ConfigError);
   std::ofstream(d + "/cut.json") << bench_json(1, 1.0).dump().substr(0, 200);
   CHECK_THROWS_WITH(read_bench_json(d + "/cut.json"), Catch::Contains(d + "/cut.json"));
+  fs::remove_all(d);
+}
+
+TEST_CASE("The trend section flags the night of a slow-down and skips nights without bench.json", "[bench]") {
+  const std::string d = temp_dir();
+  for (const auto& [night, seed, scale] : {std::tuple{"2024-03-01", 1u, 1.0}, std::tuple{"2024-03-03", 2u, 1.0},
+                                           std::tuple{"2024-03-04", 3u, 1.25}}) {
+    fs::create_directories(d + "/" + night);
+    std::ofstream(d + "/" + night + "/bench.json") << bench_json(seed, scale).dump();
+  }
+  fs::create_directories(d + "/2024-03-02");  // a night that ran no benchmarks
+  const std::vector<BenchNight> nights = read_bench_nights(d, "", 14);
+  REQUIRE(nights.size() == 3);
+  Html h;
+  bench_section(h, nights, 14, SlowdownCriterion{});
+  const std::string s = h.body.str();
+  CHECK_THAT(s, Catch::Contains("2024-03-04 against 2024-03-03: 1 slow-down<"));
+  const size_t row_b = s.find("<code>BM_B</code></td>"), row_a = s.find("<code>BM_A</code></td>");
+  REQUIRE(row_b != std::string::npos);
+  REQUIRE(row_a != std::string::npos);
+  CHECK(s.substr(row_b, s.find("</tr>", row_b) - row_b).find("<td>2024-03-04</td>") != std::string::npos);
+  CHECK(s.substr(row_a, s.find("</tr>", row_a) - row_a).find("<td>none</td>") != std::string::npos);
+  CHECK(s.find("class='moved'") == s.rfind("class='moved'"));  // one flagged row
+  CHECK(s.find("3 nights with a <code>bench.json</code>") != std::string::npos);
+  CHECK(s.substr(0, s.find("<div class='row'>")).find("2024-03-02") == std::string::npos);  // tables; the axes tick every day
+  // One figure per benchmark; only 2 nights shown, the first still compared with the one before.
+  Html two;
+  bench_section(two, read_bench_nights(d, "", 2), 2, SlowdownCriterion{});
+  CHECK_THAT(two.body.str(), Catch::Contains("2 nights with a <code>bench.json</code>"));
+  CHECK_THAT(two.body.str(), Catch::Contains("<td>2024-03-04</td>"));
+  // Up to an earlier night: the slow-down is not there yet.
+  Html early;
+  bench_section(early, read_bench_nights(d, "2024-03-03", 14), 14, SlowdownCriterion{});
+  CHECK_THAT(early.body.str(), Catch::Contains("2024-03-03 against 2024-03-01: 0 slow-downs<"));
   fs::remove_all(d);
 }

@@ -2,7 +2,7 @@
 # The report and the nightly index as a browser shows them: headless Chromium renders
 # each page (with a probe script that records whether every figure was drawn), and
 # report_page_check.py checks the rendered DOM: finite, sensible axis ranges in every
-# figure (angles, rates, torques against the actuator limit) and no broken links,
+# figure (angles, rates, torques against the actuator limit, benchmark times) and no broken links,
 # anchors or images. A page doctored to hold a broken figure and a dead link must fail
 # the same check. A screenshot of each page is kept when SWINGUP_SCREENSHOTS names a
 # directory.
@@ -46,10 +46,13 @@ nights=$tmp/nightly
 mkdir -p "$nights"
 "$bin" sweep --config "$tmp/sweep.toml" --out "$nights/2024-01-01" --threads 2 --quiet
 "$bin" roa --config "$configs/case2.toml" --samples 10 --threads 2 --out "$nights/2024-01-01/roa.json" --quiet
+# Synthetic benchmarks: the report's trend has one night, the index's two, the second slower.
+python3 "$here/bench_json.py" "$nights/2024-01-01/bench.json" --seed 1
 "$bin" report "$nights/2024-01-01" --out "$nights/2024-01-01/report.html" --quiet
 # A second night (same results, another date) and an unfinished third, for the index.
 mkdir -p "$nights/2024-01-02" "$nights/2024-01-03"
 cp "$nights/2024-01-01/summary.json" "$nights/2024-01-02/"
+python3 "$here/bench_json.py" "$nights/2024-01-02/bench.json" --seed 2 --scale BM_B=1.3
 "$bin" report --index "$nights" --out "$nights/index.html" --quiet
 
 # Chromium runs the probe in a copy of the page, then prints the DOM it ended with.
@@ -69,7 +72,7 @@ open(sys.argv[3], "w").write(p.replace("</body>", "<script>" + js + "</script></
 render "$nights/2024-01-01/report.html" "$tmp/report.dom"
 python3 "$here/report_page_check.py" "$tmp/report.dom" "$nights/2024-01-01" --limit "$limit" --min-figures 20
 render "$nights/index.html" "$tmp/index.dom"
-python3 "$here/report_page_check.py" "$tmp/index.dom" "$nights" --min-figures 1
+python3 "$here/report_page_check.py" "$tmp/index.dom" "$nights" --min-figures 4
 grep -q "2024-01-02/report.html" "$tmp/index.dom" && { echo "index links a report that does not exist" >&2; exit 1; }
 grep -q "2024-01-01/report.html" "$tmp/index.dom"
 
