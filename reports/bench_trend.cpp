@@ -129,7 +129,7 @@ void trend_figure(Html& h, const Trend& t, const std::string& axis) {
                      "$0 u 1:2 w linespoints lw 2 pt 7 ps 0.6 lc rgb '" + colour(0) + "' notitle";
   if (!flagged.rows.empty()) plot += ", $1 u 1:2 w points pt 6 ps 2 lw 2 lc rgb '" + colour(1) + "' notitle";
   const bool dated = axis.find("xdata time") != std::string::npos;
-  h.figure(gnuplot_svg(axis + "set key off\nset ylabel 'time [" + unit + "]'\n" + range, plot,
+  h.figure(gnuplot_svg(axis + "set key off\nset rmargin 7\nset ylabel 'time [" + unit + "]'\n" + range, plot,
                        {all, flagged}, 420, 240),
            "<code>" + html_escape(t.name) + "</code>", dated ? "data-x='date' data-y='time'" : "data-y='time'");
 }

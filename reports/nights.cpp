@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <regex>
 
@@ -34,10 +35,14 @@ double epoch(const std::string& date) {
 }
 
 std::string date_axis(const std::string& first, const std::string& last, int max_ticks) {
-  const double days = (epoch(last) - epoch(first)) / 86400;
-  const std::string step = std::to_string(86400 * std::max(1, static_cast<int>(std::ceil(days / max_ticks))));
-  return "set xdata time\nset timefmt '%s'\nset format x '%Y-%m-%d'\nset xtics " + step +
-         " rotate by -30 font ',9'\nset offsets 43200, 43200, 0, 0\n";
+  const double t0 = epoch(first), t1 = epoch(last), days = (t1 - t0) / 86400;
+  const int step = 86400 * std::max(1, static_cast<int>(std::ceil(days / max_ticks)));
+  // The range is fixed and the ticks start at the first night: autoscaling would widen
+  // the axis to whole ticks, days before the first night and after the last.
+  char range[96];
+  std::snprintf(range, sizeof range, "set xrange [%.0f:%.0f]\nset xtics %.0f, %d", t0 - 43200, t1 + 43200, t0, step);
+  return "set xdata time\nset timefmt '%s'\nset format x '%Y-%m-%d'\n" + std::string(range) +
+         " rotate by -30 font ',9'\n";
 }
 
 }  // namespace swingup::report
