@@ -29,7 +29,7 @@ nlohmann::json to_json(const std::vector<report::BenchComparison>& rs) {
 int print_comparison(const std::vector<report::BenchComparison>& rs) {
   std::printf("%-48s %12s %12s %9s %8s\n", "benchmark (real time, median)", "old", "new", "change", "U p");
   for (const report::BenchComparison& r : rs)
-    std::printf("%-48s %9.4g %-2s %9.4g %-2s %+8.1f%% %8.4f\n", r.name.c_str(), r.old_median, r.time_unit.c_str(),
+    std::printf("%-48s %9.5g %-2s %9.5g %-2s %+8.1f%% %8.4f\n", r.name.c_str(), r.old_median, r.time_unit.c_str(),
                 r.new_median, r.time_unit.c_str(), 100 * r.change, r.p);
   int flagged = 0;
   for (const report::BenchComparison& r : rs) {

@@ -38,6 +38,18 @@ struct Trend {
   BenchComparison latest;  ///< the latest night against the one before (if compared)
 };
 
+// The first and third quartiles (linear interpolation between order statistics): the
+// band of a night. Min to max would show the machine's worst moments, not the benchmark.
+std::pair<double, double> quartiles(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const auto at = [&v](double q) {
+    const double i = q * static_cast<double>(v.size() - 1);
+    const size_t k = static_cast<size_t>(i);
+    return k + 1 < v.size() ? v[k] + (i - static_cast<double>(k)) * (v[k + 1] - v[k]) : v[k];
+  };
+  return {at(0.25), at(0.75)};
+}
+
 Trend& trend_of(std::vector<Trend>& trends, const std::string& name) {
   for (Trend& t : trends)
     if (t.name == name) return t;
@@ -57,12 +69,12 @@ std::vector<Trend> build_trends(const std::vector<BenchNight>& nights, size_t fi
     for (const BenchSamples& b : nights[k].run.benchmarks) {
       Trend& t = trend_of(trends, b.name);
       const double f = seconds_per_unit(b.time_unit);
-      const auto [lo, hi] = std::minmax_element(b.real_time.begin(), b.real_time.end());
+      const auto [lo, hi] = quartiles(b.real_time);
       const auto it = cmp.find(b.name);
       const bool flagged = it != cmp.end() && it->second.slowdown;
       // Outside a nightly folder the runs are numbered instead of dated.
       const double x = is_night_name(nights[k].date) ? epoch(nights[k].date) : static_cast<double>(k - first);
-      t.points.push_back({x, f * median(b.real_time), f * *lo, f * *hi, flagged});
+      t.points.push_back({x, f * median(b.real_time), f * lo, f * hi, flagged});
       if (flagged) t.flagged.push_back(nights[k].date);
       if (k + 1 == nights.size() && it != cmp.end()) {
         t.compared = true;
@@ -130,7 +142,7 @@ void trend_figure(Html& h, const Trend& t, const std::string& axis) {
   if (!flagged.rows.empty()) plot += ", $1 u 1:2 w points pt 6 ps 2 lw 2 lc rgb '" + colour(1) + "' notitle";
   const bool dated = axis.find("xdata time") != std::string::npos;
   h.figure(gnuplot_svg(axis + "set key off\nset rmargin 7\nset ylabel 'time [" + unit + "]'\n" + range, plot,
-                       {all, flagged}, 420, 240),
+                       {all, flagged}, 380, 230),
            "<code>" + html_escape(t.name) + "</code>", dated ? "data-x='date' data-y='time'" : "data-y='time'");
 }
 }  // namespace
@@ -159,7 +171,8 @@ void bench_section(Html& h, const std::vector<BenchNight>& nights, size_t shown,
             "when both have at least " << SlowdownCriterion::kMinRepetitions << " repetitions, the two-sided "
             "Mann-Whitney U test of the real times gives p &lt; " << fmt(c.alpha, "%g") << " and the median of the "
             "paired relative changes exceeds " << fmt(100 * c.threshold, "%g") << " %. Ratio: latest median over the "
-            "previous night's. Figures: median real time per night, the band spans the repetitions (min to max), "
+            "previous night's. Figures: median real time per night, the band spans the middle half of the repetitions "
+            "(first to third quartile), "
             "a red ring marks a night called a slow-down.</p>\n";
   h.body << "<table><tr><th>benchmark</th><th>latest median</th><th>ratio to previous</th><th>change (paired)</th>"
             "<th>U test p</th><th>latest night</th><th>slow-down nights shown</th></tr>\n";

@@ -22,7 +22,7 @@ std::vector<BenchNight> read_bench_nights(const std::string& nights_dir, const s
 
 /// The "Benchmarks" section: a table (latest median, ratio to the previous night, the
 /// criterion's verdict, the flagged nights) and per benchmark the median real time night
-/// by night with the repetitions' range, flagged nights marked. Shows the last `shown`.
+/// by night with the repetitions' quartiles, flagged nights marked. Shows the last `shown`.
 void bench_section(Html& h, const std::vector<BenchNight>& nights, size_t shown, const SlowdownCriterion& c);
 
 }  // namespace swingup::report
