@@ -1,18 +1,24 @@
 #!/usr/bin/env bash
-# The nightly job: the sweep of configs/nightly.toml into results/nightly/<date>/, then
-# its report against the previous night's sweep, if there is one, and the index of all
-# nights (results/nightly/index.html).
-#   scripts/nightly.sh [--config FILE] [--seed N] [--threads N]
+# The nightly job: the sweep of configs/nightly.toml into results/nightly/<date>/, the
+# micro-benchmarks into <date>/bench.json, then the night's report against the previous
+# night's sweep, if there is one, and the index of all nights (results/nightly/index.html);
+# both show each benchmark's trend over the last --bench-nights nights.
+#   scripts/nightly.sh [--config FILE] [--seed N] [--threads N] [--no-bench]
+#                      [--bench-repetitions N] [--bench-nights N]
 # The seed is fixed (default 1) so that night-to-night changes come from the code, not
 # from sampling. An interrupted night resumes when the script runs again the same day.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 config=$root/configs/nightly.toml seed=1 threads=0
+bench=1 bench_reps=9 bench_nights=14  # 9: the fewest the slow-down criterion judges
 while [ $# -gt 0 ]; do
   case "$1" in
     --config) config=$2; shift 2 ;;
     --seed) seed=$2; shift 2 ;;
     --threads) threads=$2; shift 2 ;;
+    --no-bench) bench=0; shift ;;
+    --bench-repetitions) bench_reps=$2; shift 2 ;;
+    --bench-nights) bench_nights=$2; shift 2 ;;
     *) echo "nightly.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -28,8 +34,18 @@ previous=$(ls -1d "$nights"/????-??-?? 2>/dev/null | grep -v "/$today\$" | while
 # The LQR's region of attraction: the same linearisation serves every case (all targets
 # are multiples of 2 pi), so case 2's explains the failures of all.
 [ -f "$out/roa.json" ] || "$bin" roa --config "$root/configs/case2.toml" --seed "$seed" --threads "$threads" --out "$out/roa.json" --quiet
+# The micro-benchmarks after the sweep, so that they do not share the cores with it.
+# bench.sh writes bench.json.tmp and renames it: a bench.json is always whole, and a
+# night that has one does not run them again.
+# A failing benchmark does not cost the night its report: the job goes on and exits 1.
+bench_rc=0
+if [ "$bench" = 1 ] && [ ! -f "$out/bench.json" ]; then
+  "$root/scripts/bench.sh" --out "$out/bench.json" --repetitions "$bench_reps" || bench_rc=$?
+  [ $bench_rc -eq 0 ] || echo "nightly.sh: the benchmarks failed (exit $bench_rc): no bench.json tonight" >&2
+fi
 args=()
 [ -n "$previous" ] && args=(--baseline "$previous")
-"$bin" report "$out" "${args[@]}" --out "$out/report.html"
-"$bin" report --index "$nights" --out "$nights/index.html" --quiet
+"$bin" report "$out" "${args[@]}" --bench-nights "$bench_nights" --out "$out/report.html"
+"$bin" report --index "$nights" --bench-nights "$bench_nights" --out "$nights/index.html" --quiet
 echo "report: $out/report.html${previous:+ (against $previous)}; index of the nights: $nights/index.html"
+[ $bench_rc -eq 0 ] || exit 1
