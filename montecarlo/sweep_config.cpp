@@ -219,9 +219,11 @@ SweepConfig load_sweep_config(const std::string& path, bool design) {
   check_cases_can_run(path, c);
   check_cells_and_work(path, c);
   if (!design) return c;
-  // Designed once per (pipeline, case) on the case's nominal model; trials share them.
+  // Designed once per (pipeline, case) on the case's nominal model, for the rate the
+  // trials run at (the reference is tabulated at its samples); trials share them.
   for (const std::string& name : c.pipelines)
-    for (const Config& cc : c.cases) {
+    for (Config cc : c.cases) {
+      if (c.rate_hz >= 0) cc.closed_loop.rate_hz = c.rate_hz;
       PipelineSpec spec = cc.pipeline;
       spec.swing_up = name;
       c.designed.push_back(design_pipeline(cc, spec, cc.trajectory));

@@ -78,3 +78,40 @@ TEST_CASE("fast path: no steps per sample outside [1, 64] reach the loop", "[fas
   o.steps_per_sample = 65;
   CHECK_THROWS_AS(run(cfg, p, o), std::invalid_argument);
 }
+
+// The reference of a design is tabulated at the control samples once (config's
+// design_pipeline), and trials read it from there: the same bytes as evaluating it.
+TEST_CASE("A reference tabulated at the samples gives the trial of the evaluated one", "[fast_path]") {
+  for (const char* name : {"case2", "limited/case1"}) {
+    const Config cfg = load(name);
+    for (const char* swing : {"nftsmc", "smc"}) {
+      PipelineSpec spec = cfg.pipeline;
+      spec.swing_up = swing;
+      const Pipeline tabulated = design_pipeline(cfg, spec, cfg.trajectory);
+      REQUIRE(tabulated.reference.grid);
+      const SwingUpReference plain = reference_of(cfg, cfg.trajectory);
+      REQUIRE_FALSE(plain.grid);
+      const Pipeline evaluated =
+          design_pipeline(spec, DesignContext{cfg.problem.plant, cfg.problem, plain}, cfg.controllers, cfg.closed_loop.integrator);
+      const ClosedLoopResult a = run(cfg, tabulated, cfg.closed_loop), b = run(cfg, evaluated, cfg.closed_loop);
+      INFO(name << " " << swing);
+      REQUIRE(a.trace.size() == b.trace.size());
+      bool identical = true;
+      for (size_t i = 0; i < a.trace.size(); ++i)
+        identical = identical && a.trace[i].x == b.trace[i].x && a.trace[i].tau == b.trace[i].tau && a.trace[i].q_ref == b.trace[i].q_ref;
+      CHECK(identical);
+      CHECK(a.metrics.final_error_l1 == b.metrics.final_error_l1);
+      // The loop does read the grid: a grid shifted by 1e-3 rad moves the trial.
+      Pipeline shifted = tabulated;
+      auto grid = std::make_shared<ReferenceGrid>(*tabulated.reference.grid);
+      for (ReferenceSample& r : grid->at_sample) r.q += 1e-3;
+      shifted.reference.grid = grid;
+      shifted.swing_up = design_pipeline(spec, DesignContext{cfg.problem.plant, cfg.problem, shifted.reference},
+                                         cfg.controllers, cfg.closed_loop.integrator).swing_up;
+      CHECK(run(cfg, shifted, cfg.closed_loop).trace[500].q_ref == a.trace[500].q_ref + 1e-3);
+      // And the grid holds eq. (6) itself: a sample time reads what evaluating it gives.
+      const double t = 1234 * tabulated.reference.grid->period;
+      CHECK(tabulated.reference(t).ddq == plain(t).ddq);
+    }
+  }
+}

@@ -274,7 +274,7 @@ SwingUpReference reference_of(const Config& c, const TrajectoryParams& traj) {
 }
 
 Pipeline design_pipeline(const Config& c, const PipelineSpec& spec, const TrajectoryParams& traj) {
-  const SwingUpReference ref = reference_of(c, traj);
+  const SwingUpReference ref = reference_tabulated(reference_of(c, traj), c.closed_loop.rate_hz);
   return design_pipeline(spec, DesignContext{c.problem.plant, c.problem, ref}, c.controllers, c.closed_loop.integrator);
 }
 

@@ -147,4 +147,15 @@ NominalCheck check_nominal(const PlantCoefficients& c, const collocation::Sample
   return r;
 }
 
+SwingUpReference reference_tabulated(SwingUpReference r, double rate_hz) {
+  if (!(rate_hz > 0)) return r;
+  auto grid = std::make_shared<ReferenceGrid>();
+  grid->period = 1.0 / rate_hz;  // the closed loop's sample spacing, the same expression
+  const long n = static_cast<long>(std::ceil(r.ts() * rate_hz)) + 1;
+  grid->at_sample.reserve(static_cast<size_t>(n));
+  for (long k = 0; k < n; ++k) grid->at_sample.push_back(r.evaluate(static_cast<double>(k) * grid->period));
+  r.grid = std::move(grid);
+  return r;
+}
+
 }  // namespace swingup

@@ -5,6 +5,7 @@
 // samples, the torque held over each sample (nominal_from_samples, docs/collocation.md).
 // The TVLQR and the feedforward follow the full state; NFTSMC and SMC follow its q1
 // through SwingUpReference.
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -58,18 +59,39 @@ struct NominalCheck {
 NominalCheck check_nominal(const PlantCoefficients& c, const collocation::Samples<6>& s, const Vec6& target,
                            const IntegratorOptions& verify);
 
+/// The reference at the control samples t_k = k (1 / rate_hz), k = 0 .. ceil(t_s rate_hz):
+/// every trial of a design reads the same values there, so they are computed once per
+/// design (reference_tabulated) and a sweep's trials share them.
+struct ReferenceGrid {
+  double period = 0;  ///< 1 / rate_hz
+  std::vector<ReferenceSample> at_sample;
+};
+
 /// What the swing-up stage follows on the active link: eq. (6) (with its terminal
 /// correction), or the q1 of a nominal file's trajectory when `sampled` is set.
 struct SwingUpReference {
   ActiveTrajectory eq6;
   std::shared_ptr<const NominalTrajectory> sampled;
+  std::shared_ptr<const ReferenceGrid> grid;  ///< optional: the same values, precomputed at the samples
 
   double ts() const { return sampled ? sampled->ts : eq6.p.ts; }
   ReferenceSample operator()(double t) const {
+    if (grid) {  // exactly a sample time, as the closed loop computes it (k * period): the stored value
+      const long k = std::lround(t / grid->period);
+      if (k >= 0 && k < static_cast<long>(grid->at_sample.size()) && static_cast<double>(k) * grid->period == t)
+        return grid->at_sample[static_cast<size_t>(k)];
+    }
+    return evaluate(t);
+  }
+  ReferenceSample evaluate(double t) const {
     if (!sampled) return eq6(t);
     const Vec6 x = sampled->state(t), dx = sampled->rate(t);
     return {x(0), x(3), dx(3)};
   }
 };
+
+/// `r` with its values at the samples of a rate_hz controller precomputed (unchanged for
+/// rate_hz <= 0, a continuous controller). Bit-identical to evaluating them.
+SwingUpReference reference_tabulated(SwingUpReference r, double rate_hz);
 
 }  // namespace swingup
