@@ -28,7 +28,7 @@ add_library(swingup_core
 )
 target_include_directories(swingup_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swingup_core
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
+  PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
   PRIVATE SUNDIALS::arkode_shared tomlplusplus::tomlplusplus ${LAPACK_LIBRARIES})
 target_compile_features(swingup_core PUBLIC cxx_std_17)
 

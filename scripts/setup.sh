@@ -8,6 +8,7 @@ packages=(
   cmake g++ make            # toolchain
   libeigen3-dev             # Eigen 3.4: fixed-size linear algebra
   libsundials-dev           # SUNDIALS 6.4: ARKODE integrators
+  libboost-dev              # Boost 1.74, header-only Odeint: the objective's fixed-size steppers
   libbenchmark-dev          # Google Benchmark 1.7
   catch2                    # Catch2 2.13 (v2 single header)
   libtomlplusplus-dev       # toml++: config files

@@ -1,11 +1,16 @@
 #include "swingup/simulation/integrator.hpp"
 
+#include <cstdio>  // arkode_butcher.h uses FILE without including it
+
+#include <arkode/arkode_butcher_erk.h>
 #include <arkode/arkode_erkstep.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 
 #include <cstdlib>
 #include <stdexcept>
+
+#include "swingup/simulation/fixed_erk.hpp"
 
 namespace swingup {
 
@@ -93,6 +98,23 @@ long ErkSolver::rhs_evaluations() const {
   long n = 0;
   ERKStepGetNumRhsEvals(mem_, &n);
   return n;
+}
+
+// FixedErk reports its failures with ARKODE's flags.
+static_assert(erk_flag::kTooMuchWork == ARK_TOO_MUCH_WORK && erk_flag::kErrFailure == ARK_ERR_FAILURE &&
+              erk_flag::kRhsFail == ARK_RHSFUNC_FAIL);
+
+ButcherTable arkode_table(ErkMethod m) {
+  ARKodeButcherTable B = ARKodeButcherTable_LoadERK(table_of(m));
+  if (!B) throw std::runtime_error("ARKODE: ARKodeButcherTable_LoadERK failed");
+  ButcherTable t;
+  t.q = B->q, t.p = B->p, t.stages = B->stages;
+  for (int i = 0; i < t.stages; ++i) {
+    for (int j = 0; j < t.stages; ++j) t.A[i][j] = B->A[i][j];
+    t.b[i] = B->b[i], t.d[i] = B->d[i], t.c[i] = B->c[i];
+  }
+  ARKodeButcherTable_Free(B);
+  return t;
 }
 
 std::string integrator_error(int flag) {
