@@ -1,4 +1,5 @@
 #pragma once
+#include <array>
 #include <random>
 #include <string>
 #include <vector>
@@ -17,16 +18,24 @@ inline Vec3 random_vec3(std::mt19937_64& rng, double lo, double hi) {
   return Vec3(u(rng), u(rng), u(rng));
 }
 
+/// An eq. (6) vector of the paper's two Gaussian terms.
+inline TrajectoryParams eq6_vector(double ts, std::array<double, 2> A, std::array<double, 2> t,
+                                   std::array<double, 2> s, double k) {
+  TrajectoryParams p;
+  p.ts = ts;
+  for (int i = 0; i < 2; ++i) p.A[i] = A[i], p.t[i] = t[i], p.s[i] = s[i];
+  p.k = k;
+  return p;
+}
+
 /// A smooth eq. (6) vector: moderate amplitudes, the passive links swing rather than
 /// tumble, so the end state is well conditioned (f about 16-19 in the three cases).
-inline TrajectoryParams smooth_vector() {
-  TrajectoryParams p;
-  p.ts = 2.7;
-  p.A = {-1.0, 0.5};
-  p.t = {0.5, 1.2};
-  p.s = {0.3, 0.3};
-  p.k = 2.0;
-  return p;
+inline TrajectoryParams smooth_vector() { return eq6_vector(2.7, {-1.0, 0.5}, {0.5, 1.2}, {0.3, 0.3}, 2.0); }
+
+/// The paper's printed vector (32): the passive links tumble at 30-40 rad/s (f = 110 on
+/// case 2 under this model, docs/paper-deviations.md, 'Published vectors (eq. 31-34)').
+inline TrajectoryParams paper_vector_32() {
+  return eq6_vector(2.86, {-6.8, 7.5151}, {0.0703, 0.6026}, {0.2320, 0.4164}, 4.5037);
 }
 
 /// Case 2 with the best eq. (6) vector alone (hybrid mode, seed 2: f = 1.79, the

@@ -87,6 +87,7 @@ void parse_integrators(TableReader t, Config& c) {
   c.verify_integrator.rtol = t.number_or("verify_rtol", 1e-12, Range::closed(1e-14, 1e-2));
   c.verify_integrator.atol = t.number_or("verify_atol", 1e-12, Range::closed(1e-16, 1e-2));
   c.verify_integrator.method = ErkMethod::Fehlberg78;  // an independent, higher-order check
+  c.verify_integrator.reference = true;                // with ARKODE (integrator.hpp says why)
   t.finish();
 }
 

@@ -30,6 +30,12 @@ struct IntegratorOptions {
   double atol = 1e-8;
   ErkMethod method = ErkMethod::DormandPrince45;
   long max_steps = 500000;  ///< per advance() call
+  /// For the eq. (10) prediction: integrate with ARKODE (ErkSolver) instead of FixedErk.
+  /// The verify path sets it (config.cpp): its f is the converged value every printed
+  /// and verified f is, and FixedErk's Fehlberg 7(8) at 1e-12 is not converged there
+  /// (docs/performance.md, 'The objective'). Integrators other than the prediction's
+  /// are ARKODE's anyway.
+  bool reference = false;
 };
 
 /// Right-hand side dy = f(t, y). Return 0 on success, non-zero to abort the step

@@ -1,8 +1,14 @@
 #pragma once
 // Predicted motion of the passive links while the active link follows eq. (6)
 // exactly: eq. (10) integrated from the initial state to t_s. One PassivePredictor
-// is one integrator workspace; keep one per thread and reuse it.
-#include "swingup/simulation/integrator.hpp"
+// is one integrator workspace; keep one per thread and reuse it. The integrator is
+// FixedErk (fixed-size, odeint's steppers), not ErkSolver: this is the optimiser's
+// inner loop (fixed_erk.hpp says why). IntegratorOptions::reference selects ARKODE's
+// ErkSolver instead (the verify path).
+#include <limits>
+#include <memory>
+
+#include "swingup/simulation/fixed_erk.hpp"
 #include "swingup/model/problem.hpp"
 #include "swingup/trajectory/trajectory.hpp"
 
@@ -34,14 +40,25 @@ class PassivePredictor {
   const SwingUpProblem& problem() const { return problem_; }
   const PlantCoefficients& coefficients() const { return coef_; }
 
-  /// Right-hand side of eq. (10) on y = [q2, q3, dq2, dq3].
+  /// Right-hand side of eq. (10) on y = [q2, q3, dq2, dq3] for the trajectory of the
+  /// last predict() or segment() call, as an ErkSolver callback (self: this predictor).
   static int rhs(double t, const double* y, double* dy, void* self);
+  /// Right-hand side of eq. (10) for FixedErk: false on a non-finite acceleration.
+  bool operator()(double t, const std::array<double, 4>& y, std::array<double, 4>& dy) const;
+  /// The integrator's options (method, tolerances, max_steps).
+  const IntegratorOptions& options() const { return solver_.options(); }
 
  private:
   SwingUpProblem problem_;
   PlantCoefficients coef_;
   ActiveTrajectory traj_;
-  ErkSolver solver_;
+  FixedErk<4> solver_;
+  std::unique_ptr<ErkSolver> reference_;  // when options.reference; its user data is this
+  // The last reference sample: Runge-Kutta stages often share a time (Dormand-Prince's
+  // last two, c = 1), and eq. (6) is a third of the right-hand side's cost.
+  mutable double last_t_ = std::numeric_limits<double>::quiet_NaN();
+  mutable ReferenceSample last_r_{};
+  const ReferenceSample& reference_at(double t) const;
 };
 
 }  // namespace swingup
