@@ -199,8 +199,8 @@ Eigen::Vector2d passive_accelerations(const PlantCoefficients& c, const Vec3& q,
   // Rows 2 and 3 of M ddq + H = 0 with ddq1 given: a 2x2 system (eq. 10, Cramer's rule).
   const double r2 = -H(1) - M(1, 0) * ddq1;
   const double r3 = -H(2) - M(2, 0) * ddq1;
-  const double det = M(1, 1) * M(2, 2) - M(1, 2) * M(2, 1);
-  return Eigen::Vector2d((r2 * M(2, 2) - M(1, 2) * r3) / det, (M(1, 1) * r3 - M(2, 1) * r2) / det);
+  const double inv_det = 1.0 / (M(1, 1) * M(2, 2) - M(1, 2) * M(2, 1));  // one division, not two
+  return Eigen::Vector2d((r2 * M(2, 2) - M(1, 2) * r3) * inv_det, (M(1, 1) * r3 - M(2, 1) * r2) * inv_det);
 }
 
 }  // namespace swingup

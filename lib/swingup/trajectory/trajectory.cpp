@@ -69,27 +69,29 @@ void add_terminal_correction(const TerminalCorrection& c, double ts, double t, R
 
 ReferenceSample ActiveTrajectory::operator()(double t) const {
   ReferenceSample r{q1s, 0.0, 0.0};
-  // Gaussian bumps g = A t^2 E with E = exp(-(t - c)^2 / (2 s^2)).
+  // This is the prediction's right-hand side (eq. 10, the optimiser's inner loop): one
+  // division per term, the rest products.
+  // Gaussian bumps g = A t^2 E with E = exp(-(t - c)^2 / (2 s^2)); E' = a E, E'' = b E.
+  const double t2 = t * t;
   for (int i = 0; i < p.n_gauss; ++i) {
     const double inv_s2 = 1.0 / (p.s[i] * p.s[i]);
     const double u = t - p.t[i];
-    const double E = std::exp(-0.5 * u * u * inv_s2);
-    const double dE = -u * inv_s2 * E;                   // E'
-    const double ddE = (u * u * inv_s2 - 1.0) * inv_s2 * E;  // E''
-    r.q += p.A[i] * t * t * E;
-    r.dq += p.A[i] * (2.0 * t * E + t * t * dE);
-    r.ddq += p.A[i] * (2.0 * E + 4.0 * t * dE + t * t * ddE);
+    const double AE = p.A[i] * std::exp(-0.5 * u * u * inv_s2);
+    const double a = -u * inv_s2, b = (u * u * inv_s2 - 1.0) * inv_s2;
+    r.q += AE * t2;
+    r.dq += AE * (2.0 * t + t2 * a);
+    r.ddq += AE * (2.0 + 4.0 * t * a + t2 * b);
   }
   // Smooth step h = N / D with N = u (k t + 1) - 1, D = u + 1, u = exp(-k t):
   //   h'  = k u (u - 1 - k t) / D^2
   //   h'' = k [P' / D^2 + 2 k u P / D^3],  P = u (u - 1 - k t),  P' = k u (k t - 2 u).
-  const double k = p.k, u = std::exp(-k * t), D = u + 1.0;
+  const double k = p.k, u = std::exp(-k * t), inv_D = 1.0 / (u + 1.0), inv_D2 = inv_D * inv_D;
   const double delta = q1s - q1f;
   const double P = u * (u - 1.0 - k * t);
   const double dP = k * u * (k * t - 2.0 * u);
-  r.q += (u * (k * t + 1.0) - 1.0) / D * delta;
-  r.dq += k * P / (D * D) * delta;
-  r.ddq += k * (dP / (D * D) + 2.0 * k * u * P / (D * D * D)) * delta;
+  r.q += (u * (k * t + 1.0) - 1.0) * inv_D * delta;
+  r.dq += k * P * inv_D2 * delta;
+  r.ddq += k * inv_D2 * (dP + 2.0 * k * u * P * inv_D) * delta;
   if (p.correction.terms > 0) add_terminal_correction(p.correction, p.ts, t, r);
   return r;
 }
