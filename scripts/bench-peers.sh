@@ -37,7 +37,7 @@ py = json.load(open(f"{d}/objective-scipy.json"))
 ev = json.load(open(f"{d}/params.json"))
 lines = ["## Objective evaluation (case 2, rtol = atol = 1e-8, Dormand-Prince 5(4))", "",
          "| implementation | f | seconds per evaluation | ratio to swingup |", "|---|---|---|---|",
-         f"| swingup (ARKODE) | {ev['f']:.9f} | {sw_s:.3g} | 1 |",
+         f"| swingup (FixedErk dopri5) | {ev['f']:.9f} | {sw_s:.3g} | 1 |",
          f"| scipy solve_ivp RK45 | {py['f']:.9f} | {py['seconds_per_evaluation']:.3g} | {py['seconds_per_evaluation'] / sw_s:.1f} |",
          "", "## Optimisers on the case-2 objective (same budget and seeds)", "",
          "| algorithm | runs | best f at budget (median) | best f (best run) | runs reaching f < 1 | median evaluations to f < 1 | runs reaching f < 0.001 | median evaluations used |",
