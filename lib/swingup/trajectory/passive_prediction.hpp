@@ -44,6 +44,8 @@ class PassivePredictor {
   /// last predict() or segment() call, as an ErkSolver callback (self: this predictor).
   static int rhs(double t, const double* y, double* dy, void* self);
   /// Right-hand side of eq. (10) for FixedErk: false on a non-finite acceleration.
+  /// Const but not for concurrent calls: it caches the last eq. (6) sample (one
+  /// predictor per thread, as everywhere).
   bool operator()(double t, const std::array<double, 4>& y, std::array<double, 4>& dy) const;
   /// The integrator's options (method, tolerances, max_steps).
   const IntegratorOptions& options() const { return solver_.options(); }
