@@ -91,6 +91,7 @@ int run_simulate(const SimulateOptions& o) {
     j["balance"] = pipeline.spec.balance;
     j["switch"] = to_string(pipeline.spec.rule);
     j["rate_hz"] = cl.rate_hz;
+    j["integrator"] = plant_integrator_json(cl);
     j["metrics"] = metrics_to_json(r.metrics);
     if (const BalanceLqr* lqr = std::get_if<BalanceLqr>(&pipeline.balance))
       j["lqr"] = lqr_json(cfg.controllers.of<BalanceLqr>(), *lqr);

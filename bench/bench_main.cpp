@@ -210,6 +210,33 @@ static void BM_ClosedLoopTrial(benchmark::State& st) {
 }
 BENCHMARK(BM_ClosedLoopTrial)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 
+// How a trial's cost grows (docs/performance.md, 'How the cost grows'): the limited case-2
+// TVLQR run (succeeds, so it runs to the end) at control rates of 1-10 kHz (arg 0, Hz)
+// and t_after of 5-40 s (arg 1), on the fast path.
+static void BM_ClosedLoopCost(benchmark::State& st) {
+  static const Config limited = load_config(SWINGUP_SOURCE_DIR "/configs/limited/case2.toml");
+  Config cfg = limited;
+  cfg.closed_loop.rate_hz = static_cast<double>(st.range(0));
+  cfg.closed_loop.t_after = static_cast<double>(st.range(1));
+  const Pipeline p = design_pipeline(cfg);
+  long samples = 0;
+  bool success = false;
+  for (auto _ : st) {
+    const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, p, cfg.problem.x0, cfg.closed_loop);
+    samples = r.metrics.samples;
+    success = r.metrics.success;
+  }
+  st.counters["samples"] = static_cast<double>(samples);
+  st.counters["us_per_sample"] = benchmark::Counter(static_cast<double>(samples) * 1e-6 * static_cast<double>(st.iterations()),
+                                                    benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  if (!success) st.SkipWithError("the limited case-2 TVLQR run did not succeed: it stops early and times less");
+}
+BENCHMARK(BM_ClosedLoopCost)
+    ->ArgNames({"rate_hz", "t_after"})
+    ->Args({1000, 5})->Args({2000, 5})->Args({5000, 5})->Args({10000, 5})
+    ->Args({1000, 10})->Args({1000, 20})->Args({1000, 40})
+    ->Unit(benchmark::kMillisecond);
+
 // Monte Carlo throughput: 64 trials spread over the nightly sweep's cells, whole trials
 // in parallel; second arg the plant integrator (0 fixed, the fast path; 1 reference).
 static void BM_MonteCarlo_Nightly(benchmark::State& st) {

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "swingup/io/atomic_file.hpp"
+#include "swingup/io/closed_loop_io.hpp"
 #include "swingup/io/json_file.hpp"
 #include "swingup/io/params_json.hpp"
 #include "sweep_files.hpp"
@@ -38,7 +39,8 @@ nlohmann::json sweep_config_json(const SweepConfig& s) {
   nlohmann::json cases = nlohmann::json::array();
   for (size_t i = 0; i < s.cases.size(); ++i)
     cases.push_back({{"file", s.case_paths[i]}, {"name", s.cases[i].name}, {"params", params_to_json(s.cases[i].trajectory)},
-                     {"rate_hz", s.cases[i].closed_loop.rate_hz}});
+                     {"rate_hz", s.cases[i].closed_loop.rate_hz},
+                     {"integrator", plant_integrator_json(s.cases[i].closed_loop)}});
   j["cases"] = cases;
   nlohmann::json spread;
   for (const std::string& n : parameter_names()) spread[n] = spread_of(s.spread, n);

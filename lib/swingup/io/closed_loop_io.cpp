@@ -52,4 +52,12 @@ std::string trace_csv(const std::vector<TraceRow>& tr) {
   return os.str();
 }
 
+nlohmann::json plant_integrator_json(const ClosedLoopOptions& o) {
+  if (o.rate_hz > 0 && o.plant_integrator == PlantIntegrator::Fixed)
+    return {{"kind", "fixed"}, {"method", "rk4"}, {"steps_per_sample", o.steps_per_sample},
+            {"balance_steps_per_sample", o.balance_steps_per_sample}};
+  return {{"kind", "reference"}, {"method", to_string(o.integrator.method)}, {"rtol", o.integrator.rtol},
+          {"atol", o.integrator.atol}};
+}
+
 }  // namespace swingup

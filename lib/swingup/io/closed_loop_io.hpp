@@ -15,4 +15,9 @@ nlohmann::json json_array(const double* v, int n);
 nlohmann::json metrics_to_json(const ClosedLoopMetrics& m);
 std::string trace_csv(const std::vector<TraceRow>& trace);
 
+/// How the trial's plant is integrated, as it ran: {"kind": "fixed", "steps_per_sample",
+/// "balance_steps_per_sample"} or {"kind": "reference", "method", "rtol", "atol"} (a
+/// continuous controller always runs on the reference).
+nlohmann::json plant_integrator_json(const ClosedLoopOptions& o);
+
 }  // namespace swingup
