@@ -76,10 +76,12 @@ nlohmann::json result_json(const OptimizeOptions& o, const Config& cfg, const Op
 }
 
 void print_result(const OptimizeOptions& o, const Config& cfg, const OptimizerOptions& opt, const OptimizationResult& r) {
-  std::printf("%s %s%s seed %llu: f = %.6g (verified %.6g, wrapped %.6g), t_s = %.4f %s, %d generations, "
-              "%ld evaluations, %.1f s -> %s\n",
+  // The headline f is the converged one (the verify tolerance), as evaluate prints it;
+  // the search's own working-tolerance f stands beside it.
+  std::printf("%s %s%s seed %llu: f = %.6g (verify tolerance; working tolerance %.6g, wrapped %.6g), t_s = %.4f %s, "
+              "%d generations, %ld evaluations, %.1f s -> %s\n",
               cfg.name.c_str(), to_string(opt.mode), r.params.correction.terms > 0 ? " + terminal correction" : "",
-              o.common.seed, r.cost.f, r.verified.f, r.verified.f_wrapped, r.params.ts,
+              o.common.seed, r.verified.f, r.cost.f, r.verified.f_wrapped, r.params.ts,
               r.ts_in_interval ? "(in interval)" : "(OUTSIDE interval)", r.generations, r.evaluations, r.seconds,
               o.out.c_str());
   // Only a verified f that is worse than the working one says the result is an

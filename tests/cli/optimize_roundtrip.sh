@@ -26,5 +26,15 @@ assert abs(o["f"] - h[-1]) <= 1e-9, (o["f"], h[-1])
 print(f"ok: f {h[0]:.4f} -> {h[-1]:.4f}, evaluate --params gives {e['f']:.12g}")
 PY
 # Same seed, 1 thread: the same numbers.
-"$bin" optimize --config "$configs/case2.toml" --out "$tmp/opt1.json" --mode paper --generations 25 --seed 3 --threads 1 --quiet
+# Not quiet: the summary line's headline f is the converged one, f_verified.
+"$bin" optimize --config "$configs/case2.toml" --out "$tmp/opt1.json" --mode paper --generations 25 --seed 3 --threads 1 > "$tmp/stdout"
 python3 -c "import json,sys; a,b=(json.load(open(p)) for p in sys.argv[1:3]); assert a['history']==b['history'] and a['params']==b['params'], 'threads changed the result'; print('ok: 1 and 2 threads identical')" "$tmp/opt.json" "$tmp/opt1.json"
+python3 - "$tmp/opt1.json" "$tmp/stdout" <<'PY'
+import json, re, sys
+o, line = json.load(open(sys.argv[1])), open(sys.argv[2]).read()
+m = re.search(r": f = (\S+) \(verify tolerance; working tolerance (\S+),", line)
+assert m, line
+assert float(m.group(1)) == float(f"{o['f_verified']:.6g}"), (m.group(1), o["f_verified"])
+assert float(m.group(2)) == float(f"{o['f']:.6g}"), (m.group(2), o["f"])
+print("ok: the summary leads with f_verified", m.group(1))
+PY

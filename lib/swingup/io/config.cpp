@@ -271,7 +271,7 @@ Config load_config(const std::string& path) {
 }
 
 SwingUpReference reference_of(const Config& c, const TrajectoryParams& traj) {
-  return {ActiveTrajectory{traj, c.problem.x0(0), c.problem.q_target(0)}, c.nominal};
+  return {ActiveTrajectory{traj, c.problem.x0(0), c.problem.q_target(0)}, c.nominal, nullptr};
 }
 
 Pipeline design_pipeline(const Config& c, const PipelineSpec& spec, const TrajectoryParams& traj) {
