@@ -81,17 +81,20 @@ struct Mark {
 };
 
 std::vector<Mark> event_marks(const ClosedLoopOptions& o, double ts, double t_end) {
-  std::vector<Mark> m;
   const bool continuous = o.rate_hz <= 0;
   const double h = continuous ? 1e-3 : 1.0 / o.rate_hz;
   const long n = static_cast<long>(std::ceil(t_end / h - 1e-9));
-  m.reserve(n + 8 + 2 * o.disturbances.size());
-  for (long k = 0; k <= n; ++k) m.push_back({std::min(k * h, t_end), true, !continuous});
-  m.push_back({ts, true, true});  // the switch (time rule) is an event of its own
+  std::vector<Mark> grid, events;
+  grid.reserve(n + 1);
+  for (long k = 0; k <= n; ++k) grid.push_back({std::min(k * h, t_end), true, !continuous});  // already in order
+  events.push_back({ts, true, true});  // the switch (time rule) is an event of its own
   for (const StepDisturbance& s : o.disturbances)
     for (double e : {s.t_on, s.t_off})
-      if (e > 0 && e < t_end) m.push_back({e, false, true});
-  std::sort(m.begin(), m.end(), [](const Mark& a, const Mark& b) { return a.t < b.t; });
+      if (e > 0 && e < t_end) events.push_back({e, false, true});
+  const auto earlier = [](const Mark& a, const Mark& b) { return a.t < b.t; };
+  std::sort(events.begin(), events.end(), earlier);  // a few: sorting the grid too cost 3 % of a trial
+  std::vector<Mark> m(grid.size() + events.size());
+  std::merge(grid.begin(), grid.end(), events.begin(), events.end(), m.begin(), earlier);
   std::vector<Mark> out;  // merge marks closer than 1e-12 s
   for (const Mark& k : m) {
     if (!out.empty() && k.t - out.back().t < 1e-12) {
