@@ -83,9 +83,10 @@ SweepConfig load_sweep_config(const std::string& path, bool design = true);
 double torque_limit_of(const SweepConfig& s, const Config& c);
 
 /// Bounds checked before any work starts: trials of a sweep (cells x trials; the runner
-/// keeps every row until the final write) and control samples of a sweep (the sum over
-/// its trials of rate_hz x (t_s + t_after)).
-inline constexpr long kMaxSweepTrials = 500000;  // about 5 KB of memory each until the final write
+/// keeps 16 bytes per trial, and one cell's metric values at its final write, but `swingup
+/// merge` still holds every row of the sweep) and control samples of a sweep (the sum over its
+/// trials of rate_hz x (t_s + t_after)).
+inline constexpr long kMaxSweepTrials = 500000;  // merge: about 5 KB of memory each
 inline constexpr double kMaxSweepSamples = 1e11;
 /// Largest spread at level 100 % of each absolute perturbation group; relative groups are
 /// bounded by the level (spread x level / 100 < 1, or < 1/4 for normal draws).

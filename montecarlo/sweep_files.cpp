@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <climits>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -46,8 +48,9 @@ std::string parent_of(const std::string& d) {
 
 std::string code_revision() { return SWINGUP_GIT_REVISION; }
 
-void check_row(const nlohmann::json& r, const std::string& path, long line) {
-  const std::string file = line_of(path, line);
+namespace {
+// check_row's checks, errors naming `file` (a line or a byte offset of a row file).
+void check_row_at(const nlohmann::json& r, const std::string& file) {
   if (!r.is_object()) throw ConfigError(file, "", "is not a JSON object (a trial's row)");
   need_as<std::string>(r, "cell", file);
   need_integer(r, "trial", 0, 100000000, file);
@@ -56,11 +59,53 @@ void check_row(const nlohmann::json& r, const std::string& path, long line) {
   const nlohmann::json& m = need(r, "metrics", file);
   if (!m.is_object() && !m.is_null()) throw ConfigError(file, "metrics", "must be an object or null");
 }
+}  // namespace
+
+void check_row(const nlohmann::json& r, const std::string& path, long line) { check_row_at(r, line_of(path, line)); }
 
 JsonLines read_rows(const std::string& path, TornTail tail) {
   JsonLines rows = read_json_lines(path, tail, true);
   for (size_t i = 0; i < rows.rows.size(); ++i) check_row(rows.rows[i], path, rows.lines[i]);
   return rows;
+}
+
+JsonLines scan_rows(const std::string& path, TornTail tail, std::uint32_t file, const RowVisitor& take) {
+  return for_each_json_line(path, tail, true, [&](nlohmann::json& row, long line, size_t offset, size_t length) {
+    check_row(row, path, line);
+    if (length > UINT32_MAX) throw ConfigError(line_of(path, line), "", "is longer than 4 GB");
+    take(row, line, RowRef{offset, static_cast<std::uint32_t>(length), file});
+  });
+}
+
+RowFiles::~RowFiles() {
+  for (int fd : fds_)
+    if (fd >= 0) ::close(fd);
+}
+
+std::uint32_t RowFiles::add(const std::string& path) {
+  paths_.push_back(path);
+  fds_.push_back(-1);
+  return static_cast<std::uint32_t>(paths_.size() - 1);
+}
+
+nlohmann::json RowFiles::read(const RowRef& at) {
+  const std::string& path = paths_.at(at.file);
+  int& fd = fds_.at(at.file);
+  if (fd < 0) fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw ConfigError(path, "", std::string("cannot be read back: ") + std::strerror(errno));
+  const std::string where = path + " byte " + std::to_string(at.offset);
+  std::string text(at.length, '\0');
+  size_t got = 0;
+  while (got < text.size()) {
+    const ssize_t n = ::pread(fd, &text[got], text.size() - got, static_cast<off_t>(at.offset + got));
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw ConfigError(where, "", std::string("cannot be read back: ") + std::strerror(errno));
+    if (n == 0) throw ConfigError(where, "", "cannot be read back: the file is shorter than when it was read");
+    got += static_cast<size_t>(n);
+  }
+  nlohmann::json row = parse_json(text, where);
+  check_row_at(row, where);
+  return row;
 }
 
 void check_manifest(const nlohmann::json& m, const std::string& file) {
@@ -128,15 +173,16 @@ Journal::~Journal() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-void Journal::append(const std::string& line) {
+std::uint64_t Journal::append(const std::string& line) {
   const off_t before = ::lseek(fd_, 0, SEEK_END);
+  if (before < 0) throw std::runtime_error("cannot append to " + path_ + ": " + std::strerror(errno));
   size_t done = 0;
   while (done < line.size()) {
     const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       const int err = n < 0 ? errno : ENOSPC;
-      if (before >= 0 && ::ftruncate(fd_, before) != 0) {}  // best effort: no torn line left behind
+      if (::ftruncate(fd_, before) != 0) {}  // best effort: no torn line left behind
       throw std::runtime_error("cannot append to " + path_ + ": " + std::strerror(err) + "; the sweep stops here, with " +
                                std::to_string(lines_) + " trials journaled by this run kept (rerun the same command "
                                "to resume once the disk has room)");
@@ -144,6 +190,7 @@ void Journal::append(const std::string& line) {
     done += static_cast<size_t>(n);
   }
   ++lines_;
+  return static_cast<std::uint64_t>(before);
 }
 
 void Journal::close() {
@@ -164,6 +211,30 @@ FinalFiles render_final(const nlohmann::json& manifest, const std::vector<nlohma
 void write_final(const std::string& dir, const FinalFiles& f) {
   write_file_atomically(dir + "/trials.jsonl", f.trials);
   if (!f.summary.empty()) write_file_atomically(dir + "/summary.json", f.summary);
+}
+
+void write_final_by_cell(const std::string& dir, const nlohmann::json& manifest, bool whole,
+                         const std::function<void(size_t cell, const RowTaker& take)>& rows_of) {
+  AtomicFileWriter trials(dir + "/trials.jsonl");
+  nlohmann::json summary = summary_head(manifest), cells = nlohmann::json::array();
+  const nlohmann::json& manifest_cells = manifest.at("cells");
+  std::string lines;  // written in pieces of about 1 MB
+  for (size_t i = 0; i < manifest_cells.size(); ++i) {
+    CellSummary cell;
+    rows_of(i, [&](const nlohmann::json& r) {
+      lines += r.dump() + '\n';
+      if (lines.size() > (1u << 20)) {
+        trials.write(lines);
+        lines.clear();
+      }
+      cell.add(r);
+    });
+    if (whole) cells.push_back(cell.result(manifest_cells[i]));
+  }
+  trials.write(lines);
+  trials.commit();
+  summary["cells"] = cells;
+  if (whole) write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
 }
 
 void write_run(const std::string& dir, nlohmann::json run) {

@@ -3,6 +3,8 @@
 // read and written alike by a run and by a merge of shards. Everything read back is
 // checked (swingup/io/json_file.hpp): a bad file is a ConfigError naming it and the line
 // or key, never an exception of the JSON library.
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,35 @@ std::string code_revision();
 void check_row(const nlohmann::json& row, const std::string& path, long line);
 /// Every row of a row file, checked; `tail` as for read_json_lines (Drop for a journal).
 JsonLines read_rows(const std::string& path, TornTail tail);
+
+/// Where a finished trial's row is: bytes [offset, offset + length) of file number
+/// `file` of a RowFiles, its newline not counted. length 0: no row (not done yet).
+struct RowRef {
+  std::uint64_t offset = 0;
+  std::uint32_t length = 0;
+  std::uint32_t file = 0;
+};
+/// Every row of a row file, checked and handed to `take` with where it is; none kept.
+/// Returns no rows, the file's complete_bytes and torn_tail.
+using RowVisitor = std::function<void(nlohmann::json& row, long line, const RowRef& at)>;
+JsonLines scan_rows(const std::string& path, TornTail tail, std::uint32_t file, const RowVisitor& take);
+
+/// Row files read back at RowRefs (pread): a row that no longer reads or parses as it
+/// did is a ConfigError naming the file and the byte offset.
+class RowFiles {
+ public:
+  RowFiles() = default;
+  ~RowFiles();
+  RowFiles(const RowFiles&) = delete;
+  RowFiles& operator=(const RowFiles&) = delete;
+  std::uint32_t add(const std::string& path);  ///< opened at its first read
+  nlohmann::json read(const RowRef& at);
+
+ private:
+  std::vector<std::string> paths_;
+  std::vector<int> fds_;
+};
+
 /// Checks a manifest read back (a shard's): seed, config.trials, and the cells with
 /// distinct ids and every key the summary reads, within kMaxSweepTrials.
 void check_manifest(const nlohmann::json& m, const std::string& file);
@@ -54,7 +85,7 @@ class Journal {
   ~Journal();
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;
-  void append(const std::string& line);  ///< line ends in '\n'
+  std::uint64_t append(const std::string& line);  ///< line ends in '\n'; returns its offset
   void close();                          ///< fsync and close; throws if that fails
 
  private:
@@ -70,6 +101,13 @@ struct FinalFiles {
 };
 FinalFiles render_final(const nlohmann::json& manifest, const std::vector<nlohmann::json>& rows, bool whole);
 void write_final(const std::string& dir, const FinalFiles& f);
+/// trials.jsonl and, when `whole`, summary.json of the manifest's cells, a row at a
+/// time: rows_of(i, take) hands cell i's rows to `take` in trial order, each written and
+/// added to the cell's summary, then dropped. Both files are written atomically, as by
+/// write_final.
+using RowTaker = std::function<void(const nlohmann::json& row)>;
+void write_final_by_cell(const std::string& dir, const nlohmann::json& manifest, bool whole,
+                         const std::function<void(size_t cell, const RowTaker& take)>& rows_of);
 /// run.json: `run` plus the machine and the code revision.
 void write_run(const std::string& dir, nlohmann::json run);
 

@@ -114,9 +114,12 @@ void check_or_write_manifest(const std::string& out_dir, const nlohmann::json& m
   write_file_atomically(path, old.dump(2) + "\n");
 }
 
-// The trials of this process's shard: each one's row once done, and what is left.
+// The trials of this process's shard: where each one's row is once done (the rows stay
+// in their files until the final write reads them back a cell at a time), and what is left.
 struct Ledger {
-  std::vector<std::vector<nlohmann::json>> done;  ///< [cell][trial]
+  RowFiles files;                                 ///< trials.jsonl of an earlier run, journal.jsonl
+  std::uint32_t journal_file = 0;
+  std::vector<std::vector<RowRef>> done;          ///< [cell][trial]; length 0 while not done
   std::vector<std::pair<int, int>> pending;       ///< (cell, trial) still to run
   std::vector<long> left;                         ///< per cell: owned trials not done
   long total = 0, finished = 0, ran = 0, cells_done = 0;
@@ -128,32 +131,29 @@ bool owned(const SweepConfig& s, const SweepRunOptions& o, int ci, int t) {
   return in_shard(static_cast<long>(ci) * s.trials + t, o.shard, o.shards);
 }
 
-// Rows of an earlier run into the ledger; a row of no cell or trial of this shard is an error.
-void take_rows(const SweepConfig& s, const SweepRunOptions& o, const std::map<std::string, int>& cell_index,
-               const std::string& path, JsonLines& rows, Ledger& L, std::vector<std::vector<char>>& have) {
-  for (size_t i = 0; i < rows.rows.size(); ++i) {
-    nlohmann::json& r = rows.rows[i];
+// Where the rows of an earlier run are, into the ledger (a later row of a trial wins);
+// a row of no cell or trial of this shard is an error.
+JsonLines take_rows(const SweepConfig& s, const SweepRunOptions& o, const std::map<std::string, int>& cell_index,
+                    const std::string& path, TornTail tail, Ledger& L) {
+  const std::uint32_t file = L.files.add(path);
+  if (tail == TornTail::Drop) L.journal_file = file;  // the journal: this run appends to it
+  return scan_rows(path, tail, file, [&](nlohmann::json& r, long line, const RowRef& at) {
     const auto it = cell_index.find(r["cell"].get<std::string>());
     const long t = r["trial"].get<long>();
     if (it == cell_index.end() || t >= s.trials || !owned(s, o, it->second, static_cast<int>(t)))
-      throw ConfigError(line_of(path, rows.lines[i]), "", "trial " + std::to_string(t) + " of " +
-                                                              r["cell"].get<std::string>() + " is not a trial of this sweep or shard");
-    L.done[it->second][t] = std::move(r);
-    have[it->second][t] = 1;
-  }
+      throw ConfigError(line_of(path, line), "", "trial " + std::to_string(t) + " of " + r["cell"].get<std::string>() +
+                                                     " is not a trial of this sweep or shard");
+    L.done[it->second][t] = at;
+  });
 }
 
 // What is already done: the final rows of an earlier complete run, and the journal.
-Ledger load_ledger(const SweepConfig& s, const SweepRunOptions& o, const std::vector<Cell>& cells) {
+void load_ledger(const SweepConfig& s, const SweepRunOptions& o, const std::vector<Cell>& cells, Ledger& L) {
   std::map<std::string, int> cell_index;
   for (const Cell& c : cells) cell_index[c.id] = c.index;
-  Ledger L;
-  L.done.assign(cells.size(), std::vector<nlohmann::json>(s.trials));
-  std::vector<std::vector<char>> have(cells.size(), std::vector<char>(s.trials, 0));
-  JsonLines final_rows = read_rows(o.out_dir + "/trials.jsonl", TornTail::Refuse);
-  take_rows(s, o, cell_index, o.out_dir + "/trials.jsonl", final_rows, L, have);
-  JsonLines journal = read_rows(o.out_dir + "/journal.jsonl", TornTail::Drop);
-  take_rows(s, o, cell_index, o.out_dir + "/journal.jsonl", journal, L, have);
+  L.done.assign(cells.size(), std::vector<RowRef>(s.trials));
+  take_rows(s, o, cell_index, o.out_dir + "/trials.jsonl", TornTail::Refuse, L);
+  const JsonLines journal = take_rows(s, o, cell_index, o.out_dir + "/journal.jsonl", TornTail::Drop, L);
   L.journal_bytes = journal.complete_bytes;
   L.journal_torn = journal.torn_tail;
   L.left.assign(cells.size(), 0);
@@ -161,14 +161,13 @@ Ledger load_ledger(const SweepConfig& s, const SweepRunOptions& o, const std::ve
     for (int t = 0; t < s.trials; ++t) {
       if (!owned(s, o, c.index, t)) continue;
       ++L.total;
-      if (!have[c.index][t]) {
+      if (L.done[c.index][t].length == 0) {
         L.pending.emplace_back(c.index, t);
         ++L.left[c.index];
       }
     }
   L.finished = L.total - static_cast<long>(L.pending.size());
   for (long l : L.left) L.cells_done += l == 0;
-  return L;
 }
 
 // Runs the pending trials, appending each row to journal.jsonl as it ends (a crash loses
@@ -181,8 +180,8 @@ void run_pending(const SweepConfig& s, const SweepRunOptions& o, Ledger& L, std:
   const RowSink sink = [&](int ci, int t, nlohmann::json row) {
     const std::string line = row.dump() + "\n";
     std::lock_guard<std::mutex> lock(mu);
-    journal.append(line);  // throws on a failed write: the executor stops and rethrows
-    L.done[ci][t] = std::move(row);
+    const std::uint64_t at = journal.append(line);  // throws on a failed write: the executor stops and rethrows
+    L.done[ci][t] = RowRef{at, static_cast<std::uint32_t>(line.size() - 1), L.journal_file};
     ++L.finished;
     ++L.ran;
     if (--L.left[ci] == 0) ++L.cells_done;
@@ -202,19 +201,19 @@ SweepOutcome run_sweep(const SweepConfig& s, const SweepRunOptions& o) {
   const nlohmann::json manifest = sweep_manifest(s, o.seed, o.shard, o.shards);
   check_or_write_manifest(o.out_dir, manifest, o.allow_mixed_revisions);
   const std::vector<Cell> cells = enumerate_cells(s);
-  Ledger L = load_ledger(s, o, cells);
+  Ledger L;
+  load_ledger(s, o, cells, L);
   run_pending(s, o, L, t0);
 
-  std::vector<nlohmann::json> rows;
-  rows.reserve(L.total);
   SweepOutcome out;
-  for (const Cell& c : cells)
+  write_final_by_cell(o.out_dir, manifest, o.shards == 1, [&](size_t ci, const RowTaker& take) {
     for (int t = 0; t < s.trials; ++t)
-      if (owned(s, o, c.index, t)) {
-        out.successes += L.done[c.index][t].value("success", false);
-        rows.push_back(std::move(L.done[c.index][t]));
+      if (owned(s, o, static_cast<int>(ci), t)) {
+        const nlohmann::json row = L.files.read(L.done[ci][t]);
+        out.successes += row.value("success", false);
+        take(row);
       }
-  write_final(o.out_dir, render_final(manifest, rows, o.shards == 1));
+  });
   out.trials_total = L.total;
   out.trials_run = L.ran;
   out.seconds = seconds_since(t0);

@@ -43,56 +43,62 @@ std::string failure_class(const std::string& f) {
   return at == std::string::npos ? f : f.substr(0, at);
 }
 
-// One cell of summary.json from the manifest's cell entry and the cell's rows.
-nlohmann::json summarise_cell(const nlohmann::json& c, const std::vector<const nlohmann::json*>& rs,
-                              const Metrics& metrics) {
-  long ok = 0;
-  std::map<std::string, long> failures;
-  std::vector<std::vector<double>> values(metrics.size());
-  for (const nlohmann::json* r : rs) {
-    if (r->at("success").get<bool>()) ++ok;
-    else failures[failure_class(r->at("failure").get<std::string>())]++;
-    const nlohmann::json& m = r->at("metrics");
-    if (m.is_null()) continue;
-    for (size_t k = 0; k < metrics.size(); ++k) {
-      const nlohmann::json v = metrics[k].second(m);
-      if (v.is_number()) values[k].push_back(v.get<double>());
-    }
-  }
-  const long n = static_cast<long>(rs.size());
-  const auto ci = wilson95(ok, n);
-  nlohmann::json cell;
-  for (const char* k : {"id", "pipeline", "case", "parameter", "level", "scenario"}) cell[k] = c.at(k);
-  cell["trials"] = n;
-  cell["successes"] = ok;
-  cell["success_rate"] = n ? static_cast<double>(ok) / n : 0.0;
-  cell["ci95"] = {ci.first, ci.second};
-  nlohmann::json jm;
-  for (size_t k = 0; k < metrics.size(); ++k) {
-    auto pc = [&](double q) {
-      const double v = percentile(values[k], q);
-      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-    };
-    jm[metrics[k].first] = {{"p5", pc(5)}, {"p50", pc(50)}, {"p95", pc(95)}, {"n", values[k].size()}};
-  }
-  cell["metrics"] = jm;
-  cell["failures"] = failures;
-  return cell;
+const Metrics& metrics() {
+  static const Metrics m = summarised_metrics();
+  return m;
 }
 }  // namespace
 
-nlohmann::json summarise(const nlohmann::json& manifest, const std::vector<nlohmann::json>& rows) {
-  std::map<std::string, std::vector<const nlohmann::json*>> by_cell;
-  for (const auto& r : rows) by_cell[r.at("cell").get<std::string>()].push_back(&r);
-  const Metrics metrics = summarised_metrics();
+CellSummary::CellSummary() : values_(metrics().size()) {}
+
+void CellSummary::add(const nlohmann::json& r) {
+  ++n_;
+  if (r.at("success").get<bool>()) ++ok_;
+  else failures_[failure_class(r.at("failure").get<std::string>())]++;
+  const nlohmann::json& m = r.at("metrics");
+  if (m.is_null()) return;
+  for (size_t k = 0; k < metrics().size(); ++k) {
+    const nlohmann::json v = metrics()[k].second(m);
+    if (v.is_number()) values_[k].push_back(v.get<double>());
+  }
+}
+
+nlohmann::json CellSummary::result(const nlohmann::json& c) const {
+  const auto ci = wilson95(ok_, n_);
+  nlohmann::json cell;
+  for (const char* k : {"id", "pipeline", "case", "parameter", "level", "scenario"}) cell[k] = c.at(k);
+  cell["trials"] = n_;
+  cell["successes"] = ok_;
+  cell["success_rate"] = n_ ? static_cast<double>(ok_) / n_ : 0.0;
+  cell["ci95"] = {ci.first, ci.second};
+  nlohmann::json jm;
+  for (size_t k = 0; k < metrics().size(); ++k) {
+    auto pc = [&](double q) {
+      const double v = percentile(values_[k], q);
+      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+    };
+    jm[metrics()[k].first] = {{"p5", pc(5)}, {"p50", pc(50)}, {"p95", pc(95)}, {"n", values_[k].size()}};
+  }
+  cell["metrics"] = jm;
+  cell["failures"] = failures_;
+  return cell;
+}
+
+nlohmann::json summary_head(const nlohmann::json& manifest) {
   nlohmann::json out;
   out["seed"] = manifest.at("seed");
   out["config"] = manifest.at("config");
   out["git_revision"] = code_revision();
   out["interval"] = "Wilson score, 95 %";
+  return out;
+}
+
+nlohmann::json summarise(const nlohmann::json& manifest, const std::vector<nlohmann::json>& rows) {
+  std::map<std::string, CellSummary> by_cell;
+  for (const auto& r : rows) by_cell[r.at("cell").get<std::string>()].add(r);
+  nlohmann::json out = summary_head(manifest);
   nlohmann::json jc = nlohmann::json::array();
-  for (const nlohmann::json& c : manifest.at("cells"))
-    jc.push_back(summarise_cell(c, by_cell[c.at("id").get<std::string>()], metrics));
+  for (const nlohmann::json& c : manifest.at("cells")) jc.push_back(by_cell[c.at("id").get<std::string>()].result(c));
   out["cells"] = jc;
   return out;
 }

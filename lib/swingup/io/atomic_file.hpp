@@ -9,6 +9,24 @@ namespace swingup {
 /// Throws std::runtime_error naming the path on failure (the temporary is removed).
 void write_file_atomically(const std::string& path, const std::string& content);
 
+/// The same, written piece by piece: PATH.tmp.PID is filled by write() and renamed over
+/// PATH by commit(); destroyed uncommitted (an exception), it removes the temporary.
+class AtomicFileWriter {
+ public:
+  explicit AtomicFileWriter(const std::string& path);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+  void write(const std::string& data);  ///< throws std::runtime_error naming the path
+  void commit();                        ///< fsync, close, rename; throws likewise
+
+ private:
+  void fail(const std::string& what, int err);
+  std::string path_, tmp_;
+  int fd_ = -1;
+  bool committed_ = false;
+};
+
 /// Reads a whole file; throws std::runtime_error naming the path if it cannot.
 std::string read_file(const std::string& path);
 

@@ -2,6 +2,10 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+
 #include "swingup/io/atomic_file.hpp"
 
 namespace swingup {
@@ -24,34 +28,43 @@ nlohmann::json read_json_file(const std::string& path) {
   return parse_json(text, path);
 }
 
-JsonLines read_json_lines(const std::string& path, TornTail tail, bool missing_ok) {
+JsonLines for_each_json_line(const std::string& path, TornTail tail, bool missing_ok, const JsonLineVisitor& take) {
   JsonLines out;
-  std::string all;
-  try {
-    all = read_file(path);
-  } catch (const std::exception& e) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
     if (missing_ok && ::access(path.c_str(), F_OK) != 0) return out;
-    throw ConfigError(path, "", e.what());
+    throw ConfigError(path, "", "cannot read " + path + ": " + std::strerror(err));
   }
-  size_t start = 0;
+  std::string text;
   long line = 0;
-  while (start < all.size()) {
+  while (std::getline(in, text)) {
     ++line;
-    const size_t nl = all.find('\n', start);
-    if (nl == std::string::npos) {  // no newline: the write was cut short
+    if (in.eof()) {  // no newline: the write was cut short
       if (tail == TornTail::Refuse)
         throw ConfigError(line_of(path, line), "", "is cut short (no newline at the end of the file)");
       out.torn_tail = true;
       break;
     }
-    if (nl > start) {
-      out.rows.push_back(parse_json(all.substr(start, nl - start), line_of(path, line)));
-      out.lines.push_back(line);
+    if (!text.empty()) {
+      nlohmann::json row = parse_json(text, line_of(path, line));
+      take(row, line, out.complete_bytes, text.size());
     }
-    start = nl + 1;
-    out.complete_bytes = start;
+    out.complete_bytes += text.size() + 1;
   }
+  if (in.bad()) throw ConfigError(path, "", "cannot read " + path + ": " + std::strerror(errno));
   return out;
+}
+
+JsonLines read_json_lines(const std::string& path, TornTail tail, bool missing_ok) {
+  JsonLines rows;
+  const JsonLines end = for_each_json_line(path, tail, missing_ok, [&](nlohmann::json& row, long line, size_t, size_t) {
+    rows.rows.push_back(std::move(row));
+    rows.lines.push_back(line);
+  });
+  rows.complete_bytes = end.complete_bytes;
+  rows.torn_tail = end.torn_tail;
+  return rows;
 }
 
 const nlohmann::json& need(const nlohmann::json& j, const std::string& key, const std::string& file,

@@ -5,6 +5,7 @@
 // type or out of range is a ConfigError naming the file, the key (or the line) and
 // what was expected, so the program exits with code 2 and a message, never with an
 // exception from nlohmann or undefined behaviour from a const operator[].
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -36,6 +37,11 @@ enum class TornTail { Refuse, Drop };
 /// skipped. A last line without a newline is refused, or dropped with TornTail::Drop
 /// (a journal cut short by a kill). A missing file gives no rows if missing_ok.
 JsonLines read_json_lines(const std::string& path, TornTail tail, bool missing_ok);
+/// The same, one row at a time and none kept: `take` gets each parsed row with its line
+/// number and its bytes [offset, offset + length) in the file (the newline not counted).
+/// Returns rows empty, with complete_bytes and torn_tail set.
+using JsonLineVisitor = std::function<void(nlohmann::json& row, long line, size_t offset, size_t length)>;
+JsonLines for_each_json_line(const std::string& path, TornTail tail, bool missing_ok, const JsonLineVisitor& take);
 
 /// j[key] of an object, or ConfigError(file, where + key, "missing").
 const nlohmann::json& need(const nlohmann::json& j, const std::string& key, const std::string& file,
