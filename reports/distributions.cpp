@@ -119,8 +119,12 @@ std::string caption(const SweepInput& in, const Metric& m, const Collected& c, b
 namespace {
 void distribution_figure(Html& h, const SweepInput& in, Metric m, const TorqueLimits& limits) {
   const Collected c = collect(in, m);
-  if (c.all.empty()) {
-    h.body << "<p>" << html_escape(m.title) << ": no finite values in any trial.</p>\n";
+  if (c.all.empty()) {  // a figure of the successful trials with none is not a figure of no values
+    h.body << "<p>" << html_escape(m.title) << ": "
+           << (m.success_only && c.left_out > 0
+                   ? "drawn over the successful trials, and no trial succeeded (" + std::to_string(c.left_out) + " failed trials left out)"
+                   : std::string("no finite values in any trial"))
+           << ".</p>\n";
     return;
   }
   // Values within a factor of a few of each other read better on a linear axis.
