@@ -19,8 +19,7 @@ Pipeline design(const Config& cfg, const char* swing_up) {
 ClosedLoopOptions with(const Config& cfg, PlantIntegrator k, int steps = kDefaultStepsPerSample) {
   ClosedLoopOptions o = cfg.closed_loop;
   o.plant_integrator = k;
-  o.steps_per_sample = o.balance_steps_per_sample = steps;
-  if (k == PlantIntegrator::Fixed && steps == kDefaultStepsPerSample) o.balance_steps_per_sample = kDefaultBalanceStepsPerSample;
+  o.steps_per_sample = steps;  // before the switch; after it the default
   return o;
 }
 ClosedLoopResult run(const Config& cfg, const Pipeline& p, const ClosedLoopOptions& o) {

@@ -247,18 +247,26 @@ struct Run {
     return switched;
   }
 
-  // Integrates x from ta to tb piece by piece, split at the actuator's piece ends inside
-  // (ta, tb) (actuator.hpp): each piece is smooth, a kink between them is not.
-  // Reference: ARKODE restarted at each piece end; returns its flag.
-  int advance(ErkSolver& solver, double ta, double tb, Vec6& x) const {
+  // piece(t0, t1) on each smooth piece of [ta, tb]: split at the actuator's piece ends
+  // inside (ta, tb) (actuator.hpp), since a kink between pieces is not smooth. Stops at
+  // the first non-zero return and returns it.
+  template <class Piece>
+  int for_each_piece(double ta, double tb, Piece&& piece) const {
     for (int k = 0; k < L.act.kinks(); ++k) {
       const double tk = L.act.kink(k);
       if (tk - ta < 1e-12 || tb - tk < 1e-12) continue;  // at a mark already (the marks' merge distance)
-      if (const int flag = solver.advance(tk, x.data())) return flag;
-      solver.reset(tk, x.data(), tb - tk);
+      if (const int flag = piece(ta, tk)) return flag;
       ta = tk;
     }
-    return solver.advance(tb, x.data());
+    return piece(ta, tb);
+  }
+  // Reference: ARKODE, restarted at each piece end after the first (reset by the caller
+  // at ta), offered the rest of the interval as its first step; returns its flag.
+  int advance(ErkSolver& solver, double ta, double tb, Vec6& x) const {
+    return for_each_piece(ta, tb, [&](double t0, double t1) {
+      if (t0 != ta) solver.reset(t0, x.data(), tb - t0);
+      return solver.advance(t1, x.data());
+    });
   }
   // Fixed: RK4 steps of at most period / steps_per_sample (balance_steps_per_sample after
   // the switch) on each piece, at least one. Returns 0: a non-finite state is the
@@ -266,19 +274,12 @@ struct Run {
   int advance(FixedStepper& stepper, double ta, double tb, Vec6& x) const {
     const auto f = [this](const Vec6& y, Vec6& dy, double t) { dy = L.derivative(t, y); };
     const double per_second = (L.phase == 0 ? L.o->steps_per_sample : L.o->balance_steps_per_sample) * L.o->rate_hz;
-    const auto piece = [&](double t0, double t1) {
+    return for_each_piece(ta, tb, [&](double t0, double t1) {
       const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) * per_second - 1e-9)));
       const double h = (t1 - t0) / n;
       for (int i = 0; i < n; ++i) stepper.do_step(f, x, t0 + i * h, h);
-    };
-    for (int k = 0; k < L.act.kinks(); ++k) {
-      const double tk = L.act.kink(k);
-      if (tk - ta < 1e-12 || tb - tk < 1e-12) continue;
-      piece(ta, tk);
-      ta = tk;
-    }
-    piece(ta, tb);
-    return 0;
+      return 0;
+    });
   }
 };
 
