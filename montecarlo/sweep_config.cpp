@@ -159,7 +159,7 @@ void check_cases_can_run(const std::string& path, const SweepConfig& c) {
   const bool digital_only = c.spread.q_noise > 0 || c.spread.dq_noise > 0 || c.spread.torque_noise > 0 ||
                             c.spread.delay > 0 || c.spread.lag > 0;
   for (const Config& cc : c.cases) {
-    const double rate = c.rate_hz >= 0 ? c.rate_hz : cc.closed_loop.rate_hz;
+    const double rate = cc.closed_loop.rate_hz;  // the sweep's, when it sets one (load_sweep_config)
     if (rate <= 0 && digital_only)
       throw ConfigError(path, "perturbations", "noise, delay and lag need a digital controller, but " + cc.path +
                                                    " runs a continuous one (rate_hz = 0)");
@@ -181,7 +181,7 @@ void check_cells_and_work(const std::string& path, const SweepConfig& c) {
   double samples = 0;
   for (const Cell& x : cells) {
     const Config& cc = c.cases[x.case_index];
-    samples += c.trials * (c.rate_hz >= 0 ? c.rate_hz : cc.closed_loop.rate_hz) * (cc.trajectory.ts + cc.closed_loop.t_after);
+    samples += c.trials * cc.closed_loop.rate_hz * (cc.trajectory.ts + cc.closed_loop.t_after);
   }
   const std::string size = std::to_string(c.trials) + " over " + std::to_string(cells.size()) + " cells is ";
   if (trials > kMaxSweepTrials)
@@ -200,8 +200,13 @@ SweepConfig load_sweep_config(const std::string& path, bool design) {
   c.path = path;
   parse_sweep_table(root.table("sweep"), c);
   load_cases(path, c);
-  for (Config& cc : c.cases) {  // the sweep's integrator overrides the cases' (the fast-vs-reference study)
+  // The sweep's rate and integrator override the cases' here, once, so that designs,
+  // trials and the manifest all see what runs; a continuous controller (rate 0) has
+  // no samples to step between and always runs on the reference integrator.
+  for (Config& cc : c.cases) {
+    if (c.rate_hz >= 0) cc.closed_loop.rate_hz = c.rate_hz;
     if (c.plant_integrator) cc.closed_loop.plant_integrator = *c.plant_integrator;
+    if (cc.closed_loop.rate_hz <= 0) cc.closed_loop.plant_integrator = PlantIntegrator::Reference;
     if (c.steps_per_sample > 0) cc.closed_loop.steps_per_sample = c.steps_per_sample;
     if (c.balance_steps_per_sample > 0) cc.closed_loop.balance_steps_per_sample = c.balance_steps_per_sample;
     if (c.rtol > 0) cc.closed_loop.integrator.rtol = c.rtol;
@@ -222,8 +227,7 @@ SweepConfig load_sweep_config(const std::string& path, bool design) {
   // Designed once per (pipeline, case) on the case's nominal model, for the rate the
   // trials run at (the reference is tabulated at its samples); trials share them.
   for (const std::string& name : c.pipelines)
-    for (Config cc : c.cases) {
-      if (c.rate_hz >= 0) cc.closed_loop.rate_hz = c.rate_hz;
+    for (const Config& cc : c.cases) {
       PipelineSpec spec = cc.pipeline;
       spec.swing_up = name;
       c.designed.push_back(design_pipeline(cc, spec, cc.trajectory));

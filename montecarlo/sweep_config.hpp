@@ -61,7 +61,7 @@ struct SweepConfig {
   PerturbationSpread spread;
   std::vector<Scenario> scenarios;
   int trials = 20;
-  double rate_hz = -1;                  ///< override of the cases' [simulation].rate_hz (-1: keep)
+  double rate_hz = -1;                  ///< override of the cases' [simulation].rate_hz (-1: keep), applied to `cases` on load
   double torque_limit = -1;             ///< override of the cases' [actuator].torque_limit (-1: keep, 0: none)
   std::optional<PlantIntegrator> plant_integrator;  ///< override of the cases' [simulation].integrator
   int steps_per_sample = -1;            ///< override of the cases' [simulation].steps_per_sample (-1: keep)

@@ -90,7 +90,7 @@ TrialDraw draw_trial(const SweepConfig& s, const Cell& cell, int trial, std::uin
   d.x0 = cfg.problem.x0;
   d.torque_limit = torque_limit_of(s, cfg);
   Drawer draw{s, CounterRng{seed, cell_key(cell.id)}, trial, d};
-  const double rate = s.rate_hz >= 0 ? s.rate_hz : cfg.closed_loop.rate_hz;
+  const double rate = cfg.closed_loop.rate_hz;  // with the sweep's override applied
   const auto& names = parameter_names();
   for (size_t g = 0; g < names.size(); ++g) {
     const double spread = spread_of(s.spread, names[g]) * p;
@@ -107,7 +107,6 @@ nlohmann::json run_trial(const SweepConfig& s, const Cell& cell, int trial, std:
   const Config& cfg = s.cases[cell.case_index];
   const TrialDraw d = draw_trial(s, cell, trial, seed);
   ClosedLoopOptions o = cfg.closed_loop;
-  if (s.rate_hz >= 0) o.rate_hz = s.rate_hz;
   o.imperfections = d.imperfections;
   o.actuator.torque_limit = d.torque_limit;
   o.disturbances = d.disturbances;

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "swingup/io/config_reader.hpp"
+#include "statistics.hpp"
 #include "swingup/io/json_file.hpp"
 
 namespace swingup::report {
@@ -100,12 +101,7 @@ double mann_whitney_p(const std::vector<double>& x, const std::vector<double>& y
   return std::clamp(std::erfc(z / std::sqrt(2.0)), 0.0, 1.0);  // 2 * normal survival function
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
+double median(std::vector<double> v) { return mc::percentile(std::move(v), 50); }
 
 std::vector<BenchComparison> compare_runs(const BenchRun& old, const BenchRun& now, const SlowdownCriterion& c) {
   std::vector<BenchComparison> out;

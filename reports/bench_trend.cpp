@@ -6,6 +6,7 @@
 #include <map>
 
 #include "gnuplot.hpp"
+#include "statistics.hpp"
 #include "nights.hpp"
 
 namespace swingup::report {
@@ -38,17 +39,9 @@ struct Trend {
   BenchComparison latest;  ///< the latest night against the one before (if compared)
 };
 
-// The first and third quartiles (linear interpolation between order statistics): the
-// band of a night. Min to max would show the machine's worst moments, not the benchmark.
-std::pair<double, double> quartiles(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const auto at = [&v](double q) {
-    const double i = q * static_cast<double>(v.size() - 1);
-    const size_t k = static_cast<size_t>(i);
-    return k + 1 < v.size() ? v[k] + (i - static_cast<double>(k)) * (v[k + 1] - v[k]) : v[k];
-  };
-  return {at(0.25), at(0.75)};
-}
+// The first and third quartiles: the band of a night. Min to max would show the
+// machine's worst moments, not the benchmark.
+std::pair<double, double> quartiles(const std::vector<double>& v) { return {mc::percentile(v, 25), mc::percentile(v, 75)}; }
 
 Trend& trend_of(std::vector<Trend>& trends, const std::string& name) {
   for (Trend& t : trends)

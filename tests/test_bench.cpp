@@ -135,7 +135,9 @@ TEST_CASE("The trend section flags the night of a slow-down and skips nights wit
   REQUIRE(row_a != std::string::npos);
   CHECK(s.substr(row_b, s.find("</tr>", row_b) - row_b).find("<td>2024-03-04</td>") != std::string::npos);
   CHECK(s.substr(row_a, s.find("</tr>", row_a) - row_a).find("<td>none</td>") != std::string::npos);
-  CHECK(s.find("class='moved'") == s.rfind("class='moved'"));  // one flagged row
+  size_t flagged = 0;  // exactly one flagged row
+  for (size_t at = s.find("class='moved'"); at != std::string::npos; at = s.find("class='moved'", at + 1)) ++flagged;
+  CHECK(flagged == 1);
   CHECK(s.find("3 nights with a <code>bench.json</code>") != std::string::npos);
   CHECK(s.substr(0, s.find("<div class='row'>")).find("2024-03-02") == std::string::npos);  // tables; the axes tick every day
   // One figure per benchmark; only 2 nights shown, the first still compared with the one before.
