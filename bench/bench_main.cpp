@@ -13,12 +13,15 @@
 #include "swingup/optimisation/trajectory_optimizer.hpp"
 #include "swingup/optimisation/objective.hpp"
 #include "swingup/control/tvlqr.hpp"
+#include "bench_common.hpp"
 #include "sweep_config.hpp"
 #include "trial.hpp"
 #include "swingup/model/model.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
 
 using namespace swingup;
+using bench::case2;
+using bench::paper_vector_32;
 
 namespace {
 std::vector<Vec6> random_states(int n) {
@@ -39,11 +42,12 @@ double rhs_nanoseconds(const PlantCoefficients& c) {
   benchmark::DoNotOptimize(acc);
   return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / (200.0 * 1024);
 }
-const Config& case2() {
+}  // namespace
+
+const Config& bench::case2() {
   static const Config c = load_config(SWINGUP_SOURCE_DIR "/configs/case2.toml");
   return c;
 }
-}  // namespace
 
 static void BM_Dynamics_MassMatrixAndBias(benchmark::State& st) {
   const PlantCoefficients c = coefficients(PlantParams{});
@@ -83,9 +87,7 @@ static void BM_Dynamics_PassiveAccelerations(benchmark::State& st) {
 }
 BENCHMARK(BM_Dynamics_PassiveAccelerations);
 
-// The paper's printed vector (32): the passive links tumble at 30-40 rad/s, the
-// expensive end of what the optimiser visits.
-TrajectoryParams paper_vector_32() {
+TrajectoryParams bench::paper_vector_32() {
   TrajectoryParams p;
   p.ts = 2.86;
   p.A = {-6.8, 7.5151};

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench_common.hpp"
 #include "swingup/io/config.hpp"
 #include "swingup/optimisation/ide.hpp"
 #include "swingup/optimisation/objective.hpp"
@@ -14,13 +15,10 @@
 
 using namespace swingup;
 
-TrajectoryParams paper_vector_32();  // bench_main.cpp
+using bench::paper_vector_32;
 
 namespace {
-const Config& case2_config() {
-  static const Config c = load_config(SWINGUP_SOURCE_DIR "/configs/case2.toml");
-  return c;
-}
+const Config& case2_config() { return bench::case2(); }
 // Arg 0 of the objective benchmarks: 0 the config's vector (with its terminal
 // correction), 1 the paper's vector (32).
 TrajectoryParams vector_of(int arg) { return arg == 0 ? case2_config().trajectory : paper_vector_32(); }

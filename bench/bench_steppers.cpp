@@ -15,6 +15,7 @@
 #include <boost/numeric/odeint/external/eigen/eigen_algebra.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 
+#include "bench_common.hpp"
 #include "swingup/io/config.hpp"
 #include "swingup/model/model.hpp"
 #include "swingup/simulation/rk4.hpp"
@@ -30,7 +31,7 @@ struct Plant {
   Vec6 derivative(const Vec6& x, double u) const { return state_derivative(c, x, u, Vec3::Zero()); }
 };
 const Plant& plant() {
-  static const Plant p{coefficients(load_config(SWINGUP_SOURCE_DIR "/configs/case2.toml").problem.plant)};
+  static const Plant p{coefficients(bench::case2().problem.plant)};
   return p;
 }
 // A swing-up-like state: links moving fast, away from any equilibrium.
