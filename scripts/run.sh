@@ -19,6 +19,9 @@ limited="$root/configs/limited/$(basename "$config")"
 if [ -f "$limited" ]; then
   "$bin" simulate --config "$limited" --out "$root/results/simulate-limited.json" --trace "$root/results/simulate-limited.csv"
 fi
+# A fresh sweep each time: a rerun after an update would otherwise refuse to resume rows
+# of another build (docs/cli.md, `sweep`).
+rm -rf "$root/results/smoke"
 "$bin" sweep --config "$root/configs/smoke.toml" --out "$root/results/smoke"
 "$bin" report "$root/results/smoke" --out "$root/results/smoke/report.html"
 echo "report: $root/results/smoke/report.html"
