@@ -30,10 +30,6 @@ double* field(PerturbationSpread& s, const std::string& name) {
     if (n[i] == name) return f[i];
   return nullptr;
 }
-std::string dir_of(const std::string& p) {
-  const size_t slash = p.find_last_of('/');
-  return slash == std::string::npos ? "" : p.substr(0, slash + 1);
-}
 }  // namespace
 
 std::string level_id(double level) {
@@ -89,6 +85,7 @@ void parse_sweep_table(TableReader t, SweepConfig& c) {
   c.distribution = t.enum_or("distribution", Distribution::Uniform, kDistributionNames);
   c.pipelines = t.strings_or("pipelines", {NftsmcController::name, SmcController::name}, controller_names(kSwingUp));
   c.case_paths = t.strings_or("cases", {}, {});
+  c.case_files = t.paths_or("cases", {});
   if (c.case_paths.empty()) t.fail("cases", "is empty; expected at least one case config file");
   c.levels = t.number_list("levels", Range::closed(0.0, 100.0));
   std::sort(c.levels.begin(), c.levels.end());
@@ -99,11 +96,10 @@ void parse_sweep_table(TableReader t, SweepConfig& c) {
 
 void load_cases(const std::string& path, SweepConfig& c) {
   for (size_t i = 0; i < c.case_paths.size(); ++i) {
-    const std::string& p = c.case_paths[i];
-    const std::string file = !p.empty() && p[0] == '/' ? p : dir_of(path) + p;
+    const std::string& file = c.case_files[i];
     if (!std::ifstream(file))
       throw ConfigError(path, "sweep.cases[" + std::to_string(i) + "]",
-                        "names " + file + ", which cannot be read; expected a case config (relative to this file)");
+                        "names " + file + ", which cannot be read; expected a case config (relative to the file that lists it)");
     c.cases.push_back(load_config(file));
     const std::string key = "sweep.cases[" + std::to_string(i) + "]", name = case_id(c, i);
     if (name.find('/') != std::string::npos)

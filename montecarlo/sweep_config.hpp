@@ -52,7 +52,8 @@ struct Scenario {
 
 struct SweepConfig {
   std::string path, name;
-  std::vector<std::string> case_paths;  ///< as written (relative to the sweep file)
+  std::vector<std::string> case_paths;  ///< as written (the manifest records these)
+  std::vector<std::string> case_files;  ///< the same, relative to the sweep file that lists them
   std::vector<Config> cases;
   std::vector<std::string> pipelines;   ///< swing-up controllers (registry names), each + the case's balance stage
   std::vector<double> levels;           ///< [%]

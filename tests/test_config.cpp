@@ -3,10 +3,12 @@
 #include <catch2/catch.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 #include "swingup/io/config.hpp"
 #include "swingup/io/params_json.hpp"
+#include "sweep_config.hpp"
 
 using namespace swingup;
 
@@ -154,4 +156,31 @@ TEST_CASE("A study config includes a case config and overrides or adds tables", 
   CHECK(c.closed_loop.disturbances[0].joint == 0);
   CHECK(c.closed_loop.disturbances[0].amplitude == 0.5);
   CHECK(base.closed_loop.disturbances.empty());
+}
+
+TEST_CASE("A file name in a config is relative to the file that writes it, through includes", "[config]") {
+  // tmp/a/case.toml includes configs/limited/case2.toml, whose nominal is "../nominals/case2.json":
+  // that name must mean configs/nominals/case2.json, not tmp/nominals/case2.json.
+  char tmpl[] = "/tmp/swingup_paths_XXXXXX";
+  REQUIRE(mkdtemp(tmpl) != nullptr);
+  const std::string dir = tmpl;
+  REQUIRE(std::system(("mkdir -p " + dir + "/a " + dir + "/b " + dir + "/c").c_str()) == 0);
+  std::ofstream(dir + "/a/case.toml") << "include = \"" << src("configs/limited/case2.toml") << "\"\n";
+  const Config inherited = load_config(dir + "/a/case.toml");
+  CHECK(inherited.nominal_path == src("configs/limited/../nominals/case2.json"));
+  REQUIRE(inherited.nominal);
+
+  // The including file's own name is relative to the including file (c/n.json, a copy).
+  REQUIRE(std::system(("cp " + src("configs/nominals/case2.json") + " " + dir + "/c/n.json").c_str()) == 0);
+  std::ofstream(dir + "/b/case.toml") << "include = \"../a/case.toml\"\n[trajectory]\nnominal = \"../c/n.json\"\n";
+  CHECK(load_config(dir + "/b/case.toml").nominal_path == dir + "/b/../c/n.json");
+
+  // A sweep's cases, written in an included sweep file, are relative to that file.
+  std::ofstream(dir + "/b/base.toml") << "[sweep]\ncases = [\"case.toml\"]\ntrials = 1\nlevels = [0]\n";
+  std::ofstream(dir + "/a/sweep.toml") << "include = \"../b/base.toml\"\n";
+  const mc::SweepConfig s = mc::load_sweep_config(dir + "/a/sweep.toml");
+  REQUIRE(s.cases.size() == 1);
+  CHECK(s.cases[0].nominal_path == dir + "/a/../b/../c/n.json");  // via b/base.toml, then b/case.toml
+  CHECK(s.case_paths[0] == "case.toml");  // the manifest keeps the name as written
+  std::system(("rm -rf " + dir).c_str());
 }

@@ -218,12 +218,10 @@ std::vector<StepDisturbance> parse_disturbances(TableReader& root) {
 }  // namespace
 
 namespace {
-// [trajectory] nominal, relative to the config file; the file must be this case's.
+// [trajectory] nominal, relative to the config file that writes it; the file must be this case's.
 void parse_nominal(TableReader& t, Config& c) {
-  const std::string name = t.string_or("nominal", "");
-  const auto slash = c.path.find_last_of('/');
-  c.nominal_path = name.empty() || name[0] == '/' || slash == std::string::npos ? name : c.path.substr(0, slash + 1) + name;
-  if (name.empty()) t.fail("nominal", "is empty; expected a nominal file's name");
+  c.nominal_path = t.path_or("nominal", "");
+  if (c.nominal_path.empty()) t.fail("nominal", "is empty; expected a nominal file's name");
   if (!std::ifstream(c.nominal_path)) t.fail("nominal", "names '" + c.nominal_path + "', which cannot be opened");
   const NominalFile f = read_nominal_file(c.nominal_path);
   const collocation::Samples<6>& s = f.samples;

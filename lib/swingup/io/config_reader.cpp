@@ -141,6 +141,31 @@ std::string TableReader::string_or(const std::string& key, const std::string& de
   return s->get();
 }
 
+namespace {
+// `name` relative to the directory of the file `node` was parsed from (toml++ records it),
+// else relative to `fallback`'s directory: a relative name means the same file whichever
+// config includes the one that writes it.
+std::string resolve_against(const toml::node& node, const std::string& name, const std::string& fallback) {
+  if (name.empty() || name[0] == '/') return name;
+  const std::string& from = node.source().path ? *node.source().path : fallback;
+  const size_t slash = from.find_last_of('/');
+  return slash == std::string::npos ? name : from.substr(0, slash + 1) + name;
+}
+}  // namespace
+
+std::string TableReader::path_or(const std::string& key, const std::string& def) {
+  const std::string name = string_or(key, def);
+  const toml::node* n = t_->get(key);
+  return n ? resolve_against(*n, name, file_) : name;
+}
+
+std::vector<std::string> TableReader::paths_or(const std::string& key, const std::vector<std::string>& def) {
+  std::vector<std::string> names = strings_or(key, def, {});
+  if (const toml::node* n = t_->get(key))
+    for (std::string& name : names) name = resolve_against(*n, name, file_);
+  return names;
+}
+
 std::vector<double> TableReader::numbers(const std::string& key, int count, Range r) {
   const std::string expect = "expected an array of " + std::to_string(count) + " numbers in " + r.describe();
   const toml::node* n = t_->get(key);
@@ -285,12 +310,14 @@ toml::table parse_toml(const std::string& path) {
   }
 }
 
-// Tables merge key by key; anything else in `over` replaces what `base` had.
-void merge_into(toml::table& base, const toml::table& over) {
+// Tables merge key by key; anything else in `over` replaces what `base` had. The nodes
+// are moved, not copied: toml++ keeps a node's source file only on a move, and relative
+// file names resolve against it (TableReader::path_or).
+void merge_into(toml::table& base, toml::table&& over) {
   for (auto&& [k, v] : over) {
     toml::node* b = base.get(k);
-    if (b && b->is_table() && v.is_table()) merge_into(*b->as_table(), *v.as_table());
-    else base.insert_or_assign(k, v);
+    if (b && b->is_table() && v.is_table()) merge_into(*b->as_table(), std::move(*v.as_table()));
+    else base.insert_or_assign(k, std::move(v));
   }
 }
 
@@ -310,7 +337,7 @@ toml::table load_with_includes(const std::string& path, int depth) {
   }
   toml::table merged = load_with_includes(base_path, depth + 1);
   t.erase("include");
-  merge_into(merged, t);
+  merge_into(merged, std::move(t));
   return merged;
 }
 }  // namespace

@@ -54,6 +54,12 @@ class TableReader {
   std::string choice_or(const std::string& key, const std::string& def,
                         const std::vector<std::string>& allowed);
   std::string string_or(const std::string& key, const std::string& def);
+  /// A file name written under `key`, resolved against the directory of the file that
+  /// wrote it (an included file's own directory for a key it sets); absolute names and
+  /// "" pass through.
+  std::string path_or(const std::string& key, const std::string& def);
+  /// The same for each element of an array of file names.
+  std::vector<std::string> paths_or(const std::string& key, const std::vector<std::string>& def);
   /// A choice among an enum's names (enum_names.hpp).
   template <class E, std::size_t N>
   E enum_or(const std::string& key, E def, const Named<E> (&table)[N]) {
