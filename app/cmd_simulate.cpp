@@ -51,6 +51,14 @@ void print_summary(const Config& cfg, const Pipeline& p, const ClosedLoopOptions
               100 * m.saturated_fraction);
   std::printf("  fluctuation delta after the switch: %.4g, %.4g, %.4g rad\n", m.fluctuation[0].delta,
               m.fluctuation[1].delta, m.fluctuation[2].delta);
+  if (p.estimator.p.active()) {
+    const SensingParams& s = p.estimator.p;
+    std::printf("  sensing: %s, %.0f/%.0f/%.0f counts/rev, delay %d; estimation error max |q| %.3g rad, |dq| %.3g rad/s "
+                "(RMS %.3g, %.3g); at the end |q - q*| <= %.3g rad, |dq| <= %.3g rad/s\n",
+                to_string(s.estimator), s.sensor.counts_per_rev(0), s.sensor.counts_per_rev(1), s.sensor.counts_per_rev(2),
+                s.sensor.delay_samples, m.estimation_error_max.head<3>().maxCoeff(), m.estimation_error_max.tail<3>().maxCoeff(),
+                m.estimation_error_rms.head<3>().maxCoeff(), m.estimation_error_rms.tail<3>().maxCoeff(), m.residual_q, m.residual_dq);
+  }
   if (const BalanceLqr* lqr = std::get_if<BalanceLqr>(&p.balance))
     std::printf("  LQR: Riccati residual %.2e, max Re(eig(A - BK)) = %.4g\n", lqr->care.relative_residual,
                 lqr->care.closed_loop_eigenvalues.real().maxCoeff());
@@ -92,6 +100,7 @@ int run_simulate(const SimulateOptions& o) {
     j["switch"] = to_string(pipeline.spec.rule);
     j["rate_hz"] = cl.rate_hz;
     j["integrator"] = plant_integrator_json(cl);
+    j["sensing"] = sensing_json(pipeline.estimator.p);
     j["metrics"] = metrics_to_json(r.metrics);
     if (const BalanceLqr* lqr = std::get_if<BalanceLqr>(&pipeline.balance))
       j["lqr"] = lqr_json(cfg.controllers.of<BalanceLqr>(), *lqr);

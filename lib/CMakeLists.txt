@@ -18,6 +18,7 @@ add_library(swingup_core
   swingup/control/pipeline.cpp
   swingup/simulation/integrator.cpp
   swingup/simulation/closed_loop.cpp
+  swingup/sensing/estimator.cpp
   swingup/io/config_reader.cpp
   swingup/io/config.cpp
   swingup/io/params_json.cpp

@@ -81,6 +81,7 @@ void parse_sweep_table(TableReader t, SweepConfig& c) {
   c.balance_steps_per_sample = static_cast<int>(t.integer_or("balance_steps_per_sample", -1, 1, kMaxStepsPerSample));
   c.rtol = t.number_or("rtol", -1.0, Range::closed(1e-14, 1e-2));
   c.atol = t.number_or("atol", -1.0, Range::closed(1e-16, 1e-2));
+  c.success_tolerance_dq = t.number_or("success_tolerance_dq", -1.0, Range::non_negative());
   c.one_at_a_time = t.choice_or("mode", "joint", {"joint", "one_at_a_time"}) == "one_at_a_time";
   c.distribution = t.enum_or("distribution", Distribution::Uniform, kDistributionNames);
   c.pipelines = t.strings_or("pipelines", {NftsmcController::name, SmcController::name}, controller_names(kSwingUp));
@@ -110,6 +111,36 @@ void load_cases(const std::string& path, SweepConfig& c) {
         throw ConfigError(path, key, "is the case \"" + name + "\" again (sweep.cases[" + std::to_string(j) +
                                          "]); allowed: each case once, with distinct [case] names");
   }
+}
+
+// [[sensing]] entries: each case runs once per entry, as the case "<name>@<entry>" with
+// the entry's sensors and estimator in place of its own [sensing].
+void expand_sensing(TableReader& root, SweepConfig& c) {
+  std::vector<TableReader> entries = root.array_of_tables("sensing");
+  if (entries.empty()) return;
+  std::vector<Config> cases;
+  std::vector<std::string> paths, files;
+  std::vector<std::string> names;
+  for (size_t e = 0; e < entries.size(); ++e) {
+    const std::string name = entries[e].string_or("name", "");
+    if (name.empty() || name.find_first_of("/@") != std::string::npos)
+      entries[e].fail("name", "= \"" + name + "\"; expected a non-empty name without '/' or '@'");
+    if (std::find(names.begin(), names.end(), name) != names.end())
+      entries[e].fail("name", "= \"" + name + "\" is used twice; sensing entries must have distinct names");
+    names.push_back(name);
+  }
+  for (size_t i = 0; i < c.cases.size(); ++i)
+    for (size_t e = 0; e < entries.size(); ++e) {
+      Config cc = c.cases[i];
+      cc.sensing = parse_sensing(entries[e], cc.closed_loop);  // re-read per case: its rate bounds cutoff_hz
+      cc.name = case_id(c, i) + "@" + names[e];
+      cases.push_back(std::move(cc));
+      paths.push_back(c.case_paths[i]);
+      files.push_back(c.case_files[i]);
+    }
+  c.cases = std::move(cases);
+  c.case_paths = std::move(paths);
+  c.case_files = std::move(files);
 }
 
 void parse_perturbations(TableReader t, SweepConfig& c) {
@@ -207,7 +238,9 @@ SweepConfig load_sweep_config(const std::string& path, bool design) {
     if (c.balance_steps_per_sample > 0) cc.closed_loop.balance_steps_per_sample = c.balance_steps_per_sample;
     if (c.rtol > 0) cc.closed_loop.integrator.rtol = c.rtol;
     if (c.atol > 0) cc.closed_loop.integrator.atol = c.atol;
+    if (c.success_tolerance_dq >= 0) cc.closed_loop.success_tolerance_dq = c.success_tolerance_dq;
   }
+  expand_sensing(root, c);  // after the rate override: an entry's cutoff_hz is bounded by the rate that runs
   parse_perturbations(root.table("perturbations", true), c);
   for (TableReader& t : root.array_of_tables("scenario")) {
     Scenario s = parse_scenario(t);
@@ -227,6 +260,7 @@ SweepConfig load_sweep_config(const std::string& path, bool design) {
       PipelineSpec spec = cc.pipeline;
       spec.swing_up = name;
       c.designed.push_back(design_pipeline(cc, spec, cc.trajectory));
+      c.designed.back().estimator.torque_limit = torque_limit_of(c, cc);  // the limit the trials' arm has
     }
   return c;
 }

@@ -54,7 +54,7 @@ struct SweepConfig {
   std::string path, name;
   std::vector<std::string> case_paths;  ///< as written (the manifest records these)
   std::vector<std::string> case_files;  ///< the same, relative to the sweep file that lists them
-  std::vector<Config> cases;
+  std::vector<Config> cases;            ///< one per case file, or per (case file, [[sensing]] entry)
   std::vector<std::string> pipelines;   ///< swing-up controllers (registry names), each + the case's balance stage
   std::vector<double> levels;           ///< [%]
   bool one_at_a_time = false;           ///< a cell per non-zero parameter group
@@ -68,6 +68,7 @@ struct SweepConfig {
   int steps_per_sample = -1;            ///< override of the cases' [simulation].steps_per_sample (-1: keep)
   int balance_steps_per_sample = -1;    ///< override of the cases' [simulation].balance_steps_per_sample (-1: keep)
   double rtol = -1, atol = -1;          ///< override of the cases' [simulation].rtol, atol (-1: keep)
+  double success_tolerance_dq = -1;     ///< override of the cases' [simulation].success_tolerance_dq (-1: keep)
   /// Designed once on each case's nominal model and shared read-only by all trials:
   /// designed[pipeline * cases.size() + case].
   std::vector<Pipeline> designed;

@@ -40,7 +40,8 @@ nlohmann::json sweep_config_json(const SweepConfig& s) {
   for (size_t i = 0; i < s.cases.size(); ++i)
     cases.push_back({{"file", s.case_paths[i]}, {"name", s.cases[i].name}, {"params", params_to_json(s.cases[i].trajectory)},
                      {"rate_hz", s.cases[i].closed_loop.rate_hz},
-                     {"integrator", plant_integrator_json(s.cases[i].closed_loop)}});
+                     {"integrator", plant_integrator_json(s.cases[i].closed_loop)},
+                     {"sensing", sensing_json(s.cases[i].sensing)}});
   j["cases"] = cases;
   nlohmann::json spread;
   for (const std::string& n : parameter_names()) spread[n] = spread_of(s.spread, n);

@@ -16,6 +16,8 @@ add_test(NAME cli.optimize_roundtrip
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/optimize_roundtrip.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 add_test(NAME cli.sweep
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sweeps)
+add_test(NAME cli.sensing
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sensing.sh $<TARGET_FILE:swingup> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 add_test(NAME cli.report
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 add_test(NAME cli.report_bad_input

@@ -52,6 +52,8 @@ TEST_CASE("Every bad config in tests/data/bad is refused with its key named", "[
       {"negative_torque_limit.toml", "actuator.torque_limit"}, {"negative_rate_limit.toml", "actuator.rate_limit"},
       {"simulation_torque_limit.toml", "simulation.torque_limit"}, {"missing_actuator.toml", "actuator"},
       {"rate_limit_continuous.toml", "actuator.rate_limit"},
+      {"sensing_coarse.toml", "sensing.counts_per_rev[1]"}, {"sensing_delay.toml", "sensing.delay"},
+      {"sensing_covariance.toml", "sensing.measurement_covariance"}, {"sensing_continuous.toml", "sensing.estimator"},
   };
   for (const auto& [file, key] : cases) {
     const std::string path = src("tests/data/bad/" + file);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "swingup/control/registry.hpp"
+#include "swingup/sensing/estimator.hpp"
 #include "swingup/simulation/integrator.hpp"
 
 namespace swingup {
@@ -32,6 +33,10 @@ struct Pipeline {
   /// a nominal file's own end state.
   bool has_prediction = false;
   Vec6 predicted_at_switch = Vec6::Constant(NAN);
+
+  /// The sensors and the estimator the stages read ([sensing]; inactive by default:
+  /// the true state plus any drawn noise).
+  EstimatorDesign estimator{};
 
   double ts() const { return reference.ts(); }
 };

@@ -36,18 +36,28 @@ nlohmann::json metrics_to_json(const ClosedLoopMetrics& m) {
   j["recovery_time"] = json_number(m.recovery_time);
   j["peak_sliding_disturbed"] = json_number(m.peak_sliding_disturbed);
   j["samples"] = m.samples;
+  if (std::isfinite(m.residual_q)) {
+    j["residual_q"] = json_number(m.residual_q);
+    j["residual_dq"] = json_number(m.residual_dq);
+  }
+  if (m.estimation_error_max.allFinite()) {  // [sensing] on
+    j["estimation_error_max"] = json_array(m.estimation_error_max.data(), 6);
+    j["estimation_error_rms"] = json_array(m.estimation_error_rms.data(), 6);
+  }
   return j;
 }
 
 std::string trace_csv(const std::vector<TraceRow>& tr) {
   std::ostringstream os;
   os.precision(10);
-  os << "t,q1,q2,q3,dq1,dq2,dq3,tau,applied,q1_ref,dq1_ref,phase,s\n";
+  // *_seen: what the controller acted on (the estimate, with [sensing] on).
+  os << "t,q1,q2,q3,dq1,dq2,dq3,tau,applied,q1_ref,dq1_ref,phase,s,q1_seen,q2_seen,q3_seen,dq1_seen,dq2_seen,dq3_seen\n";
   for (const TraceRow& r : tr) {
     os << r.t;
     for (int i = 0; i < 6; ++i) os << ',' << r.x(i);
-    os << ',' << r.tau << ',' << r.applied << ',' << r.q_ref << ',' << r.dq_ref << ',' << (r.phase ? "balance" : "track") << ',' << r.s
-       << '\n';
+    os << ',' << r.tau << ',' << r.applied << ',' << r.q_ref << ',' << r.dq_ref << ',' << (r.phase ? "balance" : "track") << ',' << r.s;
+    for (int i = 0; i < 6; ++i) os << ',' << r.x_seen(i);
+    os << '\n';
   }
   return os.str();
 }
@@ -58,6 +68,20 @@ nlohmann::json plant_integrator_json(const ClosedLoopOptions& o) {
             {"balance_steps_per_sample", o.balance_steps_per_sample}};
   return {{"kind", "reference"}, {"method", to_string(o.integrator.method)}, {"rtol", o.integrator.rtol},
           {"atol", o.integrator.atol}};
+}
+
+nlohmann::json sensing_json(const SensingParams& p) {
+  if (!p.active()) return {{"estimator", "none"}};
+  nlohmann::json cov_p = nlohmann::json::array(), cov_m = nlohmann::json::array();
+  for (int i = 0; i < 36; ++i) cov_p.push_back(p.process_covariance(i / 6, i % 6));
+  for (int i = 0; i < 9; ++i) cov_m.push_back(p.measurement_covariance(i / 3, i % 3));
+  return {{"estimator", to_string(p.estimator)},
+          {"counts_per_rev", json_array(p.sensor.counts_per_rev.data(), 3)},
+          {"delay", p.sensor.delay_samples},
+          {"cutoff_hz", p.cutoff_hz},
+          {"process_covariance", cov_p},
+          {"measurement_covariance", cov_m},
+          {"initial_std", json_array(p.initial_std.data(), 6)}};
 }
 
 }  // namespace swingup

@@ -19,5 +19,7 @@ std::string trace_csv(const std::vector<TraceRow>& trace);
 /// "balance_steps_per_sample"} or {"kind": "reference", "method", "rtol", "atol"} (a
 /// continuous controller always runs on the reference).
 nlohmann::json plant_integrator_json(const ClosedLoopOptions& o);
+/// The [sensing] a case runs with, for the manifest and simulate's output ({"estimator": "none"} when off).
+nlohmann::json sensing_json(const SensingParams& p);
 
 }  // namespace swingup

@@ -3,6 +3,8 @@
 #include "swingup/io/params_json.hpp"
 
 #include <cmath>
+
+#include <Eigen/Cholesky>
 #include <fstream>
 
 #include "swingup/io/nominal_file.hpp"
@@ -183,6 +185,7 @@ void parse_simulation(TableReader t, PipelineSpec& p, ClosedLoopOptions& cl) {
   cl.region_dq = t.number_or("region_dq", 0.5, Range::positive());
   cl.success_tolerance = t.number_or("success_tolerance", 0.05, Range::positive());
   cl.success_window = t.number_or("success_window", 1.0, Range::positive());
+  cl.success_tolerance_dq = t.number_or("success_tolerance_dq", 0.0, Range::non_negative());
   cl.fluctuation_window = t.number_or("fluctuation_window", 2.0, Range::positive());
   cl.recovery_threshold = t.number_or("recovery_threshold", 0.01, Range::positive());
   cl.divergence_limit = t.number_or("divergence_limit", 1e3, Range::positive());
@@ -243,6 +246,61 @@ void check_trial_length(const std::string& file, const std::string& key, double 
                                      " control samples per trial; allowed: rate_hz x (t_s + t_after) <= 1e6");
 }
 
+namespace {
+// A covariance as its diagonal (n numbers) or in full (n x n, row by row): symmetric and
+// positive definite.
+template <int N>
+Eigen::Matrix<double, N, N> parse_covariance(TableReader& t, const std::string& key,
+                                              const Eigen::Matrix<double, N, N>& def) {
+  if (!t.has(key)) return def;
+  const std::vector<double> v = t.number_list(key, Range::any());
+  Eigen::Matrix<double, N, N> m = Eigen::Matrix<double, N, N>::Zero();
+  if (v.size() == N) {
+    for (int i = 0; i < N; ++i) m(i, i) = v[static_cast<size_t>(i)];
+  } else if (v.size() == N * N) {
+    for (int i = 0; i < N * N; ++i) m(i / N, i % N) = v[static_cast<size_t>(i)];
+  } else {
+    t.fail(key, "has " + std::to_string(v.size()) + " numbers; expected " + std::to_string(N) + " (the diagonal) or " +
+                    std::to_string(N * N) + " (the matrix, row by row)");
+  }
+  if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-12 * m.cwiseAbs().maxCoeff())
+    t.fail(key, "is not symmetric; a covariance must be symmetric positive definite");
+  if (m.llt().info() != Eigen::Success || m.diagonal().minCoeff() <= 0)
+    t.fail(key, "is not positive definite; a covariance must be symmetric positive definite");
+  return m;
+}
+
+}  // namespace
+
+// [sensing] (docs/sensing.md): optional; absent, the controllers read the true state.
+SensingParams parse_sensing(TableReader& t, const ClosedLoopOptions& cl) {
+  SensingParams p;
+  p.estimator = t.enum_or("estimator", EstimatorKind::None, kEstimatorNames);
+  if (t.has("counts_per_rev")) {
+    const std::vector<double> c = t.numbers("counts_per_rev", 3, Range::closed(0.0, 1e9));
+    for (int j = 0; j < 3; ++j) {
+      if (c[j] != 0 && c[j] < kMinCountsPerRev)
+        t.fail("counts_per_rev[" + std::to_string(j) + "]",
+               "= " + std::to_string(c[j]) + " is too coarse; allowed: 0 (an ideal angle sensor) or 16 to 1e9");
+      p.sensor.counts_per_rev(j) = c[j];
+    }
+  }
+  p.sensor.delay_samples = static_cast<int>(t.integer_or("delay", 0, 0, kMaxSensorDelay));
+  const double nyquist = cl.rate_hz > 0 ? cl.rate_hz / 2 : 1e300;
+  p.cutoff_hz = t.number_or("cutoff_hz", std::min(p.cutoff_hz, nyquist), Range::open_closed(0.0, nyquist));
+  p.process_covariance = parse_covariance<6>(t, "process_covariance", p.process_covariance);
+  p.measurement_covariance = parse_covariance<3>(t, "measurement_covariance", p.measurement_covariance);
+  if (t.has("initial_std")) {
+    const std::vector<double> v = t.numbers("initial_std", 6, Range::open_closed(0.0, 1e3));
+    for (int i = 0; i < 6; ++i) p.initial_std(i) = v[i];
+  }
+  if (p.active() && cl.rate_hz <= 0)
+    t.fail(t.has("estimator") ? "estimator" : "counts_per_rev",
+           "needs a digital controller ([simulation] rate_hz > 0); allowed with rate_hz = 0: no [sensing] table");
+  t.finish();
+  return p;
+}
+
 Config load_config(const std::string& path) {
   TomlDocument doc(path);
   TableReader root = doc.root();
@@ -262,6 +320,10 @@ Config load_config(const std::string& path) {
   c.closed_loop.actuator = parse_actuator(root.table("actuator"), c.closed_loop);
   c.controllers = read_controller_tables(root);
   c.closed_loop.disturbances = parse_disturbances(root);
+  {
+    TableReader t = root.table("sensing", true);
+    c.sensing = parse_sensing(t, c.closed_loop);
+  }
   root.finish();
   check_trial_length(c.path, "simulation.rate_hz", c.closed_loop.rate_hz, c.nominal ? c.nominal->ts : c.trajectory.ts,
                      c.closed_loop.t_after);
@@ -274,7 +336,10 @@ SwingUpReference reference_of(const Config& c, const TrajectoryParams& traj) {
 
 Pipeline design_pipeline(const Config& c, const PipelineSpec& spec, const TrajectoryParams& traj) {
   const SwingUpReference ref = reference_tabulated(reference_of(c, traj), c.closed_loop.rate_hz);
-  return design_pipeline(spec, DesignContext{c.problem.plant, c.problem, ref}, c.controllers, c.closed_loop.integrator);
+  Pipeline p = design_pipeline(spec, DesignContext{c.problem.plant, c.problem, ref}, c.controllers, c.closed_loop.integrator);
+  p.estimator = design_estimator(c.sensing, coefficients(c.problem.plant), p.x_star, c.closed_loop.rate_hz,
+                                 c.closed_loop.actuator.torque_limit);
+  return p;
 }
 
 }  // namespace swingup

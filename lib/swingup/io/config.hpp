@@ -30,6 +30,7 @@ struct Config {
   PipelineSpec pipeline;                ///< [simulation] controller, balance, switch
   ControllerSettings controllers;       ///< one table per registered controller ([nftsmc], [lqr], ...)
   ClosedLoopOptions closed_loop;        ///< [simulation], [actuator], [[disturbance]]
+  SensingParams sensing;                ///< [sensing], optional: encoders, sensor delay, the estimator
 };
 
 /// Loads and validates a whole config file; every table of the format is checked,
@@ -37,6 +38,10 @@ struct Config {
 Config load_config(const std::string& path);
 /// ConfigError(file, key) unless rate_hz x (ts + t_after) <= kMaxSamplesPerTrial.
 void check_trial_length(const std::string& file, const std::string& key, double rate_hz, double ts, double t_after);
+
+/// A [sensing] table (docs/sensing.md) for a case whose controller runs as `cl` says;
+/// a sweep's [[sensing]] entries use it too. Throws ConfigError.
+SensingParams parse_sensing(TableReader& t, const ClosedLoopOptions& cl);
 
 /// What the case's swing-up follows: its nominal file if it has one, else eq. (6) `traj`.
 SwingUpReference reference_of(const Config& c, const TrajectoryParams& traj);

@@ -85,6 +85,17 @@ Linearisation linearise_at_equilibrium(const PlantCoefficients& c, const Vec3& q
 /// The TVLQR's Riccati equation and the shooting transcription's Jacobian use it.
 Linearisation linearise(const PlantCoefficients& c, const Vec6& x, double tau1);
 
+/// The plant as simulation/rk4.hpp's model type: eq. (4) and its analytic linearisation
+/// (the shooting transcription and the EKF step the RK4 map and its Jacobian with it).
+struct PlantModel {
+  const PlantCoefficients* c;
+  Vec6 derivative(const Vec6& x, double u) const { return state_derivative(*c, x, u); }
+  void linearise(const Vec6& x, double u, Mat6& A, Vec6& B) const {
+    const Linearisation lin = swingup::linearise(*c, x, u);
+    A = lin.A, B = lin.B;
+  }
+};
+
 /// Passive-link accelerations from the coupling rows (3b)-(3c), i.e. eq. (10):
 /// given the active joint's acceleration ddq1, returns [ddq2, ddq3].
 Eigen::Vector2d passive_accelerations(const PlantCoefficients& c, const Vec3& q, const Vec3& dq,

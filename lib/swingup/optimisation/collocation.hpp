@@ -33,16 +33,6 @@ struct CollocationOptions {
 
 using Samples6 = collocation::Samples<6>;
 
-/// The plant as rk4.hpp's model type: eq. (4) and its analytic linearisation.
-struct PlantModel {
-  const PlantCoefficients* c;
-  Vec6 derivative(const Vec6& x, double u) const { return state_derivative(*c, x, u); }
-  void linearise(const Vec6& x, double u, Mat6& A, Vec6& B) const {
-    const Linearisation lin = swingup::linearise(*c, x, u);
-    A = lin.A, B = lin.B;
-  }
-};
-
 struct CollocationResult {
   collocation::SolveReport solve;  ///< of the last solve (iterations: of both)
   Samples6 samples;

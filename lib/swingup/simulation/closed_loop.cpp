@@ -157,10 +157,16 @@ void settling_metrics(const std::vector<TraceRow>& tr, const Vec6& xs, const Clo
   bool ever_out = false;
   const double t_end = tr.back().t;
   bool window_ok = true;
+  const double tol_dq = o.success_tolerance_dq > 0 ? o.success_tolerance_dq : o.success_tolerance;
+  m.residual_q = m.residual_dq = 0.0;
   for (const TraceRow& row : tr) {
     if (row.t < m.switch_time) continue;
-    const double err = (row.x - xs).cwiseAbs().maxCoeff();
-    if (err >= o.success_tolerance) {
+    const double eq = (row.x.head<3>() - xs.head<3>()).cwiseAbs().maxCoeff(), edq = row.x.tail<3>().cwiseAbs().maxCoeff();
+    if (row.t >= t_end - o.success_window) {
+      m.residual_q = std::max(m.residual_q, eq);
+      m.residual_dq = std::max(m.residual_dq, edq);
+    }
+    if (eq >= o.success_tolerance || edq >= tol_dq) {
       last_out = row.t;
       ever_out = true;
       if (row.t >= t_end - o.success_window) window_ok = false;
@@ -208,14 +214,45 @@ struct Run {
   std::vector<double> pending;  // commands waiting out the actuation delay (ring buffer)
   long sample = 0;
   ClosedLoopResult r;
+  // [sensing]: the sensors' delay lines, the estimator, the last command, the error sums.
+  DelayLine q_line, dq_line;
+  Estimator estimator;
+  double last_command = 0.0;
+  Vec6 error_max = Vec6::Zero(), error_sq = Vec6::Zero();
 
-  // What the controller sees: the state plus measurement noise.
-  Vec6 measure(const Vec6& x) const {
+  // What the controller sees: the state plus measurement noise, then (with [sensing]
+  // on) the encoders' quantised, delayed angles and the estimator's output.
+  Vec6 measure(const Vec6& x) {
     const Imperfections& im = L.o->imperfections;
     Vec6 xm = x;
     if (im.q_noise > 0 || im.dq_noise > 0)
       for (int j = 0; j < 6; ++j) xm(j) += (j < 3 ? im.q_noise : im.dq_noise) * im.noise.normal(sample, 10 + j);
-    return xm;
+    const EstimatorDesign& e = L.pipe->estimator;
+    if (!e.p.active()) return xm;
+    const Vec3 y = q_line.push(sample, encoder_reading(e.p.sensor, xm.head<3>()));
+    const Vec3 dq = dq_line.push(sample, xm.tail<3>());  // estimator "none": a velocity sensor
+    const Vec6 est = estimator.update(sample, y, last_command, L.phase);
+    const Vec6 seen = e.p.estimator == EstimatorKind::None ? (Vec6() << y, dq).finished() : est;
+    const Vec6 err = (seen - x).cwiseAbs();
+    error_max = error_max.cwiseMax(err);
+    error_sq += err.cwiseProduct(err);
+    return seen;
+  }
+
+  // [sensing] on: the sensors' delay lines and the estimator for this trial.
+  void start_sensing() {
+    const EstimatorDesign& est = L.pipe->estimator;
+    if (!est.p.active()) return;
+    if (L.continuous) throw std::invalid_argument("[sensing] needs a digital controller ([simulation] rate_hz > 0)");
+    if (std::abs(est.h * L.o->rate_hz - 1.0) > 1e-9)
+      throw std::invalid_argument("the estimator was designed for another control rate than the trial's");
+    q_line = dq_line = DelayLine(est.p.sensor.delay_samples);
+    estimator = Estimator(&est);
+  }
+  void finish_sensing() {
+    if (!L.pipe->estimator.p.active() || sample == 0) return;
+    r.metrics.estimation_error_max = error_max;
+    r.metrics.estimation_error_rms = (error_sq / static_cast<double>(sample)).cwiseSqrt();
   }
 
   // A control sample at ta: the switch rule, the stage's command, the actuator's
@@ -235,6 +272,7 @@ struct Run {
       m.state_error_at_switch_l1 = m.state_error_at_switch.cwiseAbs().sum();
     }
     const Command c = L.control(ta, xm, L.phase, L.continuous ? 0.0 : hold);
+    last_command = c.tau;
     if (!L.continuous) {
       pending[sample % pending.size()] = im.torque_noise > 0 ? c.tau + im.torque_noise * im.noise.normal(sample, 2) : c.tau;
       const long from = sample - im.delay_samples;
@@ -243,7 +281,7 @@ struct Run {
     }
     ++sample;
     const ReferenceSample rs = L.phase == 0 ? p.reference(ta) : ReferenceSample{p.x_star(0), 0.0, 0.0};
-    r.trace.push_back({ta, x, c.tau, L.continuous ? L.saturate(c.tau) : L.act.at(ta), rs.q, rs.dq, L.phase, c.s});
+    r.trace.push_back({ta, x, c.tau, L.continuous ? L.saturate(c.tau) : L.act.at(ta), rs.q, rs.dq, L.phase, c.s, xm});
     return switched;
   }
 
@@ -303,6 +341,7 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& 
   if (im.delay_samples < 0 || im.delay_samples > kMaxSamplesPerTrial)
     throw std::invalid_argument("a delay of " + std::to_string(im.delay_samples) + " samples; allowed: 0 to 1e6");
   run.pending.assign(static_cast<size_t>(im.delay_samples) + 1, 0.0);
+  run.start_sensing();
 
   const std::vector<Mark> marks = event_marks(o, pipeline.ts(), t_end);
   run.r.trace.reserve(marks.size());
@@ -338,6 +377,7 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& 
     }
   }
   m.samples = static_cast<long>(run.r.trace.size());
+  run.finish_sensing();
   if (pipeline.has_prediction && m.switch_time >= 0)
     m.deviation_from_prediction_l1 = (m.state_error_at_switch + pipeline.x_star - pipeline.predicted_at_switch).cwiseAbs().sum();
   compute_metrics(run.r.trace, pipeline.x_star, o, m);

@@ -76,6 +76,7 @@ struct ClosedLoopOptions {
   double region_q = 0.1;          ///< Remark 1 (SwitchRule::State): |q_i - q_i*| < eps1 [rad]
   double region_dq = 0.5;         ///< Remark 1: |dq_i| < eps2 [rad/s]
   double success_tolerance = 0.05;///< max-norm of x - x* over the last success_window
+  double success_tolerance_dq = 0;///< the velocities' own bound [rad/s]; 0: success_tolerance
   double success_window = 1.0;    ///< [s]
   double fluctuation_window = 2.0;///< after the switch [s]
   double recovery_threshold = 0.01;  ///< |e| [rad] counted as recovered
@@ -95,6 +96,7 @@ struct TraceRow {
   double q_ref, dq_ref;
   int phase;  ///< 0 tracking, 1 balancing
   double s;   ///< sliding variable (tracking phase), 0 after
+  Vec6 x_seen;  ///< the state the controller acted on: x plus noise, or the estimate ([sensing])
 };
 // q_ref, dq_ref: the eq. (6) reference while tracking, the target (q1*, 0) after the switch.
 
@@ -115,6 +117,8 @@ struct ClosedLoopMetrics {
   double deviation_from_prediction_l1 = NAN;  ///< |x(t_s) - x_pred(t_s)|_1, x_pred of eq. (10) (time switch)
   double final_error_l1 = NAN;      ///< |x - x*|_1 at the end
   double settle_time = NAN;         ///< after the switch, until |x - x*|_inf stays < success_tolerance
+  double residual_q = NAN;          ///< max |q - q*|_inf over the success window (a limit cycle's size)
+  double residual_dq = NAN;         ///< max |dq|_inf over the success window
   JointFluctuation fluctuation[3];
   double peak_tracking_error = 0;   ///< max |e| before the switch
   double peak_tracking_error_undisturbed = 0;  ///< max |e| before the first disturbance
@@ -122,6 +126,9 @@ struct ClosedLoopMetrics {
   double recovery_time = NAN;       ///< after the disturbance ends, until |e| stays < threshold
   double peak_sliding_disturbed = NAN;  ///< max |s| from the disturbance onset to the switch
   long samples = 0;
+  /// [sensing] on: x_seen - x per state over the run's samples (NaN when off).
+  Vec6 estimation_error_max = Vec6::Constant(NAN);
+  Vec6 estimation_error_rms = Vec6::Constant(NAN);
 };
 
 struct ClosedLoopResult {

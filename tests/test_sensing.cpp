@@ -1,0 +1,177 @@
+// Sensors and estimators (sensing/sensor.hpp, sensing/estimator.hpp, docs/sensing.md):
+// the encoder's quantiser, the delay line, each estimator against the true state, the
+// EKF's covariance, the observer's Riccati equation, and a sweep's [[sensing]] entries.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "swingup/io/config.hpp"
+#include "swingup/sensing/estimator.hpp"
+#include "swingup/simulation/closed_loop.hpp"
+#include "sweep_config.hpp"
+
+using namespace swingup;
+
+namespace {
+constexpr double kTwoPi = 6.28318530717958647692;
+std::string src(const std::string& rel) { return std::string(SWINGUP_SOURCE_DIR) + "/" + rel; }
+
+// Case 2's torque-limited nominal flown by the TVLQR, with the given sensing.
+ClosedLoopResult fly(const SensingParams& s, const std::string& file = "configs/limited/case2.toml") {
+  Config cfg = load_config(src(file));
+  cfg.sensing = s;
+  return simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, cfg.closed_loop);
+}
+SensingParams with(EstimatorKind k, double counts = 0, int delay = 0) {
+  SensingParams s;
+  s.estimator = k;
+  s.sensor.counts_per_rev = Vec3::Constant(counts);
+  s.sensor.delay_samples = delay;
+  return s;
+}
+// max over the trace (from index `from`) of |x_seen - x| in state i.
+double max_error(const std::vector<TraceRow>& tr, int i, size_t from = 0) {
+  double m = 0;
+  for (size_t k = from; k < tr.size(); ++k) m = std::max(m, std::abs(tr[k].x_seen(i) - tr[k].x(i)));
+  return m;
+}
+}  // namespace
+
+TEST_CASE("The encoder rounds to the nearest count, and rounding twice changes nothing", "[sensing]") {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> angle(-40.0, 40.0);  // the links wind several turns
+  for (const double counts : {16.0, 1000.0, 1024.0, 4096.0, 16384.0}) {
+    const double step = kTwoPi / counts;
+    for (int i = 0; i < 2000; ++i) {
+      const double a = angle(rng), y = quantise(a, counts);
+      INFO("counts " << counts << ", angle " << a);
+      CHECK(std::abs(y - a) <= 0.5 * step * (1 + 1e-12));            // the nearest count
+      CHECK(std::abs(y / step - std::round(y / step)) < 1e-9);        // a whole number of counts
+      CHECK(quantise(y, counts) == y);                                // idempotent
+    }
+    CHECK(quantisation_variance(counts) == Approx(step * step / 12));
+  }
+  CHECK(quantise(1.2345, 0) == 1.2345);  // 0: an ideal sensor
+}
+
+TEST_CASE("The delay line returns the reading of exactly d samples earlier", "[sensing]") {
+  for (int d : {0, 1, 2, kMaxSensorDelay}) {
+    DelayLine line(d);
+    for (long k = 0; k < 100; ++k) {
+      const Vec3 y = line.push(k, Vec3::Constant(std::sin(0.1 * k)));
+      CHECK(y(0) == std::sin(0.1 * std::max(0L, k - d)));  // before d samples: the first reading
+    }
+  }
+}
+
+TEST_CASE("With ideal encoders every estimator follows the true state of a swing-up", "[sensing]") {
+  const ClosedLoopResult truth = fly(with(EstimatorKind::None));
+  REQUIRE(truth.metrics.success);
+  const std::vector<TraceRow>& tr = truth.trace;
+  const double h = tr[1].t - tr[0].t;
+
+  SECTION("ekf: the nominal model and exact angles pin the velocities down") {
+    const ClosedLoopResult r = fly(with(EstimatorKind::Ekf));
+    CHECK(r.metrics.success);
+    // The EKF sees exact angles (R = 1e-12) and propagates the exact model, one RK4 step
+    // per sample: after the first samples (P0 = 1e-4) its error is the RK4 step's, far
+    // below a millirad per second.
+    size_t from = 50;
+    for (int i = 0; i < 3; ++i) CHECK(max_error(r.trace, i, from) < 1e-6);
+    for (int i = 3; i < 6; ++i) CHECK(max_error(r.trace, i, from) < 1e-3);
+  }
+  SECTION("differences: the error is the filter's lag and half a sample, times the acceleration") {
+    SensingParams s = with(EstimatorKind::Differences);
+    const ClosedLoopResult r = fly(s);
+    // First-order filter y_k = a y_(k-1) + (1 - a) x_k lags a ramp by a / (1 - a) samples;
+    // the backward difference lags by half a sample. For dq that is
+    // (a / (1 - a) + 1/2) h |ddq|; the acceleration changes over the lag, hence 1.5 x.
+    const double a = std::exp(-kTwoPi * s.cutoff_hz * h);
+    for (int j = 0; j < 3; ++j) {
+      double ddq_max = 0;
+      for (size_t k = 1; k < tr.size(); ++k) ddq_max = std::max(ddq_max, std::abs(r.trace[k].x(3 + j) - r.trace[k - 1].x(3 + j)) / h);
+      const double bound = 1.5 * (a / (1 - a) + 0.5) * h * ddq_max;
+      INFO("joint " << j + 1 << ": max |ddq| " << ddq_max << ", bound " << bound);
+      CHECK(max_error(r.trace, j) == 0.0);  // the angles are the measurement
+      CHECK(max_error(r.trace, 3 + j, 1) < bound);
+    }
+  }
+  SECTION("observer: the steady-state filter converges as the arm reaches the upright") {
+    const ClosedLoopResult r = fly(with(EstimatorKind::Observer));
+    CHECK(r.metrics.success);
+    // The swing-up on the differences arrives several radians (L1) off, where the upright's
+    // linear model is wrong; the filter's error shrinks with the arm's distance from the
+    // upright. Over the last second (the arm within the success tolerance) it is exact.
+    size_t from = 0;
+    while (from < r.trace.size() && r.trace[from].t < r.trace.back().t - 1.0) ++from;
+    for (int i = 0; i < 6; ++i) CHECK(max_error(r.trace, i, from) < 1e-6);
+  }
+}
+
+TEST_CASE("The EKF's covariance stays symmetric positive definite over a swing-up", "[sensing]") {
+  Config cfg = load_config(src("configs/limited/case2.toml"));
+  cfg.sensing = with(EstimatorKind::Ekf, 4096, 1);
+  const Pipeline p = design_pipeline(cfg);
+  const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, p, cfg.problem.x0, cfg.closed_loop);
+  // Replay the run's readings through a fresh estimator and inspect P at every sample.
+  Estimator e(&p.estimator);
+  DelayLine line(1);
+  double worst_asym = 0, least_eig = INFINITY;
+  for (size_t k = 0; k < r.trace.size(); ++k) {
+    const TraceRow& row = r.trace[k];
+    Vec3 q;
+    for (int j = 0; j < 3; ++j) q(j) = quantise(row.x(j), 4096);
+    e.update(static_cast<long>(k), line.push(static_cast<long>(k), q), k ? r.trace[k - 1].tau : 0.0, row.phase);
+    const Mat6& P = e.covariance();
+    worst_asym = std::max(worst_asym, (P - P.transpose()).cwiseAbs().maxCoeff() / P.cwiseAbs().maxCoeff());
+    least_eig = std::min(least_eig, Eigen::SelfAdjointEigenSolver<Mat6>(P).eigenvalues().minCoeff());
+  }
+  CHECK(worst_asym < 1e-12);
+  CHECK(least_eig > 0);
+}
+
+TEST_CASE("The observer's gain solves the filter's discrete Riccati equation and is stable", "[sensing]") {
+  const Config cfg = load_config(src("configs/balance.toml"));
+  const Vec6 x_star = (Vec6() << cfg.problem.q_target, Vec3::Zero()).finished();
+  const EstimatorDesign d =
+      design_estimator(with(EstimatorKind::Observer, 1024), coefficients(cfg.problem.plant), x_star, 1000.0, 186.0);
+  CHECK(dare_relative_residual(d.Ad, d.p.process_covariance, d.R, d.P_prior) < 1e-10);
+  Eigen::Matrix<double, 6, 6> H0 = Mat6::Identity();  // the error dynamics (I - L H) A
+  H0.leftCols<3>() -= d.L;
+  const Mat6 E = H0 * d.Ad;
+  CHECK(E.eigenvalues().cwiseAbs().maxCoeff() < 1.0);
+  CHECK(d.Ad.eigenvalues().cwiseAbs().maxCoeff() > 1.0);  // the upright itself is unstable
+}
+
+TEST_CASE("With a sensor delay the differences lag by exactly the delay; the EKF predicts it away", "[sensing]") {
+  const ClosedLoopResult none = fly(with(EstimatorKind::Differences, 0, 0));
+  const ClosedLoopResult late = fly(with(EstimatorKind::Differences, 0, 2));
+  // Up to the first sample the controllers act differently the runs are equal, so the
+  // delayed run's seen angle at k is its true angle at k - 2: compare on the delayed run itself.
+  for (size_t k = 2; k < late.trace.size(); ++k)
+    for (int j = 0; j < 3; ++j) REQUIRE(late.trace[k].x_seen(j) == late.trace[k - 2].x(j));
+  (void)none;
+  const ClosedLoopResult ekf = fly(with(EstimatorKind::Ekf, 0, 2));
+  CHECK(ekf.metrics.success);
+  // The lagged angles are wrong by ~2 h |dq| (dq up to 40 rad/s: 0.08 rad); the EKF's
+  // forward prediction removes that to within its model's one-step error.
+  double lag = 0;
+  for (size_t k = 2; k < late.trace.size(); ++k) lag = std::max(lag, std::abs(late.trace[k].x(4) - late.trace[k - 2].x(4)));
+  CHECK(lag > 1e-2);
+  for (int i = 0; i < 3; ++i) CHECK(max_error(ekf.trace, i, 50) < 1e-6);
+}
+
+TEST_CASE("A sweep's [[sensing]] entries run each case once per entry", "[sensing][sweep]") {
+  const mc::SweepConfig s = mc::load_sweep_config(src("tests/data/sensing-sweep.toml"));
+  REQUIRE(s.cases.size() == 3);
+  CHECK(s.cases[0].name == "case2-limited@ekf-4096-d1");
+  CHECK(s.cases[0].sensing.estimator == EstimatorKind::Ekf);
+  CHECK(s.cases[0].sensing.sensor.delay_samples == 1);
+  CHECK(s.cases[1].sensing.estimator == EstimatorKind::Differences);
+  CHECK(s.cases[2].sensing.estimator == EstimatorKind::Observer);
+  CHECK(s.cases[0].closed_loop.success_tolerance_dq == 1.0);
+  for (const Pipeline& p : s.designed) CHECK(p.estimator.p.active());
+}
