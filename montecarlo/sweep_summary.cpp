@@ -1,5 +1,6 @@
 #include "sweep_summary.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -25,6 +26,14 @@ nlohmann::json delta(const nlohmann::json& m, size_t joint) {
   return f.is_array() && f.size() > joint ? field(f.at(joint), "delta") : nlohmann::json();
 }
 
+nlohmann::json worst_velocity(const nlohmann::json& a) {
+  if (!a.is_array() || a.size() != 6) return nlohmann::json();
+  double w = -1;
+  for (size_t j = 3; j < 6; ++j)
+    if (a.at(j).is_number()) w = std::max(w, a.at(j).get<double>());
+  return w >= 0 ? nlohmann::json(w) : nlohmann::json();
+}
+
 Metrics summarised_metrics() {
   Metrics out;
   for (const char* k : {"max_torque", "max_torque_tracking", "max_applied_torque", "saturated_fraction",
@@ -32,8 +41,11 @@ Metrics summarised_metrics() {
     out.emplace_back(k, [k](const nlohmann::json& m) { return field(m, k); });
   for (size_t j = 0; j < 3; ++j)
     out.emplace_back("delta_q" + std::to_string(j + 1), [j](const nlohmann::json& m) { return delta(m, j); });
-  for (const char* k : {"peak_tracking_error", "peak_disturbed_error", "recovery_time"})
+  for (const char* k : {"peak_tracking_error", "peak_disturbed_error", "recovery_time", "residual_q", "residual_dq"})
     out.emplace_back(k, [k](const nlohmann::json& m) { return field(m, k); });
+  // [sensing] on: the worst joint's velocity estimation error, RMS and peak over the run.
+  for (const char* k : {"estimation_error_rms", "estimation_error_max"})
+    out.emplace_back(std::string(k) + "_dq", [k](const nlohmann::json& m) { return worst_velocity(field(m, k)); });
   return out;
 }
 

@@ -77,6 +77,7 @@ void angle_figure(Html& h, const ClosedLoopResult& r, const Config& cfg, double 
            "angles; q1's reference until the switch, then the set points", "data-y='angle'");
 }
 
+// With sensing on, the estimate the controllers saw is drawn over the true velocities.
 void velocity_figure(Html& h, const ClosedLoopResult& r, double ts) {
   std::vector<Series> s;
   for (int i = 0; i < 3; ++i) s.push_back(curve(r.trace, [i](const TraceRow& x) { return x.x(3 + i); }));
@@ -84,8 +85,14 @@ void velocity_figure(Html& h, const ClosedLoopResult& r, double ts) {
   for (int i = 0; i < 3; ++i)
     plot += std::string(i ? ", " : "") + "$" + std::to_string(i) + " u 1:2 w l lw 2 lc rgb '" + colour(i) + "' t 'dq" +
             std::to_string(i + 1) + "'";
+  const bool estimated = r.metrics.estimation_error_max.allFinite();
+  for (int i = 0; estimated && i < 3; ++i) {
+    s.push_back(curve(r.trace, [i](const TraceRow& x) { return x.x_seen(3 + i); }));
+    plot += ", $" + std::to_string(3 + i) + " u 1:2 w l lw 1 dt 2 lc rgb '" + colour(i) + "' " + (i ? "notitle" : "t 'estimated'");
+  }
   h.figure(gnuplot_svg(kKey + switch_mark(ts) + "set xlabel 't [s]'\nset ylabel 'velocity [rad/s]'", plot, s, kW, kH),
-           "velocities", "data-y='velocity'");
+           estimated ? "velocities, true (solid) and as the controllers estimated them (dashed)" : "velocities",
+           "data-y='velocity'");
 }
 
 // The command and the torque the actuator applied (saturated in the plant: docs/controllers.md,

@@ -77,6 +77,7 @@ void write_report(const ReportOptions& o) {
   distributions_section(h, in, limits);
   roa_section(h, in);
   comparison_section(h, in);
+  sensing_section(h, in);
   if (o.examples && sweep) examples_section(h, in, *sweep);
   if (o.examples && !sweep) {
     h.section("examples", "Example runs (nominal plant)");

@@ -23,6 +23,8 @@ void distributions_section(Html& h, const SweepInput& in, const TorqueLimits& li
 void roa_section(Html& h, const SweepInput& in);
 void comparison_section(Html& h, const SweepInput& in);
 void cells_section(Html& h, const SweepInput& in);
+/// Cells with sensors and an estimator on (none: no section).
+void sensing_section(Html& h, const SweepInput& in);
 /// Nominal runs of every case and pipeline; `sweep` is the sweep config, reloaded.
 void examples_section(Html& h, const SweepInput& in, const mc::SweepConfig& sweep);
 

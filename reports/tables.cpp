@@ -152,6 +152,33 @@ void comparison_section(Html& h, const SweepInput& in) {
   h.body << "</table>\n";
 }
 
+// Cells whose trials ran on sensors and an estimator (docs/sensing.md): success beside
+// what the estimate and the balanced arm did; a sweep's [[sensing]] entries appear as the
+// part of the case name after '@'.
+void sensing_section(Html& h, const SweepInput& in) {
+  std::vector<const CellInfo*> cells;
+  for (const CellInfo* c : sorted_cells(in))
+    if (std::isfinite(pct(*c, "estimation_error_rms_dq", "p50"))) cells.push_back(c);
+  if (cells.empty()) return;
+  h.section("sensing", "Sensing: encoders, delay and estimators");
+  h.body << "<p>The controllers act on an estimate of the state from quantised, possibly delayed angles "
+            "(docs/sensing.md). Estimation error: the worst joint's velocity error over the run, RMS and peak; "
+            "at the end: the largest |q - q*| and |dq| over the success window (the limit cycle the encoders leave).</p>\n"
+            "<table><tr><th>case</th><th>sensing</th><th>pipeline</th><th>level [%]</th><th>scenario</th><th>success</th>"
+            "<th>95 % interval</th><th>dq error RMS p50 [rad/s]</th><th>dq error peak p50 [rad/s]</th>"
+            "<th>|q - q*| at the end p50 [rad]</th><th>|dq| at the end p50 [rad/s]</th></tr>\n";
+  for (const CellInfo* c : cells) {
+    const size_t at = c->case_name.find('@');
+    const std::string base = c->case_name.substr(0, at), entry = at == std::string::npos ? "(case's own)" : c->case_name.substr(at + 1);
+    h.body << "<tr>" << td(html_escape(base)) << td(html_escape(entry)) << td(html_escape(c->pipeline))
+           << td(fmt(c->level), true) << td(html_escape(c->scenario)) << td(ratio(c->successes, c->trials), true)
+           << td("[" + fmt(c->lo, "%.2f") + ", " + fmt(c->hi, "%.2f") + "]")
+           << td(fmt(pct(*c, "estimation_error_rms_dq", "p50")), true) << td(fmt(pct(*c, "estimation_error_max_dq", "p50")), true)
+           << td(fmt(pct(*c, "residual_q", "p50")), true) << td(fmt(pct(*c, "residual_dq", "p50")), true) << "</tr>\n";
+  }
+  h.body << "</table>\n";
+}
+
 void cells_section(Html& h, const SweepInput& in) {
   h.section("cells", "All cells");
   h.body << "<table><tr><th>cell</th><th>success</th><th>95 % interval</th><th>|x - x*|<sub>1</sub> at switch p50</th>"

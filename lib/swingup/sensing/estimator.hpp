@@ -96,7 +96,6 @@ class Estimator {
   Vec6 xf_ = Vec6::Zero();  // the filter's state at the measurement's time
   Mat6 P_ = Mat6::Zero();
   bool started_ = false, observing_ = false;
-  long updates_ = 0;
   std::array<double, kSize> tau_{};  // commands held over the last samples (ring, by sample)
   long sample_ = 0;
 };
