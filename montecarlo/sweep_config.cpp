@@ -239,6 +239,11 @@ SweepConfig load_sweep_config(const std::string& path, bool design) {
     if (c.rtol > 0) cc.closed_loop.integrator.rtol = c.rtol;
     if (c.atol > 0) cc.closed_loop.integrator.atol = c.atol;
     if (c.success_tolerance_dq >= 0) cc.closed_loop.success_tolerance_dq = c.success_tolerance_dq;
+    const double rate = cc.closed_loop.rate_hz;
+    if (cc.sensing.active() && (rate <= 0 || cc.sensing.cutoff_hz > rate / 2))
+      throw ConfigError(path, "sweep.rate_hz",
+                        "= " + std::to_string(rate) + " Hz, but the case \"" + cc.name + "\" has [sensing] (cutoff_hz " +
+                            std::to_string(cc.sensing.cutoff_hz) + " Hz); allowed: a digital rate of at least 2 x cutoff_hz");
   }
   expand_sensing(root, c);  // after the rate override: an entry's cutoff_hz is bounded by the rate that runs
   parse_perturbations(root.table("perturbations", true), c);
