@@ -29,6 +29,7 @@ assert len(svgs) >= 10, f"only {len(svgs)} figures"
 assert "gnuplot_canvas" in h, "figures not from gnuplot"
 assert not re.search(r"(src|href)=['\"]https?:", h), "external reference"
 assert "<script" not in h
+assert "<h2 id='sensing'" not in h, "a sensing section without sensing"
 assert h.count("class='moved'") == 1, "the moved cell is not flagged exactly once"
 assert "WORSE" in h
 assert "Recovered with 95 % confidence up to" in h, "no region-of-attraction estimate"

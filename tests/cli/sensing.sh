@@ -12,6 +12,12 @@ for f in trials.jsonl summary.json; do cmp -s "$tmp/t1/$f" "$tmp/t2/$f" || { ech
 n=$(grep -c '"estimation_error_rms"' "$tmp/t1/trials.jsonl")
 [ "$n" -eq 24 ] || { echo "FAIL expected 24 rows with the estimation error, got $n"; fail=1; }
 grep -q '"case2-limited@ekf-4096-d1"' "$tmp/t1/manifest.json" || { echo "FAIL the manifest does not name the expanded case"; fail=1; }
+# The report has a sensing section with every cell and draws the estimate in the example runs.
+"$bin" report "$tmp/t1" --out "$tmp/t1/report.html" >/dev/null 2>&1 || { echo "FAIL report"; fail=1; }
+grep -q "<h2 id='sensing'" "$tmp/t1/report.html" || { echo "FAIL report: no sensing section"; fail=1; }
+rows=$(sed -n "/<h2 id='sensing'/,/<\/table>/p" "$tmp/t1/report.html" | grep -c "<tr><td>case2-limited</td>")
+[ "$rows" -eq 6 ] || { echo "FAIL report: $rows sensing rows, expected 6 (3 entries x 2 levels)"; fail=1; }
+grep -q "as the controllers estimated them" "$tmp/t1/report.html" || { echo "FAIL report: no estimated velocities"; fail=1; }
 # A bad entry: exit 2, the file and the key named, no output.
 sed -e 's/^counts_per_rev = \[1024, 1024, 1024\]/counts_per_rev = [1024, 8, 1024]/' \
     -e "s|\"../../configs/|\"$data/../../configs/|" "$data/sensing-sweep.toml" > "$tmp/bad.toml"
