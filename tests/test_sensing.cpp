@@ -175,3 +175,29 @@ TEST_CASE("A sweep's [[sensing]] entries run each case once per entry", "[sensin
   CHECK(s.cases[0].closed_loop.success_tolerance_dq == 1.0);
   for (const Pipeline& p : s.designed) CHECK(p.estimator.p.active());
 }
+
+TEST_CASE("A switch between two control samples neither reads the sensors nor steps the estimators", "[sensing]") {
+  // Case 2's eq. (6) nominal switches at t_s = 2.7151... s, between two 1 ms samples: the
+  // controller acts there too, on the last estimate; the estimators keep their 1 ms period
+  // (an extra reading would predict a whole period of motion in 0.135 ms).
+  Config cfg = load_config(src("configs/case2.toml"));
+  cfg.closed_loop.actuator.torque_limit = 0;  // the paper's pipeline flies this nominal unbounded
+  cfg.sensing = with(EstimatorKind::Ekf);
+  const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, cfg.closed_loop);
+  REQUIRE(r.metrics.success);
+  int off_grid = 0;
+  for (size_t k = 50; k < r.trace.size(); ++k) {
+    const TraceRow& row = r.trace[k];
+    const double n = row.t * cfg.closed_loop.rate_hz;
+    if (std::abs(n - std::round(n)) > 1e-6) {
+      ++off_grid;
+      CHECK(row.x_seen == r.trace[k - 1].x_seen);  // the last estimate, unchanged
+      continue;
+    }
+    // The period holding the switch had two commands where the EKF assumes one (the later):
+    // a one-sample model error of order |dtau| |M^-1| dt h, micro-radians here, that then
+    // decays. An extra period of prediction would be |dq| h, about 0.03 rad.
+    for (int i = 0; i < 3; ++i) CHECK(std::abs(row.x_seen(i) - row.x(i)) < 1e-4);
+  }
+  CHECK(off_grid >= 1);  // the switch
+}

@@ -279,9 +279,9 @@ SensingParams parse_sensing(TableReader& t, const ClosedLoopOptions& cl) {
   if (t.has("counts_per_rev")) {
     const std::vector<double> c = t.numbers("counts_per_rev", 3, Range::closed(0.0, 1e9));
     for (int j = 0; j < 3; ++j) {
-      if (c[j] != 0 && c[j] < kMinCountsPerRev)
+      if ((c[j] != 0 && c[j] < kMinCountsPerRev) || c[j] != std::floor(c[j]))
         t.fail("counts_per_rev[" + std::to_string(j) + "]",
-               "= " + std::to_string(c[j]) + " is too coarse; allowed: 0 (an ideal angle sensor) or 16 to 1e9");
+               "= " + std::to_string(c[j]) + "; allowed: 0 (an ideal angle sensor) or a whole number from 16 to 1e9");
       p.sensor.counts_per_rev(j) = c[j];
     }
   }

@@ -40,7 +40,7 @@ Mat6 solve_filter_dare(const Mat6& A, const Mat6& Q, const Mat3& R, int& iterati
     next = 0.5 * (next + next.transpose());
     const double change = (next - P).cwiseAbs().maxCoeff();
     P = next;
-    if (!P.allFinite()) break;
+    if (!P.allFinite()) throw RiccatiError("the observer's discrete Riccati recursion diverged (non-finite P)");
     if (change <= 1e-14 * P.cwiseAbs().maxCoeff()) return P;
   }
   throw RiccatiError("the observer's discrete Riccati equation did not converge in 200000 iterations");
@@ -115,6 +115,9 @@ Vec6 Estimator::ekf(long sample, const Vec3& y) {
     rk4::step_with_sensitivity<6, 6>(PlantModel{&d.model}, xf_, tau_at(sample - delay - 1), d.h, zero, zero, F);
     P_ = F * P_ * F.transpose() + d.p.process_covariance;
   }
+  // Until d samples have passed the reading is the time-0 one again: correcting with it
+  // once more would count its rounding error as new information.
+  if (sample > 0 && sample - delay <= 0) return forward(xf_, false);
   const Mat3 S = P_.topLeftCorner<3, 3>() + d.R;
   const Mat63 K = S.llt().solve(P_.leftCols<3>().transpose()).transpose();
   xf_ += K * (y - xf_.head<3>());

@@ -218,24 +218,34 @@ struct Run {
   DelayLine q_line, dq_line;
   Estimator estimator;
   double last_command = 0.0;
+  long last_reading = -1, readings = 0;  // the grid index of the last reading, and how many
+  Vec6 seen = Vec6::Zero();              // the last estimate
   Vec6 error_max = Vec6::Zero(), error_sq = Vec6::Zero();
 
   // What the controller sees: the state plus measurement noise, then (with [sensing]
-  // on) the encoders' quantised, delayed angles and the estimator's output.
-  Vec6 measure(const Vec6& x) {
+  // on) the encoders' quantised, delayed angles and the estimator's output. The sensors
+  // read on the control grid only: at a mark between two grid samples (the switch at a
+  // t_s off the grid, the run's end) the controller acts on the last estimate, which
+  // keeps the estimators' fixed period and their sample count in step with time.
+  Vec6 measure(double ta, const Vec6& x) {
     const Imperfections& im = L.o->imperfections;
     Vec6 xm = x;
     if (im.q_noise > 0 || im.dq_noise > 0)
       for (int j = 0; j < 6; ++j) xm(j) += (j < 3 ? im.q_noise : im.dq_noise) * im.noise.normal(sample, 10 + j);
     const EstimatorDesign& e = L.pipe->estimator;
     if (!e.p.active()) return xm;
-    const Vec3 y = q_line.push(sample, encoder_reading(e.p.sensor, xm.head<3>()));
-    const Vec3 dq = dq_line.push(sample, xm.tail<3>());  // estimator "none": a velocity sensor
-    const Vec6 est = estimator.update(sample, y, last_command, L.phase);
-    const Vec6 seen = e.p.estimator == EstimatorKind::None ? (Vec6() << y, dq).finished() : est;
+    const double k_real = ta * L.o->rate_hz;
+    const long k = std::lround(k_real);
+    if (std::abs(k_real - static_cast<double>(k)) > 1e-6 || k <= last_reading) return seen;
+    last_reading = k;
+    const Vec3 y = q_line.push(k, encoder_reading(e.p.sensor, xm.head<3>()));
+    const Vec3 dq = dq_line.push(k, xm.tail<3>());  // estimator "none": a velocity sensor
+    const Vec6 est = estimator.update(k, y, last_command, L.phase);
+    seen = e.p.estimator == EstimatorKind::None ? (Vec6() << y, dq).finished() : est;
     const Vec6 err = (seen - x).cwiseAbs();
     error_max = error_max.cwiseMax(err);
     error_sq += err.cwiseProduct(err);
+    ++readings;
     return seen;
   }
 
@@ -250,9 +260,9 @@ struct Run {
     estimator = Estimator(&est);
   }
   void finish_sensing() {
-    if (!L.pipe->estimator.p.active() || sample == 0) return;
+    if (!L.pipe->estimator.p.active() || readings == 0) return;
     r.metrics.estimation_error_max = error_max;
-    r.metrics.estimation_error_rms = (error_sq / static_cast<double>(sample)).cwiseSqrt();
+    r.metrics.estimation_error_rms = (error_sq / static_cast<double>(readings)).cwiseSqrt();
   }
 
   // A control sample at ta: the switch rule, the stage's command, the actuator's
@@ -261,7 +271,7 @@ struct Run {
     const ClosedLoopOptions& o = *L.o;
     const Imperfections& im = o.imperfections;
     const Pipeline& p = *L.pipe;
-    const Vec6 xm = measure(x);
+    const Vec6 xm = measure(ta, x);
     bool switched = false;
     if (L.phase == 0 && (p.spec.rule == SwitchRule::Time ? ta >= p.ts() : in_region(xm, p.x_star, o))) {
       L.phase = 1;
