@@ -86,7 +86,7 @@ std::string log_tics(double lo, double hi) {
 std::string panel(const std::string& title, const std::map<std::pair<int, int>, std::vector<double>>* curves,
                   std::pair<double, double> range, const Metric& m, double limit, bool bottom, bool left,
                   std::vector<Series>& series) {
-  std::string g = "set title '" + title + "'\n" + (bottom ? "set xlabel '" + m.label + "'\n" : "unset xlabel\n") +
+  std::string g = "set title " + gnuplot_quoted(title) + "\n" + (bottom ? "set xlabel '" + m.label + "'\n" : "unset xlabel\n") +
                   (left ? "set format y '%g'\nset ylabel 'fraction <= x'\n" : "set format y ''\nunset ylabel\n");
   g += limit > 0 ? "set arrow 1 from " + std::to_string(limit) + ", graph 0 to " + std::to_string(limit) +
                        ", graph 1 nohead lw 1.5 dt 2 lc rgb '#000000'\n"

@@ -14,6 +14,16 @@
 
 namespace swingup::report {
 
+std::string gnuplot_quoted(const std::string& s) {
+  std::string o = "'";
+  for (char c : s) {
+    if (c == '\'') o += "''";  // a single quote inside a single-quoted string
+    else if (std::string("@^_&~{}\\").find(c) != std::string::npos) o += std::string("\\") + c;  // enhanced text's markup
+    else o += c;
+  }
+  return o + "'";
+}
+
 std::string html_escape(const std::string& s) {
   std::string o;
   for (char c : s) {

@@ -22,5 +22,8 @@ std::string compact_svg(const std::string& svg);
 
 /// Escapes text for HTML.
 std::string html_escape(const std::string& s);
+/// `s` as a single-quoted gnuplot string that prints as written: names from configs
+/// ("case2@ekf-4096") would otherwise be read as enhanced-text markup (@ _ ^ { } & ~).
+std::string gnuplot_quoted(const std::string& s);
 
 }  // namespace swingup::report

@@ -18,6 +18,8 @@ grep -q "<h2 id='sensing'" "$tmp/t1/report.html" || { echo "FAIL report: no sens
 rows=$(sed -n "/<h2 id='sensing'/,/<\/table>/p" "$tmp/t1/report.html" | grep -c "<tr><td>case2-limited</td>")
 [ "$rows" -eq 6 ] || { echo "FAIL report: $rows sensing rows, expected 6 (3 entries x 2 levels)"; fail=1; }
 grep -q "as the controllers estimated them" "$tmp/t1/report.html" || { echo "FAIL report: no estimated velocities"; fail=1; }
+# A case name with '@' prints as written in the figures (not as gnuplot's enhanced-text markup).
+grep -q ">case2-limited@ekf-4096-d1, 0 %<" "$tmp/t1/report.html" || { echo "FAIL report: a panel title lost its '@'"; fail=1; }
 # A bad entry: exit 2, the file and the key named, no output.
 sed -e 's/^counts_per_rev = \[1024, 1024, 1024\]/counts_per_rev = [1024, 8, 1024]/' \
     -e "s|\"../../configs/|\"$data/../../configs/|" "$data/sensing-sweep.toml" > "$tmp/bad.toml"
