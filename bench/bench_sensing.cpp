@@ -31,9 +31,7 @@ const Recorded& recorded(EstimatorKind k) {
     const ClosedLoopResult run = simulate_closed_loop(out.cfg.problem.plant, out.pipe, out.cfg.problem.x0, out.cfg.closed_loop);
     DelayLine line(1);
     for (size_t i = 0; i < run.trace.size(); ++i) {
-      Vec3 q;
-      for (int j = 0; j < 3; ++j) q(j) = quantise(run.trace[i].x(j), 4096);
-      out.y.push_back(line.push(static_cast<long>(i), q));
+      out.y.push_back(line.push(static_cast<long>(i), encoder_reading(out.cfg.sensing.sensor, run.trace[i].x.head<3>())));
       out.tau.push_back(run.trace[i].tau);
       out.phase.push_back(run.trace[i].phase);
     }

@@ -122,8 +122,7 @@ TEST_CASE("The EKF's covariance stays symmetric positive definite over a swing-u
   double worst_asym = 0, least_eig = INFINITY;
   for (size_t k = 0; k < r.trace.size(); ++k) {
     const TraceRow& row = r.trace[k];
-    Vec3 q;
-    for (int j = 0; j < 3; ++j) q(j) = quantise(row.x(j), 4096);
+    const Vec3 q = encoder_reading(cfg.sensing.sensor, row.x.head<3>());
     e.update(static_cast<long>(k), line.push(static_cast<long>(k), q), k ? r.trace[k - 1].tau : 0.0, row.phase);
     const Mat6& P = e.covariance();
     worst_asym = std::max(worst_asym, (P - P.transpose()).cwiseAbs().maxCoeff() / P.cwiseAbs().maxCoeff());
@@ -147,13 +146,10 @@ TEST_CASE("The observer's gain solves the filter's discrete Riccati equation and
 }
 
 TEST_CASE("With a sensor delay the differences lag by exactly the delay; the EKF predicts it away", "[sensing]") {
-  const ClosedLoopResult none = fly(with(EstimatorKind::Differences, 0, 0));
   const ClosedLoopResult late = fly(with(EstimatorKind::Differences, 0, 2));
-  // Up to the first sample the controllers act differently the runs are equal, so the
-  // delayed run's seen angle at k is its true angle at k - 2: compare on the delayed run itself.
+  // The delayed run's seen angle at k is its own true angle at k - 2 (ideal encoders).
   for (size_t k = 2; k < late.trace.size(); ++k)
     for (int j = 0; j < 3; ++j) REQUIRE(late.trace[k].x_seen(j) == late.trace[k - 2].x(j));
-  (void)none;
   const ClosedLoopResult ekf = fly(with(EstimatorKind::Ekf, 0, 2));
   CHECK(ekf.metrics.success);
   // The lagged angles are wrong by ~2 h |dq| (dq up to 40 rad/s: 0.08 rad); the EKF's

@@ -28,6 +28,13 @@ std::string type_name(const toml::node& n) {
     default: return "a date/time";
   }
 }
+// `name` relative to the directory of the file `from` (absolute names and "" as they are).
+std::string relative_to(const std::string& from, const std::string& name) {
+  if (name.empty() || name[0] == '/') return name;
+  const size_t slash = from.find_last_of('/');
+  return slash == std::string::npos ? name : from.substr(0, slash + 1) + name;
+}
+
 }  // namespace
 
 ConfigError::ConfigError(const std::string& f, const std::string& k, const std::string& problem)
@@ -146,10 +153,7 @@ namespace {
 // else relative to `fallback`'s directory: a relative name means the same file whichever
 // config includes the one that writes it.
 std::string resolve_against(const toml::node& node, const std::string& name, const std::string& fallback) {
-  if (name.empty() || name[0] == '/') return name;
-  const std::string& from = node.source().path ? *node.source().path : fallback;
-  const size_t slash = from.find_last_of('/');
-  return slash == std::string::npos ? name : from.substr(0, slash + 1) + name;
+  return relative_to(node.source().path ? *node.source().path : fallback, name);
 }
 }  // namespace
 
@@ -330,12 +334,7 @@ toml::table load_with_includes(const std::string& path, int depth) {
   auto s = inc->as_string();
   if (!s) throw ConfigError(path, "include", "expected a file name (string)");
   if (depth > 8) throw ConfigError(path, "include", "nested more than 8 levels deep (a cycle?)");
-  std::string base_path = s->get();
-  if (!base_path.empty() && base_path[0] != '/') {
-    const size_t slash = path.find_last_of('/');
-    if (slash != std::string::npos) base_path = path.substr(0, slash + 1) + base_path;
-  }
-  toml::table merged = load_with_includes(base_path, depth + 1);
+  toml::table merged = load_with_includes(relative_to(path, s->get()), depth + 1);
   t.erase("include");
   merge_into(merged, std::move(t));
   return merged;

@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 
 #include "swingup/control/lqr.hpp"
+#include "swingup/simulation/actuator.hpp"
 #include "swingup/simulation/rk4.hpp"
 
 namespace swingup {
@@ -82,10 +83,7 @@ EstimatorDesign design_estimator(const SensingParams& p, const PlantCoefficients
 
 double Estimator::tau_at(long k) const { return k < 0 ? 0.0 : tau_[static_cast<size_t>(k % kSize)]; }
 
-double Estimator::held(double tau) const {
-  const double lim = d_->torque_limit;
-  return lim > 0 ? std::clamp(tau, -lim, lim) : tau;
-}
+double Estimator::held(double tau) const { return saturate(tau, d_->torque_limit); }
 
 // q as measured; dq from backward differences, low-pass filtered (first order, cutoff_hz).
 Vec6 Estimator::differences(long sample, const Vec3& y) {

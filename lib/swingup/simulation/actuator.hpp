@@ -20,6 +20,9 @@
 namespace swingup {
 
 /// [actuator] of a case config.
+/// tau clamped to +-limit (limit 0: none): the saturation of a command.
+inline double saturate(double tau, double limit) { return limit > 0 ? std::clamp(tau, -limit, limit) : tau; }
+
 struct ActuatorParams {
   double torque_limit = 0.0;  ///< |u| <= torque_limit [N m]; 0: none
   double rate_limit = 0.0;    ///< |du/dt| <= rate_limit [N m/s]; 0: none

@@ -32,10 +32,7 @@ struct Loop {
   }
 
   // The continuous controller's actuator: saturation only (a rate limit needs samples).
-  double saturate(double tau) const {
-    const double lim = o->actuator.torque_limit;
-    return lim > 0 ? std::clamp(tau, -lim, lim) : tau;
-  }
+  double saturate(double tau) const { return swingup::saturate(tau, o->actuator.torque_limit); }
 
   // The plant under the actuator's output (or the continuous law), friction and the
   // disturbance: both integrators' right-hand side.
@@ -78,6 +75,7 @@ struct Mark {
   double t;
   bool sample;   // the controller acts (digital) or is observed (continuous)
   bool restart;  // a known discontinuity: restart the integrator
+  long k = -1;   // the control grid's sample index; -1 for an event between two samples
 };
 
 std::vector<Mark> event_marks(const ClosedLoopOptions& o, double ts, double t_end) {
@@ -86,7 +84,10 @@ std::vector<Mark> event_marks(const ClosedLoopOptions& o, double ts, double t_en
   const long n = static_cast<long>(std::ceil(t_end / h - 1e-9));
   std::vector<Mark> grid, events;
   grid.reserve(n + 1);
-  for (long k = 0; k <= n; ++k) grid.push_back({std::min(k * h, t_end), true, !continuous});  // already in order
+  for (long k = 0; k <= n; ++k) {  // already in order; a last sample cut short by t_end is off the grid
+    const double t = k * h;
+    grid.push_back({std::min(t, t_end), true, !continuous, t - t_end < 1e-6 * h ? k : -1});
+  }
   events.push_back({ts, true, true});  // the switch (time rule) is an event of its own
   for (const StepDisturbance& s : o.disturbances)
     for (double e : {s.t_on, s.t_off})
@@ -100,6 +101,7 @@ std::vector<Mark> event_marks(const ClosedLoopOptions& o, double ts, double t_en
     if (!out.empty() && k.t - out.back().t < 1e-12) {
       out.back().sample = out.back().sample || k.sample;
       out.back().restart = out.back().restart || k.restart;
+      out.back().k = std::max(out.back().k, k.k);
     } else {
       out.push_back(k);
     }
@@ -218,26 +220,23 @@ struct Run {
   DelayLine q_line, dq_line;
   Estimator estimator;
   double last_command = 0.0;
-  long last_reading = -1, readings = 0;  // the grid index of the last reading, and how many
-  Vec6 seen = Vec6::Zero();              // the last estimate
+  long readings = 0;         // sensor readings so far
+  Vec6 seen = Vec6::Zero();  // the last estimate
   Vec6 error_max = Vec6::Zero(), error_sq = Vec6::Zero();
 
   // What the controller sees: the state plus measurement noise, then (with [sensing]
   // on) the encoders' quantised, delayed angles and the estimator's output. The sensors
-  // read on the control grid only: at a mark between two grid samples (the switch at a
-  // t_s off the grid, the run's end) the controller acts on the last estimate, which
-  // keeps the estimators' fixed period and their sample count in step with time.
-  Vec6 measure(double ta, const Vec6& x) {
+  // read on the control grid only (grid index k >= 0): at a mark between two grid
+  // samples (the switch at a t_s off the grid) the controller acts on the last estimate,
+  // which keeps the estimators' fixed period and their sample count in step with time.
+  Vec6 measure(long k, const Vec6& x) {
     const Imperfections& im = L.o->imperfections;
     Vec6 xm = x;
     if (im.q_noise > 0 || im.dq_noise > 0)
       for (int j = 0; j < 6; ++j) xm(j) += (j < 3 ? im.q_noise : im.dq_noise) * im.noise.normal(sample, 10 + j);
     const EstimatorDesign& e = L.pipe->estimator;
     if (!e.p.active()) return xm;
-    const double k_real = ta * L.o->rate_hz;
-    const long k = std::lround(k_real);
-    if (std::abs(k_real - static_cast<double>(k)) > 1e-6 || k <= last_reading) return seen;
-    last_reading = k;
+    if (k < 0) return seen;
     const Vec3 y = q_line.push(k, encoder_reading(e.p.sensor, xm.head<3>()));
     const Vec3 dq = dq_line.push(k, xm.tail<3>());  // estimator "none": a velocity sensor
     const Vec6 est = estimator.update(k, y, last_command, L.phase);
@@ -267,11 +266,11 @@ struct Run {
 
   // A control sample at ta: the switch rule, the stage's command, the actuator's
   // noise and delay, the trace row. Returns true if the balance stage took over.
-  bool on_sample(double ta, double hold, const Vec6& x) {
+  bool on_sample(double ta, long k, double hold, const Vec6& x) {
     const ClosedLoopOptions& o = *L.o;
     const Imperfections& im = o.imperfections;
     const Pipeline& p = *L.pipe;
-    const Vec6 xm = measure(ta, x);
+    const Vec6 xm = measure(k, x);
     bool switched = false;
     if (L.phase == 0 && (p.spec.rule == SwitchRule::Time ? ta >= p.ts() : in_region(xm, p.x_star, o))) {
       L.phase = 1;
@@ -367,7 +366,7 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& 
   for (size_t i = 0; i < marks.size(); ++i) {
     const double ta = marks[i].t;
     bool restart = i == 0 || marks[i].restart;
-    if (marks[i].sample || i + 1 == marks.size()) restart = run.on_sample(ta, hold_after(marks, i), x) || restart;
+    if (marks[i].sample || i + 1 == marks.size()) restart = run.on_sample(ta, marks[i].k, hold_after(marks, i), x) || restart;
     if (i + 1 == marks.size()) break;
     const double tb = marks[i + 1].t;
     if (restart) {
