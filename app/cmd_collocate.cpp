@@ -10,6 +10,7 @@
 #include "swingup/io/config.hpp"
 #include "swingup/io/nominal_file.hpp"
 #include "swingup/io/params_json.hpp"
+#include "swingup/control/robust_nominal.hpp"
 #include "swingup/optimisation/collocation.hpp"
 
 namespace swingup::cli {
@@ -29,6 +30,7 @@ struct CollocateOptions {
   double max_seconds = 600;
   bool keep_failed = false;
   int print_level = 0;
+  RobustNominalOptions robust{0};  ///< members 0: no ensemble
 };
 
 nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const std::string& from, double guess_noise,
@@ -54,6 +56,37 @@ nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const
   return j;
 }
 
+nlohmann::json robust_json(const RobustNominalOptions& ro, const std::vector<RobustRound>& rounds) {
+  nlohmann::json j = {{"scheme", "ensemble: members fly the nominal under its TVLQR (docs/collocation.md)"},
+                      {"members", ro.members}, {"level", ro.level}, {"seed", ro.seed}, {"weight", ro.weight},
+                      {"terminal_weight", ro.terminal_weight}, {"rounds", nlohmann::json::array()}};
+  for (const RobustRound& r : rounds)
+    j["rounds"].push_back({{"status", r.solve.status}, {"iterations", r.solve.iterations}, {"seconds", r.seconds},
+                           {"member_error_before", r.member_error_before}, {"member_error_after", r.member_error_after},
+                           {"effort", r.solve.effort}, {"peak", r.solve.peak}});
+  return j;
+}
+
+// The ensemble rounds from `guess`: a verified nominal (`is_nominal`), or first the
+// plain solve from an eq. (6) guess.
+CollocationResult robust_from(const Config& cfg, const Samples6& guess, bool is_nominal, const CollocationOptions& co,
+                              const RobustNominalOptions& ro, std::vector<RobustRound>& rounds, bool quiet) {
+  Samples6 start = guess;
+  if (!is_nominal) {
+    const CollocationResult first = collocate_swing_up(cfg.problem, guess, co);
+    if (!first.solve.success) return first;
+    start = first.samples;
+  }
+  const RobustNominalResult rn = robust_nominal(cfg.problem, start, co, ro);
+  rounds = rn.rounds;
+  for (size_t i = 0; i < rounds.size() && !quiet; ++i)
+    std::printf("ensemble round %zu: Ipopt %s after %d iterations, %.1f s; members' mean error at t_s (L1) %.4g -> %.4g, "
+                "max |tau1| %.4g N m\n",
+                i + 1, rounds[i].solve.status.c_str(), rounds[i].solve.iterations, rounds[i].seconds,
+                rounds[i].member_error_before, rounds[i].member_error_after, rounds[i].solve.peak);
+  return rn.result;
+}
+
 CollocationOptions solver_options(const Config& cfg, const CollocateOptions& o) {
   CollocationOptions co;
   co.torque_limit = o.torque_limit >= 0 ? o.torque_limit : cfg.closed_loop.actuator.torque_limit;
@@ -77,9 +110,15 @@ int run_collocate(const CollocateOptions& o) {
   Samples6 guess = o.from.empty() ? guess_from_trajectory(cfg.problem, start, samples)
                                   : read_nominal_file(o.from).samples;
   if (o.guess_noise > 0) perturb_guess(guess, o.common.seed, o.guess_noise);
-  const CollocationResult r = collocate_swing_up(cfg.problem, guess, co);
+  RobustNominalOptions ro = o.robust;
+  ro.seed = o.common.seed;
+  ro.tvlqr = cfg.controllers.of<Tvlqr>();
+  std::vector<RobustRound> rounds;
+  const CollocationResult r = ro.members > 0 ? robust_from(cfg, guess, !o.from.empty(), co, ro, rounds, o.common.quiet)
+                                             : collocate_swing_up(cfg.problem, guess, co);
   const bool verified = r.solve.success && r.check.max_defect <= o.max_defect;
-  const nlohmann::json meta = meta_json(cfg, start, o.from, o.guess_noise, o.common.seed, co, r);
+  nlohmann::json meta = meta_json(cfg, start, o.from, o.guess_noise, o.common.seed, co, r);
+  if (ro.members > 0) meta["robust"] = robust_json(ro, rounds);
   if (!o.common.quiet)
     std::printf("%s: Ipopt %s after %d iterations (both solves), %.1f s; t_s = %.4f s (free: %.4f), %d samples, effort %.6g N^2 m^2 s, "
                 "max |tau1| %.4g N m\n  re-integrated: max sample defect %.3g (sample %d), open-loop terminal error "
@@ -124,6 +163,17 @@ void add_options(CLI::App& sub, CollocateOptions& o) {
   sub.add_option("--max-seconds", o.max_seconds, "Ipopt's time limit per solve [s]")
       ->check(CLI::PositiveNumber)->capture_default_str();
   sub.add_option("--print-level", o.print_level, "Ipopt's own output (0 to 12)")->check(CLI::Range(0, 12));
+  sub.add_option("--robust-members", o.robust.members,
+                 "ensemble: this many perturbed plants fly the nominal under its TVLQR while it is re-solved; 0: off")
+      ->check(CLI::Range(0, 64))->capture_default_str();
+  sub.add_option("--robust-level", o.robust.level, "the members' mass and inertia spread (relative, uniform)")
+      ->check(CLI::Range(0.0, 0.5))->capture_default_str();
+  sub.add_option("--robust-rounds", o.robust.rounds, "ensemble solves, the TVLQR redesigned between them")
+      ->check(CLI::Range(1, 20))->capture_default_str();
+  sub.add_option("--robust-weight", o.robust.weight, "weight of the members' mean squared deviation")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
+  sub.add_option("--robust-terminal-weight", o.robust.terminal_weight, "the deviation at t_s counts this many times")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   sub.add_flag("--keep-failed", o.keep_failed, "write the nominal even when the solve or the check fails");
 }
 }  // namespace

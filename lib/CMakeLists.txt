@@ -34,5 +34,5 @@ target_link_libraries(swingup_core
 target_compile_features(swingup_core PUBLIC cxx_std_17)
 
 # Direct collocation (Ipopt) on its own, so only what plans trajectories links Ipopt.
-add_library(swingup_collocation swingup/optimisation/collocation.cpp)
+add_library(swingup_collocation swingup/optimisation/collocation.cpp swingup/control/robust_nominal.cpp)
 target_link_libraries(swingup_collocation PUBLIC swingup_core PkgConfig::IPOPT PRIVATE SUNDIALS::arkode_shared)

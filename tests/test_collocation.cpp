@@ -9,28 +9,16 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "double_integrator.hpp"
+
 #include "swingup/optimisation/multiple_shooting.hpp"
 
 using namespace swingup::collocation;
 using V2 = Eigen::Vector2d;
+using swingup::test::DoubleIntegrator;
+using swingup::test::straight_line;
 
 namespace {
-struct DoubleIntegrator {
-  V2 derivative(const V2& x, double u) const { return V2(x(1), u); }
-  void linearise(const V2&, double, Eigen::Matrix2d& A, V2& B) const {
-    A << 0, 1, 0, 0;
-    B << 0, 1;
-  }
-};
-
-Samples<2> straight_line(int N, double T) {
-  Samples<2> s;
-  s.T = T;
-  for (int i = 0; i <= N; ++i) s.x.push_back(V2(static_cast<double>(i) / N, 0.0));
-  s.u.assign(N, 0.0);
-  return s;
-}
-
 SolveReport run(const ShootingSetup& setup, int N, Samples<2>& out) {
   SolveOptions o;
   o.tolerance = 1e-10;

@@ -24,6 +24,18 @@ std::string solver_return_name(Ipopt::SolverReturn s) {
     default: return "Ipopt error " + std::to_string(static_cast<int>(s));
   }
 }
+
+Ipopt::SmartPtr<Ipopt::IpoptApplication> shooting_application(const SolveOptions& o) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetIntegerValue("print_level", o.print_level);
+  app->Options()->SetIntegerValue("max_iter", o.max_iterations);
+  app->Options()->SetNumericValue("tol", o.tolerance);
+  app->Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance);
+  app->Options()->SetNumericValue("max_cpu_time", o.max_seconds);
+  return app;
+}
 }  // namespace collocation
 
 namespace {

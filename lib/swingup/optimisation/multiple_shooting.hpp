@@ -76,6 +76,8 @@ class ShootingNlp : public Ipopt::TNLP {
   int is() const { return iT() + 1; }
   int n() const { return iT() + 1 + (peak_ ? 1 : 0); }
   int m() const { return NX * K_ + (peak_ ? 2 * (K_ + 1) : 0); }
+  int segments() const { return K_; }
+  int samples() const { return N_; }
   int first(int k) const { return k * M_; }                      // first sample of segment k
   int length(int k) const { return std::min(M_, N_ - k * M_); }  // its samples
   /// Weight of v_k+1 in the held torque of sample j of segment k.
@@ -308,21 +310,14 @@ class ShootingNlp : public Ipopt::TNLP {
 
 std::string solver_return_name(Ipopt::SolverReturn s);
 
-/// Solves the transcription from `guess` (its sample count sets the grid); `out` is
-/// Ipopt's last iterate.
-template <int NX, class F>
-SolveReport solve_shooting(F f, const Eigen::Matrix<double, NX, 1>& x0, const Eigen::Matrix<double, NX, 1>& xf,
-                           const ShootingSetup& setup, const Samples<NX>& guess, const SolveOptions& o,
-                           Samples<NX>& out) {
-  Ipopt::SmartPtr<ShootingNlp<NX, F>> nlp = new ShootingNlp<NX, F>(f, x0, xf, setup, guess);
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
-  app->Options()->SetStringValue("sb", "yes");
-  app->Options()->SetIntegerValue("print_level", o.print_level);
-  app->Options()->SetIntegerValue("max_iter", o.max_iterations);
-  app->Options()->SetNumericValue("tol", o.tolerance);
-  app->Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance);
-  app->Options()->SetNumericValue("max_cpu_time", o.max_seconds);
+/// An Ipopt application set up for a shooting transcription (limited-memory Hessian).
+Ipopt::SmartPtr<Ipopt::IpoptApplication> shooting_application(const SolveOptions& o);
+
+/// Solves `nlp` (a transcription with the members `solution`, `status`, `iterations`
+/// and `max_defect()`), copying its last iterate into `out`.
+template <class Nlp, class S>
+SolveReport solve_transcription(Ipopt::SmartPtr<Nlp> nlp, const SolveOptions& o, S& out) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = shooting_application(o);
   SolveReport r;
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     r.status = "Ipopt could not be initialised";
@@ -339,6 +334,15 @@ SolveReport solve_shooting(F f, const Eigen::Matrix<double, NX, 1>& x0, const Ei
     for (double u : out.u) r.effort += u * u * out.T / out.samples(), r.peak = std::max(r.peak, std::abs(u));
   }
   return r;
+}
+
+/// Solves the transcription from `guess` (its sample count sets the grid); `out` is
+/// Ipopt's last iterate.
+template <int NX, class F>
+SolveReport solve_shooting(F f, const Eigen::Matrix<double, NX, 1>& x0, const Eigen::Matrix<double, NX, 1>& xf,
+                           const ShootingSetup& setup, const Samples<NX>& guess, const SolveOptions& o,
+                           Samples<NX>& out) {
+  return solve_transcription(Ipopt::SmartPtr<ShootingNlp<NX, F>>(new ShootingNlp<NX, F>(f, x0, xf, setup, guess)), o, out);
 }
 
 }  // namespace swingup::collocation

@@ -7,17 +7,25 @@
 
 namespace swingup {
 
-std::vector<PlantParams> robust_plant_set(const PlantParams& nominal, const OptimizerOptions& o) {
-  std::vector<PlantParams> plants{nominal};
-  const CounterRng rng{o.robust_seed, 0x524F42555354ULL};  // "ROBUST"
-  for (int k = 0; k < o.robust_plants; ++k) {
+std::vector<PlantParams> perturbed_plants(const PlantParams& nominal, int count, double mass, double inertia,
+                                          std::uint64_t seed) {
+  std::vector<PlantParams> plants;
+  const CounterRng rng{seed, 0x524F42555354ULL};  // "ROBUST"
+  for (int k = 0; k < count; ++k) {
     PlantParams p = nominal;
     for (int i = 0; i < 3; ++i) {
-      p.m(i) *= 1.0 + o.robust_mass * rng.symmetric(k, i);
-      p.J(i) *= 1.0 + o.robust_inertia * rng.symmetric(k, 16 + i);
+      p.m(i) *= 1.0 + mass * rng.symmetric(k, i);
+      p.J(i) *= 1.0 + inertia * rng.symmetric(k, 16 + i);
     }
     plants.push_back(p);
   }
+  return plants;
+}
+
+std::vector<PlantParams> robust_plant_set(const PlantParams& nominal, const OptimizerOptions& o) {
+  std::vector<PlantParams> plants{nominal};
+  for (const PlantParams& p : perturbed_plants(nominal, o.robust_plants, o.robust_mass, o.robust_inertia, o.robust_seed))
+    plants.push_back(p);
   return plants;
 }
 

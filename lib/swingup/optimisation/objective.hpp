@@ -10,6 +10,11 @@
 
 namespace swingup {
 
+/// `count` plants with each link's mass and inertia scaled by 1 + a uniform draw in
+/// [-mass, mass] and [-inertia, inertia], from the counter-based generator at `seed`.
+std::vector<PlantParams> perturbed_plants(const PlantParams& nominal, int count, double mass, double inertia,
+                                          std::uint64_t seed);
+
 /// The plants a robust objective averages over: the nominal first, then the draws.
 std::vector<PlantParams> robust_plant_set(const PlantParams& nominal, const OptimizerOptions& o);
 

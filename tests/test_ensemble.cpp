@@ -1,0 +1,121 @@
+// The ensemble transcription (optimisation/ensemble_shooting.hpp): its Jacobian against
+// finite differences on the plant, and on a scaled double integrator p'' = b u (members
+// with b != 1 under a fixed feedback) a convex program whose optimum must trade effort
+// for the members' deviation, with member trajectories that a plain forward flight of
+// the same feedback law reproduces.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "double_integrator.hpp"
+
+#include "swingup/control/robust_nominal.hpp"
+#include "swingup/io/config.hpp"
+#include "swingup/optimisation/ensemble_shooting.hpp"
+#include "swingup/optimisation/objective.hpp"
+
+using namespace swingup::collocation;
+using V2 = Eigen::Vector2d;
+using swingup::test::DoubleIntegrator;
+using swingup::test::straight_line;
+
+namespace {
+// Member `m` flown from the start under u_j - K (y - x_j) over the nominal's samples.
+V2 fly(const DoubleIntegrator& m, const Samples<2>& s, const Eigen::RowVector2d& K, int steps,
+       double* deviation = nullptr, int segment = 1) {
+  V2 y = s.x.front();
+  const double h = s.T / (s.samples() * steps);
+  for (int j = 0; j < s.samples(); ++j) {
+    swingup::rk4::integrate<2>(m, y, s.u[j] - K.dot(y - s.x[j]), h, steps);
+    if (deviation && (j + 1) % segment == 0) *deviation += (y - s.x[j + 1]).squaredNorm();
+  }
+  return y;
+}
+}  // namespace
+
+TEST_CASE("The ensemble's constraint Jacobian matches finite differences on the plant", "[collocation][ensemble]") {
+  using namespace swingup;
+  const Config cfg = load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml");
+  const Samples6 full = guess_from_trajectory(cfg.problem, cfg.trajectory, 3000);
+  Samples6 s;  // the first 30 samples of the swing-up: 3 segments of 10
+  s.T = 30 * full.T / 3000;
+  s.x.assign(full.x.begin(), full.x.begin() + 31);
+  s.u.assign(full.u.begin(), full.u.begin() + 30);
+  const PlantCoefficients c = coefficients(cfg.problem.plant);
+  std::vector<PlantCoefficients> mc;
+  for (const PlantParams& p : perturbed_plants(cfg.problem.plant, 2, 0.1, 0.1, 7)) mc.push_back(coefficients(p));
+  std::vector<PlantModel> members{PlantModel{&mc[0]}, PlantModel{&mc[1]}};
+  EnsembleSetup<6> e;
+  for (int j = 0; j < 30; ++j) e.gains.push_back((Row6() << 30 + j, -40, 25, 5, -3, 2 + 0.1 * j).finished());
+  ShootingSetup setup;
+  setup.bounds = {186, s.T * 0.9, s.T * 1.1};
+  setup.input_scale = 186;
+  EnsembleShootingNlp<6, PlantModel> nlp(PlantModel{&c}, members, s.x.front(), s.x.back(), setup, e, s);
+  Ipopt::Index n, m, nnz, nnzh;
+  Ipopt::TNLP::IndexStyleEnum style;
+  nlp.get_nlp_info(n, m, nnz, nnzh, style);
+  std::vector<double> z(n);
+  nlp.get_starting_point(n, true, z.data(), false, nullptr, nullptr, m, false, nullptr);
+  for (int i = 0; i < n; ++i) z[i] += 1e-3 * std::sin(1.0 + i);  // members off the nominal: a general point
+  std::vector<Ipopt::Index> rows(nnz), cols(nnz);
+  std::vector<double> val(nnz);
+  nlp.eval_jac_g(n, z.data(), true, m, nnz, rows.data(), cols.data(), nullptr);
+  nlp.eval_jac_g(n, z.data(), true, m, nnz, nullptr, nullptr, val.data());
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, n), fd(m, n);
+  for (int e = 0; e < nnz; ++e) J(rows[e], cols[e]) += val[e];
+  std::vector<double> gp(m), gm(m);
+  for (int i = 0; i < n; ++i) {
+    std::vector<double> zp = z, zm = z;
+    const double step = 1e-6;
+    zp[i] += step, zm[i] -= step;
+    nlp.eval_g(n, zp.data(), true, m, gp.data());
+    nlp.eval_g(n, zm.data(), true, m, gm.data());
+    for (int r = 0; r < m; ++r) fd(r, i) = (gp[r] - gm[r]) / (2 * step);
+  }
+  const Eigen::MatrixXd members_J = J.bottomRows(m - 18), members_fd = fd.bottomRows(m - 18);
+  INFO("largest difference " << (J - fd).cwiseAbs().maxCoeff() << " of " << J.cwiseAbs().maxCoeff());
+  CHECK(members_J.cwiseAbs().maxCoeff() > 1.0);  // the members' rows are not empty
+  CHECK((J - fd).norm() < 1e-6 * J.norm());
+}
+
+TEST_CASE("The ensemble trades effort for the members' deviation, and its members fly as the feedback law does",
+          "[collocation][ensemble]") {
+  // Linear dynamics and a quadratic objective: a convex program, so Ipopt's answers are
+  // the optima. The plain solve minimises effort alone; the ensemble's optimum can have
+  // no smaller total (effort + deviation) than the plain optimum has, hence no larger
+  // deviation than the plain optimum's.
+  const int N = 40, steps = 2, segment = 4;
+  ShootingSetup setup;
+  setup.bounds = {0, 1, 1};
+  setup.steps = steps;
+  setup.segment = segment;
+  setup.input_scale = 6;
+  SolveOptions o;
+  o.tolerance = 1e-10;
+  Samples<2> plain;
+  REQUIRE(solve_shooting<2>(DoubleIntegrator{}, V2(0, 0), V2(1, 0), setup, straight_line(N, 1), o, plain).success);
+  const std::vector<DoubleIntegrator> members{{0.6}, {1.5}};
+  EnsembleSetup<2> e;
+  const Eigen::RowVector2d K(9, 6);
+  e.gains.assign(N, K);
+  e.weight = 300;  // the effort is scaled to about 1 (ShootingNlp): a weight that matters
+  e.terminal_weight = 1;
+  Samples<2> robust;
+  std::vector<V2> terminal;
+  REQUIRE(solve_ensemble_shooting<2>(DoubleIntegrator{}, members, V2(0, 0), V2(1, 0), setup, e, plain, o, robust,
+                                      terminal).success);
+  double dev_plain = 0, dev_robust = 0;
+  for (size_t i = 0; i < members.size(); ++i) {
+    fly(members[i], plain, K, steps, &dev_plain, segment);
+    const V2 end = fly(members[i], robust, K, steps, &dev_robust, segment);
+    INFO("member " << i << ": transcription " << terminal[i].transpose() << ", flown " << (end - V2(1, 0)).transpose());
+    CHECK((terminal[i] - (end - V2(1, 0))).norm() < 1e-7);
+  }
+  double effort_plain = 0, effort_robust = 0;
+  for (int j = 0; j < N; ++j) effort_plain += plain.u[j] * plain.u[j] / N, effort_robust += robust.u[j] * robust.u[j] / N;
+  INFO("deviation " << dev_plain << " -> " << dev_robust << ", effort " << effort_plain << " -> " << effort_robust);
+  CHECK(dev_robust < 0.8 * dev_plain);
+  CHECK(effort_robust > effort_plain);
+  CHECK((robust.x.back() - V2(1, 0)).norm() < 1e-9);  // the nominal still arrives
+}
