@@ -56,12 +56,14 @@ nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const
   return j;
 }
 
-nlohmann::json robust_json(const RobustNominalOptions& ro, const std::vector<RobustRound>& rounds) {
+nlohmann::json robust_json(const RobustNominalOptions& ro, const RobustNominalResult& rn) {
   nlohmann::json j = {{"scheme", "ensemble: members fly the nominal under its TVLQR (docs/collocation.md)"},
-                      {"members", ro.members}, {"level", ro.level}, {"seed", ro.seed}, {"weight", ro.weight},
-                      {"terminal_weight", ro.terminal_weight}, {"rounds", nlohmann::json::array()}};
-  for (const RobustRound& r : rounds)
+                      {"members", ro.members}, {"validation", ro.validation}, {"level", ro.level}, {"seed", ro.seed}, {"weight", ro.weight}, {"tolerance", ro.tolerance},
+                      {"terminal_weight", ro.terminal_weight}, {"rounds", nlohmann::json::array()},
+                      {"start_validation_median", rn.start_validation}, {"kept_round", rn.kept_round}};
+  for (const RobustRound& r : rn.rounds)
     j["rounds"].push_back({{"status", r.solve.status}, {"iterations", r.solve.iterations}, {"seconds", r.seconds},
+                           {"validation_median", r.validation_median},
                            {"member_error_before", r.member_error_before}, {"member_error_after", r.member_error_after},
                            {"effort", r.solve.effort}, {"peak", r.solve.peak}});
   return j;
@@ -70,20 +72,22 @@ nlohmann::json robust_json(const RobustNominalOptions& ro, const std::vector<Rob
 // The ensemble rounds from `guess`: a verified nominal (`is_nominal`), or first the
 // plain solve from an eq. (6) guess.
 CollocationResult robust_from(const Config& cfg, const Samples6& guess, bool is_nominal, const CollocationOptions& co,
-                              const RobustNominalOptions& ro, std::vector<RobustRound>& rounds, bool quiet) {
+                              const RobustNominalOptions& ro, RobustNominalResult& rn, bool quiet) {
   Samples6 start = guess;
   if (!is_nominal) {
     const CollocationResult first = collocate_swing_up(cfg.problem, guess, co);
     if (!first.solve.success) return first;
     start = first.samples;
   }
-  const RobustNominalResult rn = robust_nominal(cfg.problem, start, co, ro);
-  rounds = rn.rounds;
+  rn = robust_nominal(cfg.problem, start, co, ro);
+  const std::vector<RobustRound>& rounds = rn.rounds;
   for (size_t i = 0; i < rounds.size() && !quiet; ++i)
-    std::printf("ensemble round %zu: Ipopt %s after %d iterations, %.1f s; members' mean error at t_s (L1) %.4g -> %.4g, "
-                "max |tau1| %.4g N m\n",
+    std::printf("ensemble round %zu: Ipopt %s after %d iterations, %.1f s; error at t_s (L1): members' mean %.4g -> %.4g, "
+                "held-out median %.4g (start: %.4g); max |tau1| %.4g N m\n",
                 i + 1, rounds[i].solve.status.c_str(), rounds[i].solve.iterations, rounds[i].seconds,
-                rounds[i].member_error_before, rounds[i].member_error_after, rounds[i].solve.peak);
+                rounds[i].member_error_before, rounds[i].member_error_after, rounds[i].validation_median,
+                rn.start_validation, rounds[i].solve.peak);
+  if (!quiet) std::printf("ensemble: kept round %d (the least held-out median)\n", rn.kept_round);
   return rn.result;
 }
 
@@ -107,18 +111,29 @@ int run_collocate(const CollocateOptions& o) {
   const double rate = co.rate_hz > 0 ? co.rate_hz : 1000.0;
   const int samples = std::max(4, static_cast<int>(std::lround(std::clamp(start.ts, cfg.problem.ts_min,
                                                                            cfg.problem.ts_max) * rate)));
-  Samples6 guess = o.from.empty() ? guess_from_trajectory(cfg.problem, start, samples)
-                                  : read_nominal_file(o.from).samples;
+  const NominalFile from = o.from.empty() ? NominalFile{} : read_nominal_file(o.from);
+  Samples6 guess = o.from.empty() ? guess_from_trajectory(cfg.problem, start, samples) : from.samples;
   if (o.guess_noise > 0) perturb_guess(guess, o.common.seed, o.guess_noise);
   RobustNominalOptions ro = o.robust;
   ro.seed = o.common.seed;
   ro.tvlqr = cfg.controllers.of<Tvlqr>();
-  std::vector<RobustRound> rounds;
-  const CollocationResult r = ro.members > 0 ? robust_from(cfg, guess, !o.from.empty(), co, ro, rounds, o.common.quiet)
+  RobustNominalResult rn;
+  const CollocationResult r = ro.members > 0 ? robust_from(cfg, guess, !o.from.empty(), co, ro, rn, o.common.quiet)
                                              : collocate_swing_up(cfg.problem, guess, co);
   const bool verified = r.solve.success && r.check.max_defect <= o.max_defect;
   nlohmann::json meta = meta_json(cfg, start, o.from, o.guess_noise, o.common.seed, co, r);
-  if (ro.members > 0) meta["robust"] = robust_json(ro, rounds);
+  if (ro.members > 0) {
+    meta["robust"] = robust_json(ro, rn);
+    // More rounds on an ensemble nominal with the same ensemble continue its record.
+    const nlohmann::json& before = from.meta.contains("robust") ? from.meta["robust"] : nlohmann::json();
+    if (before.is_object() && before.value("members", -1) == ro.members && before.value("seed", 0ULL) == ro.seed &&
+        before.value("level", -1.0) == ro.level && before.contains("rounds")) {
+      nlohmann::json all = before["rounds"];
+      for (const auto& r : meta["robust"]["rounds"]) all.push_back(r);
+      meta["robust"]["rounds"] = all;
+      if (from.meta.contains("start")) meta["start"] = from.meta["start"];
+    }
+  }
   if (!o.common.quiet)
     std::printf("%s: Ipopt %s after %d iterations (both solves), %.1f s; t_s = %.4f s (free: %.4f), %d samples, effort %.6g N^2 m^2 s, "
                 "max |tau1| %.4g N m\n  re-integrated: max sample defect %.3g (sample %d), open-loop terminal error "
@@ -166,6 +181,9 @@ void add_options(CLI::App& sub, CollocateOptions& o) {
   sub.add_option("--robust-members", o.robust.members,
                  "ensemble: this many perturbed plants fly the nominal under its TVLQR while it is re-solved; 0: off")
       ->check(CLI::Range(0, 64))->capture_default_str();
+  sub.add_option("--robust-validation", o.robust.validation,
+                 "held-out plants: the round whose nominal they fly best is kept")
+      ->check(CLI::Range(1, 100000))->capture_default_str();
   sub.add_option("--robust-level", o.robust.level, "the members' mass and inertia spread (relative, uniform)")
       ->check(CLI::Range(0.0, 0.5))->capture_default_str();
   sub.add_option("--robust-rounds", o.robust.rounds, "ensemble solves, the TVLQR redesigned between them")
@@ -174,6 +192,8 @@ void add_options(CLI::App& sub, CollocateOptions& o) {
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   sub.add_option("--robust-terminal-weight", o.robust.terminal_weight, "the deviation at t_s counts this many times")
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
+  sub.add_option("--robust-tolerance", o.robust.tolerance, "Ipopt's tol in the ensemble solves")
+      ->check(CLI::Range(1e-12, 1e-2))->capture_default_str();
   sub.add_flag("--keep-failed", o.keep_failed, "write the nominal even when the solve or the check fails");
 }
 }  // namespace

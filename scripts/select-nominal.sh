@@ -5,7 +5,7 @@
 # keep the candidate that succeeds most often at the larger error.
 #   scripts/select-nominal.sh CASE OUT [TRIALS]
 # CASE: 1, 2 or 3 (configs/caseN.toml); OUT: a folder for the candidates, their sweep,
-# table.md and best.json (copy it to configs/nominals/caseN.json to ship it).
+# table.md and best.json (configs/nominals/effort/caseN.json is the one kept).
 # Candidates: (smoothness 0 | 0.01 s^2) x (the eq. (6) start | seeded restarts 1, 2 with
 # a 30 N m torque perturbation). Deterministic: the same CASE and build give the same table.
 set -euo pipefail

@@ -3,6 +3,7 @@
 // torque and the plant, and the pipelines flying it.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
 
 #include "sweep_config.hpp"
@@ -66,7 +67,7 @@ TEST_CASE("The held nominal's interpolant agrees with its samples, its torque an
 TEST_CASE("On the nominal plant at 1 kHz the TVLQR flies the collocation nominal to the target", "[nominal][tvlqr]") {
   // The nominal's torque is held on the control grid, so the feedforward is exact and
   // the feedback sees only the nominal's own defects (<= 1e-6 per sample, re-integrated):
-  // measured 2e-9 (L1) at t_s on case 2. 1e-6 is asked; the eq. (6) nominal arrives
+  // measured 3e-8 (L1) at t_s on case 2. 1e-6 is asked; the eq. (6) nominal arrives
   // 0.017 from the target (docs/controllers.md).
   for (int k = 1; k <= 3; ++k) {
     const Config cfg = load_config(kSource + "/configs/limited/case" + std::to_string(k) + ".toml");
@@ -75,8 +76,16 @@ TEST_CASE("On the nominal plant at 1 kHz the TVLQR flies the collocation nominal
                  << r.metrics.max_applied_torque);
     CHECK(r.metrics.success);
     CHECK(r.metrics.state_error_at_switch_l1 < 1e-6);
-    CHECK(r.metrics.saturated_fraction == 0.0);
-    CHECK(r.metrics.max_applied_torque <= cfg.closed_loop.actuator.torque_limit);
+    // The actuator saturates only where the nominal itself sits at the bound (an
+    // ensemble nominal may use the whole actuator at its peak; the feedback then pushes
+    // past it by its ~1e-8 error, and the plant clips it).
+    const double limit = cfg.closed_loop.actuator.torque_limit;
+    long at_bound = 0, saturated = 0;
+    for (const double u : cfg.nominal->tau) at_bound += std::abs(u) >= limit - 1e-6;
+    for (const TraceRow& row : r.trace) saturated += std::abs(row.applied) >= limit;
+    INFO("nominal samples at the bound " << at_bound << ", saturated samples " << saturated);
+    CHECK(saturated <= at_bound);
+    CHECK(r.metrics.max_applied_torque <= limit);
   }
 }
 
@@ -96,4 +105,54 @@ TEST_CASE("With the actuator limit, the TVLQR on the collocation nominal succeed
   INFO("eq. (6) " << successes[0] << "/10, collocation " << successes[1] << "/10");
   CHECK(successes[1] >= 7);
   CHECK(successes[1] >= successes[0] + 5);
+}
+
+TEST_CASE("A robust nominal's feedback round-trips and is the TVLQR's schedule", "[nominal][tvlqr]") {
+  // The ensemble transcription makes a nominal robust for one feedback (the gains its
+  // members flew); the file carries them and the TVLQR flies exactly those, unless
+  // [tvlqr] nominal_feedback = false asks for gains designed on the nominal.
+  const Config cfg = load_config(kSource + "/configs/limited/case2.toml");
+  NominalFile a = read_nominal_file(kSource + "/configs/nominals/effort/case2.json");
+  REQUIRE(a.samples.feedback.empty());  // a minimum-effort nominal: no feedback of its own
+  for (int j = 0; j < a.samples.samples(); ++j)
+    a.samples.feedback.push_back((Row6() << 10 + 1e-3 * j, -20, 30, 1, -2, 3.5).finished());
+  const std::string path = "nominal_feedback_test.json";
+  write_file_atomically(path, nominal_json(a.meta, a.samples).dump() + "\n");
+  const NominalFile b = read_nominal_file(path);
+  REQUIRE(b.samples.feedback.size() == a.samples.feedback.size());
+  for (size_t j = 0; j < a.samples.feedback.size(); ++j) CHECK(b.samples.feedback[j] == a.samples.feedback[j]);
+  const PlantCoefficients c = coefficients(cfg.problem.plant);
+  TvlqrParams p;
+  const Tvlqr own = design_tvlqr(cfg.problem.plant, cfg.problem, nominal_from_samples(c, b.samples), p);
+  p.nominal_feedback = false;
+  const Tvlqr designed = design_tvlqr(cfg.problem.plant, cfg.problem, nominal_from_samples(c, b.samples), p);
+  const double h = b.samples.T / b.samples.samples();
+  for (const int j : {0, 1, 1234, b.samples.samples() - 1}) {
+    CHECK(own.schedule.gain(j * h) == b.samples.feedback[j]);
+    CHECK((designed.schedule.gain(j * h) - b.samples.feedback[j]).norm() > 1.0);
+  }
+  // A feedback table of the wrong length names the file and the field.
+  nlohmann::json j = nominal_json(a.meta, a.samples);
+  j["feedback"].erase(j["feedback"].size() - 1);
+  write_file_atomically(path, j.dump() + "\n");
+  CHECK_THROWS_WITH(read_nominal_file(path), Catch::Contains("feedback") && Catch::Contains(path));
+  std::remove(path.c_str());
+}
+
+TEST_CASE("At +-10 % the TVLQR on the ensemble nominal succeeds at least as often as on the minimum-effort one",
+          "[nominal][tvlqr][regression]") {
+  // Measured over 400 plants each (scripts/robust-nominal.sh 2, docs/collocation.md):
+  // minimum effort 306/400 (Wilson 95 % [0.72, 0.80]), ensemble ROBUST_MEASURED. On these
+  // 40 plants per nominal the test asks for no fewer ensemble successes, and for the
+  // ensemble's own feedback to matter: the same nominal under gains designed on it
+  // afresh ([tvlqr] nominal_feedback = false) is measured, not asserted, in the docs.
+  const mc::SweepConfig s = mc::load_sweep_config(kSource + "/tests/data/robust_sweep.toml");
+  int successes[2] = {0, 0};
+  for (const mc::Cell& c : mc::enumerate_cells(s)) {
+    const int which = s.cases[c.case_index].name == "case2-effort" ? 0 : 1;
+    for (int t = 0; t < s.trials; ++t) successes[which] += mc::run_trial(s, c, t, 1)["success"].get<bool>() ? 1 : 0;
+  }
+  INFO("minimum effort " << successes[0] << "/40, ensemble " << successes[1] << "/40");
+  CHECK(successes[1] >= successes[0]);
+  CHECK(successes[1] >= 30);
 }

@@ -5,6 +5,7 @@
 #  - a grid too coarse for the dynamics (10 ms samples, one RK4 step each): Ipopt converges
 #    on its transcription, the independent re-integration does not agree: exit 1 with the
 #    figure, no file unless --keep-failed, which records it;
+#  - the ensemble solve writes the feedback its members flew;
 #  - the shipped nominals verify (evaluate re-integrates them) within the torque limit;
 #  - a missing or corrupt nominal file: exit 2 naming the file and the field.
 set -u
@@ -35,6 +36,26 @@ assert all(abs(u) <= j["torque_limit"] + 1e-9 for u in j["tau"]), "torque bound 
 assert j["check"]["max_defect"] > 1e-6, j["check"]
 assert 2.5 <= j["ts"] <= 3.0, j["ts"]
 print("ok kept nominal: ts", j["ts"], "max |tau|", j["check"]["max_torque"], "defect", j["check"]["max_defect"])
+PY
+# The ensemble (robust) solve: one that Ipopt cannot finish in its time is refused like a
+# plain one (exit 1, Ipopt's status, no file); the shipped ensemble nominal carries the
+# feedback its members flew (one gain per sample) and the rounds' record.
+"$bin" collocate --config "$configs/case2.toml" --from "$tmp/kept.json" --out "$tmp/robust.json" "${coarse[@]}" \
+  --robust-members 2 --robust-rounds 1 --max-seconds 2 2>"$tmp/err"
+rc=$?
+[ "$rc" -eq 1 ] && grep -q "collocation failed: Ipopt maximum time exceeded" "$tmp/err" \
+  || { echo "FAIL ensemble time limit: exit $rc $(cat "$tmp/err")"; fail=1; }
+[ -e "$tmp/robust.json" ] && { echo "FAIL ensemble time limit: wrote a nominal"; fail=1; }
+python3 - "$configs/nominals/case2.json" <<'PY' || fail=1
+import json, sys
+j = json.load(open(sys.argv[1]))
+r = j["robust"]
+assert r["members"] >= 2 and len(r["rounds"]) >= 1, r
+assert all(x["status"].startswith("solved") for x in r["rounds"]), r["rounds"]
+assert len(j["feedback"]) == j["samples"] and all(len(k) == 6 for k in j["feedback"]), "feedback rows"
+last = r["rounds"][-1]
+assert last["member_error_after"] < last["member_error_before"], last
+print("ok ensemble nominal: members' error", last["member_error_before"], "->", last["member_error_after"])
 PY
 for c in 1 2 3; do
   "$bin" evaluate --config "$configs/limited/case$c.toml" --out "$tmp/ev$c.json" --quiet || { echo "FAIL evaluate case $c"; fail=1; }

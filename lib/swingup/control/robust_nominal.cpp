@@ -1,6 +1,8 @@
 #include "swingup/control/robust_nominal.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "swingup/optimisation/ensemble_shooting.hpp"
 #include "swingup/optimisation/objective.hpp"
@@ -11,7 +13,8 @@ namespace {
 Vec6 target_of(const SwingUpProblem& p) { return (Vec6() << p.q_target, Vec3::Zero()).finished(); }
 
 // The TVLQR's gain at each sample start of `s`, designed on the nominal plant.
-std::vector<Row6> sample_gains(const SwingUpProblem& p, const Samples6& s, const TvlqrParams& tp) {
+std::vector<Row6> sample_gains(const SwingUpProblem& p, const Samples6& s, TvlqrParams tp) {
+  tp.nominal_feedback = false;  // designed afresh on each round's nominal
   const PlantCoefficients c = coefficients(p.plant);
   const Tvlqr t = design_tvlqr(p.plant, p, nominal_from_samples(c, s), tp);
   std::vector<Row6> K;
@@ -19,76 +22,99 @@ std::vector<Row6> sample_gains(const SwingUpProblem& p, const Samples6& s, const
   return K;
 }
 
-std::vector<PlantCoefficients> member_coefficients(const SwingUpProblem& p, const RobustNominalOptions& ro) {
-  std::vector<PlantCoefficients> c;
-  for (const PlantParams& pl : perturbed_plants(p.plant, ro.members, ro.level, ro.level, ro.seed))
-    c.push_back(coefficients(pl));
-  return c;
-}
-
-double member_error(const SwingUpProblem& p, const Samples6& s, const std::vector<PlantCoefficients>& members,
-                    const std::vector<Row6>& K, int steps) {
-  if (members.empty()) return 0;
-  const double h = s.T / (s.samples() * steps);
-  double sum = 0;
-  for (const PlantCoefficients& m : members) {
-    Vec6 y = s.x.front();
-    for (int j = 0; j < s.samples() && y.allFinite(); ++j)
-      rk4::integrate<6>(PlantModel{&m}, y, s.u[j] - K[j].dot(y - s.x[j]), h, steps);
-    sum += y.allFinite() ? (y - target_of(p)).cwiseAbs().sum() : INFINITY;
-  }
-  return sum / members.size();
-}
 }  // namespace
 
-double mean_member_error(const SwingUpProblem& p, const Samples6& nominal, const std::vector<PlantParams>& plants,
-                         const TvlqrParams& tvlqr, int steps) {
-  std::vector<PlantCoefficients> c;
-  for (const PlantParams& pl : plants) c.push_back(coefficients(pl));
-  return member_error(p, nominal, c, sample_gains(p, nominal, tvlqr), steps);
+std::vector<double> flight_errors(const SwingUpProblem& p, const Samples6& s, const std::vector<PlantParams>& plants,
+                                  const std::vector<Row6>& K, int steps, double torque_limit) {
+  const double h = s.T / (s.samples() * steps);
+  std::vector<double> out;
+  for (const PlantParams& pl : plants) {
+    const PlantCoefficients m = coefficients(pl);
+    Vec6 y = s.x.front();
+    for (int j = 0; j < s.samples() && y.allFinite(); ++j) {
+      double u = s.u[j] - K[j].dot(y - s.x[j]);
+      if (torque_limit > 0) u = std::clamp(u, -torque_limit, torque_limit);
+      rk4::integrate<6>(PlantModel{&m}, y, u, h, steps);
+    }
+    out.push_back(y.allFinite() ? (y - target_of(p)).cwiseAbs().sum() : INFINITY);
+  }
+  return out;
 }
+
+namespace {
+// The median error at t_s of the validation plants flying `s` under `K`.
+double validation_median(const SwingUpProblem& p, const Samples6& s, const std::vector<PlantParams>& plants,
+                         const std::vector<Row6>& K, const CollocationOptions& co) {
+  if (plants.empty()) return NAN;
+  std::vector<double> e = flight_errors(p, s, plants, K, co.steps, co.torque_limit);
+  std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+  return e[e.size() / 2];
+}
+
+// The nominal's transcription as collocate_swing_up sets it up, t_s fixed at T (on the
+// start's control grid).
+collocation::ShootingSetup fixed_time_setup(const CollocationOptions& co, double T) {
+  collocation::ShootingSetup setup;
+  setup.bounds = {co.torque_limit, T, T};
+  setup.objective = co.objective;
+  setup.steps = co.steps;
+  setup.segment = co.segment;
+  setup.input_scale = co.torque_limit > 0 ? co.torque_limit : 100.0;
+  return setup;
+}
+}  // namespace
 
 RobustNominalResult robust_nominal(const SwingUpProblem& p, const Samples6& start, const CollocationOptions& co,
                                    const RobustNominalOptions& ro) {
   const auto t0 = std::chrono::steady_clock::now();
   const PlantCoefficients c = coefficients(p.plant);
-  const std::vector<PlantCoefficients> members = member_coefficients(p, ro);
-  collocation::ShootingSetup setup;
-  setup.bounds = {co.torque_limit, start.T, start.T};  // t_s stays on the start's control grid
-  setup.objective = co.objective;
-  setup.steps = co.steps;
-  setup.segment = co.segment;
-  setup.input_scale = co.torque_limit > 0 ? co.torque_limit : 100.0;
+  const std::vector<PlantParams> draws = perturbed_plants(p.plant, ro.members, ro.level, ro.level, ro.seed);
+  // Held out: draws from the same distribution, never members (another range of the stream).
+  const std::vector<PlantParams> held_out = perturbed_plants(p.plant, ro.validation, ro.level, ro.level, ro.seed, 1u << 20);
+  std::vector<PlantCoefficients> members;
+  for (const PlantParams& pl : draws) members.push_back(coefficients(pl));
+  std::vector<PlantModel> models;
+  for (const PlantCoefficients& m : members) models.push_back(PlantModel{&m});
+  const collocation::ShootingSetup setup = fixed_time_setup(co, start.T);
+  collocation::SolveOptions solver = co.solver;
+  solver.tolerance = ro.tolerance;
   RobustNominalResult out;
   Samples6 current = start;
+  std::vector<Row6> gains = sample_gains(p, current, ro.tvlqr);
+  out.start_validation = validation_median(p, current, held_out, gains, co);
+  double best = INFINITY;
   int iterations = 0;
   for (int round = 0; round < ro.rounds; ++round) {
     const auto r0 = std::chrono::steady_clock::now();
-    collocation::EnsembleSetup<6> e;
-    e.gains = sample_gains(p, current, ro.tvlqr);
-    e.deviation_weights = ro.deviation_weights;
-    e.weight = ro.weight;
-    e.terminal_weight = ro.terminal_weight;
+    if (round > 0) gains = sample_gains(p, current, ro.tvlqr);
+    collocation::EnsembleSetup<6> e{gains, ro.deviation_weights, ro.weight, ro.terminal_weight};
     RobustRound rr;
-    rr.member_error_before = member_error(p, current, members, e.gains, co.steps);
-    std::vector<PlantModel> models;
-    for (const PlantCoefficients& m : members) models.push_back(PlantModel{&m});
+    const std::vector<double> before = flight_errors(p, current, draws, gains, co.steps, co.torque_limit);
+    for (double v : before) rr.member_error_before += v / before.size();
     Samples6 next;
     std::vector<Vec6> terminal;
     rr.solve = collocation::solve_ensemble_shooting<6>(PlantModel{&c}, models, p.x0, target_of(p), setup, e, current,
-                                                        co.solver, next, terminal);
+                                                        solver, next, terminal);
     for (const Vec6& d : terminal) rr.member_error_after += d.cwiseAbs().sum() / terminal.size();
-    rr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
     iterations += rr.solve.iterations;
+    const bool solved = rr.solve.success && !next.x.empty();
+    if (solved) {
+      next.feedback = gains;  // the feedback it was made robust for, shipped with it
+      rr.validation_median = validation_median(p, next, held_out, gains, co);
+    }
+    rr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
     out.rounds.push_back(rr);
-    if (!rr.solve.success || next.x.empty()) {
-      out.result.samples = next.x.empty() ? current : next;
-      out.result.solve = rr.solve;
+    if (!solved) {  // the rounds end; a first round that failed is the result, as Ipopt left it
+      if (round == 0) out.result.samples = next.x.empty() ? current : next, out.result.solve = rr.solve;
       break;
     }
+    if (!(rr.validation_median >= best)) {  // the best round on the held-out plants is the result
+      best = rr.validation_median;
+      out.kept_round = round + 1;
+      out.result.samples = next;
+      out.result.solve = rr.solve;
+    }
     current = next;
-    out.result.samples = current;
-    out.result.solve = rr.solve;
   }
   out.result.solve.iterations = iterations;
   out.result.ts_free = out.result.samples.T;

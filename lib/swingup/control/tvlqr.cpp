@@ -15,6 +15,7 @@ TvlqrParams Tvlqr::read(TableReader& t) {  // beyond the paper: docs/config-refe
   p.Q_diag = read_q_diag(t, p.Q_diag);
   p.R = t.number_or("R", p.R, Range::positive());
   p.grid_step = t.number_or("grid_step", p.grid_step, Range{1e-5, 0.1});
+  p.nominal_feedback = t.boolean_or("nominal_feedback", p.nominal_feedback);
   return p;
 }
 
@@ -95,6 +96,12 @@ Tvlqr design_tvlqr(const PlantParams& nominal, const SwingUpProblem& problem, No
     const Linearisation l = linearise(c, nt.state(time), nt.torque(time));
     A = l.A, B = l.B;
   };
+  if (!nt.feedback.empty() && p.nominal_feedback) {  // a robust nominal's own gains (docs/collocation.md)
+    t.schedule.t0 = 0, t.schedule.dt = nt.dt;
+    for (const Row6& K : nt.feedback) t.schedule.K.push_back(K);
+    t.schedule.K.push_back((lin.B.transpose() * terminal.P) / p.R);  // at t_s: the stationary LQR's
+    return t;
+  }
   t.schedule = solve_riccati_backward(ab, Q, p.R, terminal.P, nt.ts, nt.dt, p.integrator);
   return t;
 }

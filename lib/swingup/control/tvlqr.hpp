@@ -24,6 +24,9 @@ struct TvlqrParams {
   Vec6 Q_diag = (Vec6() << 100, 100, 100, 1, 1, 1).finished();  ///< docs/config-reference.md, '[tvlqr]'
   double R = 0.1;
   double grid_step = 1e-3;  ///< [s] nominal and gain samples
+  /// Fly a robust nominal's own feedback (the gains its ensemble was solved with) when
+  /// the nominal file has them; false: design the gains on it (docs/collocation.md).
+  bool nominal_feedback = true;
   IntegratorOptions integrator{1e-8, 1e-8, ErkMethod::DormandPrince45, 2000000};
 };
 

@@ -13,6 +13,21 @@ double finite(const nlohmann::json& v, const std::string& file, const std::strin
   if (!v.is_number() || !std::isfinite(v.get<double>())) throw ConfigError(file, key, "is not a finite number");
   return v.get<double>();
 }
+
+// `count` rows of 6 finite numbers under `name`.
+std::vector<Vec6> rows_of_six(const nlohmann::json& a, size_t count, const std::string& path, const std::string& name) {
+  if (!a.is_array() || a.size() != count)
+    throw ConfigError(path, name, "is not an array of " + std::to_string(count) + " rows");
+  std::vector<Vec6> out;
+  for (size_t k = 0; k < count; ++k) {
+    const std::string key = name + "[" + std::to_string(k) + "]";
+    if (!a[k].is_array() || a[k].size() != 6) throw ConfigError(path, key, "is not 6 numbers");
+    Vec6 v;
+    for (int i = 0; i < 6; ++i) v(i) = finite(a[k][i], path, key);
+    out.push_back(v);
+  }
+  return out;
+}
 }  // namespace
 
 NominalFile read_nominal_file(const std::string& path) {
@@ -26,22 +41,15 @@ NominalFile read_nominal_file(const std::string& path) {
   const size_t samples = static_cast<size_t>(need_integer(j, "samples", 1, 10000000, path));
   const double h = need_number(j, "sample_period", Range::positive(), path);
   if (std::abs(h * samples - ts) > 1e-9 * ts) throw ConfigError(path, "sample_period", "times samples is not ts");
-  const auto& x = need(j, "x", path);
   const auto& tau = need(j, "tau", path);
-  if (!x.is_array() || x.size() != samples + 1) throw ConfigError(path, "x", "is not an array of samples + 1 states");
   if (!tau.is_array() || tau.size() != samples) throw ConfigError(path, "tau", "is not an array of samples numbers");
   n.samples.T = ts;
-  for (size_t k = 0; k <= samples; ++k) {
-    const std::string key = "x[" + std::to_string(k) + "]";
-    if (!x[k].is_array() || x[k].size() != 6) throw ConfigError(path, key, "is not 6 numbers");
-    Vec6 v;
-    for (int i = 0; i < 6; ++i) v(i) = finite(x[k][i], path, key);
-    n.samples.x.push_back(v);
-  }
+  n.samples.x = rows_of_six(need(j, "x", path), samples + 1, path, "x");
   for (size_t k = 0; k < samples; ++k) n.samples.u.push_back(finite(tau[k], path, "tau[" + std::to_string(k) + "]"));
+  if (j.contains("feedback"))  // optional: a robust nominal's gains, one row per sample
+    for (const Vec6& K : rows_of_six(j["feedback"], samples, path, "feedback")) n.samples.feedback.push_back(K.transpose());
   n.meta = j;
-  n.meta.erase("x");
-  n.meta.erase("tau");
+  for (const char* k : {"x", "tau", "feedback"}) n.meta.erase(k);
   return n;
 }
 
@@ -55,6 +63,10 @@ nlohmann::json nominal_json(const nlohmann::json& meta, const collocation::Sampl
   j["x"] = nlohmann::json::array();
   for (const auto& v : s.x) j["x"].push_back(std::vector<double>(v.data(), v.data() + 6));
   j["tau"] = s.u;
+  if (!s.feedback.empty()) {
+    j["feedback"] = nlohmann::json::array();
+    for (const auto& K : s.feedback) j["feedback"].push_back(std::vector<double>(K.data(), K.data() + 6));
+  }
   return j;
 }
 

@@ -23,6 +23,9 @@ struct Samples {
   double T = 0;
   std::vector<Vec> x;    ///< N + 1 states
   std::vector<double> u; ///< N inputs, u[k] on [k h, (k + 1) h)
+  /// Optional: the feedback gain K_k of each sample that a robust nominal was solved
+  /// with (u = u_k - K_k (x - x_k)); empty for a plain nominal.
+  std::vector<Eigen::Matrix<double, 1, NX>> feedback;
   int samples() const { return static_cast<int>(u.size()); }
 };
 

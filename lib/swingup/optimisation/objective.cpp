@@ -8,10 +8,10 @@
 namespace swingup {
 
 std::vector<PlantParams> perturbed_plants(const PlantParams& nominal, int count, double mass, double inertia,
-                                          std::uint64_t seed) {
+                                          std::uint64_t seed, std::uint64_t first) {
   std::vector<PlantParams> plants;
   const CounterRng rng{seed, 0x524F42555354ULL};  // "ROBUST"
-  for (int k = 0; k < count; ++k) {
+  for (std::uint64_t k = first; k < first + static_cast<std::uint64_t>(count); ++k) {
     PlantParams p = nominal;
     for (int i = 0; i < 3; ++i) {
       p.m(i) *= 1.0 + mass * rng.symmetric(k, i);

@@ -11,9 +11,10 @@
 namespace swingup {
 
 /// `count` plants with each link's mass and inertia scaled by 1 + a uniform draw in
-/// [-mass, mass] and [-inertia, inertia], from the counter-based generator at `seed`.
+/// [-mass, mass] and [-inertia, inertia], from the counter-based generator at `seed`:
+/// draws first .. first + count - 1 of its stream.
 std::vector<PlantParams> perturbed_plants(const PlantParams& nominal, int count, double mass, double inertia,
-                                          std::uint64_t seed);
+                                          std::uint64_t seed, std::uint64_t first = 0);
 
 /// The plants a robust objective averages over: the nominal first, then the draws.
 std::vector<PlantParams> robust_plant_set(const PlantParams& nominal, const OptimizerOptions& o);

@@ -105,6 +105,7 @@ NominalTrajectory nominal_from_samples(const PlantCoefficients& c, const colloca
   for (size_t k = 0; k < N; ++k) n.dx_end.push_back(state_derivative(c, s.x[k + 1], s.u[k]));
   n.tau_integral.assign(N + 1, 0.0);
   for (size_t k = 0; k < N; ++k) n.tau_integral[k + 1] = n.tau_integral[k] + n.dt * s.u[k];
+  n.feedback = s.feedback;
   return n;
 }
 

@@ -26,6 +26,8 @@ struct NominalTrajectory {
   std::vector<double> tau;
   bool held = false;  ///< false: torque linear between grid points; true: tau[i] held on [t_i, t_i+1)
   std::vector<double> tau_integral;  ///< integral of torque() from 0 to each grid point
+  /// A robust nominal's own feedback gain per grid interval (empty: none; docs/collocation.md)
+  std::vector<Eigen::Matrix<double, 1, 6>> feedback;
   Vec6 state(double t) const;
   Vec6 rate(double t) const;  ///< d state / dt of the interpolant
   double torque(double t) const;
