@@ -19,8 +19,11 @@ namespace {
 constexpr double kTwoPi = 6.28318530717958647692;
 std::string src(const std::string& rel) { return std::string(SWINGUP_SOURCE_DIR) + "/" + rel; }
 
-// Case 2's torque-limited nominal flown by the TVLQR, with the given sensing.
-ClosedLoopResult fly(const SensingParams& s, const std::string& file = "configs/limited/case2.toml") {
+// Case 2's minimum-effort torque-limited nominal (the one the sensing study flies,
+// docs/sensing.md) by the TVLQR, with the given sensing. The ensemble nominal of
+// configs/limited/ does not reach the upright on the differences even with ideal
+// encoders, so the observer's convergence there could not be checked on it.
+ClosedLoopResult fly(const SensingParams& s, const std::string& file = "configs/limited/effort/case2.toml") {
   Config cfg = load_config(src(file));
   cfg.sensing = s;
   return simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, cfg.closed_loop);
