@@ -30,7 +30,11 @@ struct CollocateOptions {
   double max_seconds = 600;
   bool keep_failed = false;
   int print_level = 0;
-  RobustNominalOptions robust{0};  ///< members 0: no ensemble
+  RobustNominalOptions robust = [] {  // members 0: no ensemble unless asked
+    RobustNominalOptions r;
+    r.members = 0;
+    return r;
+  }();
 };
 
 nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const std::string& from, double guess_noise,
