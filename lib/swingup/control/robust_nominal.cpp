@@ -51,17 +51,6 @@ double validation_median(const SwingUpProblem& p, const Samples6& s, const std::
   return e[e.size() / 2];
 }
 
-// The nominal's transcription as collocate_swing_up sets it up, t_s fixed at T (on the
-// start's control grid).
-collocation::ShootingSetup fixed_time_setup(const CollocationOptions& co, double T) {
-  collocation::ShootingSetup setup;
-  setup.bounds = {co.torque_limit, T, T};
-  setup.objective = co.objective;
-  setup.steps = co.steps;
-  setup.segment = co.segment;
-  setup.input_scale = co.torque_limit > 0 ? co.torque_limit : 100.0;
-  return setup;
-}
 }  // namespace
 
 RobustNominalResult robust_nominal(const SwingUpProblem& p, const Samples6& start, const CollocationOptions& co,
@@ -75,7 +64,7 @@ RobustNominalResult robust_nominal(const SwingUpProblem& p, const Samples6& star
   for (const PlantParams& pl : draws) members.push_back(coefficients(pl));
   std::vector<PlantModel> models;
   for (const PlantCoefficients& m : members) models.push_back(PlantModel{&m});
-  const collocation::ShootingSetup setup = fixed_time_setup(co, start.T);
+  const collocation::ShootingSetup setup = shooting_setup(co, start.T, start.T);  // t_s stays the start's
   collocation::SolveOptions solver = co.solver;
   solver.tolerance = ro.tolerance;
   RobustNominalResult out;

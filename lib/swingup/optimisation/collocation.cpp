@@ -86,15 +86,20 @@ void perturb_guess(Samples6& guess, unsigned long long seed, double amplitude) {
   }
 }
 
-CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& guess, const CollocationOptions& o) {
-  const auto start = std::chrono::steady_clock::now();
-  const PlantCoefficients c = coefficients(p.plant);
+collocation::ShootingSetup shooting_setup(const CollocationOptions& o, double T_min, double T_max) {
   collocation::ShootingSetup setup;
-  setup.bounds = {o.torque_limit, p.ts_min, p.ts_max};
+  setup.bounds = {o.torque_limit, T_min, T_max};
   setup.objective = o.objective;
   setup.steps = o.steps;
   setup.segment = o.segment;
   setup.input_scale = o.torque_limit > 0 ? o.torque_limit : 100.0;
+  return setup;
+}
+
+CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& guess, const CollocationOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const PlantCoefficients c = coefficients(p.plant);
+  collocation::ShootingSetup setup = shooting_setup(o, p.ts_min, p.ts_max);
   CollocationResult r;
   r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, target_state(p), setup, guess, o.solver, r.samples);
   r.ts_free = r.samples.T;

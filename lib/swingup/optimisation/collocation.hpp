@@ -51,6 +51,9 @@ Samples6 guess_from_trajectory(const SwingUpProblem& p, const TrajectoryParams& 
 /// another local optimum (the swing-up has many; docs/collocation.md, 'Restarts').
 void perturb_guess(Samples6& guess, unsigned long long seed, double amplitude);
 
+/// The transcription's setup from the options, t_s in [T_min, T_max].
+collocation::ShootingSetup shooting_setup(const CollocationOptions& o, double T_min, double T_max);
+
 /// Solves the case's swing-up from `guess` (see the header comment).
 CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& guess, const CollocationOptions& o);
 

@@ -42,6 +42,15 @@ struct ObjectiveOptions {
   double peak_effort_weight = 1e-3;  ///< relative weight of the effort under Peak
 };
 
+/// The sizes and weights a transcription needs besides the model.
+struct ShootingSetup {
+  Bounds bounds;
+  ObjectiveOptions objective;
+  int steps = 4;             ///< RK4 steps per sample
+  int segment = 10;          ///< samples per shooting segment (and per torque knot interval)
+  double input_scale = 1.0;  ///< typical |u|: the objective is scaled by it
+};
+
 struct SolveOptions {
   int max_iterations = 3000;
   double tolerance = 1e-8;             ///< Ipopt's tol (scaled NLP error)

@@ -111,14 +111,20 @@ class EnsembleShootingNlp : public Ipopt::TNLP {
 
   bool eval_g(Index, const Number* z, bool fresh, Index, Number* g) override {
     base_.eval_g(nb_, z, fresh, mb_, g);
-#pragma omp parallel for collapse(2) schedule(static)
-    for (int i = 0; i < M(); ++i)
-      for (int k = 0; k < K_; ++k)
-        Eigen::Map<Vec>(g + row(i, k)) = Eigen::Map<const Vec>(z + iy(i, k + 1)) - member_end(i, k, z);
+#pragma omp parallel
+    {
+      std::vector<Vec> xs;  // one work space per thread: the nominal's flight, shared by the members
+#pragma omp for schedule(static)
+      for (int k = 0; k < K_; ++k) {
+        nominal_states(k, z, xs);
+        for (int i = 0; i < M(); ++i)
+          Eigen::Map<Vec>(g + row(i, k)) = Eigen::Map<const Vec>(z + iy(i, k + 1)) - member_end(i, k, z, xs);
+      }
+    }
     return true;
   }
 
-  bool eval_jac_g(Index, const Number* z, bool fresh, Index, Index nele, Index* r, Index* c, Number* val) override {
+  bool eval_jac_g(Index, const Number* z, bool fresh, Index, Index, Index* r, Index* c, Number* val) override {
     if (!val) {
       base_.eval_jac_g(nb_, z, fresh, mb_, nnz_base_, r, c, nullptr);
       structure(r + nnz_base_, c + nnz_base_);
@@ -145,7 +151,6 @@ class EnsembleShootingNlp : public Ipopt::TNLP {
       }
     }
     }
-    (void)nele;
     return true;
   }
 
@@ -166,15 +171,12 @@ class EnsembleShootingNlp : public Ipopt::TNLP {
   }
 
   /// Member i's state at the end of segment k, flown from y_i,k under the feedback
-  /// about the nominal's flight from x_k.
-  Vec member_end(int i, int k, const Number* z) const {
-    Vec x = Eigen::Map<const Vec>(z + base_.ix(k)), y = Eigen::Map<const Vec>(z + iy(i, k));
+  /// about the nominal's flight `xs` (its states at the segment's sample starts).
+  Vec member_end(int i, int k, const Number* z, const std::vector<Vec>& xs) const {
+    Vec y = Eigen::Map<const Vec>(z + iy(i, k));
     const double h = z[base_.iT()] / (N_ * s_.steps);
-    for (int j = 0; j < base_.length(k); ++j) {
-      const double u = held(z, k, j), ui = u - e_.gains[base_.first(k) + j].dot(y - x);
-      rk4::integrate<NX>(f_, x, u, h, s_.steps);
-      rk4::integrate<NX>(members_[i], y, ui, h, s_.steps);
-    }
+    for (int j = 0; j < base_.length(k); ++j)
+      rk4::integrate<NX>(members_[i], y, held(z, k, j) - e_.gains[base_.first(k) + j].dot(y - xs[j]), h, s_.steps);
     return y;
   }
 
@@ -196,6 +198,17 @@ class EnsembleShootingNlp : public Ipopt::TNLP {
   double node_weight(int k) const { return e_.weight / (M() * K_) * (k == K_ ? e_.terminal_weight : 1.0); }
   Vec deviation(const Number* z, int i, int k) const {
     return Eigen::Map<const Vec>(z + iy(i, k)) - Eigen::Map<const Vec>(z + base_.ix(k));
+  }
+
+  /// The nominal's state at each sample start of segment k, flown from x_k.
+  void nominal_states(int k, const Number* z, std::vector<Vec>& xs) const {
+    xs.clear();
+    Vec x = Eigen::Map<const Vec>(z + base_.ix(k));
+    const double h = z[base_.iT()] / (N_ * s_.steps);
+    for (int j = 0; j < base_.length(k); ++j) {
+      xs.push_back(x);
+      rk4::integrate<NX>(f_, x, held(z, k, j), h, s_.steps);
+    }
   }
 
   /// The nominal's state and its sensitivity (to the member segment's parameters) at

@@ -38,14 +38,6 @@
 
 namespace swingup::collocation {
 
-/// The sizes and weights a transcription needs besides the model.
-struct ShootingSetup {
-  Bounds bounds;
-  ObjectiveOptions objective;
-  int steps = 4;             ///< RK4 steps per sample
-  int segment = 10;          ///< samples per shooting segment (and per torque knot interval)
-  double input_scale = 1.0;  ///< typical |u|: the objective is scaled by it
-};
 
 template <int NX, class F>
 class ShootingNlp : public Ipopt::TNLP {
