@@ -29,6 +29,8 @@ struct CollocateOptions {
   double max_defect = 1e-6;
   double max_seconds = 600;
   bool keep_failed = false;
+  bool refine_only = false;
+  int refine_iterations = OpenLoopRefinementOptions{}.max_iterations;
   int print_level = 0;
   RobustNominalOptions robust = [] {  // members 0: no ensemble unless asked
     RobustNominalOptions r;
@@ -36,6 +38,25 @@ struct CollocateOptions {
     return r;
   }();
 };
+
+nlohmann::json check_json(const Config& cfg, const CollocationOptions& co, const CollocationResult& r) {
+  const Vec6 target = (Vec6() << cfg.problem.q_target, Vec3::Zero()).finished();
+  const TerminalErrorSpread spread =
+      r.samples.x.empty() ? TerminalErrorSpread{} : terminal_error_spread(coefficients(cfg.problem.plant), r.samples, target);
+  return {{"integrator", std::string("ARKODE ") + to_string(co.verify.method) + " rtol 1e-12"},
+          {"max_defect", r.check.max_defect}, {"worst_sample", r.check.worst_sample},
+          {"terminal_error_l1", r.check.terminal_error_l1}, {"terminal_error_spread_l1", {spread.min, spread.max}},
+          {"max_torque", r.check.max_torque}};
+}
+
+nlohmann::json refinement_json(const CollocationOptions& co, const OpenLoopRefinementReport& f) {
+  return {{"scheme", "Newton on the torques until the open-loop flight arrives (docs/collocation.md, 'Open-loop refinement')"},
+          {"converged", f.converged}, {"applied", f.applied}, {"iterations", f.iterations},
+          {"tolerance", co.refine.tolerance}, {"acceptance", co.refine.acceptance},
+          {"flight", "Fehlberg 7(8), " + std::to_string(co.refine.flight_steps) + " fixed steps per sample"},
+          {"terminal_error_before", f.error_before}, {"terminal_error_after", f.error_after},
+          {"max_torque_change", f.max_torque_change}, {"max_state_change", f.max_state_change}};
+}
 
 nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const std::string& from, double guess_noise,
                          unsigned long long seed, const CollocationOptions& co, const CollocationResult& r) {
@@ -54,9 +75,8 @@ nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const
   j["solver"] = {{"name", "ipopt"}, {"status", r.solve.status}, {"success", r.solve.success},
                  {"iterations", r.solve.iterations}, {"seconds", r.seconds}, {"ts_free", r.ts_free},
                  {"max_transcription_defect", r.solve.max_defect}};
-  j["check"] = {{"integrator", std::string("ARKODE ") + to_string(co.verify.method) + " rtol 1e-12"},
-                {"max_defect", r.check.max_defect}, {"worst_sample", r.check.worst_sample},
-                {"terminal_error_l1", r.check.terminal_error_l1}, {"max_torque", r.check.max_torque}};
+  j["check"] = check_json(cfg, co, r);
+  j["refinement"] = refinement_json(co, r.refinement);
   return j;
 }
 
@@ -105,7 +125,31 @@ CollocationOptions solver_options(const Config& cfg, const CollocateOptions& o) 
   co.objective.smoothness = o.smoothness;
   co.solver.max_seconds = o.max_seconds;
   co.solver.print_level = o.print_level;
+  co.refine.max_iterations = o.refine_iterations;
   return co;
+}
+
+// --refine-only: the nominal `from` refined and checked again; its record kept.
+int refine_only(const Config& cfg, const CollocateOptions& o, const CollocationOptions& co, const NominalFile& from) {
+  CollocationResult r;
+  r.samples = from.samples;
+  r.solve.success = true;
+  refine_and_check(cfg.problem, co, r);
+  nlohmann::json meta = from.meta;
+  meta["check"] = check_json(cfg, co, r);
+  meta["refinement"] = refinement_json(co, r.refinement);
+  if (!o.common.quiet)
+    std::printf("%s: open-loop refinement %s after %d Newton steps: terminal error (L1) %.3g -> %.3g, torques moved by "
+                "at most %.3g N m\n  re-integrated: max sample defect %.3g, open-loop terminal error %.3g (L1)\n",
+                cfg.name.c_str(), r.refinement.converged ? "converged" : r.refinement.applied ? "accepted" : "not applied", r.refinement.iterations,
+                r.refinement.error_before, r.refinement.error_after, r.refinement.max_torque_change,
+                r.check.max_defect, r.check.terminal_error_l1);
+  if (!o.summary.empty()) write_file_atomically(o.summary, meta.dump(2) + "\n");
+  if (!(r.check.max_defect <= o.max_defect))
+    throw std::runtime_error("the re-integrated defect " + std::to_string(r.check.max_defect) + " exceeds --max-defect " +
+                             std::to_string(o.max_defect) + "; no nominal written");
+  write_file_atomically(o.out, nominal_json(meta, r.samples).dump(1) + "\n");
+  return 0;
 }
 
 int run_collocate(const CollocateOptions& o) {
@@ -116,6 +160,10 @@ int run_collocate(const CollocateOptions& o) {
   const int samples = std::max(4, static_cast<int>(std::lround(std::clamp(start.ts, cfg.problem.ts_min,
                                                                            cfg.problem.ts_max) * rate)));
   const NominalFile from = o.from.empty() ? NominalFile{} : read_nominal_file(o.from);
+  if (o.refine_only) {
+    if (o.from.empty()) throw ConfigError("--refine-only", "--from", "is missing; --refine-only refines a nominal file");
+    return refine_only(cfg, o, co, from);
+  }
   Samples6 guess = o.from.empty() ? guess_from_trajectory(cfg.problem, start, samples) : from.samples;
   if (o.guess_noise > 0) perturb_guess(guess, o.common.seed, o.guess_noise);
   RobustNominalOptions ro = o.robust;
@@ -198,6 +246,10 @@ void add_options(CLI::App& sub, CollocateOptions& o) {
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   sub.add_option("--robust-tolerance", o.robust.tolerance, "Ipopt's tol in the ensemble solves")
       ->check(CLI::Range(1e-12, 1e-2))->capture_default_str();
+  sub.add_option("--refine-iterations", o.refine_iterations,
+                 "Newton steps on the torques so the open-loop flight arrives (0: no refinement)")
+      ->check(CLI::Range(0, 100))->capture_default_str();
+  sub.add_flag("--refine-only", o.refine_only, "no solve: refine and check the --from nominal, keeping its record");
   sub.add_flag("--keep-failed", o.keep_failed, "write the nominal even when the solve or the check fails");
 }
 }  // namespace

@@ -36,17 +36,18 @@ nlohmann::json evaluate_nominal(const Config& cfg, bool quiet) {
   samples.T = n.ts, samples.x = n.x, samples.u = n.tau;
   const Vec6 target = (Vec6() << cfg.problem.q_target, Vec3::Zero()).finished();
   const NominalCheck c = check_nominal(coefficients(cfg.problem.plant), samples, target, cfg.verify_integrator);
+  const TerminalErrorSpread spread = terminal_error_spread(coefficients(cfg.problem.plant), samples, target);
   if (!quiet) {
     std::printf("  nominal    = %s (%d samples of %.6g s, t_s = %.6f s): what the pipelines follow\n",
                 cfg.nominal_path.c_str(), samples.samples(), samples.T / samples.samples(), samples.T);
     std::printf("    max |tau1| = %.6g N m; re-integrated (ARKODE %s, rtol %g): max sample defect %.3g (sample %d),\n"
-                "    open-loop terminal error %.3g (L1)\n",
+                "    open-loop terminal error %.3g (L1); across seven 8th-order integrations %.3g .. %.3g\n",
                 c.max_torque, to_string(cfg.verify_integrator.method), cfg.verify_integrator.rtol, c.max_defect,
-                c.worst_sample, c.terminal_error_l1);
+                c.worst_sample, c.terminal_error_l1, spread.min, spread.max);
   }
   return {{"file", cfg.nominal_path}, {"ts", samples.T}, {"samples", samples.samples()},
           {"max_torque", c.max_torque}, {"max_defect", c.max_defect}, {"worst_sample", c.worst_sample},
-          {"terminal_error_l1", c.terminal_error_l1}};
+          {"terminal_error_l1", c.terminal_error_l1}, {"terminal_error_spread_l1", {spread.min, spread.max}}};
 }
 
 // f of eq. (11) for `params` at one integrator setting; a failed or non-finite

@@ -12,6 +12,7 @@ add_library(swingup_core
   swingup/optimisation/hybrid_search.cpp
   swingup/optimisation/terminal_correction.cpp
   swingup/optimisation/trajectory_optimizer.cpp
+  swingup/optimisation/open_loop_refinement.cpp
   swingup/control/lqr.cpp
   swingup/control/tvlqr.cpp
   swingup/control/registry.cpp

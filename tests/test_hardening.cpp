@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
+#include <thread>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -64,9 +66,14 @@ TEST_CASE("parallel_for rethrows the body's exception after the loop", "[hardeni
     auto body = [&](long i) {
       ++ran;
       if (i == 10) throw std::runtime_error("trial 10 failed");
+      // Work that takes time, as trials do: on 2 threads the other thread would need
+      // 0.1 s to run every remaining iteration while the thrower is held off the core.
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
     };
     REQUIRE_THROWS_WITH(parallel_for(1000, threads, body), "trial 10 failed");
-    CHECK(ran.load() < 1000);  // the remaining iterations are skipped
+    // The remaining iterations are skipped: on one thread exactly those after the 11th.
+    if (threads == 1) CHECK(ran.load() == 11);
+    CHECK(ran.load() < 1000);
   }
   std::atomic<long> sum{0};
   parallel_for(100, 2, [&](long i) { sum += i; });

@@ -6,6 +6,7 @@
 #    on its transcription, the independent re-integration does not agree: exit 1 with the
 #    figure, no file unless --keep-failed, which records it;
 #  - the ensemble solve writes the feedback its members flew;
+#  - --refine-only makes a nudged nominal's open-loop flight arrive again;
 #  - the shipped nominals verify (evaluate re-integrates them) within the torque limit;
 #  - a missing or corrupt nominal file: exit 2 naming the file and the field.
 set -u
@@ -56,6 +57,29 @@ assert len(j["feedback"]) == j["samples"] and all(len(k) == 6 for k in j["feedba
 last = r["rounds"][-1]
 assert last["member_error_after"] < last["member_error_before"], last
 print("ok ensemble nominal: members' error", last["member_error_before"], "->", last["member_error_after"])
+PY
+# --refine-only: no --from is refused by name; a nominal whose torques were nudged (1e-6
+# N m on ten samples: its open-loop flight misses the target) is refined until ARKODE's
+# open-loop run arrives again, and its record kept.
+"$bin" collocate --config "$configs/limited/case2.toml" --refine-only --out "$tmp/r.json" --quiet 2>"$tmp/err"
+rc=$?
+[ "$rc" -eq 2 ] && grep -q -- "--from" "$tmp/err" || { echo "FAIL --refine-only without --from: exit $rc $(cat "$tmp/err")"; fail=1; }
+python3 - "$configs/nominals/effort/case2.json" "$tmp/nudged.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+for k in range(1000, 1010): j["tau"][k] += 1e-6
+json.dump(j, open(sys.argv[2], "w"))
+PY
+"$bin" collocate --config "$configs/limited/effort/case2.toml" --from "$tmp/nudged.json" --refine-only \
+  --out "$tmp/refined.json" --quiet || { echo "FAIL --refine-only"; fail=1; }
+python3 - "$tmp/refined.json" "$configs/nominals/effort/case2.json" <<'PY' || fail=1
+import json, sys
+j, src = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+r, c = j["refinement"], j["check"]
+assert r["applied"] and r["terminal_error_before"] > 1e-4, r
+assert c["terminal_error_l1"] < 1e-6 and c["max_defect"] < 1e-8, c
+assert j["objective"] == src["objective"] and j["solver"] == src["solver"], "the record is kept"
+print("ok refined: terminal error", r["terminal_error_before"], "->", c["terminal_error_l1"], "(ARKODE)")
 PY
 for c in 1 2 3; do
   "$bin" evaluate --config "$configs/limited/case$c.toml" --out "$tmp/ev$c.json" --quiet || { echo "FAIL evaluate case $c"; fail=1; }

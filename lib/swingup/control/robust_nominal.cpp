@@ -107,7 +107,7 @@ RobustNominalResult robust_nominal(const SwingUpProblem& p, const Samples6& star
   }
   out.result.solve.iterations = iterations;
   out.result.ts_free = out.result.samples.T;
-  if (!out.result.samples.x.empty()) out.result.check = check_nominal(c, out.result.samples, target_of(p), co.verify);
+  refine_and_check(p, co, out.result);
   out.result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

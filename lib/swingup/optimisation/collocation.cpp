@@ -96,6 +96,14 @@ collocation::ShootingSetup shooting_setup(const CollocationOptions& o, double T_
   return setup;
 }
 
+void refine_and_check(const SwingUpProblem& p, const CollocationOptions& o, CollocationResult& r) {
+  if (r.samples.x.empty()) return;
+  const PlantCoefficients c = coefficients(p.plant);
+  if (r.solve.success && o.refine.max_iterations > 0)
+    r.refinement = refine_open_loop(c, r.samples, target_state(p), o.torque_limit, o.refine);
+  r.check = check_nominal(c, r.samples, target_state(p), o.verify);
+}
+
 CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& guess, const CollocationOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const PlantCoefficients c = coefficients(p.plant);
@@ -115,7 +123,7 @@ CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& gu
     r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, target_state(p), setup, first, o.solver, r.samples);
     r.solve.iterations += first_iterations;
   }
-  if (!r.samples.x.empty()) r.check = check_nominal(c, r.samples, target_state(p), o.verify);
+  refine_and_check(p, o, r);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -11,11 +11,13 @@
 // is piecewise constant on the controllers' own sample grid and a zero-order hold
 // applies it exactly.
 //
-// Every solution is verified independently of the transcription: each sample is
-// re-integrated by ARKODE at a tight tolerance from its state under its torque, and the
-// open-loop run from the start is integrated through all of them to the target.
+// Every solution is then refined so that its open-loop flight arrives, and verified
+// independently of the transcription: each sample is re-integrated by ARKODE at a tight
+// tolerance from its state under its torque, and the open-loop run from the start is
+// integrated through all of them to the target.
 #include "swingup/model/problem.hpp"
 #include "swingup/optimisation/collocation_types.hpp"
+#include "swingup/optimisation/open_loop_refinement.hpp"
 #include "swingup/simulation/integrator.hpp"
 #include "swingup/trajectory/nominal.hpp"
 
@@ -29,6 +31,7 @@ struct CollocationOptions {
   collocation::ObjectiveOptions objective;
   collocation::SolveOptions solver;
   IntegratorOptions verify{1e-12, 1e-12, ErkMethod::Fehlberg78, 10000000};
+  OpenLoopRefinementOptions refine;  ///< after the solve, on the verify integrator
 };
 
 using Samples6 = collocation::Samples<6>;
@@ -37,6 +40,7 @@ struct CollocationResult {
   collocation::SolveReport solve;  ///< of the last solve (iterations: of both)
   Samples6 samples;
   NominalCheck check;
+  OpenLoopRefinementReport refinement;
   double seconds = 0;
   double ts_free = NAN;            ///< t_s the free-time solve chose, before the snap
 };
@@ -53,6 +57,10 @@ void perturb_guess(Samples6& guess, unsigned long long seed, double amplitude);
 
 /// The transcription's setup from the options, t_s in [T_min, T_max].
 collocation::ShootingSetup shooting_setup(const CollocationOptions& o, double T_min, double T_max);
+
+/// The last stage of every solve: a solved nominal's open-loop refinement
+/// (open_loop_refinement.hpp; none if o.refine.max_iterations is 0), then its check.
+void refine_and_check(const SwingUpProblem& p, const CollocationOptions& o, CollocationResult& r);
 
 /// Solves the case's swing-up from `guess` (see the header comment).
 CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& guess, const CollocationOptions& o);

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <boost/numeric/odeint/algebra/vector_space_algebra.hpp>
+#include <boost/numeric/odeint/stepper/runge_kutta_fehlberg78.hpp>
+
 #include "swingup/trajectory/passive_prediction.hpp"
 
 namespace swingup {
@@ -124,7 +127,7 @@ struct HeldRhs {
 }  // namespace
 
 NominalCheck check_nominal(const PlantCoefficients& c, const collocation::Samples<6>& s, const Vec6& target,
-                               const IntegratorOptions& verify) {
+                           const IntegratorOptions& verify) {
   NominalCheck r;
   const int N = s.samples();
   const double h = s.T / N;
@@ -132,7 +135,6 @@ NominalCheck check_nominal(const PlantCoefficients& c, const collocation::Sample
   ErkSolver solver(6, verify, &HeldRhs::rhs, &rhs);
   r.max_defect = 0;
   r.max_torque = 0;
-  Vec6 open = s.x.front();  // the open-loop run, never reset to a sample's state
   for (int i = 0; i < N; ++i) {
     rhs.u = s.u[i];
     r.max_torque = std::max(r.max_torque, std::abs(rhs.u));
@@ -141,10 +143,55 @@ NominalCheck check_nominal(const PlantCoefficients& c, const collocation::Sample
     const bool ok = solver.advance((i + 1) * h, x.data()) == 0;
     const double d = ok ? (x - s.x[i + 1]).cwiseAbs().maxCoeff() : INFINITY;
     if (d > r.max_defect) r.max_defect = d, r.worst_sample = i;
-    solver.reset(i * h, open.data());
-    if (solver.advance((i + 1) * h, open.data()) != 0) open.setConstant(NAN);
   }
-  r.terminal_error_l1 = (open - target).cwiseAbs().sum();
+  std::vector<Vec6> open;  // the open-loop run, never reset to a sample's state
+  r.terminal_error_l1 = fly_open_loop(c, s.u, h, s.x.front(), verify, open) ? (open.back() - target).cwiseAbs().sum() : NAN;
+  return r;
+}
+
+bool fly_open_loop(const PlantCoefficients& c, const std::vector<double>& u, double h, const Vec6& x0,
+                   const IntegratorOptions& integ, std::vector<Vec6>& x) {
+  HeldRhs rhs{&c, 0};
+  ErkSolver solver(6, integ, &HeldRhs::rhs, &rhs);
+  x.assign(u.size() + 1, x0);
+  for (size_t i = 0; i < u.size(); ++i) {
+    rhs.u = u[i];
+    Vec6 y = x[i];
+    solver.reset(static_cast<double>(i) * h, y.data());
+    if (solver.advance(static_cast<double>(i + 1) * h, y.data()) != 0 || !y.allFinite()) return false;
+    x[i + 1] = y;
+  }
+  return true;
+}
+
+bool fly_open_loop(const PlantCoefficients& c, const std::vector<double>& u, double h, const Vec6& x0, int steps,
+                   std::vector<Vec6>& x) {
+  boost::numeric::odeint::runge_kutta_fehlberg78<Vec6, double, Vec6, double, boost::numeric::odeint::vector_space_algebra>
+      stepper;
+  x.assign(u.size() + 1, x0);
+  const double dt = h / steps;
+  for (size_t i = 0; i < u.size(); ++i) {
+    const double tau = u[i];
+    auto f = [&c, tau](const Vec6& y, Vec6& dy, double) { dy = state_derivative(c, y, tau); };
+    Vec6 y = x[i];
+    for (int k = 0; k < steps; ++k) stepper.do_step(f, y, static_cast<double>(i) * h + k * dt, dt);
+    if (!y.allFinite()) return false;
+    x[i + 1] = y;
+  }
+  return true;
+}
+
+TerminalErrorSpread terminal_error_spread(const PlantCoefficients& c, const collocation::Samples<6>& s, const Vec6& target) {
+  TerminalErrorSpread r;
+  auto add = [&r](double e) {
+    r.min = std::isnan(r.min) ? e : std::min(r.min, e);
+    r.max = std::isnan(r.max) ? e : std::max(r.max, e);
+  };
+  for (double tol : {1e-12, 1e-13, 1e-14})
+    add(check_nominal(c, s, target, IntegratorOptions{tol, tol, ErkMethod::Fehlberg78, 100000000}).terminal_error_l1);
+  std::vector<Vec6> x;
+  for (int steps : {8, 16, 32, 64})
+    add(fly_open_loop(c, s.u, s.T / s.samples(), s.x.front(), steps, x) ? (x.back() - target).cwiseAbs().sum() : INFINITY);
   return r;
 }
 

@@ -61,6 +61,29 @@ struct NominalCheck {
 NominalCheck check_nominal(const PlantCoefficients& c, const collocation::Samples<6>& s, const Vec6& target,
                            const IntegratorOptions& verify);
 
+/// The open-loop flight of the held torques u (sample length h) from x0 by ARKODE at
+/// `integ`, restarted at each sample: x gets the u.size() + 1 sample states. False if
+/// the integrator fails.
+bool fly_open_loop(const PlantCoefficients& c, const std::vector<double>& u, double h, const Vec6& x0,
+                   const IntegratorOptions& integ, std::vector<Vec6>& x);
+
+/// The same by `steps` fixed
+/// steps of Fehlberg's 8th-order method per sample (Boost.Odeint): x gets the u.size() + 1
+/// sample states. Unlike an adaptive integrator's, the flight is a smooth function of the
+/// torques (open_loop_refinement.hpp drives it by Newton). False on a non-finite state.
+bool fly_open_loop(const PlantCoefficients& c, const std::vector<double>& u, double h, const Vec6& x0, int steps,
+                   std::vector<Vec6>& x);
+
+/// The open-loop terminal error |x(t_s) - x*|_1 of `s` by seven integrations that are each
+/// accurate far below 1e-10 per sample: ARKODE's Fehlberg 7(8) at rtol = atol 1e-12, 1e-13
+/// and 1e-14, and fixed Fehlberg 7(8) steps (8, 16, 32, 64 per sample). On an unstable
+/// swing-up they disagree by the rounding error amplified to t_s, so [min, max] is what
+/// double precision can say about the true terminal error (docs/collocation.md).
+struct TerminalErrorSpread {
+  double min = NAN, max = NAN;
+};
+TerminalErrorSpread terminal_error_spread(const PlantCoefficients& c, const collocation::Samples<6>& s, const Vec6& target);
+
 /// The reference at the control samples t_k = k (1 / rate_hz), k = 0 .. ceil(t_s rate_hz):
 /// every trial of a design reads the same values there, so they are computed once per
 /// design (reference_tabulated) and a sweep's trials share them.
