@@ -140,7 +140,7 @@ TEST_CASE("The observer's gain solves the filter's discrete Riccati equation and
   const Vec6 x_star = (Vec6() << cfg.problem.q_target, Vec3::Zero()).finished();
   const EstimatorDesign d =
       design_estimator(with(EstimatorKind::Observer, 1024), coefficients(cfg.problem.plant), x_star, 1000.0, 186.0);
-  CHECK(dare_relative_residual(d.Ad, d.p.process_covariance, d.R, d.P_prior) < 1e-10);
+  CHECK(dare_relative_residual(d.Ad, d.p.balance_process_covariance, d.R, d.P_prior) < 1e-10);
   Eigen::Matrix<double, 6, 6> H0 = Mat6::Identity();  // the error dynamics (I - L H) A
   H0.leftCols<3>() -= d.L;
   const Mat6 E = H0 * d.Ad;

@@ -289,6 +289,7 @@ SensingParams parse_sensing(TableReader& t, const ClosedLoopOptions& cl) {
   const double nyquist = cl.rate_hz > 0 ? cl.rate_hz / 2 : 1e300;
   p.cutoff_hz = t.number_or("cutoff_hz", std::min(p.cutoff_hz, nyquist), Range::open_closed(0.0, nyquist));
   p.process_covariance = parse_covariance<6>(t, "process_covariance", p.process_covariance);
+  p.balance_process_covariance = parse_covariance<6>(t, "balance_process_covariance", p.balance_process_covariance);
   p.measurement_covariance = parse_covariance<3>(t, "measurement_covariance", p.measurement_covariance);
   if (t.has("initial_std")) {
     const std::vector<double> v = t.numbers("initial_std", 6, Range::open_closed(0.0, 1e3));

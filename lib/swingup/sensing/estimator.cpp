@@ -74,7 +74,7 @@ EstimatorDesign design_estimator(const SensingParams& p, const PlantCoefficients
   }
   if (p.estimator == EstimatorKind::Observer) {
     discretise_at(nominal, x_star, d.h, d.Ad, d.Bd);
-    d.P_prior = solve_filter_dare(d.Ad, p.process_covariance, d.R, d.riccati_iterations);
+    d.P_prior = solve_filter_dare(d.Ad, p.balance_process_covariance, d.R, d.riccati_iterations);
     const Mat3 S = d.P_prior.topLeftCorner<3, 3>() + d.R;
     d.L = S.llt().solve(d.P_prior.leftCols<3>().transpose()).transpose();  // P- H' S^-1
   }
@@ -103,15 +103,15 @@ Vec6 Estimator::observer(const Vec3& y) {
 }
 
 // The EKF at the measurement's time: one RK4 step of the nominal model under the held
-// command and its exact Jacobian F, P = F P F' + Q; then the Joseph-form update.
-Vec6 Estimator::ekf(long sample, const Vec3& y) {
+// command and its exact Jacobian F, P = F P F' + Q (the phase's); then the Joseph-form update.
+Vec6 Estimator::ekf(long sample, const Vec3& y, int phase) {
   const EstimatorDesign& d = *d_;
   const int delay = d.p.sensor.delay_samples;
   if (sample - delay > 0) {  // before that the measurement is the one of time 0
     Mat6 F = Mat6::Identity();
     const Eigen::Matrix<double, 1, 6> zero = Eigen::Matrix<double, 1, 6>::Zero();
     rk4::step_with_sensitivity<6, 6>(PlantModel{&d.model}, xf_, tau_at(sample - delay - 1), d.h, zero, zero, F);
-    P_ = F * P_ * F.transpose() + d.p.process_covariance;
+    P_ = F * P_ * F.transpose() + (phase == 0 ? d.p.process_covariance : d.p.balance_process_covariance);
   }
   // Until d samples have passed the reading is the time-0 one again: correcting with it
   // once more would count its rounding error as new information.
@@ -162,7 +162,7 @@ Vec6 Estimator::update(long sample, const Vec3& y, double tau_prev, int phase) {
         xf_ << y, Vec3::Zero();  // the arm starts at rest
         P_ = d_->p.initial_std.array().square().matrix().asDiagonal();
       }
-      return ekf(sample, y);
+      return ekf(sample, y, phase);
   }
   return Vec6::Constant(NAN);
 }

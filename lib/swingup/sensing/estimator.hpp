@@ -5,10 +5,12 @@
 //     low-pass filter (cutoff_hz); no model.
 //   observer: the differences while swinging up; after the switch a steady-state Kalman
 //     filter on the upright's discrete linearisation (gain from the discrete Riccati
-//     equation), started from the differences' estimate.
+//     equation with the balance's process covariance), started from the differences'
+//     estimate.
 //   ekf: an extended Kalman filter on the nominal model for the whole run, propagated by
 //     one RK4 step per sample under the torque the controller commanded (saturated at its
-//     known limit), its covariance through the RK4 map's exact Jacobian (rk4.hpp).
+//     known limit), its covariance through the RK4 map's exact Jacobian (rk4.hpp), with
+//     the swing-up's process covariance before the switch and the balance's after it.
 // With a sensor delay of d samples the observer and the EKF filter at the measurement's
 // time and predict the last d samples forward with the commands they held; the
 // differences lag by d samples.
@@ -36,9 +38,13 @@ struct SensingParams {
   EstimatorKind estimator = EstimatorKind::None;  ///< None: the true state (plus any drawn noise)
   double cutoff_hz = 50.0;                        ///< differences: the velocity filter's cutoff
   /// Per control sample. Process: the state's unmodelled change over one sample (model
-  /// error, the actuator's noise and lag); measurement: the angles' error, by default
-  /// the encoder's quantisation variance plus a 1e-12 floor.
-  Mat6 process_covariance = (Vec6() << 1e-10, 1e-10, 1e-10, 1e-6, 1e-6, 1e-6).finished().asDiagonal();
+  /// error, the actuator's noise and lag), the swing-up's and the balance's: a few per cent
+  /// of model error moves the swing-up's accelerations (100-200 rad/s^2) by several
+  /// rad/s^2, the balance's hardly, and there a coarse encoder's quantisation must not be
+  /// followed (docs/sensing.md, 'The process covariance'). Measurement: the angles'
+  /// error, by default the encoder's quantisation variance plus a 1e-12 floor.
+  Mat6 process_covariance = (Vec6() << 1e-10, 1e-10, 1e-10, 1e-4, 1e-4, 1e-4).finished().asDiagonal();
+  Mat6 balance_process_covariance = (Vec6() << 1e-10, 1e-10, 1e-10, 1e-6, 1e-6, 1e-6).finished().asDiagonal();
   Mat3 measurement_covariance = Mat3::Zero();  ///< zero: the default above
   Vec6 initial_std = (Vec6() << 1e-2, 1e-2, 1e-2, 1e-2, 1e-2, 1e-2).finished();  ///< EKF's P0 = diag(std^2)
   bool active() const { return estimator != EstimatorKind::None || sensor.any(); }
@@ -85,7 +91,7 @@ class Estimator {
   double tau_at(long sample) const;  // the command held from `sample` on (0 before the start)
   Vec6 differences(long sample, const Vec3& y);
   Vec6 observer(const Vec3& y);
-  Vec6 ekf(long sample, const Vec3& y);
+  Vec6 ekf(long sample, const Vec3& y, int phase);
   // The filter state (at the measurement's time) predicted d samples forward.
   Vec6 forward(const Vec6& x, bool linear) const;
 
