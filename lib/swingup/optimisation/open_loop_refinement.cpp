@@ -11,7 +11,7 @@ namespace swingup {
 
 // The RK4 map's derivative along the flight x, chained backwards (S = d x_N / d x_k+1).
 Eigen::MatrixXd open_loop_terminal_jacobian(const PlantCoefficients& c, const std::vector<double>& u, double h,
-                                  const std::vector<Vec6>& x, int steps) {
+                                            const std::vector<Vec6>& x, int steps) {
   const PlantModel model{&c};
   const int N = static_cast<int>(u.size());
   Eigen::MatrixXd J(6, N);
@@ -47,7 +47,7 @@ OpenLoopRefinementReport refine_open_loop(const PlantCoefficients& c, collocatio
     for (int k = 0; k < N; ++k)
       if (std::abs(u[static_cast<size_t>(k)]) >= bound * (1 - 1e-12)) J.col(k).setZero();
     // Each torque's column scaled to unit norm: the step spreads its effect over the
-    // samples instead of loading the early ones, whose gain to t_s (up to 1e5 per N m)
+    // samples instead of loading the early ones, whose gain to t_s (up to 6e4 per N m)
     // makes their effect nonlinear within 1e-4 N m.
     const Eigen::VectorXd scale = J.colwise().norm().transpose().cwiseMax(1e-300).cwiseInverse();
     const Eigen::VectorXd step =
