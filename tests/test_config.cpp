@@ -54,6 +54,7 @@ TEST_CASE("Every bad config in tests/data/bad is refused with its key named", "[
       {"rate_limit_continuous.toml", "actuator.rate_limit"},
       {"sensing_coarse.toml", "sensing.counts_per_rev[1]"}, {"sensing_delay.toml", "sensing.delay"},
       {"sensing_covariance.toml", "sensing.measurement_covariance"}, {"sensing_continuous.toml", "sensing.estimator"},
+      {"sensing_balance_covariance.toml", "sensing.balance_process_covariance"},
       {"sensing_fractional.toml", "sensing.counts_per_rev[0]"},
   };
   for (const auto& [file, key] : cases) {

@@ -135,6 +135,29 @@ TEST_CASE("The EKF's covariance stays symmetric positive definite over a swing-u
   CHECK(least_eig > 0);
 }
 
+TEST_CASE("The EKF uses the swing-up's process covariance before the switch and the balance's after", "[sensing]") {
+  // At rest under 4096-count encoders the filter's velocity variance settles where the
+  // process noise it adds per sample balances what the angle readings remove: larger
+  // with the swing-up's 1e-4 than with the balance's 1e-6, and for the same readings
+  // only the phase decides which.
+  const Config cfg = load_config(src("configs/limited/case2.toml"));
+  const SensingParams sp = with(EstimatorKind::Ekf, 4096);
+  const EstimatorDesign d = design_estimator(sp, coefficients(cfg.problem.plant), cfg.problem.x0, 1000.0, 186.0);
+  REQUIRE(sp.process_covariance(3, 3) > sp.balance_process_covariance(3, 3));
+  auto settled_velocity_variance = [&](int phase) {
+    Estimator e(&d);
+    const Vec3 q = encoder_reading(sp.sensor, cfg.problem.x0.head<3>());
+    for (long k = 0; k < 400; ++k) e.update(k, q, 0.0, phase);
+    return e.covariance()(3, 3);
+  };
+  const double swing = settled_velocity_variance(0), balance = settled_velocity_variance(1);
+  INFO("settled var(dq1): swing-up " << swing << ", balance " << balance);
+  // A scalar position-velocity filter's steady variance grows as Q^(3/4) with the
+  // velocity noise Q: 100 times the noise gives about 30 times the variance.
+  CHECK(swing > 10 * balance);
+  CHECK(swing < 100 * balance);
+}
+
 TEST_CASE("The observer's gain solves the filter's discrete Riccati equation and is stable", "[sensing]") {
   const Config cfg = load_config(src("configs/balance.toml"));
   const Vec6 x_star = (Vec6() << cfg.problem.q_target, Vec3::Zero()).finished();
