@@ -132,9 +132,11 @@ CollocationOptions solver_options(const Config& cfg, const CollocateOptions& o) 
 // --refine-only: the nominal `from` refined and checked again; its record kept.
 int refine_only(const Config& cfg, const CollocateOptions& o, const CollocationOptions& co, const NominalFile& from) {
   CollocationResult r;
-  r.samples = from.samples;
-  r.solve.success = true;
-  refine_and_check(cfg.problem, co, r);
+  r.samples = from.samples;  // a verified nominal: no solve to gate the refinement on
+  const PlantCoefficients c = coefficients(cfg.problem.plant);
+  const Vec6 target = (Vec6() << cfg.problem.q_target, Vec3::Zero()).finished();
+  if (co.refine.max_iterations > 0) r.refinement = refine_open_loop(c, r.samples, target, co.torque_limit, co.refine);
+  r.check = check_nominal(c, r.samples, target, co.verify);
   nlohmann::json meta = from.meta;
   meta["check"] = check_json(cfg, co, r);
   meta["refinement"] = refinement_json(co, r.refinement);

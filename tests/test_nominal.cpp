@@ -142,7 +142,7 @@ TEST_CASE("A robust nominal's feedback round-trips and is the TVLQR's schedule",
 TEST_CASE("At +-10 % the TVLQR on the ensemble nominal succeeds at least as often as on the minimum-effort one",
           "[nominal][tvlqr][regression]") {
   // Measured over 400 plants each (scripts/robust-nominal.sh 2, docs/collocation.md):
-  // minimum effort 306/400 (Wilson 95 % [0.72, 0.80]), ensemble ROBUST_MEASURED. On these
+  // minimum effort 306/400 (Wilson 95 % [0.72, 0.80]), ensemble (10 members) 400/400 [0.99, 1.00]. On these
   // 40 plants per nominal the test asks for no fewer ensemble successes, and for the
   // ensemble's own feedback to matter: the same nominal under gains designed on it
   // afresh ([tvlqr] nominal_feedback = false) is measured, not asserted, in the docs.

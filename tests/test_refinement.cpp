@@ -32,15 +32,15 @@ TEST_CASE("The open-loop terminal Jacobian matches central differences of the fl
   // the flight Fehlberg's: their maps differ by far less than the 1e-3 asked.
   const Case2 p;
   std::vector<Vec6> x, xp, xm;
-  REQUIRE(fly_open_loop(p.c, p.s.u, p.h(), p.s.x.front(), 16, x));
+  REQUIRE(fly_open_loop_fixed(p.c, p.s.u, p.h(), p.s.x.front(), 16, x));
   const Eigen::MatrixXd J = open_loop_terminal_jacobian(p.c, p.s.u, p.h(), x, 32);
   const int N = p.s.samples();
   for (int k : {10, N / 3, N / 2, N - 200, N - 1}) {
     const double eps = 1e-2 / J.col(k).norm();
     std::vector<double> up = p.s.u, um = p.s.u;
     up[k] += eps, um[k] -= eps;
-    REQUIRE(fly_open_loop(p.c, up, p.h(), p.s.x.front(), 16, xp));
-    REQUIRE(fly_open_loop(p.c, um, p.h(), p.s.x.front(), 16, xm));
+    REQUIRE(fly_open_loop_fixed(p.c, up, p.h(), p.s.x.front(), 16, xp));
+    REQUIRE(fly_open_loop_fixed(p.c, um, p.h(), p.s.x.front(), 16, xm));
     const Vec6 fd = (xp.back() - xm.back()) / (2 * eps);
     INFO("sample " << k << ": |J_k| " << J.col(k).norm() << ", difference " << (fd - J.col(k)).norm());
     CHECK((fd - J.col(k)).norm() <= 1e-3 * J.col(k).norm());

@@ -38,7 +38,6 @@
 
 namespace swingup::collocation {
 
-
 template <int NX, class F>
 class ShootingNlp : public Ipopt::TNLP {
  public:

@@ -25,7 +25,7 @@ struct OpenLoopRefinementOptions {
   int max_iterations = 20;      ///< Newton steps; 0: none
   double tolerance = 1e-10;     ///< stop when |x(t_s) - x*|_1 is below this
   double acceptance = 1e-6;     ///< keep the refined flight if its |x(t_s) - x*|_1 is below this
-  int flight_steps = 16;        ///< fixed Fehlberg 7(8) steps per sample of the flight Newton drives
+  int flight_steps = 16;        ///< fixed Fehlberg 7(8) steps per sample of the flight Newton drives (fly_open_loop_fixed)
   int linearisation_steps = 32; ///< RK4 steps per sample for each sample's Jacobian
 };
 

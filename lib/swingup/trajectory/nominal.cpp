@@ -164,8 +164,8 @@ bool fly_open_loop(const PlantCoefficients& c, const std::vector<double>& u, dou
   return true;
 }
 
-bool fly_open_loop(const PlantCoefficients& c, const std::vector<double>& u, double h, const Vec6& x0, int steps,
-                   std::vector<Vec6>& x) {
+bool fly_open_loop_fixed(const PlantCoefficients& c, const std::vector<double>& u, double h, const Vec6& x0, int steps,
+                         std::vector<Vec6>& x) {
   boost::numeric::odeint::runge_kutta_fehlberg78<Vec6, double, Vec6, double, boost::numeric::odeint::vector_space_algebra>
       stepper;
   x.assign(u.size() + 1, x0);
@@ -187,11 +187,14 @@ TerminalErrorSpread terminal_error_spread(const PlantCoefficients& c, const coll
     r.min = std::isnan(r.min) ? e : std::min(r.min, e);
     r.max = std::isnan(r.max) ? e : std::max(r.max, e);
   };
-  for (double tol : {1e-12, 1e-13, 1e-14})
-    add(check_nominal(c, s, target, IntegratorOptions{tol, tol, ErkMethod::Fehlberg78, 100000000}).terminal_error_l1);
+  const double h = s.T / s.samples();
   std::vector<Vec6> x;
+  for (double tol : {1e-12, 1e-13, 1e-14}) {
+    const IntegratorOptions arkode{tol, tol, ErkMethod::Fehlberg78, 100000000};
+    add(fly_open_loop(c, s.u, h, s.x.front(), arkode, x) ? (x.back() - target).cwiseAbs().sum() : INFINITY);
+  }
   for (int steps : {8, 16, 32, 64})
-    add(fly_open_loop(c, s.u, s.T / s.samples(), s.x.front(), steps, x) ? (x.back() - target).cwiseAbs().sum() : INFINITY);
+    add(fly_open_loop_fixed(c, s.u, h, s.x.front(), steps, x) ? (x.back() - target).cwiseAbs().sum() : INFINITY);
   return r;
 }
 

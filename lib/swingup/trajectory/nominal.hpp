@@ -71,8 +71,8 @@ bool fly_open_loop(const PlantCoefficients& c, const std::vector<double>& u, dou
 /// steps of Fehlberg's 8th-order method per sample (Boost.Odeint): x gets the u.size() + 1
 /// sample states. Unlike an adaptive integrator's, the flight is a smooth function of the
 /// torques (open_loop_refinement.hpp drives it by Newton). False on a non-finite state.
-bool fly_open_loop(const PlantCoefficients& c, const std::vector<double>& u, double h, const Vec6& x0, int steps,
-                   std::vector<Vec6>& x);
+bool fly_open_loop_fixed(const PlantCoefficients& c, const std::vector<double>& u, double h, const Vec6& x0, int steps,
+                         std::vector<Vec6>& x);
 
 /// The open-loop terminal error |x(t_s) - x*|_1 of `s` by seven integrations that are each
 /// accurate far below 1e-10 per sample: ARKODE's Fehlberg 7(8) at rtol = atol 1e-12, 1e-13
