@@ -1,4 +1,5 @@
-// Success rates against the perturbation level, and the LQR's region of attraction.
+// Success rates against the perturbation level and against the sensors, and the LQR's
+// region of attraction.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -39,6 +40,125 @@ void success_section(Html& h, const SweepInput& in) {
     h.figure(gnuplot_svg("set xlabel 'perturbation level [%]'\nset ylabel 'success rate'\nset yrange [-0.02:1.02]",
                          plot, series, 640, 300),
              "case | parameter | scenario: " + html_escape(name), "data-y='rate'");
+  }
+}
+
+namespace {
+// One [[sensing]] entry's cell, placed on the sensing axes.
+struct SensedCell {
+  EstimatorKind estimator;
+  double counts;  // the coarsest joint's counts per revolution; 0: ideal angles
+  int delay;
+  const CellInfo* cell;
+};
+
+double coarsest(const Vec3& counts) {
+  double m = 0;
+  for (int j = 0; j < 3; ++j)
+    if (counts(j) > 0 && (m == 0 || counts(j) < m)) m = counts(j);
+  return m;
+}
+
+// The most common value (ties: the smallest): the study's reference point, around which
+// a one-at-a-time study varies one sensor setting at a time.
+template <class T>
+T most_common(const std::vector<SensedCell>& v, T SensedCell::*field) {
+  std::map<T, int> n;
+  for (const SensedCell& c : v) ++n[c.*field];
+  return std::max_element(n.begin(), n.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first;
+}
+
+// Success against one sensor setting (`x` of each cell), a line per estimator with its
+// Wilson interval as error bars, the true state's rate as a dashed line. Estimators are
+// nudged apart on x so that their bars stay readable. Nothing when fewer than two values of x.
+std::map<double, int> values_of(const std::vector<SensedCell>& cells, bool resolution) {
+  std::map<double, int> xs;
+  for (const SensedCell& c : cells) ++xs[resolution ? c.counts : c.delay];
+  return xs;
+}
+
+void sensing_panel(Html& h, const std::vector<SensedCell>& cells, const CellInfo* truth, bool resolution,
+                   const std::string& caption) {
+  const std::map<double, int> xs = values_of(cells, resolution);
+  if (xs.size() < 2) return;
+  const double lo = xs.begin()->first, hi = xs.rbegin()->first;
+  std::vector<Series> series;
+  std::string plot = "plot ";
+  for (const auto& [kind, name] : kEstimatorNames) {
+    Series s{name, {}};
+    const double nudge = (static_cast<int>(kind) - 1.5) * (resolution ? 0.03 : 0.04);
+    for (const SensedCell& c : cells)
+      if (c.estimator == kind)
+        s.rows.push_back({resolution ? c.counts * std::exp2(nudge) : c.delay + nudge, c.cell->rate, c.cell->lo, c.cell->hi});
+    if (s.rows.empty()) continue;
+    std::sort(s.rows.begin(), s.rows.end());
+    plot += std::string(series.empty() ? "" : ", ") + "$" + std::to_string(series.size()) +
+            " u 1:2:3:4 w yerrorlines lw 2 pt 7 lc rgb '" + colour(static_cast<size_t>(kind)) + "' t '" + name + "'";
+    series.push_back(std::move(s));
+  }
+  if (truth) {
+    const double a = resolution ? lo / 1.5 : lo - 0.4, b = resolution ? hi * 1.5 : hi + 0.4;
+    plot += ", $" + std::to_string(series.size()) + " u 1:2 w l lw 1.5 dt 2 lc rgb 'black' t 'true state'";
+    series.push_back({"truth", {{a, truth->rate}, {b, truth->rate}}});
+  }
+  std::string setup = "set ylabel 'success rate'\nset yrange [-0.02:1.02]\nset key bottom right\n";
+  if (resolution) {
+    setup += "set logscale x 2\nset xlabel 'encoder resolution [counts/rev]'\nset xrange [" + std::to_string(lo / 1.6) +
+             ":" + std::to_string(hi * 1.6) + "]\nset xtics (";
+    for (auto it = xs.begin(); it != xs.end(); ++it) setup += (it == xs.begin() ? "" : ", ") + fmt(it->first, "%.0f");
+    setup += ")";
+  } else {
+    setup += "set xlabel 'sensor delay [samples]'\nset xtics 1\nset xrange [" + std::to_string(lo - 0.5) + ":" +
+             std::to_string(hi + 0.5) + "]";
+  }
+  h.figure(gnuplot_svg(setup, plot, series, 480, 300), caption, "data-y='rate'");
+}
+}  // namespace
+
+void sensing_figures(Html& h, const SweepInput& in, const SensingOf& of) {
+  // The base case (before '@'), in the order of its first expanded case.
+  std::vector<std::string> bases;
+  for (const std::string& n : in.cases) {
+    const std::string b = n.substr(0, n.find('@'));
+    if (std::find(bases.begin(), bases.end(), b) == bases.end()) bases.push_back(b);
+  }
+  using Key = std::tuple<long, int, double, int>;  // base case, pipeline, level, scenario
+  std::map<Key, std::vector<SensedCell>> groups;
+  std::map<Key, const CellInfo*> truths;
+  for (const CellInfo& c : in.cells) {
+    const auto it = of.find(c.case_name);
+    if (it == of.end()) continue;
+    const auto b = std::find(bases.begin(), bases.end(), c.case_name.substr(0, c.case_name.find('@')));
+    const Key k{b - bases.begin(), in.pipeline_index(c.pipeline), c.level, in.scenario_index(c.scenario)};
+    const SensingParams& p = it->second;
+    if (p.active())
+      groups[k].push_back({p.estimator, coarsest(p.sensor.counts_per_rev), p.sensor.delay_samples, &c});
+    else
+      truths[k] = &c;
+  }
+  bool first = true;
+  for (const auto& [k, cells] : groups) {
+    const double c0 = most_common(cells, &SensedCell::counts);
+    const int d0 = most_common(cells, &SensedCell::delay);
+    std::vector<SensedCell> by_counts, by_delay;
+    for (const SensedCell& c : cells) {
+      if (c.delay == d0 && c.counts > 0) by_counts.push_back(c);
+      if (c.counts == c0) by_delay.push_back(c);
+    }
+    if (values_of(by_counts, true).size() < 2 && values_of(by_delay, false).size() < 2) continue;
+    const CellInfo& any = *cells.front().cell;
+    const auto t = truths.find(k);
+    const std::string name = html_escape(bases[static_cast<size_t>(std::get<0>(k))] + " | " + any.pipeline + " | " + fmt(any.level) +
+                                         " % | " + any.scenario);
+    if (first) h.body << "<p>Success against each sensor setting with the others at the study's most common values; "
+                         "bars: Wilson 95 % intervals; dashed: the same plants on the true state.</p>\n";
+    first = false;
+    h.body << "<div class='row'>";
+    sensing_panel(h, by_counts, t == truths.end() ? nullptr : t->second, true,
+                  name + ": against resolution, " + std::to_string(d0) + " sample(s) of delay");
+    sensing_panel(h, by_delay, t == truths.end() ? nullptr : t->second, false,
+                  name + ": against delay, " + fmt(c0, "%.0f") + " counts/rev");
+    h.body << "</div>\n";
   }
 }
 

@@ -67,8 +67,12 @@ void write_report(const ReportOptions& o) {
   const bool bench = fs::exists(fs::path(o.sweep_dir) / "bench.json");
   const std::vector<BenchNight> bench_nights = bench ? bench_history(o) : std::vector<BenchNight>{};
   TorqueLimits limits;
+  SensingOf sensing;
   if (sweep)
-    for (const Config& c : sweep->cases) limits[c.name] = mc::torque_limit_of(*sweep, c);
+    for (const Config& c : sweep->cases) {
+      limits[c.name] = mc::torque_limit_of(*sweep, c);
+      sensing[c.name] = c.sensing;
+    }
 
   Html h;
   about_section(h, in);
@@ -77,7 +81,7 @@ void write_report(const ReportOptions& o) {
   distributions_section(h, in, limits);
   roa_section(h, in);
   comparison_section(h, in);
-  sensing_section(h, in);
+  sensing_section(h, in, sensing);
   if (o.examples && sweep) examples_section(h, in, *sweep);
   if (o.examples && !sweep) {
     h.section("examples", "Example runs (nominal plant)");

@@ -5,6 +5,7 @@
 
 #include "html.hpp"
 #include "report_input.hpp"
+#include "swingup/sensing/estimator.hpp"
 
 namespace swingup::mc {
 struct SweepConfig;
@@ -23,8 +24,16 @@ void distributions_section(Html& h, const SweepInput& in, const TorqueLimits& li
 void roa_section(Html& h, const SweepInput& in);
 void comparison_section(Html& h, const SweepInput& in);
 void cells_section(Html& h, const SweepInput& in);
-/// Cells with sensors and an estimator on (none: no section).
-void sensing_section(Html& h, const SweepInput& in);
+/// Per case name (a sweep's expanded `<case>@<entry>`): the sensing it ran with.
+using SensingOf = std::map<std::string, SensingParams>;
+
+/// Cells with sensors and an estimator on (none: no section): a table, then (when the
+/// sweep config was reloaded, `of` not empty) success against resolution and delay.
+void sensing_section(Html& h, const SweepInput& in, const SensingOf& of);
+/// The figures of the sensing section: per case, pipeline, level and scenario, success
+/// against the encoder resolution (at the entries' most common delay) and against the
+/// delay (at their most common resolution), a line per estimator with Wilson intervals.
+void sensing_figures(Html& h, const SweepInput& in, const SensingOf& of);
 /// Nominal runs of every case and pipeline; `sweep` is the sweep config, reloaded.
 void examples_section(Html& h, const SweepInput& in, const mc::SweepConfig& sweep);
 

@@ -155,7 +155,7 @@ void comparison_section(Html& h, const SweepInput& in) {
 // Cells whose trials ran on sensors and an estimator (docs/sensing.md): success beside
 // what the estimate and the balanced arm did; a sweep's [[sensing]] entries appear as the
 // part of the case name after '@'.
-void sensing_section(Html& h, const SweepInput& in) {
+void sensing_section(Html& h, const SweepInput& in, const SensingOf& of) {
   std::vector<const CellInfo*> cells;
   for (const CellInfo* c : sorted_cells(in))
     if (std::isfinite(pct(*c, "estimation_error_rms_dq", "p50"))) cells.push_back(c);
@@ -163,8 +163,9 @@ void sensing_section(Html& h, const SweepInput& in) {
   h.section("sensing", "Sensing: encoders, delay and estimators");
   h.body << "<p>The controllers act on an estimate of the state from quantised, possibly delayed angles "
             "(docs/sensing.md). Estimation error: the worst joint's velocity error over the run, RMS and peak; "
-            "at the end: the largest |q - q*| and |dq| over the success window (the limit cycle the encoders leave).</p>\n"
-            "<table><tr><th>case</th><th>sensing</th><th>pipeline</th><th>level [%]</th><th>scenario</th><th>success</th>"
+            "at the end: the largest |q - q*| and |dq| over the success window (the limit cycle the encoders leave).</p>\n";
+  if (!of.empty()) sensing_figures(h, in, of);
+  h.body << "<table><tr><th>case</th><th>sensing</th><th>pipeline</th><th>level [%]</th><th>scenario</th><th>success</th>"
             "<th>95 % interval</th><th>dq error RMS p50 [rad/s]</th><th>dq error peak p50 [rad/s]</th>"
             "<th>|q - q*| at the end p50 [rad]</th><th>|dq| at the end p50 [rad/s]</th></tr>\n";
   for (const CellInfo* c : cells) {

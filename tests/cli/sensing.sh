@@ -18,6 +18,12 @@ grep -q "<h2 id='sensing'" "$tmp/t1/report.html" || { echo "FAIL report: no sens
 rows=$(sed -n "/<h2 id='sensing'/,/<\/table>/p" "$tmp/t1/report.html" | grep -c "<tr><td>case2-limited</td>")
 [ "$rows" -eq 6 ] || { echo "FAIL report: $rows sensing rows, expected 6 (3 entries x 2 levels)"; fail=1; }
 grep -q "as the controllers estimated them" "$tmp/t1/report.html" || { echo "FAIL report: no estimated velocities"; fail=1; }
+# Success against resolution (delay 1: ekf 4096, differences 1024) and against delay
+# (4096: ekf 1, observer 2), one pair per level.
+for axis in "against resolution, 1 sample(s) of delay" "against delay, 4096 counts/rev"; do
+  n=$(grep -c "case2-limited | tvlqr | [05] % | none: $axis" "$tmp/t1/report.html")
+  [ "$n" -eq 2 ] || { echo "FAIL report: $n figures '$axis', expected 2 (one per level)"; fail=1; }
+done
 # A case name with '@' prints as written in the figures (not as gnuplot's enhanced-text markup).
 grep -q ">case2-limited@ekf-4096-d1, 0 %<" "$tmp/t1/report.html" || { echo "FAIL report: a panel title lost its '@'"; fail=1; }
 # A bad entry: exit 2, the file and the key named, no output.
