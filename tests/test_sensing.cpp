@@ -223,3 +223,26 @@ TEST_CASE("A switch between two control samples neither reads the sensors nor st
   }
   CHECK(off_grid >= 1);  // the switch
 }
+
+TEST_CASE("On a coarse encoder, LQR weights that damp the velocities narrow the balance's limit cycle", "[sensing]") {
+  // docs/sensing.md, 'The balance under a coarse encoder': at 1024 counts/rev the
+  // observer's velocities carry the quantisation's noise, and the default weights (1 on
+  // each velocity) turn it into a limit cycle near the 0.05 rad bound; 300 on each
+  // velocity (and R = 10) damps it towards the true-velocity one.
+  auto cycle = [](const std::string& file, EstimatorKind k) {
+    Config cfg = load_config(src(file));
+    cfg.sensing = with(k, 1024);
+    return simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, cfg.closed_loop).metrics;
+  };
+  const ClosedLoopMetrics plain = cycle("configs/balance.toml", EstimatorKind::Observer);
+  const ClosedLoopMetrics damped = cycle("configs/balance-damped.toml", EstimatorKind::Observer);
+  const ClosedLoopMetrics truth = cycle("configs/balance-damped.toml", EstimatorKind::None);
+  INFO("limit cycle |q - q*|: default " << plain.residual_q << ", damped " << damped.residual_q << ", true velocities "
+                                         << truth.residual_q);
+  // Both balance: the arm stays near the upright (a fall runs to radians).
+  CHECK(plain.residual_q < 0.1);
+  CHECK(damped.residual_q < 0.8 * plain.residual_q);
+  CHECK(damped.residual_dq < 0.8 * plain.residual_dq);
+  // The estimate's share of the cycle: within a count (6.1 mrad) of the true velocities'.
+  CHECK(damped.residual_q < truth.residual_q + kTwoPi / 1024);
+}
