@@ -31,6 +31,7 @@ struct CollocateOptions {
   bool keep_failed = false;
   bool refine_only = false;
   int refine_iterations = OpenLoopRefinementOptions{}.max_iterations;
+  std::string refine_precision = "extended";
   int print_level = 0;
   RobustNominalOptions robust = [] {  // members 0: no ensemble unless asked
     RobustNominalOptions r;
@@ -46,14 +47,15 @@ nlohmann::json check_json(const Config& cfg, const CollocationOptions& co, const
   return {{"integrator", std::string("ARKODE ") + to_string(co.verify.method) + " rtol 1e-12"},
           {"max_defect", r.check.max_defect}, {"worst_sample", r.check.worst_sample},
           {"terminal_error_l1", r.check.terminal_error_l1}, {"terminal_error_spread_l1", {spread.min, spread.max}},
-          {"max_torque", r.check.max_torque}};
+          {"terminal_error_extended_l1", {spread.extended_min, spread.extended_max}}, {"max_torque", r.check.max_torque}};
 }
 
 nlohmann::json refinement_json(const CollocationOptions& co, const OpenLoopRefinementReport& f) {
   return {{"scheme", "Newton on the torques until the open-loop flight arrives (docs/collocation.md, 'Open-loop refinement')"},
           {"converged", f.converged}, {"applied", f.applied}, {"iterations", f.iterations},
           {"tolerance", co.refine.tolerance}, {"acceptance", co.refine.acceptance},
-          {"flight", "Fehlberg 7(8), " + std::to_string(co.refine.flight_steps) + " fixed steps per sample"},
+          {"flight", "Fehlberg 7(8), " + std::to_string(co.refine.flight_steps) + " fixed steps per sample, " +
+                         (co.refine.flight_precision == Precision::Extended ? "long double" : "double")},
           {"terminal_error_before", f.error_before}, {"terminal_error_after", f.error_after},
           {"max_torque_change", f.max_torque_change}, {"max_state_change", f.max_state_change}};
 }
@@ -126,6 +128,7 @@ CollocationOptions solver_options(const Config& cfg, const CollocateOptions& o) 
   co.solver.max_seconds = o.max_seconds;
   co.solver.print_level = o.print_level;
   co.refine.max_iterations = o.refine_iterations;
+  co.refine.flight_precision = o.refine_precision == "double" ? Precision::Double : Precision::Extended;
   return co;
 }
 
@@ -251,6 +254,9 @@ void add_options(CLI::App& sub, CollocateOptions& o) {
   sub.add_option("--refine-iterations", o.refine_iterations,
                  "Newton steps on the torques so the open-loop flight arrives (0: no refinement)")
       ->check(CLI::Range(0, 100))->capture_default_str();
+  sub.add_option("--refine-precision", o.refine_precision,
+                 "the refined flight's arithmetic: extended (long double) or double")
+      ->check(CLI::IsMember({"extended", "double"}))->capture_default_str();
   sub.add_flag("--refine-only", o.refine_only, "no solve: refine and check the --from nominal, keeping its record");
   sub.add_flag("--keep-failed", o.keep_failed, "write the nominal even when the solve or the check fails");
 }

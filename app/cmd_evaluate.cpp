@@ -41,13 +41,15 @@ nlohmann::json evaluate_nominal(const Config& cfg, bool quiet) {
     std::printf("  nominal    = %s (%d samples of %.6g s, t_s = %.6f s): what the pipelines follow\n",
                 cfg.nominal_path.c_str(), samples.samples(), samples.T / samples.samples(), samples.T);
     std::printf("    max |tau1| = %.6g N m; re-integrated (ARKODE %s, rtol %g): max sample defect %.3g (sample %d),\n"
-                "    open-loop terminal error %.3g (L1); across seven 8th-order integrations %.3g .. %.3g\n",
+                "    open-loop terminal error %.3g (L1); across seven 8th-order integrations in double %.3g .. %.3g,\n"
+                "    in extended precision (8, 16, 32 fixed steps per sample) %.3g .. %.3g\n",
                 c.max_torque, to_string(cfg.verify_integrator.method), cfg.verify_integrator.rtol, c.max_defect,
-                c.worst_sample, c.terminal_error_l1, spread.min, spread.max);
+                c.worst_sample, c.terminal_error_l1, spread.min, spread.max, spread.extended_min, spread.extended_max);
   }
   return {{"file", cfg.nominal_path}, {"ts", samples.T}, {"samples", samples.samples()},
           {"max_torque", c.max_torque}, {"max_defect", c.max_defect}, {"worst_sample", c.worst_sample},
-          {"terminal_error_l1", c.terminal_error_l1}, {"terminal_error_spread_l1", {spread.min, spread.max}}};
+          {"terminal_error_l1", c.terminal_error_l1}, {"terminal_error_spread_l1", {spread.min, spread.max}},
+          {"terminal_error_extended_l1", {spread.extended_min, spread.extended_max}}};
 }
 
 // f of eq. (11) for `params` at one integrator setting; a failed or non-finite

@@ -1,10 +1,12 @@
 // The open-loop refinement (optimisation/open_loop_refinement.hpp): its Jacobian is the
-// flight's derivative, and Newton on the torques makes a disturbed nominal's open-loop
-// flight arrive again, inside the torque bound, as an independent integrator confirms.
+// flight's derivative, Newton on the torques makes a disturbed nominal's open-loop flight
+// arrive again, inside the torque bound, as an independent integrator confirms; and the
+// extended-precision flight it drives converges where double precision scatters.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "swingup/io/config.hpp"
@@ -89,4 +91,50 @@ TEST_CASE("Refinement leaves a nominal it cannot make arrive untouched", "[refin
   CHECK(!r.applied);
   CHECK(p.s.u == before.u);
   for (size_t k = 0; k < before.x.size(); ++k) CHECK(p.s.x[k] == before.x[k]);
+}
+
+TEST_CASE("The extended-precision model evaluates the same equations as the double one", "[refinement][model]") {
+  // state_derivative_extended is what the extended flights integrate: on swing-up-sized
+  // states it must agree with state_derivative to double's rounding of the same terms.
+  const Case2 p;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> angle(-7, 7), rate(-40, 40), torque(-186, 186);
+  for (int i = 0; i < 200; ++i) {
+    Vec6 x;
+    x << angle(rng), angle(rng), angle(rng), rate(rng), rate(rng), rate(rng);
+    const double u = torque(rng);
+    const Vec6 d = state_derivative(p.c, x, u);
+    const Vec6 e = state_derivative_extended(p.c, x.cast<long double>(), u).cast<double>();
+    INFO("state " << x.transpose() << ", difference " << (d - e).cwiseAbs().maxCoeff());
+    CHECK((d - e).cwiseAbs().maxCoeff() <= 1e-12 * (1 + d.cwiseAbs().maxCoeff()));
+  }
+}
+
+TEST_CASE("In extended precision the fixed-step flights agree where double ones scatter by rounding", "[refinement]") {
+  // Case 2's ensemble nominal amplifies a sample's error about 1e6-fold by t_s. Its flights
+  // at 8, 16 and 32 fixed 8th-order steps per sample differ by truncation (which falls
+  // 256-fold per halving) and by rounding amplified to t_s. In double the rounding
+  // dominates, so the terminal states scatter without converging; in long double (11 more
+  // bits) they must agree to within 1e-8, and the double ones must scatter far more.
+  const Config cfg = load_config(kSource + "/configs/limited/case2.toml");
+  const PlantCoefficients c = coefficients(cfg.problem.plant);
+  const collocation::Samples<6> s = read_nominal_file(kSource + "/configs/nominals/case2.json").samples;
+  const double h = s.T / s.samples();
+  std::vector<Vec6> x;
+  std::vector<Vec6> dbl, ext;
+  for (int steps : {8, 16, 32}) {
+    REQUIRE(fly_open_loop_fixed(c, s.u, h, s.x.front(), steps, x, Precision::Double));
+    dbl.push_back(x.back());
+    REQUIRE(fly_open_loop_fixed(c, s.u, h, s.x.front(), steps, x, Precision::Extended));
+    ext.push_back(x.back());
+  }
+  auto spread = [](const std::vector<Vec6>& v) {
+    double m = 0;
+    for (const Vec6& a : v)
+      for (const Vec6& b : v) m = std::max(m, (a - b).cwiseAbs().sum());
+    return m;
+  };
+  INFO("terminal states' spread (L1): double " << spread(dbl) << ", extended " << spread(ext));
+  CHECK(spread(ext) < 1e-8);
+  CHECK(spread(dbl) > 100 * spread(ext));
 }

@@ -23,33 +23,45 @@ PlantCoefficients coefficients(const PlantParams& p) {
 }
 
 namespace {
+template <class S>
+using V3 = Eigen::Matrix<S, 3, 1>;
+
 // Every trigonometric value the equations need, from three sincos calls and angle
-// addition (the right-hand side of eq. 10 is the optimiser's inner loop).
-struct Trig {
-  double c2, s2, c3, s3, c23, s23;  // of q2, q3, q2 + q3
-  Vec3 sth, cth;                    // sin(theta_i), cos(theta_i)
+// addition (the right-hand side of eq. 10 is the optimiser's inner loop). Templated on
+// the scalar for the extended-precision flights (state_derivative_extended); double is
+// the model everywhere else.
+template <class S>
+struct TrigOf {
+  S c2, s2, c3, s3, c23, s23;  // of q2, q3, q2 + q3
+  V3<S> sth, cth;              // sin(theta_i), cos(theta_i)
 };
-inline Trig trig(const Vec3& q) {
-  Trig t;
-  const double c1 = std::cos(q(0)), s1 = std::sin(q(0));
-  t.c2 = std::cos(q(1));
-  t.s2 = std::sin(q(1));
-  t.c3 = std::cos(q(2));
-  t.s3 = std::sin(q(2));
+template <class S>
+inline TrigOf<S> trig(const V3<S>& q) {
+  using std::cos;
+  using std::sin;
+  TrigOf<S> t;
+  const S c1 = cos(q(0)), s1 = sin(q(0));
+  t.c2 = cos(q(1));
+  t.s2 = sin(q(1));
+  t.c3 = cos(q(2));
+  t.s3 = sin(q(2));
   t.c23 = t.c2 * t.c3 - t.s2 * t.s3;
   t.s23 = t.s2 * t.c3 + t.c2 * t.s3;
-  const double cth2 = c1 * t.c2 - s1 * t.s2, sth2 = s1 * t.c2 + c1 * t.s2;
-  t.sth = Vec3(s1, sth2, sth2 * t.c3 + cth2 * t.s3);
-  t.cth = Vec3(c1, cth2, cth2 * t.c3 - sth2 * t.s3);
+  const S cth2 = c1 * t.c2 - s1 * t.s2, sth2 = s1 * t.c2 + c1 * t.s2;
+  t.sth = V3<S>(s1, sth2, sth2 * t.c3 + cth2 * t.s3);
+  t.cth = V3<S>(c1, cth2, cth2 * t.c3 - sth2 * t.s3);
   return t;
 }
+using Trig = TrigOf<double>;
+inline Trig trig(const Vec3& q) { return trig<double>(q); }  // also for Eigen expressions
 
 // M = T^T D T with T = [[1,0,0],[1,1,0],[1,1,1]] and D the absolute-angle inertia:
 // D12 = b12 cos(q2), D13 = b13 cos(q2 + q3), D23 = b23 cos(q3) (cos is even).
-inline Mat3 mass_matrix(const PlantCoefficients& c, const Trig& t) {
-  const double D12 = c.b12 * t.c2, D13 = c.b13 * t.c23, D23 = c.b23 * t.c3;
-  const double d1 = c.d(0), d2 = c.d(1), d3 = c.d(2);
-  Mat3 M;
+template <class S>
+inline Eigen::Matrix<S, 3, 3> mass_matrix(const PlantCoefficients& c, const TrigOf<S>& t) {
+  const S D12 = c.b12 * t.c2, D13 = c.b13 * t.c23, D23 = c.b23 * t.c3;
+  const S d1 = c.d(0), d2 = c.d(1), d3 = c.d(2);
+  Eigen::Matrix<S, 3, 3> M;
   M(2, 2) = d3;
   M(1, 2) = d3 + D23;
   M(1, 1) = d2 + d3 + 2.0 * D23;
@@ -64,20 +76,22 @@ inline Mat3 mass_matrix(const PlantCoefficients& c, const Trig& t) {
 
 // In absolute angles the Lagrangian gives c_i = sum_j b_ij sin(theta_i - theta_j) w_j^2;
 // generalised forces map back to joint coordinates by T^T (suffix sums).
-inline Vec3 coriolis(const PlantCoefficients& c, const Trig& t, const Vec3& dq) {
-  const double w1 = dq(0), w2 = w1 + dq(1), w3 = w2 + dq(2);
-  const double w1s = w1 * w1, w2s = w2 * w2, w3s = w3 * w3;
+template <class S>
+inline V3<S> coriolis(const PlantCoefficients& c, const TrigOf<S>& t, const V3<S>& dq) {
+  const S w1 = dq(0), w2 = w1 + dq(1), w3 = w2 + dq(2);
+  const S w1s = w1 * w1, w2s = w2 * w2, w3s = w3 * w3;
   // sin(theta1 - theta2) = -s2, sin(theta1 - theta3) = -s23, sin(theta2 - theta3) = -s3.
-  const double c1 = -c.b12 * t.s2 * w2s - c.b13 * t.s23 * w3s;
-  const double c2 = c.b12 * t.s2 * w1s - c.b23 * t.s3 * w3s;
-  const double c3 = c.b13 * t.s23 * w1s + c.b23 * t.s3 * w2s;
-  return Vec3(c1 + c2 + c3, c2 + c3, c3);
+  const S c1 = -c.b12 * t.s2 * w2s - c.b13 * t.s23 * w3s;
+  const S c2 = c.b12 * t.s2 * w1s - c.b23 * t.s3 * w3s;
+  const S c3 = c.b13 * t.s23 * w1s + c.b23 * t.s3 * w2s;
+  return V3<S>(c1 + c2 + c3, c2 + c3, c3);
 }
 
 // G = T^T dV/dtheta with V = g sum_i a_i cos(theta_i).
-inline Vec3 gravity(const PlantCoefficients& c, const Trig& t) {
-  const double g1 = -c.g * c.a(0) * t.sth(0), g2 = -c.g * c.a(1) * t.sth(1), g3 = -c.g * c.a(2) * t.sth(2);
-  return Vec3(g1 + g2 + g3, g2 + g3, g3);
+template <class S>
+inline V3<S> gravity(const PlantCoefficients& c, const TrigOf<S>& t) {
+  const S g1 = -c.g * c.a(0) * t.sth(0), g2 = -c.g * c.a(1) * t.sth(1), g3 = -c.g * c.a(2) * t.sth(2);
+  return V3<S>(g1 + g2 + g3, g2 + g3, g3);
 }
 }  // namespace
 
@@ -122,6 +136,16 @@ Vec6 state_derivative(const PlantCoefficients& c, const Vec6& x, double tau1, co
   Vec6 dx;
   dx.head<3>() = x.tail<3>();
   dx.tail<3>() = forward_dynamics(c, x.head<3>(), x.tail<3>(), tau1, d);
+  return dx;
+}
+
+Vec6L state_derivative_extended(const PlantCoefficients& c, const Vec6L& x, long double tau1) {
+  const V3<long double> q = x.head<3>(), dq = x.tail<3>();
+  const TrigOf<long double> t = trig(q);
+  const V3<long double> tau(tau1, 0, 0);
+  Vec6L dx;
+  dx.head<3>() = dq;
+  dx.tail<3>() = mass_matrix(c, t).inverse() * (tau - coriolis(c, t, dq) - gravity(c, t));
   return dx;
 }
 

@@ -70,6 +70,13 @@ Vec3 forward_dynamics(const PlantCoefficients& c, const Vec3& q, const Vec3& dq,
 Vec6 state_derivative(const PlantCoefficients& c, const Vec6& x, double tau1,
                       const Vec3& d = Vec3::Zero());
 
+/// eq. (4) in extended precision (long double: a 64-bit mantissa on x86-64, 11 more bits
+/// than double), for the open-loop flights of nominals whose motion amplifies rounding
+/// errors a million-fold by t_s (trajectory/nominal.hpp, docs/collocation.md, 'Open-loop
+/// refinement'). The same equations as state_derivative, undisturbed.
+using Vec6L = Eigen::Matrix<long double, 6, 1>;
+Vec6L state_derivative_extended(const PlantCoefficients& c, const Vec6L& x, long double tau1);
+
 /// Linearisation dx/dt ~ A (x - x*) + B tau1 about an equilibrium x* = [q*, 0] with
 /// tau1 = 0. Exact (analytic) at any equilibrium: at dq = 0 the Coriolis terms are
 /// second order and G(q*) = 0 removes the dM^{-1}/dq terms.

@@ -36,7 +36,7 @@ OpenLoopRefinementReport refine_open_loop(const PlantCoefficients& c, collocatio
   const double h = s.T / N;
   std::vector<double> u = s.u, trial;
   std::vector<Vec6> x, xt;
-  if (!fly_open_loop_fixed(c, u, h, s.x.front(), o.flight_steps, x)) return r;
+  if (!fly_open_loop_fixed(c, u, h, s.x.front(), o.flight_steps, x, o.flight_precision)) return r;
   double error = (x.back() - target).cwiseAbs().sum();
   r.error_before = r.error_after = error;
   const double bound = torque_limit > 0 ? torque_limit : INFINITY;
@@ -58,7 +58,7 @@ OpenLoopRefinementReport refine_open_loop(const PlantCoefficients& c, collocatio
       trial = u;
       for (int k = 0; k < N; ++k)
         trial[static_cast<size_t>(k)] = std::clamp(u[static_cast<size_t>(k)] + a * step(k), -bound, bound);
-      if (!fly_open_loop_fixed(c, trial, h, s.x.front(), o.flight_steps, xt)) continue;
+      if (!fly_open_loop_fixed(c, trial, h, s.x.front(), o.flight_steps, xt, o.flight_precision)) continue;
       const double e = (xt.back() - target).cwiseAbs().sum();
       if (e < error) reduced = true, error = e, u.swap(trial), x.swap(xt);
     }

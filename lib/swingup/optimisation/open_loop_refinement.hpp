@@ -6,8 +6,9 @@
 // step) to its step error, about 1e-8 per sample; the open-loop flight from the start
 // amplifies those defects by the motion's instability, up to 1e6 on the swing-ups, so
 // the nominal's true terminal error is 1e-6 to 1 although every defect is tiny. The
-// refinement flies the torques open loop by a fixed-step 8th-order method (accurate to
-// about 1e-15 per sample, and smooth in the torques as no adaptive integrator is),
+// refinement flies the torques open loop by a fixed-step 8th-order method in extended
+// precision (accurate to about 1e-15 per sample, rounding 2000 times below double's, and
+// smooth in the torques as no adaptive integrator is),
 // linearises each sample's map (RK4 with its propagated derivative, ample for Newton),
 // and corrects the torques by the least-norm step that removes the terminal error,
 // keeping |tau1| <= the limit. The refined samples are that flight, and the check that
@@ -18,6 +19,7 @@
 
 #include "swingup/model/model.hpp"
 #include "swingup/optimisation/collocation_types.hpp"
+#include "swingup/trajectory/nominal.hpp"
 
 namespace swingup {
 
@@ -26,6 +28,12 @@ struct OpenLoopRefinementOptions {
   double tolerance = 1e-10;     ///< stop when |x(t_s) - x*|_1 is below this
   double acceptance = 1e-6;     ///< keep the refined flight if its |x(t_s) - x*|_1 is below this
   int flight_steps = 16;        ///< fixed Fehlberg 7(8) steps per sample of the flight Newton drives (fly_open_loop_fixed)
+  /// The flight's arithmetic. Extended: in double the flight's own rounding, amplified to
+  /// t_s, moves its terminal state by 1e-7 to 1e-3 on the shipped nominals, so Newton would
+  /// refine towards one rounding of the flight; in long double the flights at 8-32 steps
+  /// per sample agree to 1e-8 (6e-7 on case 3's ensemble nominal: truncation at 8 steps;
+  /// docs/collocation.md, 'Open-loop refinement').
+  Precision flight_precision = Precision::Extended;
   int linearisation_steps = 32; ///< RK4 steps per sample for each sample's Jacobian
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <stdexcept>
 
 #include <boost/numeric/odeint/algebra/vector_space_algebra.hpp>
@@ -164,21 +165,36 @@ bool fly_open_loop(const PlantCoefficients& c, const std::vector<double>& u, dou
   return true;
 }
 
-bool fly_open_loop_fixed(const PlantCoefficients& c, const std::vector<double>& u, double h, const Vec6& x0, int steps,
-                         std::vector<Vec6>& x) {
-  boost::numeric::odeint::runge_kutta_fehlberg78<Vec6, double, Vec6, double, boost::numeric::odeint::vector_space_algebra>
+namespace {
+// The fixed-step flight in the scalar S: the state is carried in S from sample to sample
+// (rounded to double only for the output), so an extended flight never re-enters double.
+template <class S>
+bool fly_fixed(const PlantCoefficients& c, const std::vector<double>& u, double h, const Vec6& x0, int steps,
+               std::vector<Vec6>& x) {
+  using State = Eigen::Matrix<S, 6, 1>;
+  boost::numeric::odeint::runge_kutta_fehlberg78<State, S, State, S, boost::numeric::odeint::vector_space_algebra>
       stepper;
   x.assign(u.size() + 1, x0);
-  const double dt = h / steps;
+  const S dt = static_cast<S>(h) / steps;
+  State y = x0.cast<S>();
   for (size_t i = 0; i < u.size(); ++i) {
-    const double tau = u[i];
-    auto f = [&c, tau](const Vec6& y, Vec6& dy, double) { dy = state_derivative(c, y, tau); };
-    Vec6 y = x[i];
-    for (int k = 0; k < steps; ++k) stepper.do_step(f, y, static_cast<double>(i) * h + k * dt, dt);
+    const S tau = u[i];
+    auto f = [&c, tau](const State& z, State& dz, S) {
+      if constexpr (std::is_same_v<S, double>) dz = state_derivative(c, z, tau);
+      else dz = state_derivative_extended(c, z, tau);
+    };
+    for (int k = 0; k < steps; ++k) stepper.do_step(f, y, static_cast<S>(i) * h + k * dt, dt);
     if (!y.allFinite()) return false;
-    x[i + 1] = y;
+    x[i + 1] = y.template cast<double>();
   }
   return true;
+}
+}  // namespace
+
+bool fly_open_loop_fixed(const PlantCoefficients& c, const std::vector<double>& u, double h, const Vec6& x0, int steps,
+                         std::vector<Vec6>& x, Precision precision) {
+  return precision == Precision::Extended ? fly_fixed<long double>(c, u, h, x0, steps, x)
+                                          : fly_fixed<double>(c, u, h, x0, steps, x);
 }
 
 TerminalErrorSpread terminal_error_spread(const PlantCoefficients& c, const collocation::Samples<6>& s, const Vec6& target) {
@@ -195,6 +211,13 @@ TerminalErrorSpread terminal_error_spread(const PlantCoefficients& c, const coll
   }
   for (int steps : {8, 16, 32, 64})
     add(fly_open_loop_fixed(c, s.u, h, s.x.front(), steps, x) ? (x.back() - target).cwiseAbs().sum() : INFINITY);
+  for (int steps : {8, 16, 32}) {  // truncation falls 256-fold per doubling: 16 and 32 agree to rounding
+    const double e = fly_open_loop_fixed(c, s.u, h, s.x.front(), steps, x, Precision::Extended)
+                         ? (x.back() - target).cwiseAbs().sum()
+                         : INFINITY;
+    r.extended_min = std::isnan(r.extended_min) ? e : std::min(r.extended_min, e);
+    r.extended_max = std::isnan(r.extended_max) ? e : std::max(r.extended_max, e);
+  }
   return r;
 }
 

@@ -67,20 +67,29 @@ NominalCheck check_nominal(const PlantCoefficients& c, const collocation::Sample
 bool fly_open_loop(const PlantCoefficients& c, const std::vector<double>& u, double h, const Vec6& x0,
                    const IntegratorOptions& integ, std::vector<Vec6>& x);
 
+/// The arithmetic of a fixed-step flight: double, or long double carried through the
+/// whole flight (state_derivative_extended), whose rounding error, amplified by an unstable
+/// swing-up to t_s, is about 2000 times smaller.
+enum class Precision { Double, Extended };
+
 /// The same by `steps` fixed
 /// steps of Fehlberg's 8th-order method per sample (Boost.Odeint): x gets the u.size() + 1
-/// sample states. Unlike an adaptive integrator's, the flight is a smooth function of the
-/// torques (open_loop_refinement.hpp drives it by Newton). False on a non-finite state.
+/// sample states (rounded to double). Unlike an adaptive integrator's, the flight is a
+/// smooth function of the torques (open_loop_refinement.hpp drives it by Newton). False on
+/// a non-finite state.
 bool fly_open_loop_fixed(const PlantCoefficients& c, const std::vector<double>& u, double h, const Vec6& x0, int steps,
-                         std::vector<Vec6>& x);
+                         std::vector<Vec6>& x, Precision precision = Precision::Double);
 
-/// The open-loop terminal error |x(t_s) - x*|_1 of `s` by seven integrations that are each
-/// accurate far below 1e-10 per sample: ARKODE's Fehlberg 7(8) at rtol = atol 1e-12, 1e-13
-/// and 1e-14, and fixed Fehlberg 7(8) steps (8, 16, 32, 64 per sample). On an unstable
-/// swing-up they disagree by the rounding error amplified to t_s, so [min, max] is what
-/// double precision can say about the true terminal error (docs/collocation.md).
+/// The open-loop terminal error |x(t_s) - x*|_1 of `s` by seven integrations in double that
+/// are each accurate far below 1e-10 per sample: ARKODE's Fehlberg 7(8) at rtol = atol
+/// 1e-12, 1e-13 and 1e-14, and fixed Fehlberg 7(8) steps (8, 16, 32, 64 per sample); and by
+/// fixed steps in extended precision (8, 16, 32 per sample). On an unstable swing-up the double ones
+/// disagree by the rounding error amplified to t_s ([min, max]: what double precision can
+/// say about the true terminal error); the extended ones agree to their truncation error,
+/// and [extended_min, extended_max] is the terminal error (docs/collocation.md).
 struct TerminalErrorSpread {
   double min = NAN, max = NAN;
+  double extended_min = NAN, extended_max = NAN;
 };
 TerminalErrorSpread terminal_error_spread(const PlantCoefficients& c, const collocation::Samples<6>& s, const Vec6& target);
 
