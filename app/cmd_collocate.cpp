@@ -101,7 +101,9 @@ CollocationResult robust_from(const Config& cfg, const Samples6& guess, bool is_
                               const RobustNominalOptions& ro, RobustNominalResult& rn, bool quiet) {
   Samples6 start = guess;
   if (!is_nominal) {
-    const CollocationResult first = collocate_swing_up(cfg.problem, guess, co);
+    CollocationOptions plain = co;  // an intermediate: the ensemble's result is the one refined
+    plain.refine.max_iterations = 0;
+    const CollocationResult first = collocate_swing_up(cfg.problem, guess, plain);
     if (!first.solve.success) return first;
     start = first.samples;
   }
@@ -150,10 +152,11 @@ int refine_only(const Config& cfg, const CollocateOptions& o, const CollocationO
                 r.refinement.error_before, r.refinement.error_after, r.refinement.max_torque_change,
                 r.check.max_defect, r.check.terminal_error_l1);
   if (!o.summary.empty()) write_file_atomically(o.summary, meta.dump(2) + "\n");
-  if (!(r.check.max_defect <= o.max_defect))
+  const bool verified = r.check.max_defect <= o.max_defect;
+  if (verified || o.keep_failed) write_file_atomically(o.out, nominal_json(meta, r.samples).dump(1) + "\n");
+  if (!verified)
     throw std::runtime_error("the re-integrated defect " + std::to_string(r.check.max_defect) + " exceeds --max-defect " +
-                             std::to_string(o.max_defect) + "; no nominal written");
-  write_file_atomically(o.out, nominal_json(meta, r.samples).dump(1) + "\n");
+                             std::to_string(o.max_defect) + (o.keep_failed ? "" : "; no nominal written"));
   return 0;
 }
 

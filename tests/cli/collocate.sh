@@ -78,9 +78,21 @@ j, src = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
 r, c = j["refinement"], j["check"]
 assert r["applied"] and r["terminal_error_before"] > 1e-4, r
 assert c["terminal_error_l1"] < 1e-6 and c["max_defect"] < 1e-8, c
+assert max(c["terminal_error_extended_l1"]) < 1e-8, c  # flown in long double at 8, 16, 32 steps
+assert "long double" in r["flight"], r
 assert j["objective"] == src["objective"] and j["solver"] == src["solver"], "the record is kept"
 print("ok refined: terminal error", r["terminal_error_before"], "->", c["terminal_error_l1"], "(ARKODE)")
 PY
+# --refine-only on a nominal its check refuses: exit 1 and no file, unless --keep-failed.
+for keep in "" --keep-failed; do
+  rm -f "$tmp/strict.json"
+  "$bin" collocate --config "$configs/limited/effort/case2.toml" --from "$configs/nominals/effort/case2.json" --refine-only \
+    --refine-iterations 0 --max-defect 1e-20 $keep --out "$tmp/strict.json" --quiet 2>/dev/null
+  rc=$?
+  want=$([ -n "$keep" ] && echo yes || echo no)
+  have=$([ -e "$tmp/strict.json" ] && echo yes || echo no)
+  [ "$rc" -eq 1 ] && [ "$have" = "$want" ] || { echo "FAIL --refine-only ${keep:-without --keep-failed}: exit $rc, file written: $have"; fail=1; }
+done
 for c in 1 2 3; do
   "$bin" evaluate --config "$configs/limited/case$c.toml" --out "$tmp/ev$c.json" --quiet || { echo "FAIL evaluate case $c"; fail=1; }
   python3 - "$tmp/ev$c.json" "$configs/nominals/case$c.json" <<'PY' || fail=1
