@@ -134,6 +134,13 @@ CollocationOptions solver_options(const Config& cfg, const CollocateOptions& o) 
   return co;
 }
 
+// Why a nominal is refused: its defect and the bound, in a format that shows 1e-9.
+std::string defect_refused(double defect, double bound) {
+  char b[160];
+  std::snprintf(b, sizeof b, "the re-integrated defect %.3g exceeds --max-defect %.3g", defect, bound);
+  return b;
+}
+
 // --refine-only: the nominal `from` refined and checked again; its record kept.
 int refine_only(const Config& cfg, const CollocateOptions& o, const CollocationOptions& co, const NominalFile& from) {
   CollocationResult r;
@@ -155,8 +162,7 @@ int refine_only(const Config& cfg, const CollocateOptions& o, const CollocationO
   const bool verified = r.check.max_defect <= o.max_defect;
   if (verified || o.keep_failed) write_file_atomically(o.out, nominal_json(meta, r.samples).dump(1) + "\n");
   if (!verified)
-    throw std::runtime_error("the re-integrated defect " + std::to_string(r.check.max_defect) + " exceeds --max-defect " +
-                             std::to_string(o.max_defect) + (o.keep_failed ? "" : "; no nominal written"));
+    throw std::runtime_error(defect_refused(r.check.max_defect, o.max_defect) + (o.keep_failed ? "" : "; no nominal written"));
   return 0;
 }
 
@@ -208,8 +214,7 @@ int run_collocate(const CollocateOptions& o) {
     throw std::runtime_error("collocation failed: Ipopt " + r.solve.status + ", constraint violation at its last iterate " +
                              std::to_string(r.solve.max_defect) + kept);
   if (!verified)
-    throw std::runtime_error("the re-integrated defect " + std::to_string(r.check.max_defect) +
-                             " exceeds --max-defect " + std::to_string(o.max_defect) + kept);
+    throw std::runtime_error(defect_refused(r.check.max_defect, o.max_defect) + kept);
   return 0;
 }
 
