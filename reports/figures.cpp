@@ -68,15 +68,17 @@ T most_common(const std::vector<SensedCell>& v, T SensedCell::*field) {
   return std::max_element(n.begin(), n.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first;
 }
 
-// Success against one sensor setting (`x` of each cell), a line per estimator with its
-// Wilson interval as error bars, the true state's rate as a dashed line. Estimators are
-// nudged apart on x so that their bars stay readable. Nothing when fewer than two values of x.
+// The resolutions (or delays) the cells take, with how many cells take each.
 std::map<double, int> values_of(const std::vector<SensedCell>& cells, bool resolution) {
   std::map<double, int> xs;
   for (const SensedCell& c : cells) ++xs[resolution ? c.counts : c.delay];
   return xs;
 }
 
+// Success against one sensor setting (the resolution or the delay of each cell), a line
+// per estimator with its Wilson interval as error bars, the true state's rate as a dashed
+// line. Estimators are nudged apart on x so that their bars stay readable. Nothing when
+// fewer than two values of x.
 void sensing_panel(Html& h, const std::vector<SensedCell>& cells, const CellInfo* truth, bool resolution,
                    const std::string& caption) {
   const std::map<double, int> xs = values_of(cells, resolution);
