@@ -41,13 +41,13 @@ struct CollocateOptions {
 };
 
 nlohmann::json check_json(const Config& cfg, const CollocationOptions& co, const CollocationResult& r) {
-  const Vec6 target = (Vec6() << cfg.problem.q_target, Vec3::Zero()).finished();
+  const Vec6 target = cfg.problem.target();
   const TerminalErrorSpread spread =
       r.samples.x.empty() ? TerminalErrorSpread{} : terminal_error_spread(coefficients(cfg.problem.plant), r.samples, target);
   return {{"integrator", std::string("ARKODE ") + to_string(co.verify.method) + " rtol 1e-12"},
           {"max_defect", r.check.max_defect}, {"worst_sample", r.check.worst_sample},
-          {"terminal_error_l1", r.check.terminal_error_l1}, {"terminal_error_spread_l1", {spread.min, spread.max}},
-          {"terminal_error_extended_l1", {spread.extended_min, spread.extended_max}}, {"max_torque", r.check.max_torque}};
+          {"terminal_error_l1", r.check.terminal_error_l1}, {"terminal_error_spread_l1", {spread.in_double.min, spread.in_double.max}},
+          {"terminal_error_extended_l1", {spread.extended.min, spread.extended.max}}, {"max_torque", r.check.max_torque}};
 }
 
 nlohmann::json refinement_json(const CollocationOptions& co, const OpenLoopRefinementReport& f) {
@@ -146,7 +146,7 @@ int refine_only(const Config& cfg, const CollocateOptions& o, const CollocationO
   CollocationResult r;
   r.samples = from.samples;  // a verified nominal: no solve to gate the refinement on
   const PlantCoefficients c = coefficients(cfg.problem.plant);
-  const Vec6 target = (Vec6() << cfg.problem.q_target, Vec3::Zero()).finished();
+  const Vec6 target = cfg.problem.target();
   if (co.refine.max_iterations > 0) r.refinement = refine_open_loop(c, r.samples, target, co.torque_limit, co.refine);
   r.check = check_nominal(c, r.samples, target, co.verify);
   nlohmann::json meta = from.meta;

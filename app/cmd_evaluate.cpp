@@ -34,7 +34,7 @@ nlohmann::json evaluate_nominal(const Config& cfg, bool quiet) {
   const NominalTrajectory& n = *cfg.nominal;  // its grid states and held torques are the file's samples
   collocation::Samples<6> samples;
   samples.T = n.ts, samples.x = n.x, samples.u = n.tau;
-  const Vec6 target = (Vec6() << cfg.problem.q_target, Vec3::Zero()).finished();
+  const Vec6 target = cfg.problem.target();
   const NominalCheck c = check_nominal(coefficients(cfg.problem.plant), samples, target, cfg.verify_integrator);
   const TerminalErrorSpread spread = terminal_error_spread(coefficients(cfg.problem.plant), samples, target);
   if (!quiet) {
@@ -44,12 +44,12 @@ nlohmann::json evaluate_nominal(const Config& cfg, bool quiet) {
                 "    open-loop terminal error %.3g (L1); across seven 8th-order integrations in double %.3g .. %.3g,\n"
                 "    in extended precision (8, 16, 32 fixed steps per sample) %.3g .. %.3g\n",
                 c.max_torque, to_string(cfg.verify_integrator.method), cfg.verify_integrator.rtol, c.max_defect,
-                c.worst_sample, c.terminal_error_l1, spread.min, spread.max, spread.extended_min, spread.extended_max);
+                c.worst_sample, c.terminal_error_l1, spread.in_double.min, spread.in_double.max, spread.extended.min, spread.extended.max);
   }
   return {{"file", cfg.nominal_path}, {"ts", samples.T}, {"samples", samples.samples()},
           {"max_torque", c.max_torque}, {"max_defect", c.max_defect}, {"worst_sample", c.worst_sample},
-          {"terminal_error_l1", c.terminal_error_l1}, {"terminal_error_spread_l1", {spread.min, spread.max}},
-          {"terminal_error_extended_l1", {spread.extended_min, spread.extended_max}}};
+          {"terminal_error_l1", c.terminal_error_l1}, {"terminal_error_spread_l1", {spread.in_double.min, spread.in_double.max}},
+          {"terminal_error_extended_l1", {spread.extended.min, spread.extended.max}}};
 }
 
 // f of eq. (11) for `params` at one integrator setting; a failed or non-finite

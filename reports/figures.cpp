@@ -119,18 +119,17 @@ void sensing_panel(Html& h, const std::vector<SensedCell>& cells, const CellInfo
 
 void sensing_figures(Html& h, const SweepInput& in, const SensingOf& of) {
   // The base case (before '@'), in the order of its first expanded case.
+  auto base_of = [](const std::string& name) { return name.substr(0, name.find('@')); };
   std::vector<std::string> bases;
-  for (const std::string& n : in.cases) {
-    const std::string b = n.substr(0, n.find('@'));
-    if (std::find(bases.begin(), bases.end(), b) == bases.end()) bases.push_back(b);
-  }
+  for (const std::string& n : in.cases)
+    if (std::find(bases.begin(), bases.end(), base_of(n)) == bases.end()) bases.push_back(base_of(n));
   using Key = std::tuple<long, int, double, int>;  // base case, pipeline, level, scenario
   std::map<Key, std::vector<SensedCell>> groups;
   std::map<Key, const CellInfo*> truths;
   for (const CellInfo& c : in.cells) {
     const auto it = of.find(c.case_name);
     if (it == of.end()) continue;
-    const auto b = std::find(bases.begin(), bases.end(), c.case_name.substr(0, c.case_name.find('@')));
+    const auto b = std::find(bases.begin(), bases.end(), base_of(c.case_name));
     const Key k{b - bases.begin(), in.pipeline_index(c.pipeline), c.level, in.scenario_index(c.scenario)};
     const SensingParams& p = it->second;
     if (p.active())
@@ -150,15 +149,16 @@ void sensing_figures(Html& h, const SweepInput& in, const SensingOf& of) {
     if (values_of(by_counts, true).size() < 2 && values_of(by_delay, false).size() < 2) continue;
     const CellInfo& any = *cells.front().cell;
     const auto t = truths.find(k);
+    const CellInfo* truth = t == truths.end() ? nullptr : t->second;
     const std::string name = html_escape(bases[static_cast<size_t>(std::get<0>(k))] + " | " + any.pipeline + " | " + fmt(any.level) +
                                          " % | " + any.scenario);
     if (first) h.body << "<p>Success against each sensor setting with the others at the study's most common values; "
                          "bars: Wilson 95 % intervals; dashed: the same plants on the true state.</p>\n";
     first = false;
     h.body << "<div class='row'>";
-    sensing_panel(h, by_counts, t == truths.end() ? nullptr : t->second, true,
+    sensing_panel(h, by_counts, truth, true,
                   name + ": against resolution, " + std::to_string(d0) + " sample(s) of delay");
-    sensing_panel(h, by_delay, t == truths.end() ? nullptr : t->second, false,
+    sensing_panel(h, by_delay, truth, false,
                   name + ": against delay, " + fmt(c0, "%.0f") + " counts/rev");
     h.body << "</div>\n";
   }

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <random>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -252,15 +253,23 @@ TEST_CASE("The linearisation matches finite differences of the nonlinear dynamic
   }
 }
 
+namespace {
+// A random state with swing-up-sized velocities (the passive links reach 40 rad/s), angles
+// in [-angles, angles] and a torque in [-torque, torque].
+std::pair<Vec6, double> swing_up_state(std::mt19937_64& rng, double angles, double torque) {
+  std::uniform_real_distribution<double> a(-angles, angles), r(-40.0, 40.0), t(-torque, torque);
+  Vec6 x;
+  x << a(rng), a(rng), a(rng), r(rng), r(rng), r(rng);
+  return {x, t(rng)};
+}
+}  // namespace
+
 TEST_CASE("The linearisation away from equilibrium matches finite differences", "[model][linear]") {
   // Random states with swing-up-sized velocities (the passive links reach 40 rad/s) and
   // torques; central differences with a step of 1e-6 are accurate to ~1e-9 relative here.
   std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> angle(-4.0, 4.0), rate(-40.0, 40.0), torque(-300.0, 300.0);
   for (int trial = 0; trial < 200; ++trial) {
-    Vec6 x;
-    x << angle(rng), angle(rng), angle(rng), rate(rng), rate(rng), rate(rng);
-    const double u = torque(rng);
+    const auto [x, u] = swing_up_state(rng, 4.0, 300.0);
     const Linearisation lin = linearise(kC, x, u);
     Mat6 A;
     for (int j = 0; j < 6; ++j) {
@@ -310,4 +319,17 @@ TEST_CASE("The upright is unstable and controllable from joint 1", "[model][line
   // The hanging equilibrium is marginally stable (purely imaginary pairs).
   const Linearisation down = linearise_at_equilibrium(kC, Vec3(-kPi, 0, 0));
   CHECK(Eigen::EigenSolver<Mat6>(down.A).eigenvalues().real().cwiseAbs().maxCoeff() < 1e-8);
+}
+
+TEST_CASE("The extended-precision model evaluates the same equations as the double one", "[refinement][model]") {
+  // state_derivative_extended is what the extended flights integrate: on swing-up-sized
+  // states it must agree with state_derivative to double's rounding of the same terms.
+  std::mt19937_64 rng(11);
+  for (int i = 0; i < 200; ++i) {
+    const auto [x, u] = swing_up_state(rng, 7.0, 186.0);
+    const Vec6 d = state_derivative(kC, x, u);
+    const Vec6 e = state_derivative_extended(kC, x.cast<long double>(), u).cast<double>();
+    INFO("state " << x.transpose() << ", difference " << (d - e).cwiseAbs().maxCoeff());
+    CHECK((d - e).cwiseAbs().maxCoeff() <= 1e-12 * (1 + d.cwiseAbs().maxCoeff()));
+  }
 }

@@ -1,12 +1,12 @@
 // The open-loop refinement (optimisation/open_loop_refinement.hpp): its Jacobian is the
 // flight's derivative, Newton on the torques makes a disturbed nominal's open-loop flight
 // arrive again, inside the torque bound, as an independent integrator confirms; and the
-// extended-precision flight it drives converges where double precision scatters.
+// extended-precision flight it drives converges where double precision scatters (the
+// extended model itself: test_model.cpp).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <vector>
 
 #include "swingup/io/config.hpp"
@@ -22,7 +22,7 @@ struct Case2 {
   Config cfg = load_config(kSource + "/configs/limited/effort/case2.toml");
   PlantCoefficients c = coefficients(cfg.problem.plant);
   collocation::Samples<6> s = read_nominal_file(kSource + "/configs/nominals/effort/case2.json").samples;
-  Vec6 target = (Vec6() << cfg.problem.q_target, Vec3::Zero()).finished();
+  Vec6 target = cfg.problem.target();
   double h() const { return s.T / s.samples(); }
 };
 }  // namespace
@@ -91,23 +91,6 @@ TEST_CASE("Refinement leaves a nominal it cannot make arrive untouched", "[refin
   CHECK(!r.applied);
   CHECK(p.s.u == before.u);
   for (size_t k = 0; k < before.x.size(); ++k) CHECK(p.s.x[k] == before.x[k]);
-}
-
-TEST_CASE("The extended-precision model evaluates the same equations as the double one", "[refinement][model]") {
-  // state_derivative_extended is what the extended flights integrate: on swing-up-sized
-  // states it must agree with state_derivative to double's rounding of the same terms.
-  const Case2 p;
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> angle(-7, 7), rate(-40, 40), torque(-186, 186);
-  for (int i = 0; i < 200; ++i) {
-    Vec6 x;
-    x << angle(rng), angle(rng), angle(rng), rate(rng), rate(rng), rate(rng);
-    const double u = torque(rng);
-    const Vec6 d = state_derivative(p.c, x, u);
-    const Vec6 e = state_derivative_extended(p.c, x.cast<long double>(), u).cast<double>();
-    INFO("state " << x.transpose() << ", difference " << (d - e).cwiseAbs().maxCoeff());
-    CHECK((d - e).cwiseAbs().maxCoeff() <= 1e-12 * (1 + d.cwiseAbs().maxCoeff()));
-  }
 }
 
 TEST_CASE("In extended precision the fixed-step flights agree where double ones scatter by rounding", "[refinement]") {

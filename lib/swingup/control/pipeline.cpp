@@ -10,7 +10,7 @@ Pipeline design_pipeline(const PipelineSpec& spec, const DesignContext& c, const
              design_controller(spec.swing_up, kSwingUp, c, s),
              design_controller(spec.balance, kBalance, c, s),
              c.reference,
-             (Vec6() << c.problem.q_target, Vec3::Zero()).finished()};
+             c.problem.target()};
   if (spec.rule == SwitchRule::Time && c.reference.sampled) {
     p.has_prediction = true;
     p.predicted_at_switch = c.reference.sampled->x.back();

@@ -10,7 +10,6 @@
 namespace swingup {
 
 namespace {
-Vec6 target_of(const SwingUpProblem& p) { return (Vec6() << p.q_target, Vec3::Zero()).finished(); }
 
 // The TVLQR's gain at each sample start of `s`, designed on the nominal plant.
 std::vector<Row6> sample_gains(const SwingUpProblem& p, const Samples6& s, TvlqrParams tp) {
@@ -36,7 +35,7 @@ std::vector<double> flight_errors(const SwingUpProblem& p, const Samples6& s, co
       if (torque_limit > 0) u = std::clamp(u, -torque_limit, torque_limit);
       rk4::integrate<6>(PlantModel{&m}, y, u, h, steps);
     }
-    out.push_back(y.allFinite() ? (y - target_of(p)).cwiseAbs().sum() : INFINITY);
+    out.push_back(y.allFinite() ? (y - p.target()).cwiseAbs().sum() : INFINITY);
   }
   return out;
 }
@@ -82,7 +81,7 @@ RobustNominalResult robust_nominal(const SwingUpProblem& p, const Samples6& star
     for (double v : before) rr.member_error_before += v / before.size();
     Samples6 next;
     std::vector<Vec6> terminal;
-    rr.solve = collocation::solve_ensemble_shooting<6>(PlantModel{&c}, models, p.x0, target_of(p), setup, e, current,
+    rr.solve = collocation::solve_ensemble_shooting<6>(PlantModel{&c}, models, p.x0, p.target(), setup, e, current,
                                                         solver, next, terminal);
     for (const Vec6& d : terminal) rr.member_error_after += d.cwiseAbs().sum() / terminal.size();
     iterations += rr.solve.iterations;

@@ -228,7 +228,7 @@ void parse_nominal(TableReader& t, Config& c) {
   if (!std::ifstream(c.nominal_path)) t.fail("nominal", "names '" + c.nominal_path + "', which cannot be opened");
   const NominalFile f = read_nominal_file(c.nominal_path);
   const collocation::Samples<6>& s = f.samples;
-  const Vec6 target = (Vec6() << c.problem.q_target, Vec3::Zero()).finished();
+  const Vec6 target = c.problem.target();
   if ((s.x.front() - c.problem.x0).cwiseAbs().maxCoeff() > 1e-9)
     throw ConfigError(c.nominal_path, "x[0]", "is not the case's initial state ([case] initial_q, initial_dq)");
   if ((s.x.back() - target).cwiseAbs().maxCoeff() > 1e-9)

@@ -11,6 +11,8 @@ struct SwingUpProblem {
   Vec3 q_target = Vec3::Zero();  ///< upright target, each entry a multiple of 2 pi
   double ts_min = 2.5;           ///< t_s interval [s]
   double ts_max = 3.0;
+  /// The target state: q_target at rest.
+  Vec6 target() const { return (Vec6() << q_target, Vec3::Zero()).finished(); }
 };
 
 }  // namespace swingup

@@ -39,7 +39,6 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> shooting_application(const SolveOptions
 }  // namespace collocation
 
 namespace {
-Vec6 target_state(const SwingUpProblem& p) { return (Vec6() << p.q_target, Vec3::Zero()).finished(); }
 
 // `s` on a grid of n samples over [0, T] (states linearly interpolated, each input
 // taken at its sample's midpoint), the boundary states kept exact.
@@ -71,7 +70,7 @@ Samples6 guess_from_trajectory(const SwingUpProblem& p, const TrajectoryParams& 
   for (int i = 0; i <= samples; ++i) s.x.push_back(n.state(i * h));
   for (int i = 0; i < samples; ++i) s.u.push_back(n.mean_torque(i * h, (i + 1) * h));
   s.x.front() = p.x0;
-  s.x.back() = target_state(p);  // the boundary conditions, whatever the guess reached
+  s.x.back() = p.target();  // the boundary conditions, whatever the guess reached
   return s;
 }
 
@@ -100,8 +99,8 @@ void refine_and_check(const SwingUpProblem& p, const CollocationOptions& o, Coll
   if (r.samples.x.empty()) return;
   const PlantCoefficients c = coefficients(p.plant);
   if (r.solve.success && o.refine.max_iterations > 0)
-    r.refinement = refine_open_loop(c, r.samples, target_state(p), o.torque_limit, o.refine);
-  r.check = check_nominal(c, r.samples, target_state(p), o.verify);
+    r.refinement = refine_open_loop(c, r.samples, p.target(), o.torque_limit, o.refine);
+  r.check = check_nominal(c, r.samples, p.target(), o.verify);
 }
 
 CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& guess, const CollocationOptions& o) {
@@ -109,7 +108,7 @@ CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& gu
   const PlantCoefficients c = coefficients(p.plant);
   collocation::ShootingSetup setup = shooting_setup(o, p.ts_min, p.ts_max);
   CollocationResult r;
-  r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, target_state(p), setup, guess, o.solver, r.samples);
+  r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, p.target(), setup, guess, o.solver, r.samples);
   r.ts_free = r.samples.T;
   if (r.solve.success && o.rate_hz > 0) {
     // The snap: t_s to whole control samples inside the window, then t_s fixed.
@@ -120,7 +119,7 @@ CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& gu
     setup.bounds.T_min = setup.bounds.T_max = n * dt;
     const Samples6 first = regrid(r.samples, n, n * dt);
     const int first_iterations = r.solve.iterations;
-    r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, target_state(p), setup, first, o.solver, r.samples);
+    r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, p.target(), setup, first, o.solver, r.samples);
     r.solve.iterations += first_iterations;
   }
   refine_and_check(p, o, r);

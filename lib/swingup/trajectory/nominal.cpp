@@ -199,25 +199,17 @@ bool fly_open_loop_fixed(const PlantCoefficients& c, const std::vector<double>& 
 
 TerminalErrorSpread terminal_error_spread(const PlantCoefficients& c, const collocation::Samples<6>& s, const Vec6& target) {
   TerminalErrorSpread r;
-  auto add = [&r](double e) {
-    r.min = std::isnan(r.min) ? e : std::min(r.min, e);
-    r.max = std::isnan(r.max) ? e : std::max(r.max, e);
-  };
   const double h = s.T / s.samples();
   std::vector<Vec6> x;
+  auto error = [&](bool flown) { return flown ? (x.back() - target).cwiseAbs().sum() : INFINITY; };
   for (double tol : {1e-12, 1e-13, 1e-14}) {
     const IntegratorOptions arkode{tol, tol, ErkMethod::Fehlberg78, 100000000};
-    add(fly_open_loop(c, s.u, h, s.x.front(), arkode, x) ? (x.back() - target).cwiseAbs().sum() : INFINITY);
+    r.in_double.add(error(fly_open_loop(c, s.u, h, s.x.front(), arkode, x)));
   }
-  for (int steps : {8, 16, 32, 64})
-    add(fly_open_loop_fixed(c, s.u, h, s.x.front(), steps, x) ? (x.back() - target).cwiseAbs().sum() : INFINITY);
-  for (int steps : {8, 16, 32}) {  // truncation falls 256-fold per doubling: 16 and 32 agree to rounding
-    const double e = fly_open_loop_fixed(c, s.u, h, s.x.front(), steps, x, Precision::Extended)
-                         ? (x.back() - target).cwiseAbs().sum()
-                         : INFINITY;
-    r.extended_min = std::isnan(r.extended_min) ? e : std::min(r.extended_min, e);
-    r.extended_max = std::isnan(r.extended_max) ? e : std::max(r.extended_max, e);
-  }
+  for (int steps : {8, 16, 32, 64}) r.in_double.add(error(fly_open_loop_fixed(c, s.u, h, s.x.front(), steps, x)));
+  // Truncation falls 256-fold per doubling: 16 and 32 steps agree to rounding.
+  for (int steps : {8, 16, 32})
+    r.extended.add(error(fly_open_loop_fixed(c, s.u, h, s.x.front(), steps, x, Precision::Extended)));
   return r;
 }
 

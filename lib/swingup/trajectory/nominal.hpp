@@ -5,6 +5,7 @@
 // samples, the torque held over each sample (nominal_from_samples, docs/collocation.md).
 // The TVLQR and the feedforward follow the full state; NFTSMC and SMC follow its q1
 // through SwingUpReference.
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -86,10 +87,16 @@ bool fly_open_loop_fixed(const PlantCoefficients& c, const std::vector<double>& 
 /// fixed steps in extended precision (8, 16, 32 per sample). On an unstable swing-up the double ones
 /// disagree by the rounding error amplified to t_s ([min, max]: what double precision can
 /// say about the true terminal error); the extended ones agree to their truncation error,
-/// and [extended_min, extended_max] is the terminal error (docs/collocation.md).
-struct TerminalErrorSpread {
+/// and their range is the terminal error (docs/collocation.md).
+struct ErrorRange {
   double min = NAN, max = NAN;
-  double extended_min = NAN, extended_max = NAN;
+  void add(double e) {
+    min = std::isnan(min) ? e : std::min(min, e);
+    max = std::isnan(max) ? e : std::max(max, e);
+  }
+};
+struct TerminalErrorSpread {
+  ErrorRange in_double, extended;
 };
 TerminalErrorSpread terminal_error_spread(const PlantCoefficients& c, const collocation::Samples<6>& s, const Vec6& target);
 
