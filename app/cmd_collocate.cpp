@@ -24,6 +24,7 @@ struct CollocateOptions {
   int steps = 4;
   int segment = 10;
   std::string objective = "effort";
+  std::string hessian = "limited-memory", snap_hessian = "exact";
   double smoothness = 0;
   double guess_noise = 0;
   double max_defect = 1e-6;
@@ -68,6 +69,8 @@ nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const
   j["start"] = {{"params", params_to_json(start)}, {"guess_noise", guess_noise}, {"seed", seed}};
   if (!from.empty()) j["start"] = {{"nominal", from}, {"guess_noise", guess_noise}, {"seed", seed}};
   j["scheme"] = "multiple shooting on the control grid";
+  j["hessian"] = {{"free", name_of(collocation::kHessianNames, co.hessian)},
+                  {"snapped", name_of(collocation::kHessianNames, co.snap_hessian)}};
   j["integration"] = {{"method", "rk4"}, {"steps_per_sample", co.steps}, {"samples_per_segment", co.segment}};
   j["interpolation"] = "torque: tau[k] held on [k h, (k+1) h); state: cubic Hermite through the sample states "
                        "with the derivatives of the sample's own torque at both ends";
@@ -75,8 +78,9 @@ nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const
   j["objective"] = {{"kind", name_of(collocation::kObjectiveNames, co.objective.kind)}, {"smoothness", co.objective.smoothness},
                     {"effort", r.solve.effort}, {"peak", r.solve.peak}};
   j["solver"] = {{"name", "ipopt"}, {"status", r.solve.status}, {"success", r.solve.success},
-                 {"iterations", r.solve.iterations}, {"seconds", r.seconds}, {"ts_free", r.ts_free},
-                 {"max_transcription_defect", r.solve.max_defect}};
+                 {"iterations", r.solve.iterations}, {"seconds", r.seconds}, {"ipopt_seconds", r.solve.seconds},
+                 {"free_solve", {{"iterations", r.free_iterations}, {"seconds", r.free_seconds}}},
+                 {"ts_free", r.ts_free}, {"max_transcription_defect", r.solve.max_defect}};
   j["check"] = check_json(cfg, co, r);
   j["refinement"] = refinement_json(co, r.refinement);
   return j;
@@ -127,6 +131,8 @@ CollocationOptions solver_options(const Config& cfg, const CollocateOptions& o) 
   co.segment = o.segment;
   co.objective.kind = *parse_name(collocation::kObjectiveNames, o.objective);
   co.objective.smoothness = o.smoothness;
+  co.hessian = *parse_name(collocation::kHessianNames, o.hessian);
+  co.snap_hessian = *parse_name(collocation::kHessianNames, o.snap_hessian);
   co.solver.max_seconds = o.max_seconds;
   co.solver.print_level = o.print_level;
   co.refine.max_iterations = o.refine_iterations;
@@ -201,10 +207,10 @@ int run_collocate(const CollocateOptions& o) {
     }
   }
   if (!o.common.quiet)
-    std::printf("%s: Ipopt %s after %d iterations (both solves), %.1f s; t_s = %.4f s (free: %.4f), %d samples, effort %.6g N^2 m^2 s, "
+    std::printf("%s: Ipopt %s after %d iterations (both solves), %.1f s (Ipopt %.1f s); t_s = %.4f s (free: %.4f), %d samples, effort %.6g N^2 m^2 s, "
                 "max |tau1| %.4g N m\n  re-integrated: max sample defect %.3g (sample %d), open-loop terminal error "
                 "%.3g (L1)\n",
-                cfg.name.c_str(), r.solve.status.c_str(), r.solve.iterations, r.seconds, r.samples.T, r.ts_free,
+                cfg.name.c_str(), r.solve.status.c_str(), r.solve.iterations, r.seconds, r.solve.seconds, r.samples.T, r.ts_free,
                 r.samples.samples(), r.solve.effort, r.check.max_torque, r.check.max_defect, r.check.worst_sample,
                 r.check.terminal_error_l1);
   if (!o.summary.empty()) write_file_atomically(o.summary, meta.dump(2) + "\n");
@@ -233,6 +239,12 @@ void add_options(CLI::App& sub, CollocateOptions& o) {
       ->check(CLI::Range(1, 1000))->capture_default_str();
   sub.add_option("--objective", o.objective, "effort (integral of tau1^2) | peak (max |tau1|)")
       ->check(CLI::IsMember(names_of(collocation::kObjectiveNames)))->capture_default_str();
+  sub.add_option("--hessian", o.hessian,
+                 "the free-time solve's Hessian: limited-memory (Ipopt's L-BFGS) | exact (segments differenced from "
+                 "their analytic Jacobians)")
+      ->check(CLI::IsMember(names_of(collocation::kHessianNames)))->capture_default_str();
+  sub.add_option("--snap-hessian", o.snap_hessian, "the snapped re-solve's Hessian (the same choices)")
+      ->check(CLI::IsMember(names_of(collocation::kHessianNames)))->capture_default_str();
   sub.add_option("--smoothness", o.smoothness, "weight [s^2] of the integral of (dtau1/dt)^2")
       ->check(CLI::Range(0.0, 1e3))->capture_default_str();
   sub.add_option("--guess-noise", o.guess_noise,

@@ -11,7 +11,9 @@ namespace swingup::test {
 struct DoubleIntegrator {
   double b = 1.0;  ///< input gain: b != 1 is a plant error
   Eigen::Vector2d derivative(const Eigen::Vector2d& x, double u) const { return {x(1), b * u}; }
-  void linearise(const Eigen::Vector2d&, double, Eigen::Matrix2d& A, Eigen::Vector2d& B) const {
+  void linearise(const Eigen::Vector2d& x, double u, Eigen::Vector2d& dx, Eigen::Matrix2d& A,
+                 Eigen::Vector2d& B) const {
+    dx = derivative(x, u);
     A << 0, 1, 0, 0;
     B << 0, b;
   }

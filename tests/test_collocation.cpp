@@ -24,6 +24,10 @@ SolveReport run(const ShootingSetup& setup, int N, Samples<2>& out) {
   o.tolerance = 1e-10;
   return solve_shooting<2>(DoubleIntegrator{}, V2(0, 0), V2(1, 0), setup, straight_line(N, setup.bounds.T_max), o, out);
 }
+ShootingSetup with_hessian(ShootingSetup s, Hessian h) {
+  s.hessian = h;
+  return s;
+}
 
 ShootingSetup setup_of(double limit, double T_min, double T_max, int segment) {
   ShootingSetup s;
@@ -77,12 +81,14 @@ double bounded_effort(double a) {
 }  // namespace
 
 TEST_CASE("Shooting meets the discrete minimum-effort optimum of the double integrator", "[collocation]") {
+  const Hessian hessian = GENERATE(Hessian::LimitedMemory, Hessian::Exact);
   for (const int M : {1, 4, 7}) {  // 7 does not divide 40: a shorter last segment
     Samples<2> s;
-    const SolveReport r = run(setup_of(0.0, 1.0, 1.0, M), 40, s);
+    const SolveReport r = run(with_hessian(setup_of(0.0, 1.0, 1.0, M), hessian), 40, s);
     Eigen::VectorXd v;
     const double exact = discrete_optimum(40, M, 1.0, v);
-    INFO("segment " << M << ": " << r.status << ", effort " << r.effort << ", closed form " << exact);
+    INFO(swingup::name_of(kHessianNames, hessian) << " Hessian, segment " << M << ": " << r.status << ", effort "
+                                                 << r.effort << ", closed form " << exact);
     REQUIRE(r.success);
     CHECK(r.effort == Approx(exact).epsilon(1e-7));
     CHECK(r.max_defect < 1e-9);
@@ -104,8 +110,11 @@ TEST_CASE("As the grid refines, shooting tends to the continuous optimum", "[col
 }
 
 TEST_CASE("Shooting chooses the free final time: effort 12 / T^3 is least at the window's end", "[collocation]") {
+  // With T free the defects are nonlinear in T (h = T / N): the segments' blocks act.
+  const Hessian hessian = GENERATE(Hessian::LimitedMemory, Hessian::Exact);
+  INFO(swingup::name_of(kHessianNames, hessian) << " Hessian");
   Samples<2> s;
-  const SolveReport r = run(setup_of(0.0, 1.0, 2.0, 4), 100, s);
+  const SolveReport r = run(with_hessian(setup_of(0.0, 1.0, 2.0, 4), hessian), 100, s);
   REQUIRE(r.success);
   CHECK(s.T == Approx(2.0).epsilon(1e-6));
   CHECK(r.effort == Approx(1.5).epsilon(1e-3));
@@ -116,9 +125,11 @@ TEST_CASE("Under an input bound shooting meets the saturated optimum and never e
   // a = 4.5 < 6: the bound is active near both ends. The piecewise-linear input with
   // knots every 4 of 400 samples rounds the kink of sat() within one knot interval
   // (0.01 s): about 1e-4 relative in effort; 1e-3 is asked.
+  const Hessian hessian = GENERATE(Hessian::LimitedMemory, Hessian::Exact);
+  INFO(swingup::name_of(kHessianNames, hessian) << " Hessian");
   Samples<2> s;
   const double a = 4.5;
-  const SolveReport r = run(setup_of(a, 1.0, 1.0, 4), 400, s);
+  const SolveReport r = run(with_hessian(setup_of(a, 1.0, 1.0, 4), hessian), 400, s);
   REQUIRE(r.success);
   const double exact = bounded_effort(a);
   INFO("effort " << r.effort << ", closed form " << exact);
@@ -142,6 +153,20 @@ TEST_CASE("The peak objective finds the bang-bang minimum of max |u|", "[colloca
   Samples<2> e;
   const SolveReport effort = run(setup_of(0.0, 1.0, 1.0, 4), 200, e);
   CHECK(effort.peak > 5.5);  // minimum effort peaks near 6: the objectives differ
+}
+
+TEST_CASE("With the exact Hessian a fixed-time double integrator solves as the QP it is", "[collocation]") {
+  // RK4 is exact and linear for it, so the segments' second derivatives vanish: the
+  // Hessian is the objective's own and Ipopt takes Newton steps on a QP; the limited-
+  // memory approximation has to learn the same curvature from 6 pairs.
+  Samples<2> a, b;
+  const SolveReport lm = run(setup_of(0.0, 1.0, 1.0, 2), 200, a);
+  const SolveReport exact = run(with_hessian(setup_of(0.0, 1.0, 1.0, 2), Hessian::Exact), 200, b);
+  INFO("iterations: limited-memory " << lm.iterations << ", blocks " << exact.iterations);
+  REQUIRE(lm.success);
+  REQUIRE(exact.success);
+  CHECK(exact.effort == Approx(lm.effort).epsilon(1e-8));
+  CHECK(exact.iterations < lm.iterations);
 }
 
 TEST_CASE("An infeasible bound is reported, not returned as a solution", "[collocation]") {
@@ -215,4 +240,76 @@ TEST_CASE("The re-integration check finds a corrupted sample", "[collocation]") 
   CHECK((bad.worst_sample == 1599 || bad.worst_sample == 1600));
   CHECK(bad.max_defect > 5e-4);
   CHECK(bad.max_defect < 5e-3);
+}
+
+TEST_CASE("The exact Hessian is the derivative of the Lagrangian's gradient", "[collocation]") {
+  // eval_h(sigma, lambda) against central differences of sigma grad f + J' lambda from
+  // eval_grad_f and eval_jac_g, on the plant: the smoothness term on, a torque that varies
+  // from sample to sample, multipliers of both signs; once with lambda = 0 (the
+  // objective's part alone) and once with them (the segments' blocks and the T coupling).
+  using namespace swingup;
+  const PlantCoefficients c = coefficients(PlantParams{});
+  const int N = 37;  // segments of 5 and a shorter last one, on a 1 ms grid as in use
+  Samples<6> guess;
+  guess.T = 0.037;
+  for (int k = 0; k <= N; ++k) guess.x.push_back(Vec6::Constant(0.05 * k) + 3.0 * Vec6::Unit(k % 6));
+  for (int k = 0; k < N; ++k) guess.u.push_back(30 * std::sin(0.7 * k) + 5.0 * k);
+  ShootingSetup setup;
+  setup.bounds = {0.0, 0.03, 0.05};
+  setup.segment = 5;
+  setup.input_scale = 100;
+  setup.objective.smoothness = 0.05;
+  setup.hessian = Hessian::Exact;
+  Ipopt::SmartPtr<ShootingNlp<6, PlantModel>> nlp =
+      new ShootingNlp<6, PlantModel>(PlantModel{&c}, guess.x.front(), guess.x.back(), setup, guess);
+  Ipopt::Index n, m, nnz, nh;
+  Ipopt::TNLP::IndexStyleEnum style;
+  nlp->get_nlp_info(n, m, nnz, nh, style);
+  std::vector<double> z(n), val(nh), jac(nnz);
+  std::vector<Ipopt::Index> row(nh), col(nh), jr(nnz), jc(nnz);
+  nlp->get_starting_point(n, true, z.data(), false, nullptr, nullptr, m, false, nullptr);
+  nlp->eval_h(n, z.data(), true, 1.0, m, nullptr, true, nh, row.data(), col.data(), nullptr);
+  nlp->eval_jac_g(n, z.data(), true, m, nnz, jr.data(), jc.data(), nullptr);
+  const double sigma = 0.7;
+  auto lagrangian_gradient = [&](const std::vector<double>& x, const std::vector<double>& lambda) {
+    std::vector<double> g(n);
+    nlp->eval_grad_f(n, x.data(), true, g.data());
+    nlp->eval_jac_g(n, x.data(), true, m, nnz, nullptr, nullptr, jac.data());
+    Eigen::VectorXd out = sigma * Eigen::Map<Eigen::VectorXd>(g.data(), n);
+    for (Ipopt::Index e = 0; e < nnz; ++e) out(jc[e]) += jac[e] * lambda[jr[e]];
+    return out;
+  };
+  // Each part against its own differences, relative to its own largest entry: the
+  // objective's (T, T) entry is far larger than the segments' blocks.
+  auto hessian_and_differences = [&](const std::vector<double>& lambda, Eigen::MatrixXd& H, Eigen::MatrixXd& fd) {
+    nlp->eval_h(n, z.data(), true, sigma, m, lambda.data(), true, nh, nullptr, nullptr, val.data());
+    H = Eigen::MatrixXd::Zero(n, n), fd.resize(n, n);
+    for (Ipopt::Index e = 0; e < nh; ++e) {
+      REQUIRE(row[e] >= col[e]);  // the lower triangle
+      H(row[e], col[e]) += val[e];
+      if (row[e] != col[e]) H(col[e], row[e]) += val[e];
+    }
+    for (Ipopt::Index j = 0; j < n; ++j) {
+      std::vector<double> zp = z, zm = z;
+      const double e = 1e-5 * std::max(1.0, std::abs(z[j]));
+      zp[j] += e, zm[j] -= e;
+      fd.col(j) = (lagrangian_gradient(zp, lambda) - lagrangian_gradient(zm, lambda)) / (2 * e);
+    }
+  };
+  std::vector<double> lambda(m);
+  for (Ipopt::Index r = 0; r < m; ++r) lambda[r] = std::cos(1.3 * r);  // both signs
+  Eigen::MatrixXd H0, fd0, H1, fd1;
+  hessian_and_differences(std::vector<double>(m, 0.0), H0, fd0);
+  hessian_and_differences(lambda, H1, fd1);
+  const Eigen::MatrixXd Hc = H1 - H0, fdc = fd1 - fd0;  // the segments' part
+  INFO("objective part: largest " << H0.cwiseAbs().maxCoeff() << ", difference " << (H0 - fd0).cwiseAbs().maxCoeff());
+  INFO("segments' part: largest " << Hc.cwiseAbs().maxCoeff() << ", difference " << (Hc - fdc).cwiseAbs().maxCoeff());
+  // The Hessian differences forward at 1e-6, the test centrally at 1e-5: each near 1e-6
+  // of the largest entry in truncation and rounding; 1e-4 leaves room, while a wrong sign
+  // or a missing block is O(1) of it.
+  CHECK(H0.cwiseAbs().maxCoeff() > 0);
+  CHECK(Hc.cwiseAbs().maxCoeff() > 0);
+  CHECK((H0 - fd0).cwiseAbs().maxCoeff() < 1e-4 * H0.cwiseAbs().maxCoeff());
+  CHECK((Hc - fdc).cwiseAbs().maxCoeff() < 1e-4 * Hc.cwiseAbs().maxCoeff());
+  CHECK(Hc.topLeftCorner(6 * 9, 6 * 9).cwiseAbs().maxCoeff() > 0);  // state curvature, not T's alone
 }

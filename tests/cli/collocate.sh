@@ -40,9 +40,11 @@ print("ok kept nominal: ts", j["ts"], "max |tau|", j["check"]["max_torque"], "de
 PY
 # The ensemble (robust) solve: one that Ipopt cannot finish in its time is refused like a
 # plain one (exit 1, Ipopt's status, no file); the shipped ensemble nominal carries the
-# feedback its members flew (one gain per sample) and the rounds' record.
-"$bin" collocate --config "$configs/case2.toml" --from "$tmp/kept.json" --out "$tmp/robust.json" "${coarse[@]}" \
-  --robust-members 2 --robust-rounds 1 --max-seconds 2 2>"$tmp/err"
+# feedback its members flew (one gain per sample) and the rounds' record. (It starts from
+# the shipped minimum-effort nominal: the TVLQR its members fly needs a nominal that
+# verifies, which the coarse grid's is not.)
+"$bin" collocate --config "$configs/case2.toml" --from "$configs/nominals/effort/case2.json" --out "$tmp/robust.json" \
+  --quiet --robust-members 2 --robust-rounds 1 --max-seconds 2 2>"$tmp/err"
 rc=$?
 [ "$rc" -eq 1 ] && grep -q "collocation failed: Ipopt maximum time exceeded" "$tmp/err" \
   || { echo "FAIL ensemble time limit: exit $rc $(cat "$tmp/err")"; fail=1; }

@@ -212,6 +212,7 @@ Linearisation linearise(const PlantCoefficients& c, const Vec6& x, double tau1) 
   lin.A.bottomRightCorner<3, 3>() = -Minv * (kT.transpose() * dcdw * kT);
   lin.B.setZero();
   lin.B.tail<3>() = Minv.col(0);
+  lin.dx << dq, ddq;
   return lin;
 }
 

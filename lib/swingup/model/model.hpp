@@ -83,6 +83,7 @@ Vec6L state_derivative_extended(const PlantCoefficients& c, const Vec6L& x, long
 struct Linearisation {
   Mat6 A;
   Vec6 B;
+  Vec6 dx = Vec6::Zero();  ///< dx/dt at the point (linearise computes it on the way)
 };
 Linearisation linearise_at_equilibrium(const PlantCoefficients& c, const Vec3& q_star);
 
@@ -94,12 +95,14 @@ Linearisation linearise(const PlantCoefficients& c, const Vec6& x, double tau1);
 
 /// The plant as simulation/rk4.hpp's model type: eq. (4) and its analytic linearisation
 /// (the shooting transcription and the EKF step the RK4 map and its Jacobian with it).
+/// Second order: x = [q, dq], so A's top rows are [0 I] and B's top half is zero.
 struct PlantModel {
+  static constexpr bool kSecondOrder = true;
   const PlantCoefficients* c;
   Vec6 derivative(const Vec6& x, double u) const { return state_derivative(*c, x, u); }
-  void linearise(const Vec6& x, double u, Mat6& A, Vec6& B) const {
+  void linearise(const Vec6& x, double u, Vec6& dx, Mat6& A, Vec6& B) const {
     const Linearisation lin = swingup::linearise(*c, x, u);
-    A = lin.A, B = lin.B;
+    dx = lin.dx, A = lin.A, B = lin.B;
   }
 };
 

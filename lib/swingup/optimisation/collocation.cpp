@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "swingup/optimisation/multiple_shooting.hpp"
+#include "swingup/simulation/rk4.hpp"
 #include "swingup/simulation/counter_rng.hpp"
 #include "swingup/trajectory/nominal.hpp"
 
@@ -34,22 +35,37 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> shooting_application(const SolveOptions
   app->Options()->SetNumericValue("tol", o.tolerance);
   app->Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance);
   app->Options()->SetNumericValue("max_cpu_time", o.max_seconds);
+  if (o.warm_start) {
+    // Begin near the neighbour's solution and its central path, not pushed back into
+    // the interior (Ipopt's warm-start options).
+    app->Options()->SetStringValue("warm_start_init_point", "yes");
+    app->Options()->SetNumericValue("mu_init", o.warm_mu);
+    for (const char* key : {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
+                            "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
+      app->Options()->SetNumericValue(key, 1e-9);
+  }
   return app;
 }
 }  // namespace collocation
 
 namespace {
 
-// `s` on a grid of n samples over [0, T] (states linearly interpolated, each input
-// taken at its sample's midpoint), the boundary states kept exact.
-Samples6 regrid(const Samples6& s, int n, double T) {
+// `s` on a grid of n samples over [0, T], time scaled by T / s.T: each state flown
+// (RK4, the transcription's method) from the sample boundary before it under that
+// sample's torque (a linear interpolation between the boundaries is a poor start: the
+// passive links accelerate at hundreds of rad/s^2), each input taken at its sample's
+// midpoint; the boundary states kept exact.
+Samples6 regrid(const PlantModel& f, const Samples6& s, int n, double T, int steps) {
   Samples6 r;
   r.T = T;
   const int N = s.samples();
+  const double h = s.T / N;
   for (int k = 0; k <= n; ++k) {
-    const double f = static_cast<double>(k) * N / n;
-    const int i = std::min(static_cast<int>(f), N - 1);
-    r.x.push_back(s.x[i] + (f - i) * (s.x[i + 1] - s.x[i]));
+    const double at = static_cast<double>(k) * N / n;
+    const int i = std::min(static_cast<int>(at), N - 1);
+    Vec6 x = s.x[i];
+    if (at > i) rk4::integrate<6>(f, x, s.u[i], (at - i) * h / steps, steps);
+    r.x.push_back(x);
   }
   for (int k = 0; k < n; ++k) r.u.push_back(s.u[std::min(static_cast<int>((k + 0.5) * N / n), N - 1)]);
   r.x.front() = s.x.front();
@@ -91,6 +107,7 @@ collocation::ShootingSetup shooting_setup(const CollocationOptions& o, double T_
   setup.objective = o.objective;
   setup.steps = o.steps;
   setup.segment = o.segment;
+  setup.hessian = o.hessian;
   setup.input_scale = o.torque_limit > 0 ? o.torque_limit : 100.0;
   return setup;
 }
@@ -110,6 +127,7 @@ CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& gu
   CollocationResult r;
   r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, p.target(), setup, guess, o.solver, r.samples);
   r.ts_free = r.samples.T;
+  r.free_iterations = r.solve.iterations, r.free_seconds = r.solve.seconds;
   if (r.solve.success && o.rate_hz > 0) {
     // The snap: t_s to whole control samples inside the window, then t_s fixed.
     const double dt = 1.0 / o.rate_hz;
@@ -117,10 +135,15 @@ CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& gu
     if (n * dt < p.ts_min - 1e-12) ++n;
     if (n * dt > p.ts_max + 1e-12) --n;
     setup.bounds.T_min = setup.bounds.T_max = n * dt;
-    const Samples6 first = regrid(r.samples, n, n * dt);
-    const int first_iterations = r.solve.iterations;
-    r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, p.target(), setup, first, o.solver, r.samples);
-    r.solve.iterations += first_iterations;
+    setup.hessian = o.snap_hessian;
+    const Samples6 first = regrid(PlantModel{&c}, r.samples, n, n * dt, o.steps);
+    const collocation::SolveReport free = r.solve;
+    collocation::SolveOptions snapped = o.solver;
+    snapped.warm_start = true;  // the free solve's neighbour: begin at its multipliers
+    r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, p.target(), setup, first, snapped, r.samples,
+                                             free.warm);
+    r.solve.iterations += free.iterations;
+    r.solve.seconds += free.seconds;
   }
   refine_and_check(p, o, r);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

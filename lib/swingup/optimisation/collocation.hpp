@@ -29,6 +29,12 @@ struct CollocationOptions {
   int segment = 10;             ///< samples per shooting segment and torque knot interval
   double torque_limit = 186.0;  ///< [N m] |tau1| bound; 0: none
   collocation::ObjectiveOptions objective;
+  /// The free-time solve's Hessian and the snapped re-solve's: far from a solution the
+  /// limited-memory one is as good and a quarter of the cost per iteration; from the free
+  /// solve's point and multipliers the exact one converges in a few Newton steps
+  /// (docs/collocation.md, 'Solve time').
+  collocation::Hessian hessian = collocation::Hessian::LimitedMemory;
+  collocation::Hessian snap_hessian = collocation::Hessian::Exact;
   collocation::SolveOptions solver;
   IntegratorOptions verify{1e-12, 1e-12, ErkMethod::Fehlberg78, 10000000};
   OpenLoopRefinementOptions refine;  ///< after the solve, on the verify integrator
@@ -37,7 +43,9 @@ struct CollocationOptions {
 using Samples6 = collocation::Samples<6>;
 
 struct CollocationResult {
-  collocation::SolveReport solve;  ///< of the last solve (iterations: of both)
+  collocation::SolveReport solve;  ///< of the last solve (iterations, seconds: of both)
+  int free_iterations = 0;         ///< of the free-time solve alone
+  double free_seconds = 0;
   Samples6 samples;
   NominalCheck check;
   OpenLoopRefinementReport refinement;

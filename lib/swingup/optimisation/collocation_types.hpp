@@ -42,6 +42,16 @@ struct ObjectiveOptions {
   double peak_effort_weight = 1e-3;  ///< relative weight of the effort under Peak
 };
 
+/// The Hessian of the Lagrangian Ipopt works with. LimitedMemory: Ipopt's own L-BFGS
+/// over all variables. Exact: the objective's exact Hessian plus, per shooting segment,
+/// the second derivatives of its defects over its parameters (start state, two torque
+/// knots, T), by forward differences of the analytic segment Jacobian: about P = 9
+/// Jacobians per evaluation, for Newton's convergence near a solution
+/// (docs/collocation.md, 'Solve time').
+enum class Hessian { LimitedMemory, Exact };
+inline constexpr Named<Hessian> kHessianNames[] = {{Hessian::LimitedMemory, "limited-memory"},
+                                                   {Hessian::Exact, "exact"}};
+
 /// The sizes and weights a transcription needs besides the model.
 struct ShootingSetup {
   Bounds bounds;
@@ -49,6 +59,17 @@ struct ShootingSetup {
   int steps = 4;             ///< RK4 steps per sample
   int segment = 10;          ///< samples per shooting segment (and per torque knot interval)
   double input_scale = 1.0;  ///< typical |u|: the objective is scaled by it
+  Hessian hessian = Hessian::LimitedMemory;
+};
+
+/// What a solve leaves to warm-start a neighbouring problem (the same start and
+/// target on another grid or t_s): its grid, its torque knots (held values do not
+/// determine them), and Ipopt's multipliers, one per constraint and one per variable
+/// for each of its bounds.
+struct WarmStart {
+  int samples = 0, segments = 0;
+  std::vector<double> knots, constraints, lower, upper;
+  bool empty() const { return constraints.empty(); }
 };
 
 struct SolveOptions {
@@ -57,6 +78,10 @@ struct SolveOptions {
   double constraint_tolerance = 1e-9;  ///< Ipopt's constr_viol_tol on the defects
   double max_seconds = 600;
   int print_level = 0;                 ///< Ipopt's own output, 0 to 12
+  /// Start from the given iterate and multipliers with a small barrier parameter
+  /// (a re-solve of a solved neighbour; Ipopt's warm_start_init_point).
+  bool warm_start = false;
+  double warm_mu = 1e-8;               ///< the barrier parameter a warm start begins at
 };
 
 struct SolveReport {
@@ -66,6 +91,8 @@ struct SolveReport {
   double max_defect = NAN;     ///< of the returned transcription
   double effort = NAN;         ///< integral of u^2 dt
   double peak = NAN;           ///< max |u|
+  double seconds = 0;          ///< wall time in Ipopt (with the function evaluations)
+  WarmStart warm;              ///< the returned iterate's, for a neighbouring solve
 };
 
 }  // namespace swingup::collocation

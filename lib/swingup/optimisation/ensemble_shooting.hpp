@@ -45,12 +45,20 @@ class EnsembleShootingNlp : public Ipopt::TNLP {
 
   EnsembleShootingNlp(F nominal, std::vector<F> members, const Vec& x0, const Vec& xf, const ShootingSetup& s,
                       EnsembleSetup<NX> e, const Samples<NX>& guess)
-      : base_(nominal, x0, xf, s, guess), f_(nominal), members_(std::move(members)), x0_(x0), xf_(xf), s_(s),
+      : base_(nominal, x0, xf, limited_memory(s), guess), f_(nominal), members_(std::move(members)), x0_(x0), xf_(xf), s_(s),
         e_(std::move(e)), K_(base_.segments()), N_(base_.samples()), nb_(base_.n()), mb_(base_.m()) {
     if (static_cast<int>(e_.gains.size()) != N_) throw std::invalid_argument("ensemble: one gain per sample is required");
   }
 
+  /// The ensemble leaves the Hessian to Ipopt's limited-memory approximation.
+  static ShootingSetup limited_memory(ShootingSetup s) {
+    s.hessian = Hessian::LimitedMemory;
+    return s;
+  }
+  bool provides_hessian() const { return false; }
+
   Samples<NX> solution;
+  WarmStart warm;
   std::vector<Vec> member_terminal;  ///< y_i,K - the target, per member, at the last iterate
   Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
   int iterations = 0;
@@ -160,6 +168,7 @@ class EnsembleShootingNlp : public Ipopt::TNLP {
     base_.finalize_solution(st, nb_, z, zl, zu, mb_, g, lam, obj, d, q);
     status = st;
     solution = base_.solution;
+    warm = base_.warm;  // the nominal's own part (its variables and rows come first)
     max_defect_ = base_.max_defect();
     member_terminal.clear();
     for (int i = 0; i < M(); ++i) member_terminal.push_back(Eigen::Map<const Vec>(z + iy(i, K_)) - xf_);

@@ -10,9 +10,12 @@
 // (optimisation/multiple_shooting.hpp) uses both.
 //
 // A model type F provides
-//   Vec  derivative(const Vec& x, double u) const;               dx/dt = f(x, u)
-//   void linearise(const Vec& x, double u, Mat& A, Vec& B) const; df/dx, df/du
+//   Vec  derivative(const Vec& x, double u) const;                        dx/dt = f(x, u)
+//   void linearise(const Vec& x, double u, Vec& dx, Mat& A, Vec& B) const; f, df/dx, df/du
+// and may declare `static constexpr bool kSecondOrder = true` when x = [q, dq] (A's top
+// rows [0 I], B's top half zero): the sensitivities' top half is then a copy, not a product.
 #include <Eigen/Core>
+#include <type_traits>
 
 namespace swingup::rk4 {
 
@@ -20,6 +23,12 @@ template <int NX>
 using Vec = Eigen::Matrix<double, NX, 1>;
 template <int NX>
 using Mat = Eigen::Matrix<double, NX, NX>;
+
+template <class F, class = void>
+struct is_second_order : std::false_type {};
+template <class F>
+struct is_second_order<F, std::void_t<decltype(F::kSecondOrder)>> : std::bool_constant<F::kSecondOrder> {};
+
 /// n steps of length h under input u, from x (in place).
 template <int NX, class F>
 void integrate(const F& f, Vec<NX>& x, double u, double h, int n) {
@@ -44,10 +53,16 @@ void step_with_sensitivity(const F& f, Vec<NX>& x, double u, double h, const Eig
   // A stage derivative k = f(y, u) varies as dk = A dy + B du; a stage state
   // y = x + c h k_prev varies as dy = dx + c (h dk_prev + k_prev dh).
   auto stage = [&](const Vec<NX>& y, const SensP& dy, Vec<NX>& k, SensP& dk) {
-    k = f.derivative(y, u);
-    f.linearise(y, u, A, B);
-    dk.noalias() = A * dy;
-    dk.noalias() += B * du;
+    f.linearise(y, u, k, A, B);
+    if constexpr (is_second_order<F>::value) {
+      constexpr int H = NX / 2;
+      dk.template topRows<H>() = dy.template bottomRows<H>();
+      dk.template bottomRows<H>().noalias() = A.template bottomRows<H>() * dy;
+      dk.template bottomRows<H>().noalias() += B.template tail<H>() * du;
+    } else {
+      dk.noalias() = A * dy;
+      dk.noalias() += B * du;
+    }
   };
   Vec<NX> k1, k2, k3, k4;
   SensP d1, d2, d3, d4, dy;
