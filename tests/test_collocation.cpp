@@ -162,7 +162,7 @@ TEST_CASE("With the exact Hessian a fixed-time double integrator solves as the Q
   Samples<2> a, b;
   const SolveReport lm = run(setup_of(0.0, 1.0, 1.0, 2), 200, a);
   const SolveReport exact = run(with_hessian(setup_of(0.0, 1.0, 1.0, 2), Hessian::Exact), 200, b);
-  INFO("iterations: limited-memory " << lm.iterations << ", blocks " << exact.iterations);
+  INFO("iterations: limited-memory " << lm.iterations << ", exact " << exact.iterations);
   REQUIRE(lm.success);
   REQUIRE(exact.success);
   CHECK(exact.effort == Approx(lm.effort).epsilon(1e-8));

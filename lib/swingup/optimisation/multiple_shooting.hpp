@@ -64,7 +64,7 @@ class ShootingNlp : public Ipopt::TNLP {
     if (s.hessian == Hessian::Exact) hessian_structure();
   }
 
-  /// Whether eval_h gives a Hessian (the block quasi-Newton) or Ipopt approximates it.
+  /// Whether eval_h gives the Hessian (Hessian::Exact) or Ipopt approximates it.
   bool provides_hessian() const { return s_.hessian == Hessian::Exact; }
 
   Samples<NX> solution;
@@ -225,7 +225,7 @@ class ShootingNlp : public Ipopt::TNLP {
     if (provides_hessian()) sens_.resize(K_), z_sens_.assign(z, z + n());
     for (int k = 0; k < K_; ++k) {
       const SegSens S = segment_sensitivity(k, z);
-      if (provides_hessian()) sens_[k] = S;  // the block updates' secant pairs reuse it
+      if (provides_hessian()) sens_[k] = S;  // constraint_blocks differences from it
       for (int i = 0; i < NX; ++i) {  // the order of structure(): x_k, x_k+1, v_k, v_k+1, T
         for (int j = 0; j < NX; ++j) val[e++] = -S(i, j);
         for (int j = 0; j < NX; ++j) val[e++] = i == j ? 1.0 : 0.0;
@@ -326,11 +326,6 @@ class ShootingNlp : public Ipopt::TNLP {
   using PVec = Eigen::Matrix<double, P, 1>;
   /// Global index of a segment's local parameter a: x_k, then v_k, v_k+1, T.
   int global(int k, int a) const { return a < NX ? ix(k) + a : a == NX ? iv(k) : a == NX + 1 ? iv(k + 1) : iT(); }
-  PVec params(int k, const Number* z) const {
-    PVec p;
-    for (int a = 0; a < P; ++a) p(a) = z[global(k, a)];
-    return p;
-  }
   void hessian_structure() {
     std::map<std::pair<int, int>, int> slot;
     auto at = [&](int r, int c) {
