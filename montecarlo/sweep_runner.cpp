@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <map>
 #include <mutex>
@@ -220,7 +221,10 @@ SweepOutcome run_sweep(const SweepConfig& s, const SweepRunOptions& o) {
   out.seconds = seconds_since(t0);
   write_run(o.out_dir, {{"threads", o.threads}, {"trials_run", L.ran}, {"seconds", out.seconds},
                         {"trials_per_second", L.ran > 0 ? L.ran / std::max(out.seconds, 1e-9) : 0.0},
-                        {"shard", {o.shard, o.shards}}});
+                        {"shard", {o.shard, o.shards}},
+                        // The manifest keeps the path as given (shards on other machines
+                        // compare it); the report reloads the config from any directory by this.
+                        {"config_file", std::filesystem::absolute(s.path).lexically_normal().string()}});
   std::remove((o.out_dir + "/journal.jsonl").c_str());
   return out;
 }

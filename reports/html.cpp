@@ -25,7 +25,7 @@ std::string html_page(const std::string& title, const Html& h) {
        << "table{border-collapse:collapse;font-size:0.9em}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}"
        << "td.n{text-align:right}figure{display:inline-block;margin:0.5em}figcaption{font-size:0.85em;color:#555;"
        << "max-width:60em}.row{display:flex;flex-wrap:wrap}tr.moved{background:#fdd}"
-       << ".headline{font-size:1.2em;font-weight:bold}pre{background:#f6f6f6;padding:1em;font-size:0.8em}"
+       << ".headline{font-size:1.2em;font-weight:bold}.warning{color:#a40000;font-weight:bold}pre{background:#f6f6f6;padding:1em;font-size:0.8em}"
        << ".legend span{margin-right:1.5em;white-space:nowrap}"
        << "</style></head><body>\n<h1>" << html_escape(title) << "</h1>\n<ul>" << h.toc.str() << "</ul>\n"
        << h.body.str() << "</body></html>\n";

@@ -47,10 +47,15 @@ std::vector<BenchNight> bench_history(const ReportOptions& o) {
 }
 
 // The sweep config named in the summary, for the example runs and the cases' actuator
-// limits; the report still renders (without them) when it has moved or changed.
+// limits and sensing: as the summary names it (relative to where the sweep ran), else by
+// the absolute path run.json records; the report still renders (without them, and says
+// so) when it has moved or changed.
 std::optional<mc::SweepConfig> reload_sweep(const SweepInput& in, std::string& why) {
+  const std::string given = in.summary["config"].value("path", "");
+  const std::string recorded = in.run.is_object() ? in.run.value("config_file", "") : "";
+  const bool use_recorded = !recorded.empty() && !fs::exists(given);
   try {
-    return mc::load_sweep_config(in.summary["config"].value("path", ""));
+    return mc::load_sweep_config(use_recorded ? recorded : given);
   } catch (const std::exception& e) {
     why = e.what();
     return std::nullopt;
@@ -76,6 +81,9 @@ void write_report(const ReportOptions& o) {
 
   Html h;
   about_section(h, in);
+  if (!sweep)
+    h.body << "<p class='warning'>The sweep config could not be reloaded (" << html_escape(why)
+           << "): the example runs and the cases' actuator limits and sensing settings are left out.</p>\n";
   if (!o.baseline_dir.empty()) trend_section(h, in, base, o.baseline_dir);
   success_section(h, in);
   distributions_section(h, in, limits);

@@ -135,7 +135,7 @@ SweepInput load_sweep_input(const std::string& dir) {
   read_trials(in, dir + "/trials.jsonl");
   if (exists(dir + "/run.json")) {
     in.run = parse_file(dir + "/run.json");
-    check_optional(in.run, dir + "/run.json", {"machine"}, {"trials_run", "seconds", "threads", "trials_per_second"});
+    check_optional(in.run, dir + "/run.json", {"machine", "config_file"}, {"trials_run", "seconds", "threads", "trials_per_second"});
   }
   if (exists(dir + "/roa.json")) {
     in.roa = parse_file(dir + "/roa.json");

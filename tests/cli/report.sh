@@ -36,3 +36,25 @@ assert "Recovered with 95 % confidence up to" in h, "no region-of-attraction est
 assert "git revision" in h and "seed" in h and "machine" in h
 print(f"ok: report with {len(svgs)} figures, {len(h)} bytes")
 PY
+
+# A sweep whose config was named relative to where it ran, reported from another
+# directory: the report reloads the config by the absolute path run.json records (its
+# example runs and sensing panels are there); without that record it cannot, and says so.
+root=$(cd "$configs/.." && pwd)
+(cd "$root" && "$bin" sweep --config tests/data/sensing-sweep.toml --out "$tmp/rel" --threads 2 --quiet)
+(cd "$tmp" && "$bin" report rel --out "$tmp/rel.html" --quiet)
+python3 - "$tmp/rel/run.json" > "$tmp/rel/run.stripped" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1])); del r["config_file"]; print(json.dumps(r))
+PY
+mv "$tmp/rel/run.stripped" "$tmp/rel/run.json"
+(cd "$tmp" && "$bin" report rel --out "$tmp/rel-old.html" --quiet)
+python3 - "$tmp/rel.html" "$tmp/rel-old.html" <<'PY'
+import sys
+h, old = (open(p).read() for p in sys.argv[1:3])
+assert "could not be reloaded" not in h, "the config was not found by its recorded path"
+assert "<h2 id='examples'" in h and "Example runs skipped" not in h, "no example runs"
+assert h.count("<figure") > old.count("<figure"), "the reloaded config adds no figures"
+assert "could not be reloaded" in old and "Example runs skipped" in old, "a config that cannot be reloaded goes unsaid"
+print(f"ok: reloaded from elsewhere ({h.count('<figure')} figures; {old.count('<figure')} without the config)")
+PY
