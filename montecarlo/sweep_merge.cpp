@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <map>
 
 #include "swingup/io/atomic_file.hpp"
+#include "swingup/io/json_file.hpp"
 #include "sweep_files.hpp"
 #include "sweep_runner.hpp"
 
@@ -134,7 +136,14 @@ SweepOutcome merge_sweeps(const std::vector<std::string>& dirs, const std::strin
   out.trials_total = static_cast<long>(rows.size());
   for (const nlohmann::json& r : rows) out.successes += r.value("success", false);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_run(out_dir, {{"merged_from", dirs}, {"seconds", out.seconds}});
+  nlohmann::json run = {{"merged_from", dirs}, {"seconds", out.seconds}};
+  // The first shard's config path, for the report (shards from other machines: theirs).
+  const std::string first_run = set.by_shard[1] + "/run.json";
+  if (std::filesystem::exists(first_run)) {
+    const nlohmann::json r = read_json_file(first_run);
+    if (r.is_object() && r.contains("config_file") && r["config_file"].is_string()) run["config_file"] = r["config_file"];
+  }
+  write_run(out_dir, run);
   return out;
 }
 

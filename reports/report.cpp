@@ -47,13 +47,13 @@ std::vector<BenchNight> bench_history(const ReportOptions& o) {
 }
 
 // The sweep config named in the summary, for the example runs and the cases' actuator
-// limits and sensing: as the summary names it (relative to where the sweep ran), else by
-// the absolute path run.json records; the report still renders (without them, and says
-// so) when it has moved or changed.
+// limits and sensing: by the absolute path run.json records, else as the summary names
+// it (relative to where the sweep ran: a sweep from another machine); the report still
+// renders (without them, and says so) when it has moved or changed.
 std::optional<mc::SweepConfig> reload_sweep(const SweepInput& in, std::string& why) {
   const std::string given = in.summary["config"].value("path", "");
   const std::string recorded = in.run.is_object() ? in.run.value("config_file", "") : "";
-  const bool use_recorded = !recorded.empty() && !fs::exists(given);
+  const bool use_recorded = !recorded.empty() && fs::exists(recorded);
   try {
     return mc::load_sweep_config(use_recorded ? recorded : given);
   } catch (const std::exception& e) {

@@ -19,6 +19,9 @@ for n in 2 3; do
   for f in trials.jsonl summary.json manifest.json; do
     cmp -s "$tmp/whole/$f" "$tmp/m$n/$f" || { echo "FAIL: $n shards merged: $f differs"; fail=1; }
   done
+  # The merged run keeps the sweep config's absolute path, by which the report reloads it.
+  python3 -c 'import json, sys; a, b = (json.load(open(p)).get("config_file") for p in sys.argv[1:3]); sys.exit(a is None or a != b)' \
+    "$tmp/m$n/run.json" "$tmp/whole/run.json" || { echo "FAIL: $n shards merged: run.json has no config_file"; fail=1; }
 done
 refuse() {  # description, then the merge arguments
   local what=$1; shift
