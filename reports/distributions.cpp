@@ -64,34 +64,10 @@ std::pair<double, double> x_range(const std::vector<double>& v, bool logx) {
   return {a, b};
 }
 
-// Ticks on a log axis: 1, 2, 5 x 10^n; the decades alone when those are more than four
-// and two or more decades are in range; every m x 10^n (m = 1..9, every other one past
-// six) when fewer than two of 1, 2, 5 are; else the range's ends to two digits. A range
-// shorter than a decade or two would otherwise get one tick or none (gnuplot's own log
-// ticks are the decades).
+// gnuplot's xtics command for a log axis over [lo, hi] (log_axis_ticks).
 std::string log_tics(double lo, double hi) {
-  auto ticks = [lo, hi](std::initializer_list<double> mantissas) {
-    std::vector<double> t;
-    for (int e = static_cast<int>(std::floor(std::log10(lo))); e <= static_cast<int>(std::ceil(std::log10(hi))); ++e)
-      for (double m : mantissas) {
-        const double v = m * std::pow(10.0, e);
-        if (v >= lo && v <= hi) t.push_back(v);
-      }
-    return t;
-  };
-  std::vector<double> t = ticks({1.0, 2.0, 5.0});
-  if (const std::vector<double> decades = ticks({1.0}); t.size() > 4 && decades.size() >= 2) t = decades;
-  if (t.size() < 2) t = ticks({1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0});
-  if (t.size() > 6) {
-    std::vector<double> every_other;
-    for (size_t i = 0; i < t.size(); i += 2) every_other.push_back(t[i]);
-    t = every_other;
-  }
-  if (t.size() < 2) {  // within one step of the 1..9 ladder: the ends, rounded inwards
-    const double p = std::pow(10.0, std::floor(std::log10(lo)) - 1);
-    t = {std::ceil(lo / p) * p, std::floor(hi / p) * p};
-    if (!(t[1] > t[0])) return "";
-  }
+  const std::vector<double> t = log_axis_ticks(lo, hi);
+  if (t.empty()) return "";
   std::string s = "set xtics (";
   for (size_t i = 0; i < t.size(); ++i) s += (i ? ", " : "") + fmt(t[i], "%g");
   return s + ")\n";

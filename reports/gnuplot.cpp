@@ -208,4 +208,31 @@ std::string compact_svg(const std::string& svg) {
   return o;
 }
 
+std::vector<double> log_axis_ticks(double lo, double hi) {
+  if (!(lo > 0) || !(hi > lo)) return {};
+  auto ticks = [lo, hi](std::initializer_list<double> mantissas) {
+    std::vector<double> t;
+    for (int e = static_cast<int>(std::floor(std::log10(lo))); e <= static_cast<int>(std::ceil(std::log10(hi))); ++e)
+      for (double m : mantissas) {
+        const double v = m * std::pow(10.0, e);
+        if (v >= lo && v <= hi) t.push_back(v);
+      }
+    return t;
+  };
+  std::vector<double> t = ticks({1.0, 2.0, 5.0});
+  if (const std::vector<double> decades = ticks({1.0}); t.size() > 4 && decades.size() >= 2) t = decades;
+  if (t.size() < 2) t = ticks({1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0});
+  if (t.size() > 6) {
+    std::vector<double> every_other;
+    for (size_t i = 0; i < t.size(); i += 2) every_other.push_back(t[i]);
+    t = every_other;
+  }
+  if (t.size() < 2) {  // within one step of the 1..9 ladder: the ends, rounded inwards
+    const double p = std::pow(10.0, std::floor(std::log10(lo)) - 1);
+    t = {std::ceil(lo / p) * p, std::floor(hi / p) * p};
+    if (!(t[1] > t[0])) return {};
+  }
+  return t;
+}
+
 }  // namespace swingup::report
