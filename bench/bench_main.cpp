@@ -17,6 +17,7 @@
 #include "sweep_config.hpp"
 #include "trial.hpp"
 #include "swingup/model/model.hpp"
+#include "swingup/vector_math.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
 
 using namespace swingup;
@@ -86,6 +87,46 @@ static void BM_Dynamics_PassiveAccelerations(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_Dynamics_PassiveAccelerations);
+
+// swingup/vector_math.hpp against the scalar calls it replaces: `f(x, library)` over
+// swing-up-sized states returns a sum that keeps the calls alive.
+template <class F>
+void time_vector_math(benchmark::State& st, F f) {
+  const bool library = st.range(0) == 1;
+  const auto xs = random_states(1024);
+  size_t i = 0;
+  double acc = 0.0;
+  for (auto _ : st) acc += f(xs[i++ & 1023], library);
+  benchmark::DoNotOptimize(acc);
+  st.SetLabel(vector_math_is_vectorised() ? "libmvec avx2" : "std");
+}
+
+// The model's three sines and cosines: /0 three std::sin and std::cos (GCC pairs them
+// into sincos), /1 sincos3 (libmvec's AVX2 kernels where the CPU has them).
+static void BM_Sincos3(benchmark::State& st) {
+  time_vector_math(st, [](const Vec6& x, bool library) {
+    SinCos3 r;
+    if (library) {
+      r = sincos3(x(0), x(1), x(2));
+    } else {
+      for (int k = 0; k < 3; ++k) r.s[k] = std::sin(x(k)), r.c[k] = std::cos(x(k));
+    }
+    return r.s[0] * r.c[0] + r.s[1] * r.c[1] + r.s[2] * r.c[2];
+  });
+}
+BENCHMARK(BM_Sincos3)->Arg(0)->Arg(1);
+
+// eq. (6)'s exponentials for two Gaussian terms and the smooth step (three exponents):
+// /0 three std::exp, /1 one exp4.
+static void BM_Exp4(benchmark::State& st) {
+  time_vector_math(st, [](const Vec6& x, bool library) {
+    const double a = -x(0) * x(0), b = -x(1) * x(1), c = -std::fabs(x(2));
+    if (!library) return std::exp(a) + std::exp(b) + std::exp(c);
+    const Exp4 r = exp4(a, b, c, 0.0);
+    return r.e[0] + r.e[1] + r.e[2];
+  });
+}
+BENCHMARK(BM_Exp4)->Arg(0)->Arg(1);
 
 TrajectoryParams bench::paper_vector_32() {
   TrajectoryParams p;

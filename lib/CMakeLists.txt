@@ -2,6 +2,7 @@
 # model -> trajectory -> optimisation -> control -> simulation; io reads and writes them.
 add_library(swingup_core
   swingup/model/model.cpp
+  swingup/vector_math.cpp
   swingup/trajectory/trajectory.cpp
   swingup/trajectory/passive_prediction.cpp
   swingup/trajectory/nominal.cpp
@@ -33,6 +34,25 @@ target_link_libraries(swingup_core
   PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
   PRIVATE SUNDIALS::arkode_shared tomlplusplus::tomlplusplus ${LAPACK_LIBRARIES})
 target_compile_features(swingup_core PUBLIC cxx_std_17)
+
+# glibc's vector math library (part of libc6 on amd64) for the hot paths' sin, cos and exp
+# (swingup/vector_math.hpp); without it, or with -DSWINGUP_LIBMVEC=OFF, they use std::sin,
+# std::cos and std::exp (results then agree with another path's to a few ulp, not bitwise).
+option(SWINGUP_LIBMVEC "Use glibc's libmvec AVX2 kernels where the CPU has AVX2" ON)
+include(CheckCXXSourceCompiles)
+set(CMAKE_REQUIRED_LIBRARIES mvec)
+check_cxx_source_compiles([[
+#include <immintrin.h>
+extern "C" __m256d _ZGVdN4v_sin(__m256d);
+__attribute__((target("avx2"))) int main() {
+  volatile double r = _mm256_cvtsd_f64(_ZGVdN4v_sin(_mm256_set1_pd(0.5)));
+  return r > 1.0;
+}]] SWINGUP_HAVE_LIBMVEC)
+unset(CMAKE_REQUIRED_LIBRARIES)
+if(SWINGUP_LIBMVEC AND SWINGUP_HAVE_LIBMVEC)
+  target_compile_definitions(swingup_core PRIVATE SWINGUP_HAVE_LIBMVEC)
+  target_link_libraries(swingup_core PRIVATE mvec)
+endif()
 
 # Direct collocation (Ipopt) on its own, so only what plans trajectories links Ipopt.
 add_library(swingup_collocation swingup/optimisation/collocation.cpp swingup/control/robust_nominal.cpp)

@@ -1,5 +1,7 @@
 #include "sweep_files.hpp"
 
+#include "swingup/vector_math.hpp"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
@@ -46,7 +48,12 @@ std::string parent_of(const std::string& d) {
 }
 }  // namespace
 
-std::string code_revision() { return SWINGUP_GIT_REVISION; }
+// The math kernels are part of a build's identity: vector_math.hpp's two paths agree to a
+// few ulp, not bitwise, so trials that sit on a limit cycle's edge can differ. Shards and
+// resumed rows from a machine on the other path then count as another build's.
+std::string code_revision() {
+  return std::string(SWINGUP_GIT_REVISION) + (vector_math_is_vectorised() ? "" : "+std-math");
+}
 
 namespace {
 // check_row's checks, errors naming `file` (a line or a byte offset of a row file).

@@ -2,6 +2,7 @@
 // themselves, computed independently of M, C and G.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <random>
 #include <utility>
 
@@ -11,6 +12,7 @@
 
 #include "swingup/simulation/integrator.hpp"
 #include "swingup/model/model.hpp"
+#include "swingup/vector_math.hpp"
 #include "test_util.hpp"
 
 using namespace swingup;
@@ -331,5 +333,53 @@ TEST_CASE("The extended-precision model evaluates the same equations as the doub
     const Vec6 e = state_derivative_extended(kC, x.cast<long double>(), u).cast<double>();
     INFO("state " << x.transpose() << ", difference " << (d - e).cwiseAbs().maxCoeff());
     CHECK((d - e).cwiseAbs().maxCoeff() <= 1e-12 * (1 + d.cwiseAbs().maxCoeff()));
+  }
+}
+
+TEST_CASE("sincos3 and exp4 are within 4 ulp of sin, cos and exp, whichever path the CPU takes", "[model]") {
+  // The model's only transcendental calls (swingup/vector_math.hpp). The reference is
+  // long double sinl/cosl rounded to double; the passive links tumble to hundreds of
+  // radians, so the range reaches 1e4.
+  INFO("vectorised: " << vector_math_is_vectorised());
+  std::mt19937_64 rng(5);
+  const auto ulp_error = [](double value, long double exact) {
+    const double r = static_cast<double>(exact);
+    const double ulp = std::nextafter(std::fabs(r), INFINITY) - std::fabs(r);
+    return static_cast<double>(std::fabs(static_cast<long double>(value) - exact) / ulp);
+  };
+  double worst = 0.0;
+  for (const double scale : {1e-6, 1.0, kPi, 30.0, 1e4}) {
+    std::uniform_real_distribution<double> u(-scale, scale);
+    for (int i = 0; i < 20000; ++i) {
+      const double q[3] = {u(rng), u(rng), u(rng)};
+      const SinCos3 r = sincos3(q[0], q[1], q[2]);
+      for (int k = 0; k < 3; ++k) {
+        const long double x = q[k];
+        worst = std::max({worst, ulp_error(r.s[k], std::sin(x)), ulp_error(r.c[k], std::cos(x))});
+      }
+    }
+  }
+  INFO("worst error " << worst << " ulp");
+  CHECK(worst <= 4.0);
+  // exp4 over eq. (6)'s exponents: Gaussian bumps (down to the underflow), the smooth
+  // step's -k t, and a few positive values.
+  double worst_exp = 0.0;
+  std::uniform_real_distribution<double> e(-745.0, 5.0);
+  for (int i = 0; i < 20000; ++i) {
+    const double x[4] = {e(rng), e(rng) * 1e-3, -std::fabs(e(rng)) * 1e-6, e(rng) * 0.1};
+    const Exp4 r = exp4(x[0], x[1], x[2], x[3]);
+    for (int k = 0; k < 4; ++k) {
+      const long double exact = std::exp(static_cast<long double>(x[k]));
+      if (exact < 2.3e-308L) continue;  // subnormal results: ulp counting does not apply
+      worst_exp = std::max(worst_exp, ulp_error(r.e[k], exact));
+    }
+  }
+  INFO("worst exp error " << worst_exp << " ulp");
+  CHECK(worst_exp <= 4.0);
+  // sin odd and cos even, exactly: the model's mirror symmetry (q -> -q) rests on it.
+  const SinCos3 p = sincos3(0.7, -0.7, 2.0), n = sincos3(-0.7, 0.7, -2.0);
+  for (int k = 0; k < 3; ++k) {
+    CHECK(n.s[k] == -p.s[k]);
+    CHECK(n.c[k] == p.c[k]);
   }
 }

@@ -228,21 +228,35 @@ TEST_CASE("On a coarse encoder, LQR weights that damp the velocities narrow the 
   // docs/sensing.md, 'The balance under a coarse encoder': at 1024 counts/rev the
   // observer's velocities carry the quantisation's noise, and the default weights (1 on
   // each velocity) turn it into a limit cycle near the 0.05 rad bound; 300 on each
-  // velocity (and R = 10) damps it towards the true-velocity one.
-  auto cycle = [](const std::string& file, EstimatorKind k) {
+  // velocity (and R = 10) damps it towards the true-velocity one. A quantised loop's
+  // limit cycle moves with the last bits of any one run, so the claim is checked on the
+  // median of 16 starts (offsets of 0.02-0.05 rad, signs varied).
+  auto median_cycle = [](const std::string& file, EstimatorKind k) {
     Config cfg = load_config(src(file));
     cfg.sensing = with(k, 1024);
-    return simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, cfg.closed_loop).metrics;
+    const Pipeline p = design_pipeline(cfg);
+    std::vector<double> q, dq;
+    for (int i = 0; i < 16; ++i) {
+      Vec6 x0 = cfg.problem.x0;
+      for (int j = 0; j < 3; ++j) x0(j) = (0.02 + 0.002 * i) * ((i >> j) & 1 ? -1.0 : 1.0);
+      const ClosedLoopMetrics m = simulate_closed_loop(cfg.problem.plant, p, x0, cfg.closed_loop).metrics;
+      q.push_back(m.residual_q);
+      dq.push_back(m.residual_dq);
+    }
+    std::sort(q.begin(), q.end());
+    std::sort(dq.begin(), dq.end());
+    return std::pair<double, double>{0.5 * (q[7] + q[8]), 0.5 * (dq[7] + dq[8])};
   };
-  const ClosedLoopMetrics plain = cycle("configs/balance.toml", EstimatorKind::Observer);
-  const ClosedLoopMetrics damped = cycle("configs/balance-damped.toml", EstimatorKind::Observer);
-  const ClosedLoopMetrics truth = cycle("configs/balance-damped.toml", EstimatorKind::None);
-  INFO("limit cycle |q - q*|: default " << plain.residual_q << ", damped " << damped.residual_q << ", true velocities "
-                                         << truth.residual_q);
+  const auto plain = median_cycle("configs/balance.toml", EstimatorKind::Observer);
+  const auto damped = median_cycle("configs/balance-damped.toml", EstimatorKind::Observer);
+  const auto truth = median_cycle("configs/balance-damped.toml", EstimatorKind::None);
+  INFO("median limit cycle |q - q*|, |dq|: default " << plain.first << ", " << plain.second << "; damped "
+                                                     << damped.first << ", " << damped.second << "; true velocities "
+                                                     << truth.first << ", " << truth.second);
   // Both balance: the arm stays near the upright (a fall runs to radians).
-  CHECK(plain.residual_q < 0.1);
-  CHECK(damped.residual_q < 0.8 * plain.residual_q);
-  CHECK(damped.residual_dq < 0.8 * plain.residual_dq);
+  CHECK(plain.first < 0.1);
+  CHECK(damped.first < 0.8 * plain.first);
+  CHECK(damped.second < 0.8 * plain.second);
   // The estimate's share of the cycle: within a count (6.1 mrad) of the true velocities'.
-  CHECK(damped.residual_q < truth.residual_q + kTwoPi / 1024);
+  CHECK(damped.first < truth.first + kTwoPi / 1024);
 }

@@ -4,7 +4,9 @@
 #  - an infeasible torque limit: exit 1, Ipopt's status and its constraint violation, no file;
 #  - a grid too coarse for the dynamics (10 ms samples, one RK4 step each): Ipopt converges
 #    on its transcription, the independent re-integration does not agree: exit 1 with the
-#    figure, no file unless --keep-failed, which records it;
+#    figure, no file unless --keep-failed, which records it (started from the shipped
+#    nominal: from the default guess Ipopt's path on this grid is long, and whether it
+#    ends inside 3,000 iterations moves with the last bits of the model);
 #  - the ensemble solve writes the feedback its members flew;
 #  - --refine-only makes a nudged nominal's open-loop flight arrive again;
 #  - the shipped nominals verify (evaluate re-integrates them) within the torque limit;
@@ -20,12 +22,13 @@ rc=$?
 [ "$rc" -eq 1 ] || { echo "FAIL infeasible: exit $rc"; fail=1; }
 grep -q "collocation failed: Ipopt .*constraint violation" "$tmp/err" || { echo "FAIL infeasible: $(cat "$tmp/err")"; fail=1; }
 [ -e "$tmp/inf.json" ] && { echo "FAIL infeasible: wrote a nominal"; fail=1; }
-"$bin" collocate --config "$configs/case2.toml" --out "$tmp/coarse.json" "${coarse[@]}" 2>"$tmp/err"
+from_effort=(--from "$configs/nominals/effort/case2.json")
+"$bin" collocate --config "$configs/case2.toml" --out "$tmp/coarse.json" "${coarse[@]}" "${from_effort[@]}" 2>"$tmp/err"
 rc=$?
 [ "$rc" -eq 1 ] || { echo "FAIL coarse: exit $rc"; fail=1; }
 grep -q "exceeds --max-defect" "$tmp/err" || { echo "FAIL coarse: $(cat "$tmp/err")"; fail=1; }
 [ -e "$tmp/coarse.json" ] && { echo "FAIL coarse: wrote a nominal"; fail=1; }
-"$bin" collocate --config "$configs/case2.toml" --out "$tmp/kept.json" "${coarse[@]}" --keep-failed 2>/dev/null
+"$bin" collocate --config "$configs/case2.toml" --out "$tmp/kept.json" "${coarse[@]}" "${from_effort[@]}" --keep-failed 2>/dev/null
 python3 - "$tmp/kept.json" <<'PY' || fail=1
 import json, sys
 j = json.load(open(sys.argv[1]))

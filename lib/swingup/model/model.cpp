@@ -1,4 +1,5 @@
 #include "swingup/model/model.hpp"
+#include "swingup/vector_math.hpp"
 
 #include <cmath>
 
@@ -26,8 +27,8 @@ namespace {
 template <class S>
 using V3 = Eigen::Matrix<S, 3, 1>;
 
-// Every trigonometric value the equations need, from three sincos calls and angle
-// addition (the right-hand side of eq. 10 is the optimiser's inner loop). Templated on
+// Every trigonometric value the equations need, from the sines and cosines of the three
+// joint angles and angle addition (the right-hand side of eq. 10 is the optimiser's inner loop). Templated on
 // the scalar for the extended-precision flights (state_derivative_extended); double is
 // the model everywhere else.
 template <class S>
@@ -36,15 +37,13 @@ struct TrigOf {
   V3<S> sth, cth;              // sin(theta_i), cos(theta_i)
 };
 template <class S>
-inline TrigOf<S> trig(const V3<S>& q) {
-  using std::cos;
-  using std::sin;
+inline TrigOf<S> trig_from(const S s[3], const S c[3]) {
   TrigOf<S> t;
-  const S c1 = cos(q(0)), s1 = sin(q(0));
-  t.c2 = cos(q(1));
-  t.s2 = sin(q(1));
-  t.c3 = cos(q(2));
-  t.s3 = sin(q(2));
+  const S c1 = c[0], s1 = s[0];
+  t.c2 = c[1];
+  t.s2 = s[1];
+  t.c3 = c[2];
+  t.s3 = s[2];
   t.c23 = t.c2 * t.c3 - t.s2 * t.s3;
   t.s23 = t.s2 * t.c3 + t.c2 * t.s3;
   const S cth2 = c1 * t.c2 - s1 * t.s2, sth2 = s1 * t.c2 + c1 * t.s2;
@@ -52,8 +51,19 @@ inline TrigOf<S> trig(const V3<S>& q) {
   t.cth = V3<S>(c1, cth2, cth2 * t.c3 - sth2 * t.s3);
   return t;
 }
+template <class S>
+inline TrigOf<S> trig(const V3<S>& q) {
+  using std::cos;
+  using std::sin;
+  const S s[3] = {sin(q(0)), sin(q(1)), sin(q(2))}, c[3] = {cos(q(0)), cos(q(1)), cos(q(2))};
+  return trig_from(s, c);
+}
 using Trig = TrigOf<double>;
-inline Trig trig(const Vec3& q) { return trig<double>(q); }  // also for Eigen expressions
+// The double model's: the same angle addition on sincos3's values (libmvec where it runs).
+inline Trig trig(const Vec3& q) {  // also for Eigen expressions
+  const SinCos3 sc = sincos3(q(0), q(1), q(2));
+  return trig_from(sc.s, sc.c);
+}
 
 // M = T^T D T with T = [[1,0,0],[1,1,0],[1,1,1]] and D the absolute-angle inertia:
 // D12 = b12 cos(q2), D13 = b13 cos(q2 + q3), D23 = b23 cos(q3) (cos is even).

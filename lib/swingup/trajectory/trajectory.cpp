@@ -1,4 +1,5 @@
 #include "swingup/trajectory/trajectory.hpp"
+#include "swingup/vector_math.hpp"
 
 #include <cmath>
 
@@ -72,12 +73,26 @@ ReferenceSample ActiveTrajectory::operator()(double t) const {
   // This is the prediction's right-hand side (eq. 10, the optimiser's inner loop): one
   // division per term, the rest products.
   // Gaussian bumps g = A t^2 E with E = exp(-(t - c)^2 / (2 s^2)); E' = a E, E'' = b E.
+  // The exponents first, then all exponentials in one or two exp4 calls (vector_math.hpp):
+  // lanes 0..n-1 the bumps, lane n the smooth step's -k t.
+  const int n = p.n_gauss;
+  double x[kMaxGaussians + 2] = {}, inv_s2[kMaxGaussians];
+  for (int i = 0; i < n; ++i) {
+    inv_s2[i] = 1.0 / (p.s[i] * p.s[i]);
+    const double d = t - p.t[i];
+    x[i] = -0.5 * d * d * inv_s2[i];
+  }
+  x[n] = -p.k * t;
+  double E[kMaxGaussians + 2];
+  for (int j = 0; j <= n; j += 4) {
+    const Exp4 e = exp4(x[j], x[j + 1], x[j + 2], x[j + 3]);
+    for (int l = 0; l < 4; ++l) E[j + l] = e.e[l];
+  }
   const double t2 = t * t;
-  for (int i = 0; i < p.n_gauss; ++i) {
-    const double inv_s2 = 1.0 / (p.s[i] * p.s[i]);
-    const double u = t - p.t[i];
-    const double AE = p.A[i] * std::exp(-0.5 * u * u * inv_s2);
-    const double a = -u * inv_s2, b = (u * u * inv_s2 - 1.0) * inv_s2;
+  for (int i = 0; i < n; ++i) {
+    const double AE = p.A[i] * E[i];
+    const double d = t - p.t[i];
+    const double a = -d * inv_s2[i], b = (d * d * inv_s2[i] - 1.0) * inv_s2[i];
     r.q += AE * t2;
     r.dq += AE * (2.0 * t + t2 * a);
     r.ddq += AE * (2.0 + 4.0 * t * a + t2 * b);
@@ -85,7 +100,7 @@ ReferenceSample ActiveTrajectory::operator()(double t) const {
   // Smooth step h = N / D with N = u (k t + 1) - 1, D = u + 1, u = exp(-k t):
   //   h'  = k u (u - 1 - k t) / D^2
   //   h'' = k [P' / D^2 + 2 k u P / D^3],  P = u (u - 1 - k t),  P' = k u (k t - 2 u).
-  const double k = p.k, u = std::exp(-k * t), inv_D = 1.0 / (u + 1.0), inv_D2 = inv_D * inv_D;
+  const double k = p.k, u = E[n], inv_D = 1.0 / (u + 1.0), inv_D2 = inv_D * inv_D;
   const double delta = q1s - q1f;
   const double P = u * (u - 1.0 - k * t);
   const double dP = k * u * (k * t - 2.0 * u);

@@ -1,0 +1,66 @@
+#include "swingup/vector_math.hpp"
+
+#include <cmath>
+
+#if defined(SWINGUP_HAVE_LIBMVEC)
+#include <immintrin.h>
+// libmvec's AVX2 entry points, named by the x86-64 vector function ABI (the names GCC
+// emits for `#pragma omp simd` loops over sin, cos and exp); glibc exports them.
+extern "C" __m256d _ZGVdN4v_sin(__m256d);
+extern "C" __m256d _ZGVdN4v_cos(__m256d);
+extern "C" __m256d _ZGVdN4v_exp(__m256d);
+#endif
+
+namespace swingup {
+namespace {
+
+#if defined(SWINGUP_HAVE_LIBMVEC)
+__attribute__((target("avx2"))) SinCos3 sincos3_avx2(double q0, double q1, double q2) {
+  const __m256d v = _mm256_setr_pd(q0, q1, q2, 0.0);
+  alignas(32) double sv[4], cv[4];
+  _mm256_store_pd(sv, _ZGVdN4v_sin(v));
+  _mm256_store_pd(cv, _ZGVdN4v_cos(v));
+  return {{sv[0], sv[1], sv[2]}, {cv[0], cv[1], cv[2]}};
+}
+
+__attribute__((target("avx2"))) Exp4 exp4_avx2(double x0, double x1, double x2, double x3) {
+  Exp4 r;
+  _mm256_storeu_pd(r.e, _ZGVdN4v_exp(_mm256_setr_pd(x0, x1, x2, x3)));
+  return r;
+}
+
+bool cpu_has_avx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+}
+#endif
+
+// A function-local static, so every caller (static initialisers too) sees the same path.
+bool vectorised() {
+#if defined(SWINGUP_HAVE_LIBMVEC)
+  static const bool v = cpu_has_avx2();
+  return v;
+#else
+  return false;
+#endif
+}
+
+}  // namespace
+
+SinCos3 sincos3(double q0, double q1, double q2) {
+#if defined(SWINGUP_HAVE_LIBMVEC)
+  if (vectorised()) return sincos3_avx2(q0, q1, q2);
+#endif
+  return {{std::sin(q0), std::sin(q1), std::sin(q2)}, {std::cos(q0), std::cos(q1), std::cos(q2)}};
+}
+
+Exp4 exp4(double x0, double x1, double x2, double x3) {
+#if defined(SWINGUP_HAVE_LIBMVEC)
+  if (vectorised()) return exp4_avx2(x0, x1, x2, x3);
+#endif
+  return {{std::exp(x0), std::exp(x1), std::exp(x2), std::exp(x3)}};
+}
+
+bool vector_math_is_vectorised() { return vectorised(); }
+
+}  // namespace swingup
