@@ -29,6 +29,7 @@ struct CollocateOptions {
   double guess_noise = 0;
   double max_defect = 1e-6;
   double max_seconds = 600;
+  double objective_scaling = -1;  ///< -1: 100 for the effort objective, 1 for the peak
   bool keep_failed = false;
   bool refine_only = false;
   int refine_iterations = OpenLoopRefinementOptions{}.max_iterations;
@@ -80,7 +81,8 @@ nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const
   j["solver"] = {{"name", "ipopt"}, {"status", r.solve.status}, {"success", r.solve.success},
                  {"iterations", r.solve.iterations}, {"seconds", r.seconds}, {"ipopt_seconds", r.solve.seconds},
                  {"free_solve", {{"iterations", r.free_iterations}, {"seconds", r.free_seconds}}},
-                 {"ts_free", r.ts_free}, {"max_transcription_defect", r.solve.max_defect}};
+                 {"ts_free", r.ts_free}, {"max_transcription_defect", r.solve.max_defect},
+                 {"objective_scaling", co.solver.objective_scaling}};
   j["check"] = check_json(cfg, co, r);
   j["refinement"] = refinement_json(co, r.refinement);
   return j;
@@ -134,6 +136,11 @@ CollocationOptions solver_options(const Config& cfg, const CollocateOptions& o) 
   co.hessian = *parse_name(collocation::kHessianNames, o.hessian);
   co.snap_hessian = *parse_name(collocation::kHessianNames, o.snap_hessian);
   co.solver.max_seconds = o.max_seconds;
+  // The effort is scaled to at most 1 under the bound held throughout; minimum-effort
+  // swing-ups use about 1 % of that, and Ipopt then all but ignores the objective while
+  // it restores feasibility. 100 brings it to order one (docs/collocation.md, 'Solve time').
+  co.solver.objective_scaling =
+      o.objective_scaling > 0 ? o.objective_scaling : (co.objective.kind == collocation::Objective::Effort ? 100.0 : 1.0);
   co.solver.print_level = o.print_level;
   co.refine.max_iterations = o.refine_iterations;
   co.refine.flight_precision = o.refine_precision == "double" ? Precision::Double : Precision::Extended;
@@ -254,6 +261,9 @@ void add_options(CLI::App& sub, CollocateOptions& o) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   sub.add_option("--max-seconds", o.max_seconds, "Ipopt's time limit per solve [s]")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  sub.add_option("--objective-scaling", o.objective_scaling,
+                 "Ipopt's obj_scaling_factor for the free and snapped solves (default: 100 for effort, 1 for peak)")
+      ->check(CLI::Range(1e-6, 1e6));
   sub.add_option("--print-level", o.print_level, "Ipopt's own output (0 to 12)")->check(CLI::Range(0, 12));
   sub.add_option("--robust-members", o.robust.members,
                  "ensemble: this many perturbed plants fly the nominal under its TVLQR while it is re-solved; 0: off")

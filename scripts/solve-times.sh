@@ -4,7 +4,9 @@
 # the initial torque), effort objective, 186 N m bound, one thread per solve.
 #   scripts/solve-times.sh OUT [JOBS] [COLLOCATE OPTIONS...]
 # Options after JOBS go to every solve (e.g. --segment 15), to compare settings on the
-# same starts; CASES="1 2" limits the cases (default all three). JOBS solves run at once
+# same starts; CASES="1 2" limits the cases (default all three), STARTS="5 6 7" picks the
+# starts (default 0-4: start 0 is the config's eq. (6) vector, start s > 0 the seeded
+# restart with seed s). JOBS solves run at once
 # (default 1; 2 on this 2-core machine halves the wall time and slows each solve by
 # sharing the memory bus: say which when you quote a figure).
 # Writes OUT/caseN-sS.summary.json per solve and OUT/table.md: per case and start the
@@ -25,21 +27,22 @@ solve() {  # case, start
     --max-seconds 300 --quiet $SOLVE_ARGS || echo "case $1 start $2: no verified nominal"
 }
 export -f solve
-for c in ${CASES:-1 2 3}; do for s in 0 1 2 3 4; do echo "$c $s"; done; done | xargs -P "$jobs" -L 1 bash -c 'solve "$@"' _
+export STARTS=${STARTS:-0 1 2 3 4}
+for c in ${CASES:-1 2 3}; do for s in $STARTS; do echo "$c $s"; done; done | xargs -P "$jobs" -L 1 bash -c 'solve "$@"' _
 python3 - "$out" > "$out/table.md" <<'PY'
 import json, os, statistics, sys
 out = sys.argv[1]
-print("| case | start | Ipopt | iterations (free + snapped) | Ipopt [s] (free + snapped) | command [s] | peak [N m] |")
-print("|---|---|---|---|---|---|---|")
+print("| case | start | Ipopt | iterations (free + snapped) | Ipopt [s] (free + snapped) | command [s] | peak [N m] | effort [N^2 m^2 s] |")
+print("|---|---|---|---|---|---|---|---|")
 medians = []
 for c in (1, 2, 3):
     ipopt, total = [], []
     if str(c) not in os.environ.get("CASES", "1 2 3").split():
         continue
-    for s in range(5):
+    for s in map(int, os.environ["STARTS"].split()):
         p = os.path.join(out, f"case{c}-s{s}.summary.json")
         if not os.path.exists(p):
-            print(f"| {c} | {s} | no summary | | | | |")
+            print(f"| {c} | {s} | no summary | | | | | |")
             continue
         j = json.load(open(p))
         sv = j["solver"]
@@ -47,7 +50,8 @@ for c in (1, 2, 3):
         fs = sv.get("free_solve", {"iterations": 0, "seconds": float("nan")})
         ip = sv.get("ipopt_seconds", float("nan"))
         print(f"| {c} | {s} | {sv['status']} | {sv['iterations']} ({fs['iterations']} + {sv['iterations'] - fs['iterations']}) "
-              f"| {ip:.1f} ({fs['seconds']:.1f} + {ip - fs['seconds']:.1f}) | {sv['seconds']:.1f} | {j['check']['max_torque']:.1f} |")
+              f"| {ip:.1f} ({fs['seconds']:.1f} + {ip - fs['seconds']:.1f}) | {sv['seconds']:.1f} | {j['check']['max_torque']:.1f} "
+              f"| {j['objective']['effort']:.0f} |")
     if ipopt:
         medians.append(f"case {c}: Ipopt {statistics.median(ipopt):.1f} s, command {statistics.median(total):.1f} s")
 print()

@@ -19,9 +19,10 @@ using swingup::test::DoubleIntegrator;
 using swingup::test::straight_line;
 
 namespace {
-SolveReport run(const ShootingSetup& setup, int N, Samples<2>& out) {
+SolveReport run(const ShootingSetup& setup, int N, Samples<2>& out, double objective_scaling = 1.0) {
   SolveOptions o;
   o.tolerance = 1e-10;
+  o.objective_scaling = objective_scaling;
   return solve_shooting<2>(DoubleIntegrator{}, V2(0, 0), V2(1, 0), setup, straight_line(N, setup.bounds.T_max), o, out);
 }
 ShootingSetup with_hessian(ShootingSetup s, Hessian h) {
@@ -82,13 +83,16 @@ double bounded_effort(double a) {
 
 TEST_CASE("Shooting meets the discrete minimum-effort optimum of the double integrator", "[collocation]") {
   const Hessian hessian = GENERATE(Hessian::LimitedMemory, Hessian::Exact);
+  // Ipopt's objective scaling (collocate's default is 100) moves the path, not the optimum.
+  const double scaling = GENERATE(1.0, 100.0);
   for (const int M : {1, 4, 7}) {  // 7 does not divide 40: a shorter last segment
     Samples<2> s;
-    const SolveReport r = run(with_hessian(setup_of(0.0, 1.0, 1.0, M), hessian), 40, s);
+    const SolveReport r = run(with_hessian(setup_of(0.0, 1.0, 1.0, M), hessian), 40, s, scaling);
     Eigen::VectorXd v;
     const double exact = discrete_optimum(40, M, 1.0, v);
-    INFO(swingup::name_of(kHessianNames, hessian) << " Hessian, segment " << M << ": " << r.status << ", effort "
-                                                 << r.effort << ", closed form " << exact);
+    INFO(swingup::name_of(kHessianNames, hessian) << " Hessian, objective scaling " << scaling << ", segment " << M
+                                                 << ": " << r.status << ", effort " << r.effort << ", closed form "
+                                                 << exact);
     REQUIRE(r.success);
     CHECK(r.effort == Approx(exact).epsilon(1e-7));
     CHECK(r.max_defect < 1e-9);
@@ -126,10 +130,11 @@ TEST_CASE("Under an input bound shooting meets the saturated optimum and never e
   // knots every 4 of 400 samples rounds the kink of sat() within one knot interval
   // (0.01 s): about 1e-4 relative in effort; 1e-3 is asked.
   const Hessian hessian = GENERATE(Hessian::LimitedMemory, Hessian::Exact);
-  INFO(swingup::name_of(kHessianNames, hessian) << " Hessian");
+  const double scaling = GENERATE(1.0, 100.0);  // the bound's multipliers scale with it
+  INFO(swingup::name_of(kHessianNames, hessian) << " Hessian, objective scaling " << scaling);
   Samples<2> s;
   const double a = 4.5;
-  const SolveReport r = run(with_hessian(setup_of(a, 1.0, 1.0, 4), hessian), 400, s);
+  const SolveReport r = run(with_hessian(setup_of(a, 1.0, 1.0, 4), hessian), 400, s, scaling);
   REQUIRE(r.success);
   const double exact = bounded_effort(a);
   INFO("effort " << r.effort << ", closed form " << exact);

@@ -66,6 +66,7 @@ RobustNominalResult robust_nominal(const SwingUpProblem& p, const Samples6& star
   const collocation::ShootingSetup setup = shooting_setup(co, start.T, start.T);  // t_s stays the start's
   collocation::SolveOptions solver = co.solver;
   solver.tolerance = ro.tolerance;
+  solver.objective_scaling = 1.0;  // its objective carries the members' deviations; measured unscaled
   RobustNominalResult out;
   Samples6 current = start;
   std::vector<Row6> gains = sample_gains(p, current, ro.tvlqr);

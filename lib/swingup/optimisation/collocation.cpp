@@ -35,6 +35,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> shooting_application(const SolveOptions
   app->Options()->SetNumericValue("tol", o.tolerance);
   app->Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance);
   app->Options()->SetNumericValue("max_cpu_time", o.max_seconds);
+  app->Options()->SetNumericValue("obj_scaling_factor", o.objective_scaling);
   if (o.warm_start) {
     // Begin near the neighbour's solution and its central path, not pushed back into
     // the interior (Ipopt's warm-start options).

@@ -82,6 +82,9 @@ struct SolveOptions {
   /// (a re-solve of a solved neighbour; Ipopt's warm_start_init_point).
   bool warm_start = false;
   double warm_mu = 1e-8;               ///< the barrier parameter a warm start begins at
+  /// Ipopt's obj_scaling_factor: the objective as Ipopt sees it is this times ours. Ipopt
+  /// scales gradients down (above 100), never up, so a small objective is left small.
+  double objective_scaling = 1.0;
 };
 
 struct SolveReport {
