@@ -28,9 +28,9 @@ template <class S>
 using V3 = Eigen::Matrix<S, 3, 1>;
 
 // Every trigonometric value the equations need, from the sines and cosines of the three
-// joint angles and angle addition (the right-hand side of eq. 10 is the optimiser's inner loop). Templated on
-// the scalar for the extended-precision flights (state_derivative_extended); double is
-// the model everywhere else.
+// joint angles and angle addition (the right-hand side of eq. 10 is the optimiser's inner
+// loop). Templated on the scalar for the extended-precision flights
+// (state_derivative_extended); double is the model everywhere else.
 template <class S>
 struct TrigOf {
   S c2, s2, c3, s3, c23, s23;  // of q2, q3, q2 + q3
