@@ -230,22 +230,23 @@ TEST_CASE("On a coarse encoder, LQR weights that damp the velocities narrow the 
   // each velocity) turn it into a limit cycle near the 0.05 rad bound; 300 on each
   // velocity (and R = 10) damps it towards the true-velocity one. A quantised loop's
   // limit cycle moves with the last bits of any one run, so the claim is checked on the
-  // median of 16 starts (offsets of 0.02-0.05 rad, signs varied).
+  // median of 64 starts (offsets of 0.02-0.05 rad, signs varied; 16 were too few: the
+  // damped-to-default ratio was 0.61 on one math path and 0.83 on the other).
   auto median_cycle = [](const std::string& file, EstimatorKind k) {
     Config cfg = load_config(src(file));
     cfg.sensing = with(k, 1024);
     const Pipeline p = design_pipeline(cfg);
     std::vector<double> q, dq;
-    for (int i = 0; i < 16; ++i) {
+    for (int i = 0; i < 64; ++i) {
       Vec6 x0 = cfg.problem.x0;
-      for (int j = 0; j < 3; ++j) x0(j) = (0.02 + 0.002 * i) * ((i >> j) & 1 ? -1.0 : 1.0);
+      for (int j = 0; j < 3; ++j) x0(j) = (0.02 + 0.0005 * i) * ((i >> j) & 1 ? -1.0 : 1.0);
       const ClosedLoopMetrics m = simulate_closed_loop(cfg.problem.plant, p, x0, cfg.closed_loop).metrics;
       q.push_back(m.residual_q);
       dq.push_back(m.residual_dq);
     }
     std::sort(q.begin(), q.end());
     std::sort(dq.begin(), dq.end());
-    return std::pair<double, double>{0.5 * (q[7] + q[8]), 0.5 * (dq[7] + dq[8])};
+    return std::pair<double, double>{0.5 * (q[31] + q[32]), 0.5 * (dq[31] + dq[32])};
   };
   const auto plain = median_cycle("configs/balance.toml", EstimatorKind::Observer);
   const auto damped = median_cycle("configs/balance-damped.toml", EstimatorKind::Observer);
