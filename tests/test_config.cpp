@@ -56,6 +56,7 @@ TEST_CASE("Every bad config in tests/data/bad is refused with its key named", "[
       {"sensing_covariance.toml", "sensing.measurement_covariance"}, {"sensing_continuous.toml", "sensing.estimator"},
       {"sensing_balance_covariance.toml", "sensing.balance_process_covariance"},
       {"sensing_fractional.toml", "sensing.counts_per_rev[0]"},
+      {"sensing_start_std.toml", "sensing.observer_start_dq_std"},
   };
   for (const auto& [file, key] : cases) {
     const std::string path = src("tests/data/bad/" + file);

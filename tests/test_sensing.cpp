@@ -171,6 +171,69 @@ TEST_CASE("The observer's gain solves the filter's discrete Riccati equation and
   CHECK(d.Ad.eigenvalues().cwiseAbs().maxCoeff() > 1.0);  // the upright itself is unstable
 }
 
+TEST_CASE("The observer's start: its covariance stays above the steady state and converges to it, then the fixed gain runs",
+          "[sensing]") {
+  // The filter's Riccati map is monotone in the Loewner order, so from P0 >= P* every
+  // P_k >= P* (not P_k+1 <= P_k: the velocities' variance first feeds the angles'), and
+  // P_k -> P*; the estimator switches to the fixed gain L once P is within 1e-9 of the
+  // steady state's a-posteriori covariance, and stays there.
+  const Config cfg = load_config(src("configs/balance.toml"));
+  const Vec6 x_star = (Vec6() << cfg.problem.q_target, Vec3::Zero()).finished();
+  for (const double v : {0.0, 0.3, 3.0}) {
+    SensingParams sp = with(EstimatorKind::Observer, 1024);
+    sp.observer_start_dq_std = v;
+    const EstimatorDesign d = design_estimator(sp, coefficients(cfg.problem.plant), x_star, 1000.0, 186.0);
+    Estimator e(&d);
+    const Vec3 y = encoder_reading(sp.sensor, cfg.problem.x0.head<3>());
+    e.update(0, y, 0.0, 0);
+    e.update(1, y, 0.0, 1);  // the switch: the observer starts
+    CHECK(e.covariance()(3, 3) == Approx(d.P_posterior(3, 3) + v * v).epsilon(1e-12));
+    double least_excess = INFINITY;
+    long converged_at = -1;
+    for (long k = 2; k < 3000; ++k) {
+      e.update(k, y, 0.0, 1);
+      const Mat6& P = e.covariance();
+      least_excess =
+          std::min(least_excess, Eigen::SelfAdjointEigenSolver<Mat6>(P - d.P_posterior).eigenvalues().minCoeff());
+      const double gap = (P - d.P_posterior).cwiseAbs().maxCoeff() / d.P_posterior.cwiseAbs().maxCoeff();
+      if (converged_at < 0 && gap <= 1e-9) converged_at = k;
+      if (converged_at >= 0) CHECK(gap <= 1e-9);  // the fixed gain keeps P where it is
+    }
+    INFO("start std " << v << " rad/s: converged at sample " << converged_at << ", least eigenvalue of P_k - P* "
+                      << least_excess);
+    CHECK(converged_at >= 0);
+    CHECK(least_excess > -1e-9 * d.P_posterior.cwiseAbs().maxCoeff());
+    if (v == 0) CHECK(converged_at == 2);
+  }
+}
+
+TEST_CASE("Started with its start's velocity error, the observer loses far fewer arms from a count's edge", "[sensing]") {
+  // docs/sensing.md, 'The observer's start': on the nominal plant, at 1024 counts/rev,
+  // from 400 starts within 0.01 rad of the canary's, a count that changes in the first
+  // samples reads as a velocity of 1-2 rad/s; the steady-state gain trusts it as if
+  // converged, the LQR saturates and the arm falls. Started from P* plus the differences'
+  // velocity error (0.3 rad/s), the filter corrects it within a few samples.
+  Config cfg = load_config(src("configs/balance-damped.toml"));
+  auto falls = [&](double start_std) {
+    cfg.sensing = with(EstimatorKind::Observer, 1024);
+    cfg.sensing.observer_start_dq_std = start_std;
+    const Pipeline p = design_pipeline(cfg);
+    std::mt19937_64 rng(20261215);
+    auto u = [&] { return 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53 - 1.0; };
+    int n = 0;
+    for (int i = 0; i < 400; ++i) {
+      Vec6 x0 = cfg.problem.x0;
+      for (int j = 0; j < 3; ++j) x0(j) += 0.01 * u();
+      n += simulate_closed_loop(cfg.problem.plant, p, x0, cfg.closed_loop).metrics.residual_q > 0.5;
+    }
+    return n;
+  };
+  const int steady = falls(0.0), started = falls(0.3);
+  INFO("falls of 400: steady-state gain from the switch " << steady << ", time-varying start " << started);
+  CHECK(steady >= 8);
+  CHECK(3 * started < steady);
+}
+
 TEST_CASE("With a sensor delay the differences lag by exactly the delay; the EKF predicts it away", "[sensing]") {
   const ClosedLoopResult late = fly(with(EstimatorKind::Differences, 0, 2));
   // The delayed run's seen angle at k is its own true angle at k - 2 (ideal encoders).

@@ -83,7 +83,8 @@ nlohmann::json sensing_json(const SensingParams& p) {
           {"process_covariance", cov_p},
           {"balance_process_covariance", cov_b},
           {"measurement_covariance", cov_m},
-          {"initial_std", json_array(p.initial_std.data(), 6)}};
+          {"initial_std", json_array(p.initial_std.data(), 6)},
+          {"observer_start_dq_std", p.observer_start_dq_std}};
 }
 
 }  // namespace swingup

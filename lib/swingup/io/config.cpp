@@ -295,6 +295,7 @@ SensingParams parse_sensing(TableReader& t, const ClosedLoopOptions& cl) {
     const std::vector<double> v = t.numbers("initial_std", 6, Range::open_closed(0.0, 1e3));
     for (int i = 0; i < 6; ++i) p.initial_std(i) = v[i];
   }
+  p.observer_start_dq_std = t.number_or("observer_start_dq_std", p.observer_start_dq_std, Range::closed(0.0, 1e3));
   if (p.active() && cl.rate_hz <= 0)
     t.fail(t.has("estimator") ? "estimator" : "counts_per_rev",
            "needs a digital controller ([simulation] rate_hz > 0); allowed with rate_hz = 0: no [sensing] table");

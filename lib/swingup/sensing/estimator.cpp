@@ -46,6 +46,17 @@ Mat6 solve_filter_dare(const Mat6& A, const Mat6& Q, const Mat3& R, int& iterati
   }
   throw RiccatiError("the observer's discrete Riccati equation did not converge in 200000 iterations");
 }
+// The Kalman gain for the angles (H = [I 0]) from the a-priori P, and P's Joseph-form
+// update to the a-posteriori covariance in place (symmetrised, so it stays SPD).
+Mat63 angle_update(Mat6& P, const Mat3& R) {
+  const Mat3 S = P.topLeftCorner<3, 3>() + R;
+  const Mat63 K = S.llt().solve(P.leftCols<3>().transpose()).transpose();
+  Mat6 IKH = Mat6::Identity();
+  IKH.leftCols<3>() -= K;
+  P = IKH * P * IKH.transpose() + K * R * K.transpose();
+  P = 0.5 * (P + P.transpose());
+  return K;
+}
 }  // namespace
 
 double dare_relative_residual(const Mat6& A, const Mat6& Q, const Mat3& R, const Mat6& P) {
@@ -77,6 +88,8 @@ EstimatorDesign design_estimator(const SensingParams& p, const PlantCoefficients
     d.P_prior = solve_filter_dare(d.Ad, p.balance_process_covariance, d.R, d.riccati_iterations);
     const Mat3 S = d.P_prior.topLeftCorner<3, 3>() + d.R;
     d.L = S.llt().solve(d.P_prior.leftCols<3>().transpose()).transpose();  // P- H' S^-1
+    d.P_posterior = d.P_prior;
+    angle_update(d.P_posterior, d.R);  // the same L
   }
   return d;
 }
@@ -93,12 +106,22 @@ Vec6 Estimator::differences(long sample, const Vec3& y) {
 }
 
 // The steady-state Kalman filter on e = x - x*: predict with the held command, correct
-// with the angles' innovation, then predict the delayed samples forward.
+// with the angles' innovation, then predict the delayed samples forward. While the
+// start's covariance decays (transient_), the same filter with the time-varying gain. The
+// Riccati map is monotone, so from above the steady state P stays above it and converges
+// to it; there the fixed gain L takes over (docs/sensing.md, 'The observer's start').
 Vec6 Estimator::observer(const Vec3& y) {
   const EstimatorDesign& d = *d_;
   const int delay = d.p.sensor.delay_samples;
   const Vec6 prior = d.Ad * xf_ + d.Bd * tau_at(sample_ - delay - 1);
-  xf_ = prior + d.L * (y - d.x_star.head<3>() - prior.head<3>());
+  const Vec3 innovation = y - d.x_star.head<3>() - prior.head<3>();
+  if (!transient_) {
+    xf_ = prior + d.L * innovation;
+    return d.x_star + forward(xf_, true);
+  }
+  P_ = d.Ad * P_ * d.Ad.transpose() + d.p.balance_process_covariance;
+  xf_ = prior + angle_update(P_, d.R) * innovation;
+  transient_ = (P_ - d.P_posterior).cwiseAbs().maxCoeff() > 1e-9 * d.P_posterior.cwiseAbs().maxCoeff();
   return d.x_star + forward(xf_, true);
 }
 
@@ -116,13 +139,7 @@ Vec6 Estimator::ekf(long sample, const Vec3& y, int phase) {
   // Until d samples have passed the reading is the time-0 one again: correcting with it
   // once more would count its rounding error as new information.
   if (sample > 0 && sample - delay <= 0) return forward(xf_, false);
-  const Mat3 S = P_.topLeftCorner<3, 3>() + d.R;
-  const Mat63 K = S.llt().solve(P_.leftCols<3>().transpose()).transpose();
-  xf_ += K * (y - xf_.head<3>());
-  Mat6 IKH = Mat6::Identity();
-  IKH.leftCols<3>() -= K;
-  P_ = IKH * P_ * IKH.transpose() + K * d.R * K.transpose();
-  P_ = 0.5 * (P_ + P_.transpose());
+  xf_ += angle_update(P_, d.R) * (y - xf_.head<3>());
   return forward(xf_, false);
 }
 
@@ -152,6 +169,11 @@ Vec6 Estimator::update(long sample, const Vec3& y, double tau_prev, int phase) {
       if (!observing_) {  // start from the differences' estimate, which is of the measurement's time
         observing_ = true;
         xf_ = diff - d_->x_star;
+        // The steady state's a-posteriori covariance plus the start's velocity error.
+        const double v = d_->p.observer_start_dq_std;
+        transient_ = v > 0;
+        P_ = d_->P_posterior;
+        P_.diagonal().tail<3>().array() += v * v;
         return d_->x_star + forward(xf_, true);
       }
       return observer(y);

@@ -47,6 +47,11 @@ struct SensingParams {
   Mat6 balance_process_covariance = (Vec6() << 1e-10, 1e-10, 1e-10, 1e-6, 1e-6, 1e-6).finished().asDiagonal();
   Mat3 measurement_covariance = Mat3::Zero();  ///< zero: the default above
   Vec6 initial_std = (Vec6() << 1e-2, 1e-2, 1e-2, 1e-2, 1e-2, 1e-2).finished();  ///< EKF's P0 = diag(std^2)
+  /// observer: the velocity error [rad/s] of the differences' estimate it starts from at
+  /// the switch. It starts from P = P_prior + diag(0, std^2) and runs the time-varying
+  /// filter until P is back at P_prior, then the steady-state gain; 0: the steady-state gain
+  /// from the switch on (docs/sensing.md, 'The observer's start').
+  double observer_start_dq_std = 0.3;
   bool active() const { return estimator != EstimatorKind::None || sensor.any(); }
 };
 
@@ -63,6 +68,7 @@ struct EstimatorDesign {
   Vec6 Bd = Vec6::Zero();
   Eigen::Matrix<double, 6, 3> L = Eigen::Matrix<double, 6, 3>::Zero();  ///< steady-state Kalman gain
   Mat6 P_prior = Mat6::Zero();  ///< its a-priori covariance (the discrete Riccati solution)
+  Mat6 P_posterior = Mat6::Zero();  ///< its a-posteriori covariance, (I - L H) P_prior (I - L H)' + L R L'
   int riccati_iterations = 0;
 };
 
@@ -101,7 +107,7 @@ class Estimator {
   Vec3 dq_ = Vec3::Zero();
   Vec6 xf_ = Vec6::Zero();  // the filter's state at the measurement's time
   Mat6 P_ = Mat6::Zero();
-  bool started_ = false, observing_ = false;
+  bool started_ = false, observing_ = false, transient_ = false;
   std::array<double, kSize> tau_{};  // commands held over the last samples (ring, by sample)
   long sample_ = 0;
 };
