@@ -22,6 +22,7 @@ struct CollocateOptions {
   double torque_limit = -1;  ///< -1: the case's [actuator] torque_limit
   double rate_hz = -1;       ///< -1: the case's [simulation] rate_hz
   int steps = 4;
+  int free_steps = 1;  ///< the free-time solve's; 0: steps (docs/collocation.md, 'Solve time')
   int segment = 10;
   std::string objective = "effort";
   std::string hessian = "limited-memory", snap_hessian = "exact";
@@ -72,7 +73,8 @@ nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const
   j["scheme"] = "multiple shooting on the control grid";
   j["hessian"] = {{"free", name_of(collocation::kHessianNames, co.hessian)},
                   {"snapped", name_of(collocation::kHessianNames, co.snap_hessian)}};
-  j["integration"] = {{"method", "rk4"}, {"steps_per_sample", co.steps}, {"samples_per_segment", co.segment}};
+  j["integration"] = {{"method", "rk4"}, {"steps_per_sample", co.steps}, {"samples_per_segment", co.segment},
+                      {"free_solve_steps_per_sample", co.free_steps > 0 ? co.free_steps : co.steps}};
   j["interpolation"] = "torque: tau[k] held on [k h, (k+1) h); state: cubic Hermite through the sample states "
                        "with the derivatives of the sample's own torque at both ends";
   j["torque_limit"] = co.torque_limit;
@@ -130,6 +132,7 @@ CollocationOptions solver_options(const Config& cfg, const CollocateOptions& o) 
   co.torque_limit = o.torque_limit >= 0 ? o.torque_limit : cfg.closed_loop.actuator.torque_limit;
   co.rate_hz = o.rate_hz >= 0 ? o.rate_hz : cfg.closed_loop.rate_hz;
   co.steps = o.steps;
+  co.free_steps = o.free_steps;
   co.segment = o.segment;
   co.objective.kind = *parse_name(collocation::kObjectiveNames, o.objective);
   co.objective.smoothness = o.smoothness;
@@ -231,6 +234,27 @@ int run_collocate(const CollocateOptions& o) {
   return 0;
 }
 
+// The ensemble (robust) solve's options (docs/collocation.md, 'Robust nominals: an
+// ensemble transcription').
+void add_robust_options(CLI::App& sub, CollocateOptions& o) {
+  sub.add_option("--robust-members", o.robust.members,
+                 "ensemble: this many perturbed plants fly the nominal under its TVLQR while it is re-solved; 0: off")
+      ->check(CLI::Range(0, 64))->capture_default_str();
+  sub.add_option("--robust-validation", o.robust.validation,
+                 "held-out plants: the round whose nominal they fly best is kept")
+      ->check(CLI::Range(1, 100000))->capture_default_str();
+  sub.add_option("--robust-level", o.robust.level, "the members' mass and inertia spread (relative, uniform)")
+      ->check(CLI::Range(0.0, 0.5))->capture_default_str();
+  sub.add_option("--robust-rounds", o.robust.rounds, "ensemble solves, the TVLQR redesigned between them")
+      ->check(CLI::Range(1, 20))->capture_default_str();
+  sub.add_option("--robust-weight", o.robust.weight, "weight of the members' mean squared deviation")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
+  sub.add_option("--robust-terminal-weight", o.robust.terminal_weight, "the deviation at t_s counts this many times")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
+  sub.add_option("--robust-tolerance", o.robust.tolerance, "Ipopt's tol in the ensemble solves")
+      ->check(CLI::Range(1e-12, 1e-2))->capture_default_str();
+}
+
 void add_options(CLI::App& sub, CollocateOptions& o) {
   sub.add_option("--out", o.out, "nominal file (JSON) to write")->required();
   sub.add_option("--summary", o.summary, "also write the solve's figures (JSON, no samples)");
@@ -241,7 +265,11 @@ void add_options(CLI::App& sub, CollocateOptions& o) {
       ->check(CLI::Range(0.0, 1e5));
   sub.add_option("--rate", o.rate_hz, "control rate [Hz]: the sample grid (default: [simulation] rate_hz)")
       ->check(CLI::Range(10.0, 1e5));
-  sub.add_option("--steps", o.steps, "RK4 steps per sample")->check(CLI::Range(1, 64))->capture_default_str();
+  sub.add_option("--steps", o.steps, "RK4 steps per sample (the nominal's, and the snapped re-solve's)")
+      ->check(CLI::Range(1, 64))->capture_default_str();
+  sub.add_option("--free-steps", o.free_steps,
+                 "RK4 steps per sample of the free-time solve, whose end the snapped re-solve on --steps moves; 0: --steps")
+      ->check(CLI::Range(0, 64))->capture_default_str();
   sub.add_option("--segment", o.segment, "samples per shooting segment (the torque is linear between segment ends)")
       ->check(CLI::Range(1, 1000))->capture_default_str();
   sub.add_option("--objective", o.objective, "effort (integral of tau1^2) | peak (max |tau1|)")
@@ -265,22 +293,7 @@ void add_options(CLI::App& sub, CollocateOptions& o) {
                  "Ipopt's obj_scaling_factor for the free and snapped solves (default: 100 for effort, 1 for peak)")
       ->check(CLI::Range(1e-6, 1e6));
   sub.add_option("--print-level", o.print_level, "Ipopt's own output (0 to 12)")->check(CLI::Range(0, 12));
-  sub.add_option("--robust-members", o.robust.members,
-                 "ensemble: this many perturbed plants fly the nominal under its TVLQR while it is re-solved; 0: off")
-      ->check(CLI::Range(0, 64))->capture_default_str();
-  sub.add_option("--robust-validation", o.robust.validation,
-                 "held-out plants: the round whose nominal they fly best is kept")
-      ->check(CLI::Range(1, 100000))->capture_default_str();
-  sub.add_option("--robust-level", o.robust.level, "the members' mass and inertia spread (relative, uniform)")
-      ->check(CLI::Range(0.0, 0.5))->capture_default_str();
-  sub.add_option("--robust-rounds", o.robust.rounds, "ensemble solves, the TVLQR redesigned between them")
-      ->check(CLI::Range(1, 20))->capture_default_str();
-  sub.add_option("--robust-weight", o.robust.weight, "weight of the members' mean squared deviation")
-      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
-  sub.add_option("--robust-terminal-weight", o.robust.terminal_weight, "the deviation at t_s counts this many times")
-      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
-  sub.add_option("--robust-tolerance", o.robust.tolerance, "Ipopt's tol in the ensemble solves")
-      ->check(CLI::Range(1e-12, 1e-2))->capture_default_str();
+  add_robust_options(sub, o);
   sub.add_option("--refine-iterations", o.refine_iterations,
                  "Newton steps on the torques so the open-loop flight arrives (0: no refinement)")
       ->check(CLI::Range(0, 100))->capture_default_str();

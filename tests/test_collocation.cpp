@@ -186,6 +186,7 @@ TEST_CASE("An infeasible bound is reported, not returned as a solution", "[collo
 
 #include "swingup/io/config.hpp"
 #include "swingup/optimisation/collocation.hpp"
+#include "swingup/simulation/rk4.hpp"
 
 TEST_CASE("The RK4 map's propagated derivatives match finite differences on the plant", "[collocation]") {
   // The shooting Jacobian: d x_end / d [x, u, h] through one step, from the analytic
@@ -317,4 +318,40 @@ TEST_CASE("The exact Hessian is the derivative of the Lagrangian's gradient", "[
   CHECK((H0 - fd0).cwiseAbs().maxCoeff() < 1e-4 * H0.cwiseAbs().maxCoeff());
   CHECK((Hc - fdc).cwiseAbs().maxCoeff() < 1e-4 * Hc.cwiseAbs().maxCoeff());
   CHECK(Hc.topLeftCorner(6 * 9, 6 * 9).cwiseAbs().maxCoeff() > 0);  // state curvature, not T's alone
+}
+
+TEST_CASE("A free solve on a coarser RK4 leaves the nominal on the snapped re-solve's own map", "[collocation]") {
+  // --free-steps 1 (docs/collocation.md, 'Solve time'): the free-time solve flies one RK4
+  // step per sample, the snapped re-solve the nominal's four. The nominal must be the
+  // four-step map's solution to the defect tolerance; on the one-step map its samples
+  // miss by the truncation error (the passive links move at tens of rad/s), which shows
+  // the re-solve did not keep the coarse transcription.
+  const swingup::Config cfg = swingup::load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml");
+  swingup::CollocationOptions o;
+  o.free_steps = 1;
+  o.refine.max_iterations = 0;
+  o.solver.objective_scaling = 100;
+  const swingup::Samples6 guess = swingup::guess_from_trajectory(cfg.problem, cfg.trajectory, 3000);
+  const swingup::CollocationResult r = swingup::collocate_swing_up(cfg.problem, guess, o);
+  REQUIRE(r.solve.success);
+  const swingup::PlantCoefficients c = swingup::coefficients(cfg.problem.plant);
+  const swingup::PlantModel f{&c};
+  const int N = r.samples.samples();
+  const double h = r.samples.T / N;
+  CHECK(std::abs(h - 1e-3) < 1e-12);  // snapped to the control grid
+  auto worst_defect = [&](int steps) {
+    double worst = 0;
+    for (int k = 0; k < N; ++k) {
+      swingup::Vec6 x = r.samples.x[k];
+      swingup::rk4::integrate<6>(f, x, r.samples.u[k], h / steps, steps);
+      worst = std::max(worst, (x - r.samples.x[k + 1]).cwiseAbs().maxCoeff());
+    }
+    return worst;
+  };
+  const double on_four = worst_defect(4), on_one = worst_defect(1);
+  INFO("free iterations " << r.free_iterations << ", all " << r.solve.iterations << "; worst sample defect on the "
+                          << "4-step map " << on_four << ", on the 1-step map " << on_one);
+  CHECK(r.free_iterations < r.solve.iterations);
+  CHECK(on_four < 1e-8);
+  CHECK(on_one > 100 * on_four);
 }

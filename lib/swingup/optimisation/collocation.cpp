@@ -125,6 +125,7 @@ CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& gu
   const auto start = std::chrono::steady_clock::now();
   const PlantCoefficients c = coefficients(p.plant);
   collocation::ShootingSetup setup = shooting_setup(o, p.ts_min, p.ts_max);
+  if (o.free_steps > 0 && o.rate_hz > 0) setup.steps = o.free_steps;  // without a snap the free solve is the nominal
   CollocationResult r;
   r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, p.target(), setup, guess, o.solver, r.samples);
   r.ts_free = r.samples.T;
@@ -137,6 +138,7 @@ CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& gu
     if (n * dt > p.ts_max + 1e-12) --n;
     setup.bounds.T_min = setup.bounds.T_max = n * dt;
     setup.hessian = o.snap_hessian;
+    setup.steps = o.steps;
     const Samples6 first = regrid(PlantModel{&c}, r.samples, n, n * dt, o.steps);
     const collocation::SolveReport free = r.solve;
     collocation::SolveOptions snapped = o.solver;

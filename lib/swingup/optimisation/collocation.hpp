@@ -25,7 +25,11 @@ namespace swingup {
 
 struct CollocationOptions {
   double rate_hz = 1000.0;      ///< the control grid: one sample is 1 / rate_hz (after the snap)
-  int steps = 4;                ///< RK4 steps per sample
+  int steps = 4;                ///< RK4 steps per sample (the snapped re-solve's: the nominal's)
+  /// The free-time solve's RK4 steps per sample; 0: `steps`. Its iterations are a long
+  /// descent whose end the snapped re-solve moves anyway, so it can fly a coarser RK4
+  /// (docs/collocation.md, 'Solve time').
+  int free_steps = 0;
   int segment = 10;             ///< samples per shooting segment and torque knot interval
   double torque_limit = 186.0;  ///< [N m] |tau1| bound; 0: none
   collocation::ObjectiveOptions objective;
