@@ -74,7 +74,7 @@ nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const
   j["hessian"] = {{"free", name_of(collocation::kHessianNames, co.hessian)},
                   {"snapped", name_of(collocation::kHessianNames, co.snap_hessian)}};
   j["integration"] = {{"method", "rk4"}, {"steps_per_sample", co.steps}, {"samples_per_segment", co.segment},
-                      {"free_solve_steps_per_sample", co.free_steps > 0 ? co.free_steps : co.steps}};
+                      {"free_solve_steps_per_sample", free_solve_steps(co)}};
   j["interpolation"] = "torque: tau[k] held on [k h, (k+1) h); state: cubic Hermite through the sample states "
                        "with the derivatives of the sample's own torque at both ends";
   j["torque_limit"] = co.torque_limit;

@@ -125,7 +125,7 @@ CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& gu
   const auto start = std::chrono::steady_clock::now();
   const PlantCoefficients c = coefficients(p.plant);
   collocation::ShootingSetup setup = shooting_setup(o, p.ts_min, p.ts_max);
-  if (o.free_steps > 0 && o.rate_hz > 0) setup.steps = o.free_steps;  // without a snap the free solve is the nominal
+  setup.steps = free_solve_steps(o);
   CollocationResult r;
   r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, p.target(), setup, guess, o.solver, r.samples);
   r.ts_free = r.samples.T;

@@ -46,6 +46,13 @@ struct CollocationOptions {
 
 using Samples6 = collocation::Samples<6>;
 
+/// The RK4 steps per sample the free-time solve flies: `free_steps` when a snap follows
+/// (rate_hz > 0) to move its solution onto `steps`; otherwise the free solve is the
+/// nominal, on `steps`.
+inline int free_solve_steps(const CollocationOptions& o) {
+  return o.free_steps > 0 && o.rate_hz > 0 ? o.free_steps : o.steps;
+}
+
 struct CollocationResult {
   collocation::SolveReport solve;  ///< of the last solve (iterations, seconds: of both)
   int free_iterations = 0;         ///< of the free-time solve alone

@@ -86,10 +86,8 @@ EstimatorDesign design_estimator(const SensingParams& p, const PlantCoefficients
   if (p.estimator == EstimatorKind::Observer) {
     discretise_at(nominal, x_star, d.h, d.Ad, d.Bd);
     d.P_prior = solve_filter_dare(d.Ad, p.balance_process_covariance, d.R, d.riccati_iterations);
-    const Mat3 S = d.P_prior.topLeftCorner<3, 3>() + d.R;
-    d.L = S.llt().solve(d.P_prior.leftCols<3>().transpose()).transpose();  // P- H' S^-1
     d.P_posterior = d.P_prior;
-    angle_update(d.P_posterior, d.R);  // the same L
+    d.L = angle_update(d.P_posterior, d.R);  // P- H' (H P- H' + R)^-1, and P- updated by it
   }
   return d;
 }

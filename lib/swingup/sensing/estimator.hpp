@@ -48,9 +48,10 @@ struct SensingParams {
   Mat3 measurement_covariance = Mat3::Zero();  ///< zero: the default above
   Vec6 initial_std = (Vec6() << 1e-2, 1e-2, 1e-2, 1e-2, 1e-2, 1e-2).finished();  ///< EKF's P0 = diag(std^2)
   /// observer: the velocity error [rad/s] of the differences' estimate it starts from at
-  /// the switch. It starts from P = P_prior + diag(0, std^2) and runs the time-varying
-  /// filter until P is back at P_prior, then the steady-state gain; 0: the steady-state gain
-  /// from the switch on (docs/sensing.md, 'The observer's start').
+  /// the switch. It starts from the steady state's a-posteriori covariance plus std^2 on
+  /// each velocity and runs the time-varying filter until P is back at that steady state,
+  /// then the fixed gain; 0: the fixed gain from the switch on (docs/sensing.md, 'The
+  /// observer's start').
   double observer_start_dq_std = 0.3;
   bool active() const { return estimator != EstimatorKind::None || sensor.any(); }
 };
