@@ -23,6 +23,7 @@ struct CollocateOptions {
   double rate_hz = -1;       ///< -1: the case's [simulation] rate_hz
   int steps = 4;
   int free_steps = 1;  ///< the free-time solve's; 0: steps (docs/collocation.md, 'Solve time')
+  std::string free_step_computation = "fast";  ///< fast | refined: the free solve's search directions
   int segment = 10;
   std::string objective = "effort";
   std::string hessian = "limited-memory", snap_hessian = "exact";
@@ -75,6 +76,7 @@ nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const
                   {"snapped", name_of(collocation::kHessianNames, co.snap_hessian)}};
   j["integration"] = {{"method", "rk4"}, {"steps_per_sample", co.steps}, {"samples_per_segment", co.segment},
                       {"free_solve_steps_per_sample", free_solve_steps(co)}};
+  j["search_direction"] = {{"free", free_solve_fast(co) ? "fast" : "refined"}, {"snapped", co.solver.fast_step_computation ? "fast" : "refined"}};
   j["interpolation"] = "torque: tau[k] held on [k h, (k+1) h); state: cubic Hermite through the sample states "
                        "with the derivatives of the sample's own torque at both ends";
   j["torque_limit"] = co.torque_limit;
@@ -133,6 +135,7 @@ CollocationOptions solver_options(const Config& cfg, const CollocateOptions& o) 
   co.rate_hz = o.rate_hz >= 0 ? o.rate_hz : cfg.closed_loop.rate_hz;
   co.steps = o.steps;
   co.free_steps = o.free_steps;
+  co.free_fast_steps = o.free_step_computation == "fast";
   co.segment = o.segment;
   co.objective.kind = *parse_name(collocation::kObjectiveNames, o.objective);
   co.objective.smoothness = o.smoothness;
@@ -270,6 +273,10 @@ void add_options(CLI::App& sub, CollocateOptions& o) {
   sub.add_option("--free-steps", o.free_steps,
                  "RK4 steps per sample of the free-time solve, whose end the snapped re-solve on --steps moves; 0: --steps")
       ->check(CLI::Range(0, 64))->capture_default_str();
+  sub.add_option("--free-step-computation", o.free_step_computation,
+                 "the free-time solve's search directions: fast (one KKT solve, no iterative refinement; Ipopt's "
+                 "fast_step_computation) | refined (Ipopt's default); the snapped re-solve refines its own")
+      ->check(CLI::IsMember({"fast", "refined"}))->capture_default_str();
   sub.add_option("--segment", o.segment, "samples per shooting segment (the torque is linear between segment ends)")
       ->check(CLI::Range(1, 1000))->capture_default_str();
   sub.add_option("--objective", o.objective, "effort (integral of tau1^2) | peak (max |tau1|)")

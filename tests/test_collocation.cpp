@@ -325,10 +325,15 @@ TEST_CASE("A free solve on a coarser RK4 leaves the nominal on the snapped re-so
   // step per sample, the snapped re-solve the nominal's four. The nominal must be the
   // four-step map's solution to the defect tolerance; on the one-step map its samples
   // miss by the truncation error (the passive links move at tens of rad/s), which shows
-  // the re-solve did not keep the coarse transcription.
+  // the re-solve did not keep the coarse transcription. The same holds when the free
+  // solve's search directions skip their iterative refinement (--free-step-computation
+  // fast, the CLI's default): the snapped re-solve refines its own.
   const swingup::Config cfg = swingup::load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml");
   swingup::CollocationOptions o;
   o.free_steps = 1;
+  o.free_fast_steps = GENERATE(false, true);
+  CAPTURE(o.free_fast_steps);
+  REQUIRE(swingup::free_solve_fast(o) == o.free_fast_steps);
   o.refine.max_iterations = 0;
   o.solver.objective_scaling = 100;
   const swingup::Samples6 guess = swingup::guess_from_trajectory(cfg.problem, cfg.trajectory, 3000);

@@ -36,6 +36,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> shooting_application(const SolveOptions
   app->Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance);
   app->Options()->SetNumericValue("max_cpu_time", o.max_seconds);
   app->Options()->SetNumericValue("obj_scaling_factor", o.objective_scaling);
+  if (o.fast_step_computation) app->Options()->SetStringValue("fast_step_computation", "yes");
   if (o.warm_start) {
     // Begin near the neighbour's solution and its central path, not pushed back into
     // the interior (Ipopt's warm-start options).
@@ -126,8 +127,10 @@ CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& gu
   const PlantCoefficients c = coefficients(p.plant);
   collocation::ShootingSetup setup = shooting_setup(o, p.ts_min, p.ts_max);
   setup.steps = free_solve_steps(o);
+  collocation::SolveOptions free_solver = o.solver;
+  free_solver.fast_step_computation = free_solve_fast(o);
   CollocationResult r;
-  r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, p.target(), setup, guess, o.solver, r.samples);
+  r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, p.target(), setup, guess, free_solver, r.samples);
   r.ts_free = r.samples.T;
   r.free_iterations = r.solve.iterations, r.free_seconds = r.solve.seconds;
   if (r.solve.success && o.rate_hz > 0) {

@@ -30,6 +30,9 @@ struct CollocationOptions {
   /// descent whose end the snapped re-solve moves anyway, so it can fly a coarser RK4
   /// (docs/collocation.md, 'Solve time').
   int free_steps = 0;
+  /// The free-time solve's search directions without iterative refinement (Ipopt's
+  /// fast_step_computation), for the same reason; the snapped re-solve refines its own.
+  bool free_fast_steps = false;
   int segment = 10;             ///< samples per shooting segment and torque knot interval
   double torque_limit = 186.0;  ///< [N m] |tau1| bound; 0: none
   collocation::ObjectiveOptions objective;
@@ -51,6 +54,12 @@ using Samples6 = collocation::Samples<6>;
 /// nominal, on `steps`.
 inline int free_solve_steps(const CollocationOptions& o) {
   return o.free_steps > 0 && o.rate_hz > 0 ? o.free_steps : o.steps;
+}
+
+/// Whether the free-time solve skips its search directions' iterative refinement:
+/// `free_fast_steps` when a snap follows, or when the solver options ask for it anyway.
+inline bool free_solve_fast(const CollocationOptions& o) {
+  return (o.free_fast_steps && o.rate_hz > 0) || o.solver.fast_step_computation;
 }
 
 struct CollocationResult {

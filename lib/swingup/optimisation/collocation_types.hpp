@@ -85,6 +85,10 @@ struct SolveOptions {
   /// Ipopt's obj_scaling_factor: the objective as Ipopt sees it is this times ours. Ipopt
   /// scales gradients down (above 100), never up, so a small objective is left small.
   double objective_scaling = 1.0;
+  /// Ipopt's fast_step_computation: the search direction from one solve of the KKT
+  /// system, without its residual or iterative refinement (docs/collocation.md, 'Solve
+  /// time'). For a solve whose end another solve moves, not for the last one.
+  bool fast_step_computation = false;
 };
 
 struct SolveReport {
