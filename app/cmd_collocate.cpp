@@ -76,7 +76,8 @@ nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const
                   {"snapped", name_of(collocation::kHessianNames, co.snap_hessian)}};
   j["integration"] = {{"method", "rk4"}, {"steps_per_sample", co.steps}, {"samples_per_segment", co.segment},
                       {"free_solve_steps_per_sample", free_solve_steps(co)}};
-  j["search_direction"] = {{"free", free_solve_fast(co) ? "fast" : "refined"}, {"snapped", co.solver.fast_step_computation ? "fast" : "refined"}};
+  j["search_direction"] = {{"free", free_solve_fast(co) ? "fast" : "refined"},
+                           {"snapped", co.rate_hz <= 0 ? "none" : co.solver.fast_step_computation ? "fast" : "refined"}};
   j["interpolation"] = "torque: tau[k] held on [k h, (k+1) h); state: cubic Hermite through the sample states "
                        "with the derivatives of the sample's own torque at both ends";
   j["torque_limit"] = co.torque_limit;

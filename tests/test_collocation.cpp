@@ -320,6 +320,25 @@ TEST_CASE("The exact Hessian is the derivative of the Lagrangian's gradient", "[
   CHECK(Hc.topLeftCorner(6 * 9, 6 * 9).cwiseAbs().maxCoeff() > 0);  // state curvature, not T's alone
 }
 
+TEST_CASE("Only the free-time solve's Ipopt skips the search direction's refinement", "[collocation]") {
+  // --free-step-computation fast (docs/collocation.md, 'Solve time'): the option must
+  // reach Ipopt as fast_step_computation for the free solve, and the snapped re-solve's
+  // options (o.solver) must keep Ipopt's refined default.
+  auto ipopt_value = [](const swingup::collocation::SolveOptions& s) {
+    std::string v;
+    swingup::collocation::shooting_application(s)->Options()->GetStringValue("fast_step_computation", v, "");
+    return v;
+  };
+  swingup::CollocationOptions o;
+  o.free_fast_steps = true;
+  swingup::collocation::SolveOptions free_solver = o.solver;
+  free_solver.fast_step_computation = swingup::free_solve_fast(o);
+  CHECK(ipopt_value(free_solver) == "yes");
+  CHECK(ipopt_value(o.solver) == "no");
+  o.rate_hz = 0;  // no snap: the free solve is the nominal and keeps the refinement
+  CHECK_FALSE(swingup::free_solve_fast(o));
+}
+
 TEST_CASE("A free solve on a coarser RK4 leaves the nominal on the snapped re-solve's own map", "[collocation]") {
   // --free-steps 1 (docs/collocation.md, 'Solve time'): the free-time solve flies one RK4
   // step per sample, the snapped re-solve the nominal's four. The nominal must be the
