@@ -76,7 +76,7 @@ nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const
                   {"snapped", name_of(collocation::kHessianNames, co.snap_hessian)}};
   j["integration"] = {{"method", "rk4"}, {"steps_per_sample", co.steps}, {"samples_per_segment", co.segment},
                       {"free_solve_steps_per_sample", free_solve_steps(co)}};
-  j["search_direction"] = {{"free", free_solve_fast(co) ? "fast" : "refined"},
+  j["search_direction"] = {{"free", free_solve_options(co).fast_step_computation ? "fast" : "refined"},
                            {"snapped", co.rate_hz <= 0 ? "none" : co.solver.fast_step_computation ? "fast" : "refined"}};
   j["interpolation"] = "torque: tau[k] held on [k h, (k+1) h); state: cubic Hermite through the sample states "
                        "with the derivatives of the sample's own torque at both ends";
@@ -136,7 +136,7 @@ CollocationOptions solver_options(const Config& cfg, const CollocateOptions& o) 
   co.rate_hz = o.rate_hz >= 0 ? o.rate_hz : cfg.closed_loop.rate_hz;
   co.steps = o.steps;
   co.free_steps = o.free_steps;
-  co.free_fast_steps = o.free_step_computation == "fast";
+  co.free_fast_directions = o.free_step_computation == "fast";
   co.segment = o.segment;
   co.objective.kind = *parse_name(collocation::kObjectiveNames, o.objective);
   co.objective.smoothness = o.smoothness;

@@ -330,13 +330,11 @@ TEST_CASE("Only the free-time solve's Ipopt skips the search direction's refinem
     return v;
   };
   swingup::CollocationOptions o;
-  o.free_fast_steps = true;
-  swingup::collocation::SolveOptions free_solver = o.solver;
-  free_solver.fast_step_computation = swingup::free_solve_fast(o);
-  CHECK(ipopt_value(free_solver) == "yes");
+  o.free_fast_directions = true;
+  CHECK(ipopt_value(swingup::free_solve_options(o)) == "yes");
   CHECK(ipopt_value(o.solver) == "no");
   o.rate_hz = 0;  // no snap: the free solve is the nominal and keeps the refinement
-  CHECK_FALSE(swingup::free_solve_fast(o));
+  CHECK(ipopt_value(swingup::free_solve_options(o)) == "no");
 }
 
 TEST_CASE("A free solve on a coarser RK4 leaves the nominal on the snapped re-solve's own map", "[collocation]") {
@@ -350,9 +348,9 @@ TEST_CASE("A free solve on a coarser RK4 leaves the nominal on the snapped re-so
   const swingup::Config cfg = swingup::load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml");
   swingup::CollocationOptions o;
   o.free_steps = 1;
-  o.free_fast_steps = GENERATE(false, true);
-  CAPTURE(o.free_fast_steps);
-  REQUIRE(swingup::free_solve_fast(o) == o.free_fast_steps);
+  o.free_fast_directions = GENERATE(false, true);
+  CAPTURE(o.free_fast_directions);
+  REQUIRE(swingup::free_solve_options(o).fast_step_computation == o.free_fast_directions);
   o.refine.max_iterations = 0;
   o.solver.objective_scaling = 100;
   const swingup::Samples6 guess = swingup::guess_from_trajectory(cfg.problem, cfg.trajectory, 3000);

@@ -127,10 +127,9 @@ CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& gu
   const PlantCoefficients c = coefficients(p.plant);
   collocation::ShootingSetup setup = shooting_setup(o, p.ts_min, p.ts_max);
   setup.steps = free_solve_steps(o);
-  collocation::SolveOptions free_solver = o.solver;
-  free_solver.fast_step_computation = free_solve_fast(o);
   CollocationResult r;
-  r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, p.target(), setup, guess, free_solver, r.samples);
+  r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, p.target(), setup, guess, free_solve_options(o),
+                                           r.samples);
   r.ts_free = r.samples.T;
   r.free_iterations = r.solve.iterations, r.free_seconds = r.solve.seconds;
   if (r.solve.success && o.rate_hz > 0) {

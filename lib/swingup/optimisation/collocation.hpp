@@ -32,7 +32,7 @@ struct CollocationOptions {
   int free_steps = 0;
   /// The free-time solve's search directions without iterative refinement (Ipopt's
   /// fast_step_computation), for the same reason; the snapped re-solve refines its own.
-  bool free_fast_steps = false;
+  bool free_fast_directions = false;
   int segment = 10;             ///< samples per shooting segment and torque knot interval
   double torque_limit = 186.0;  ///< [N m] |tau1| bound; 0: none
   collocation::ObjectiveOptions objective;
@@ -56,10 +56,12 @@ inline int free_solve_steps(const CollocationOptions& o) {
   return o.free_steps > 0 && o.rate_hz > 0 ? o.free_steps : o.steps;
 }
 
-/// Whether the free-time solve skips its search directions' iterative refinement:
-/// `free_fast_steps` when a snap follows, or when the solver options ask for it anyway.
-inline bool free_solve_fast(const CollocationOptions& o) {
-  return (o.free_fast_steps && o.rate_hz > 0) || o.solver.fast_step_computation;
+/// The free-time solve's Ipopt options: `solver`, with the search directions unrefined
+/// when `free_fast_directions` asks and a snap follows (rate_hz > 0) to refine its end.
+inline collocation::SolveOptions free_solve_options(const CollocationOptions& o) {
+  collocation::SolveOptions s = o.solver;
+  s.fast_step_computation = s.fast_step_computation || (o.free_fast_directions && o.rate_hz > 0);
+  return s;
 }
 
 struct CollocationResult {
