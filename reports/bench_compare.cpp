@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 
 #include "swingup/io/config_reader.hpp"
 #include "statistics.hpp"
+#include "swingup/io/atomic_file.hpp"
 #include "swingup/io/json_file.hpp"
 
 namespace swingup::report {
@@ -73,8 +75,46 @@ double relative_change(double old_v, double new_v) {
 }
 }  // namespace
 
+std::string benchmark_json_text(const std::string& text) {
+  static const char* const tokens[] = {"-Infinity", "Infinity", "-NaN", "NaN"};
+  std::string out;
+  out.reserve(text.size());
+  bool in_string = false;
+  for (size_t i = 0; i < text.size();) {
+    const char ch = text[i];
+    if (in_string) {
+      out += ch;
+      if (ch == '\\' && i + 1 < text.size()) out += text[++i];
+      else if (ch == '"') in_string = false;
+      ++i;
+      continue;
+    }
+    if (ch == '"') in_string = true;
+    const char* hit = nullptr;
+    for (const char* t : tokens)
+      if (text.compare(i, std::strlen(t), t) == 0) {
+        hit = t;
+        break;
+      }
+    if (hit) {
+      out += "null";
+      i += std::strlen(hit);
+    } else {
+      out += ch;
+      ++i;
+    }
+  }
+  return out;
+}
+
 BenchRun read_bench_json(const std::string& path) {
-  const json j = read_json_file(path);
+  std::string text;
+  try {
+    text = read_file(path);
+  } catch (const std::exception& e) {
+    throw ConfigError(path, "", e.what());
+  }
+  const json j = parse_json(benchmark_json_text(text), path);
   if (!j.is_object()) throw ConfigError(path, "", "must be a JSON object (Google Benchmark --benchmark_out_format=json)");
   const json& rows = need(j, "benchmarks", path);
   if (!rows.is_array()) throw ConfigError(path, "benchmarks", "must be an array");

@@ -34,7 +34,14 @@ struct BenchRun {
 /// Reads a Google Benchmark JSON file. A missing file, bad JSON, or a row without the
 /// keys the criterion reads (name, run_type; for iterations real_time, cpu_time and a
 /// known time_unit) is a ConfigError naming the file and the key ("benchmarks[3].real_time").
+/// Google Benchmark's own non-JSON numbers are read as null (benchmark_json_text).
 BenchRun read_bench_json(const std::string& path);
+
+/// Google Benchmark's JSON output made JSON: its writer prints a non-finite double as a
+/// bare NaN, -NaN, Infinity or -Infinity (with --benchmark_repetitions, the coefficient of
+/// variation of a counter that is 0 in every repetition is 0/0). Those tokens, outside
+/// strings, become null; everything else is left byte for byte.
+std::string benchmark_json_text(const std::string& text);
 
 /// Seconds per unit of a Google Benchmark time unit ("ns", "us", "ms", "s"); 0 if unknown.
 double seconds_per_unit(const std::string& unit);

@@ -8,10 +8,19 @@
 #include "gnuplot.hpp"
 #include "statistics.hpp"
 #include "nights.hpp"
+#include "swingup/io/config_reader.hpp"
 
 namespace swingup::report {
 
 namespace fs = std::filesystem;
+
+BenchNight read_bench_night(const std::string& date, const std::string& path) {
+  try {
+    return {date, read_bench_json(path), ""};
+  } catch (const ConfigError& e) {
+    return {date, BenchRun{path, {}}, e.what()};
+  }
+}
 
 std::vector<BenchNight> read_bench_nights(const std::string& nights_dir, const std::string& until, size_t shown) {
   std::vector<fs::path> with_bench;
@@ -21,7 +30,7 @@ std::vector<BenchNight> read_bench_nights(const std::string& nights_dir, const s
   const size_t from = with_bench.size() > shown + 1 ? with_bench.size() - shown - 1 : 0;
   std::vector<BenchNight> nights;
   for (size_t k = from; k < with_bench.size(); ++k)
-    nights.push_back({with_bench[k].filename().string(), read_bench_json((with_bench[k] / "bench.json").string())});
+    nights.push_back(read_bench_night(with_bench[k].filename().string(), (with_bench[k] / "bench.json").string()));
   return nights;
 }
 
@@ -140,11 +149,18 @@ void trend_figure(Html& h, const Trend& t, const std::string& axis) {
 }
 }  // namespace
 
-void bench_section(Html& h, const std::vector<BenchNight>& nights, size_t shown, const SlowdownCriterion& c) {
+void bench_section(Html& h, const std::vector<BenchNight>& all, size_t shown, const SlowdownCriterion& c) {
   h.section("benchmarks", "Benchmarks");
+  std::vector<BenchNight> nights;
+  for (const BenchNight& n : all)
+    if (n.damage.empty()) nights.push_back(n);
+    else
+      h.body << "<p class='warning'>The benchmarks of " << html_escape(n.date) << " are missing from this section: "
+             << html_escape(n.damage) << "</p>\n";
   if (nights.empty()) {
-    h.body << "<p>No night with a <code>bench.json</code> yet (<code>scripts/nightly.sh</code> runs the benchmarks "
-              "unless given <code>--no-bench</code>).</p>\n";
+    if (all.empty())
+      h.body << "<p>No night with a <code>bench.json</code> yet (<code>scripts/nightly.sh</code> runs the benchmarks "
+                "unless given <code>--no-bench</code>).</p>\n";
     return;
   }
   const size_t first = nights.size() > shown ? nights.size() - shown : 0;

@@ -150,8 +150,8 @@ void distribution_figure(Html& h, const SweepInput& in, Metric m, const TorqueLi
   const std::string layout = "set multiplot layout " + std::to_string(rows) + "," + std::to_string(cols) + " margins " +
                              fx(60) + "," + std::to_string(1 - 10.0 / w) + "," + fy(45) + "," +
                              std::to_string(1 - 30.0 / hgt) + " spacing " + fx(22) + "," + fy(56) + "\n";
-  const std::string setup = std::string(m.logx ? "set logscale x\n" : "") + "set xrange [" + std::to_string(range.first) +
-                            ":" + std::to_string(range.second) + "]\nset yrange [0:1]\nset ytics 0.5\nset xtics font ',8'\n"
+  const std::string setup = std::string(m.logx ? "set logscale x\n" : "") + "set xrange [" + fmt(range.first, "%.10g") +
+                            ":" + fmt(range.second, "%.10g") + "]\nset yrange [0:1]\nset ytics 0.5\nset xtics font ',8'\n"
                             "set ytics font ',8'\nset title font ',9'\nunset key\nunset grid\nset grid ytics\n" +
                             (m.logx ? log_tics(range.first, range.second) : "") + layout;
   h.figure(gnuplot_svg(setup, script + "unset multiplot", series, w, hgt),

@@ -12,34 +12,59 @@ namespace swingup::report {
 
 using nlohmann::json;
 
-// One figure per case | parameter | scenario, a line per pipeline with its band.
+namespace {
+using PanelCells = std::map<int, std::vector<const CellInfo*>>;  // by pipeline index
+
+// One small panel: success against level, a line per pipeline with its Wilson band.
+void success_panel(Html& h, const PanelCells& by_pipe, const std::string& caption) {
+  std::vector<Series> series;
+  std::string plot = "plot ";
+  for (const auto& [p, cells] : by_pipe) {
+    Series s{cells.front()->pipeline, {}};
+    for (const CellInfo* c : cells) s.rows.push_back({c->level, c->rate, c->lo, c->hi});
+    std::sort(s.rows.begin(), s.rows.end());
+    const std::string k = "$" + std::to_string(series.size()), col = colour(static_cast<size_t>(p));
+    plot += std::string(series.empty() ? "" : ", ") + k + " using 1:3:4 with filledcurves lc rgb '" + col +
+            "' fs transparent solid 0.15 notitle, " + k + " using 1:2 with linespoints lw 2 pt 7 ps 0.7 lc rgb '" + col +
+            "' title " + gnuplot_quoted(s.title);
+    series.push_back(std::move(s));
+  }
+  h.figure(gnuplot_svg("set xlabel 'level [%]'\nset ylabel 'success'\nset yrange [-0.02:1.02]\nset key off\n"
+                       "set lmargin 8\nset rmargin 2\nset tmargin 1",
+                       plot, series, 330, 210),
+           caption, "data-y='rate'");
+}
+}  // namespace
+
+// Success against level as small multiples: per parameter group, one grid with a row per
+// case and a column per scenario, a line per pipeline in every panel (one legend above).
 void success_section(Html& h, const SweepInput& in) {
   h.section("success", "Success rate against perturbation level");
   h.body << "<p>Success: the state stays within the success tolerance of the target for the last "
-            "second. Bands: Wilson 95 % intervals.</p>\n";
-  using Key = std::tuple<int, std::string, int>;  // case, parameter, scenario
-  std::map<Key, std::map<int, std::vector<const CellInfo*>>> groups;
+            "second. Bands: Wilson 95 % intervals. Rows: cases; columns: scenarios.</p>\n<p class='legend'>";
+  for (size_t p = 0; p < in.pipelines.size(); ++p) h.body << legend_item(colour(p), in.pipelines[p]);
+  h.body << "</p>\n";
+  std::map<std::string, std::map<std::pair<int, int>, PanelCells>> grids;  // parameter -> (case, scenario)
   for (const CellInfo& c : in.cells)
-    groups[{in.case_index(c.case_name), c.parameter, in.scenario_index(c.scenario)}][in.pipeline_index(c.pipeline)]
+    grids[c.parameter][{in.case_index(c.case_name), in.scenario_index(c.scenario)}][in.pipeline_index(c.pipeline)]
         .push_back(&c);
-  for (const auto& [key, by_pipe] : groups) {
-    std::vector<Series> series;
-    std::string plot = "plot ", name;
-    for (const auto& [p, cells] : by_pipe) {
-      const CellInfo& first = *cells.front();
-      name = first.case_name + " | " + first.parameter + " | " + first.scenario;
-      Series s{first.pipeline, {}};
-      for (const CellInfo* c : cells) s.rows.push_back({c->level, c->rate, c->lo, c->hi});
-      std::sort(s.rows.begin(), s.rows.end());
-      const std::string k = "$" + std::to_string(series.size()), col = colour(p);
-      plot += std::string(series.empty() ? "" : ", ") + k + " using 1:3:4 with filledcurves lc rgb '" + col +
-              "' fs transparent solid 0.15 notitle, " + k + " using 1:2 with linespoints lw 2 pt 7 lc rgb '" + col +
-              "' title '" + first.pipeline + "'";
-      series.push_back(std::move(s));
+  for (const auto& [parameter, panels] : grids) {
+    if (grids.size() > 1) h.body << "<h3>parameter: " << html_escape(parameter) << "</h3>\n";
+    h.body << "<div class='grid' style='grid-template-columns:max-content repeat(" << in.scenarios.size()
+           << ",max-content)'><div></div>";
+    for (const std::string& sc : in.scenarios) h.body << "<div class='colhead'>" << html_escape(sc) << "</div>";
+    for (size_t ci = 0; ci < in.cases.size(); ++ci) {
+      h.body << "<div class='rowhead'>" << html_escape(in.cases[ci]) << "</div>";
+      for (size_t si = 0; si < in.scenarios.size(); ++si) {
+        const auto it = panels.find({static_cast<int>(ci), static_cast<int>(si)});
+        if (it == panels.end()) {
+          h.body << "<div></div>";
+          continue;
+        }
+        success_panel(h, it->second, html_escape(in.cases[ci] + " | " + parameter + " | " + in.scenarios[si]));
+      }
     }
-    h.figure(gnuplot_svg("set xlabel 'perturbation level [%]'\nset ylabel 'success rate'\nset yrange [-0.02:1.02]",
-                         plot, series, 640, 300),
-             "case | parameter | scenario: " + html_escape(name), "data-y='rate'");
+    h.body << "</div>\n";
   }
 }
 

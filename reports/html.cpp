@@ -24,10 +24,13 @@ std::string html_page(const std::string& title, const Html& h) {
        << "body{font-family:sans-serif;margin:2em;max-width:1400px;color:#222}h2{border-bottom:1px solid #ccc;margin-top:2em}"
        << "table{border-collapse:collapse;font-size:0.9em}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}"
        << "td.n{text-align:right}figure{display:inline-block;margin:0.5em}figcaption{font-size:0.85em;color:#555;"
-       << "max-width:60em}.row{display:flex;flex-wrap:wrap}tr.moved{background:#fdd}"
+       << "max-width:60em}.row{display:flex;flex-wrap:wrap}tr.moved{background:#fdd}tr.better{background:#dfd}"
+       << "ul.toc{padding:0}ul.toc li{display:inline;margin-right:1.2em}"
+       << ".grid{display:grid;gap:0 0.3em;align-items:center;justify-content:start}.grid figure{margin:0}.colhead{text-align:center;font-weight:bold}"
+       << ".rowhead{font-weight:bold;writing-mode:vertical-rl;transform:rotate(180deg);text-align:center}"
        << ".headline{font-size:1.2em;font-weight:bold}.warning{color:#a40000;font-weight:bold}pre{background:#f6f6f6;padding:1em;font-size:0.8em}"
        << ".legend span{margin-right:1.5em;white-space:nowrap}"
-       << "</style></head><body>\n<h1>" << html_escape(title) << "</h1>\n<ul>" << h.toc.str() << "</ul>\n"
+       << "</style></head><body>\n<h1>" << html_escape(title) << "</h1>\n<ul class='toc'>" << h.toc.str() << "</ul>\n"
        << h.body.str() << "</body></html>\n";
   return page.str();
 }

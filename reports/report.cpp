@@ -41,8 +41,8 @@ std::vector<BenchNight> bench_history(const ReportOptions& o) {
   if (is_night_name(name)) return read_bench_nights((dir / "..").lexically_normal().string(), name, o.bench_nights);
   std::vector<BenchNight> nights;
   const fs::path base = fs::path(o.baseline_dir) / "bench.json";
-  if (!o.baseline_dir.empty() && fs::exists(base)) nights.push_back({o.baseline_dir, read_bench_json(base.string())});
-  nights.push_back({o.sweep_dir, read_bench_json((fs::path(o.sweep_dir) / "bench.json").string())});
+  if (!o.baseline_dir.empty() && fs::exists(base)) nights.push_back(read_bench_night(o.baseline_dir, base.string()));
+  nights.push_back(read_bench_night(o.sweep_dir, (fs::path(o.sweep_dir) / "bench.json").string()));
   return nights;
 }
 
@@ -80,6 +80,7 @@ void write_report(const ReportOptions& o) {
     }
 
   Html h;
+  glance_section(h, in, o.baseline_dir.empty() ? nullptr : &base, o.baseline_dir, bench_nights, limits);
   about_section(h, in);
   if (!sweep)
     h.body << "<p class='warning'>The sweep config could not be reloaded (" << html_escape(why)

@@ -132,7 +132,7 @@ SweepInput load_sweep_input(const std::string& dir) {
   in.scenarios = names(need(config, "scenarios", sp, "config."), sp, "config.scenarios");
   for (size_t i = 0; i < in.summary["cells"].size(); ++i)
     in.cells.push_back(read_cell(in.summary["cells"][i], sp, "cells[" + std::to_string(i) + "]."));
-  read_trials(in, dir + "/trials.jsonl");
+  read_trials(in, mc::final_rows_path(dir));
   if (exists(dir + "/run.json")) {
     in.run = parse_file(dir + "/run.json");
     check_optional(in.run, dir + "/run.json", {"machine", "config_file"}, {"trials_run", "seconds", "threads", "trials_per_second"});

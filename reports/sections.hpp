@@ -3,6 +3,7 @@
 #include <map>
 #include <string>
 
+#include "bench_trend.hpp"
 #include "html.hpp"
 #include "report_input.hpp"
 #include "swingup/sensing/estimator.hpp"
@@ -16,6 +17,14 @@ namespace swingup::report {
 /// Per case name: the actuator limit |tau1| <= limit [N m] of its config (0: none).
 using TorqueLimits = std::map<std::string, double>;
 
+
+/// The first screen: with a baseline (`base` not null), the cells that moved beyond their
+/// intervals since it, largest drop first; the benchmarks that slowed since the night
+/// before, worst first; then every case and pipeline's success level by level, and the
+/// most robust of them.
+/// Cases are labelled with their torque limit where `limits` has them.
+void glance_section(Html& h, const SweepInput& in, const nlohmann::json* base, const std::string& base_dir,
+                    const std::vector<BenchNight>& bench, const TorqueLimits& limits);
 void about_section(Html& h, const SweepInput& in);
 void pipelines_table(Html& h, const SweepInput& in);
 void trend_section(Html& h, const SweepInput& in, const nlohmann::json& base, const std::string& base_dir);

@@ -39,9 +39,12 @@ std::string deltas(const CellInfo* c) {
   return s;
 }
 
-// eta of eq. (37) per joint: the relative reduction of the fluctuation by NFTSMC.
+// eta of eq. (37) per joint: the relative reduction of the fluctuation by NFTSMC. Only
+// where both stabilised every trial: the cells' deltas are medians over all their trials,
+// and the swing of an arm that fell is not the fluctuation eq. (37) compares.
 std::string eta(const CellInfo* n, const CellInfo* s) {
   if (!n || !s) return "&ndash;";
+  if (n->successes < n->trials || s->successes < s->trials) return "&ndash; (not every trial stabilised)";
   std::string out;
   for (int j = 1; j <= 3; ++j) {
     const double a = pct(*n, "delta_q" + std::to_string(j), "p50"), b = pct(*s, "delta_q" + std::to_string(j), "p50");
@@ -125,7 +128,7 @@ void comparison_section(Html& h, const SweepInput& in) {
   h.section("smc-vs-nftsmc", "Pipelines side by side; SMC against NFTSMC");
   h.body << "<p>Per condition: the success of every pipeline and the median fluctuation delta of each joint after "
             "the switch (q1, q2, q3); eta = (delta<sub>SMC</sub> &minus; delta<sub>NFTSMC</sub>) / delta<sub>SMC</sub> "
-            "(paper, eq. 37: 56.8 %).</p>\n<table><tr><th>case</th><th>parameter</th><th>level [%]</th><th>scenario</th>";
+            "(paper, eq. 37: 56.8 %), shown where both stabilised every trial of the condition.</p>\n<table><tr><th>case</th><th>parameter</th><th>level [%]</th><th>scenario</th>";
   for (const std::string& p : in.pipelines) h.body << "<th>" << html_escape(p) << " success</th>";
   for (const std::string& p : in.pipelines) h.body << "<th>delta " << html_escape(p) << "</th>";
   h.body << "<th>eta SMC vs NFTSMC</th></tr>\n";
@@ -139,7 +142,8 @@ void comparison_section(Html& h, const SweepInput& in) {
     if (p < in.pipelines.size()) rows.back()[p] = c;
     prev = c;
   }
-  const size_t n = in.pipeline_index("nftsmc"), s = in.pipeline_index("smc");
+  // eta is eq. (37)'s comparison of the paper's pair, whatever else the sweep flies.
+  const size_t n = in.pipeline_index(NftsmcController::name), s = in.pipeline_index(SmcController::name);
   auto at = [&](const std::vector<const CellInfo*>& r, size_t i) { return i < r.size() ? r[i] : nullptr; };
   for (const auto& r : rows) {
     const CellInfo* any = *std::find_if(r.begin(), r.end(), [](const CellInfo* c) { return c; });

@@ -4,13 +4,17 @@
 # night's sweep, if there is one, and the index of all nights (results/nightly/index.html);
 # both show each benchmark's trend over the last --bench-nights nights.
 #   scripts/nightly.sh [--config FILE] [--seed N] [--threads N] [--no-bench]
-#                      [--bench-repetitions N] [--bench-nights N]
+#                      [--bench-repetitions N] [--bench-filter REGEX] [--bench-min-time S]
+#                      [--bench-nights N] [--roa-samples N] [--nights DIR] [--no-build]
+# --nights: the folder of the nights (default results/nightly); --no-build: use the
+# binaries of an existing build (SWINGUP_BUILD_DIR, default build/) as they are.
 # The seed is fixed (default 1) so that night-to-night changes come from the code, not
 # from sampling. An interrupted night resumes when the script runs again the same day.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 config=$root/configs/nightly.toml seed=1 threads=0
 bench=1 bench_reps=9 bench_nights=14  # 9: the fewest the slow-down criterion judges
+bench_filter= bench_min_time= roa_samples= nights=$root/results/nightly build=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --config) config=$2; shift 2 ;;
@@ -19,13 +23,19 @@ while [ $# -gt 0 ]; do
     --no-bench) bench=0; shift ;;
     --bench-repetitions) bench_reps=$2; shift 2 ;;
     --bench-nights) bench_nights=$2; shift 2 ;;
+    --bench-filter) bench_filter=$2; shift 2 ;;
+    --bench-min-time) bench_min_time=$2; shift 2 ;;
+    --roa-samples) roa_samples=$2; shift 2 ;;
+    --nights) nights=$2; shift 2 ;;
+    --no-build) build=0; shift ;;
     *) echo "nightly.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
-"$root/scripts/setup.sh"
-"$root/scripts/build.sh"
+if [ "$build" = 1 ]; then
+  "$root/scripts/setup.sh"
+  "$root/scripts/build.sh"
+fi
 bin="${SWINGUP_BUILD_DIR:-$root/build}/app/swingup"
-nights=$root/results/nightly
 mkdir -p "$nights"
 today=$(date -u +%Y-%m-%d)
 out=$nights/$today
@@ -33,14 +43,23 @@ previous=$(ls -1d "$nights"/????-??-?? 2>/dev/null | grep -v "/$today\$" | while
 "$bin" sweep --config "$config" --out "$out" --seed "$seed" --threads "$threads"
 # The LQR's region of attraction: the same linearisation serves every case (all targets
 # are multiples of 2 pi), so case 2's explains the failures of all.
-[ -f "$out/roa.json" ] || "$bin" roa --config "$root/configs/case2.toml" --seed "$seed" --threads "$threads" --out "$out/roa.json" --quiet
+roa_args=()
+[ -n "$roa_samples" ] && roa_args=(--samples "$roa_samples")
+[ -f "$out/roa.json" ] || "$bin" roa --config "$root/configs/case2.toml" --seed "$seed" --threads "$threads" \
+  "${roa_args[@]}" --out "$out/roa.json" --quiet
 # The micro-benchmarks after the sweep, so that they do not share the cores with it.
 # bench.sh writes bench.json.tmp and renames it: a bench.json is always whole, and a
 # night that has one does not run them again.
 # A failing benchmark does not cost the night its report: the job goes on and exits 1.
 bench_rc=0
 if [ "$bench" = 1 ] && [ ! -f "$out/bench.json" ]; then
-  "$root/scripts/bench.sh" --out "$out/bench.json" --repetitions "$bench_reps" || bench_rc=$?
+  bench_args=(--out "$out/bench.json" --repetitions "$bench_reps")
+  [ "$build" = 1 ] || bench_args+=(--no-build)
+  extra=()
+  [ -n "$bench_filter" ] && extra+=(--benchmark_filter="$bench_filter")
+  [ -n "$bench_min_time" ] && extra+=(--benchmark_min_time="$bench_min_time")
+  [ ${#extra[@]} -eq 0 ] || bench_args+=(-- "${extra[@]}")
+  "$root/scripts/bench.sh" "${bench_args[@]}" || bench_rc=$?
   [ $bench_rc -eq 0 ] || echo "nightly.sh: the benchmarks failed (exit $bench_rc): no bench.json tonight" >&2
 fi
 args=()

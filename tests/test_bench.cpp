@@ -116,6 +116,52 @@ TEST_CASE("A bad bench.json names the file and the key", "[bench]") {
   fs::remove_all(d);
 }
 
+TEST_CASE("Google Benchmark's NaN and Infinity are read as null, strings left alone", "[bench]") {
+  CHECK(benchmark_json_text(R"({"a": NaN, "b": -NaN, "c": Infinity, "d": -Infinity, "e": 1})") ==
+        R"({"a": null, "b": null, "c": null, "d": null, "e": 1})");
+  // Inside strings (an escaped quote included) nothing changes.
+  const std::string in_strings = R"({"name": "BM_NaN/Infinity", "label": "say \"NaN\" -Infinity"})";
+  CHECK(benchmark_json_text(in_strings) == in_strings);
+  // A file as Google Benchmark writes it with repetitions: the aggregate's cv of a zero
+  // counter is NaN; the iterations are read as before.
+  const std::string d = temp_dir();
+  std::string text = bench_json(1, 1.0).dump();
+  const std::string agg = R"("run_type":"aggregate")";
+  text.replace(text.find(agg), agg.size(), agg + R"(,"aggregate_name":"cv","max_diff_vs_rk4":NaN,"other":-Infinity)");
+  std::ofstream(d + "/bench.json") << text;
+  const BenchRun run = read_bench_json(d + "/bench.json");
+  REQUIRE(run.benchmarks.size() == 2);
+  CHECK(run.benchmarks[0].real_time.size() == 9);
+  // A NaN where the criterion reads a time is still refused, naming the key.
+  std::string bad = bench_json(1, 1.0).dump();
+  const size_t at = bad.find(R"("real_time":)");
+  bad.replace(at, bad.find(',', at) - at, R"("real_time":NaN)");
+  std::ofstream(d + "/bad.json") << bad;
+  CHECK_THROWS_WITH(read_bench_json(d + "/bad.json"), Catch::Contains("real_time"));
+  fs::remove_all(d);
+}
+
+TEST_CASE("A damaged night's bench.json costs its benchmarks, not the section", "[bench]") {
+  const std::string d = temp_dir();
+  for (const auto& [night, seed] : {std::pair{"2024-03-01", 1u}, std::pair{"2024-03-03", 2u}}) {
+    fs::create_directories(d + "/" + night);
+    std::ofstream(d + "/" + night + "/bench.json") << bench_json(seed, 1.0).dump();
+  }
+  fs::create_directories(d + "/2024-03-02");
+  std::ofstream(d + "/2024-03-02/bench.json") << bench_json(3, 1.0).dump().substr(0, 200);  // cut short
+  const std::vector<BenchNight> nights = read_bench_nights(d, "", 14);
+  REQUIRE(nights.size() == 3);
+  CHECK(nights[0].damage.empty());
+  CHECK_THAT(nights[1].damage, Catch::Contains(d + "/2024-03-02/bench.json"));
+  Html h;
+  bench_section(h, nights, 14, SlowdownCriterion{});
+  const std::string s = h.body.str();
+  CHECK_THAT(s, Catch::Contains("The benchmarks of 2024-03-02 are missing from this section"));
+  CHECK_THAT(s, Catch::Contains("2024-03-03 against 2024-03-01: 0 slow-downs<"));  // the damaged night is skipped
+  CHECK_THAT(s, Catch::Contains("2 nights with a <code>bench.json</code>"));
+  fs::remove_all(d);
+}
+
 TEST_CASE("The trend section flags the night of a slow-down and skips nights without bench.json", "[bench]") {
   const std::string d = temp_dir();
   for (const auto& [night, seed, scale] : {std::tuple{"2024-03-01", 1u, 1.0}, std::tuple{"2024-03-03", 2u, 1.0},

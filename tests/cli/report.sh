@@ -22,7 +22,7 @@ PY
 python3 - "$tmp/r.html" <<'PY'
 import re, sys
 h = open(sys.argv[1]).read()
-for sec in ("about", "trend", "success", "distributions", "roa", "smc-vs-nftsmc", "examples", "cells", "config"):
+for sec in ("glance", "about", "trend", "success", "distributions", "roa", "smc-vs-nftsmc", "examples", "cells", "config"):
     assert f"<h2 id='{sec}'" in h, f"missing section {sec}"
 svgs = re.findall(r"<svg", h)
 assert len(svgs) >= 10, f"only {len(svgs)} figures"
@@ -30,7 +30,15 @@ assert "gnuplot_canvas" in h, "figures not from gnuplot"
 assert not re.search(r"(src|href)=['\"]https?:", h), "external reference"
 assert "<script" not in h
 assert "<h2 id='sensing'" not in h, "a sensing section without sensing"
-assert h.count("class='moved'") == 1, "the moved cell is not flagged exactly once"
+def section(sec):
+    at = h.index(f"<h2 id='{sec}'")
+    return h[at:h.index("<h2", at + 5)]
+# The moved cell: at a glance, the first section, and in the trend section, once each.
+assert h.index("<h2 id='glance'") < h.index("<h2 id='about'"), "the report does not open at a glance"
+assert section("glance").count("class='moved'") == 1, "the moved cell is not at a glance exactly once"
+assert ": 1 cell moved beyond its 95 % interval" in section("glance"), "the glance does not count it"
+assert section("trend").count("class='moved'") == 1, "the moved cell is not flagged exactly once in the trend"
+assert h.count("class='moved'") == 2
 assert "WORSE" in h
 assert "Recovered with 95 % confidence up to" in h, "no region-of-attraction estimate"
 assert "git revision" in h and "seed" in h and "machine" in h
