@@ -36,6 +36,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(LAPACK REQUIRED)
+find_package(ZLIB REQUIRED)  # zlib1g-dev: a sweep's final rows, trials.jsonl.gz
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # coinor-libipopt-dev: collocation NLPs
 

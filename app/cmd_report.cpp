@@ -29,7 +29,7 @@ Runner register_report(CLI::App& app) {
       "swingup bench-compare flags them. A sweep directory with a bench.json gets the same section, up to its night.\n"
       "Bad input (unreadable file, missing key) fails naming the file and the key, and writes nothing.");
   add_common_options(*sub, o->common, false);
-  CLI::Option* dir = sub->add_option("dir", o->dir, "sweep directory (summary.json, trials.jsonl)");
+  CLI::Option* dir = sub->add_option("dir", o->dir, "sweep directory (summary.json, trials.jsonl.gz)");
   CLI::Option* index = sub->add_option("--index", o->index, "NIGHTLY_DIR: write the index of its nights instead of a report");
   dir->excludes(index);
   sub->add_option("--baseline", o->baseline, "an earlier sweep directory: adds the trend section")->excludes(index);

@@ -86,7 +86,7 @@ Runner register_sweep(CLI::App& app) {
   auto o = std::make_shared<SweepOptions>();
   CLI::App* sub = app.add_subcommand("sweep", "Monte Carlo robustness sweep over perturbed plants (resumable)");
   add_common_options(*sub, o->common);
-  sub->add_option("--out", o->out, "output directory (trials.jsonl, summary.json; rerun to resume)")->required();
+  sub->add_option("--out", o->out, "output directory (trials.jsonl.gz, summary.json; rerun to resume)")->required();
   sub->add_option("--shard", o->shard, "run only the K-th of N disjoint, balanced subsets of the trials (K/N); "
                                        "combine the shard directories with `swingup merge`");
   sub->add_flag("--allow-mixed-revisions", o->allow_mixed,

@@ -26,13 +26,14 @@ add_library(swingup_core
   swingup/io/params_json.cpp
   swingup/io/atomic_file.cpp
   swingup/io/json_file.cpp
+  swingup/io/gzip_file.cpp
   swingup/io/closed_loop_io.cpp
   swingup/io/nominal_file.cpp
 )
 target_include_directories(swingup_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swingup_core
   PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
-  PRIVATE SUNDIALS::arkode_shared tomlplusplus::tomlplusplus ${LAPACK_LIBRARIES})
+  PRIVATE SUNDIALS::arkode_shared tomlplusplus::tomlplusplus ZLIB::ZLIB ${LAPACK_LIBRARIES})
 target_compile_features(swingup_core PUBLIC cxx_std_17)
 
 # glibc's vector math library (part of libc6 on amd64) for the hot paths' sin, cos and exp

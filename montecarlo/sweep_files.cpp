@@ -19,6 +19,7 @@
 #include <stdexcept>
 
 #include "swingup/io/atomic_file.hpp"
+#include "swingup/io/gzip_file.hpp"
 #include "sweep_config.hpp"
 #include "sweep_summary.hpp"
 
@@ -53,6 +54,11 @@ std::string parent_of(const std::string& d) {
 // resumed rows from a machine on the other path then count as another build's.
 std::string code_revision() {
   return std::string(SWINGUP_GIT_REVISION) + (vector_math_is_vectorised() ? "" : "+std-math");
+}
+
+std::string final_rows_path(const std::string& dir) {
+  const std::string gz = dir + "/" + kFinalRows, plain = dir + "/" + kLegacyFinalRows;
+  return ::access(gz.c_str(), F_OK) != 0 && ::access(plain.c_str(), F_OK) == 0 ? plain : gz;
 }
 
 namespace {
@@ -161,7 +167,8 @@ DirLock::DirLock(const std::string& dir) {
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
-    for (const char* f : {"manifest.json.tmp.", "trials.jsonl.tmp.", "summary.json.tmp.", "run.json.tmp."})
+    for (const char* f : {"manifest.json.tmp.", "trials.jsonl.tmp.", "trials.jsonl.gz.tmp.", "trials.resume.jsonl.tmp.", "summary.json.tmp.",
+                          "run.json.tmp."})
       if (name.rfind(f, 0) == 0) std::filesystem::remove(e.path(), ec);
   }
 }
@@ -215,14 +222,23 @@ FinalFiles render_final(const nlohmann::json& manifest, const std::vector<nlohma
   return f;
 }
 
+namespace {
+// Once the gzip rows are in place, a plain trials.jsonl of an earlier build would be a
+// second, stale copy of them.
+void remove_legacy_rows(const std::string& dir) { std::remove((dir + "/" + kLegacyFinalRows).c_str()); }
+}  // namespace
+
 void write_final(const std::string& dir, const FinalFiles& f) {
-  write_file_atomically(dir + "/trials.jsonl", f.trials);
+  GzipFileWriter trials(dir + "/" + kFinalRows);
+  trials.write(f.trials);
+  trials.commit();
+  remove_legacy_rows(dir);
   if (!f.summary.empty()) write_file_atomically(dir + "/summary.json", f.summary);
 }
 
 void write_final_by_cell(const std::string& dir, const nlohmann::json& manifest, bool whole,
                          const std::function<void(size_t cell, const RowTaker& take)>& rows_of) {
-  AtomicFileWriter trials(dir + "/trials.jsonl");
+  GzipFileWriter trials(dir + "/" + kFinalRows);
   nlohmann::json summary = summary_head(manifest), cells = nlohmann::json::array();
   const nlohmann::json& manifest_cells = manifest.at("cells");
   std::string lines;  // written in pieces of about 1 MB
@@ -240,6 +256,7 @@ void write_final_by_cell(const std::string& dir, const nlohmann::json& manifest,
   }
   trials.write(lines);
   trials.commit();
+  remove_legacy_rows(dir);
   summary["cells"] = cells;
   if (whole) write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
 }

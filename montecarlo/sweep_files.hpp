@@ -19,7 +19,16 @@ namespace swingup::mc {
 /// refuses rows of another revision unless told.
 std::string code_revision();
 
-/// Checks a row of journal.jsonl or trials.jsonl: "cell" a string, "trial" an integer
+/// The final rows of a sweep directory: trials.jsonl.gz (gzip); a directory written by an
+/// earlier build holds them plain, as trials.jsonl.
+inline constexpr const char* kFinalRows = "trials.jsonl.gz";
+inline constexpr const char* kLegacyFinalRows = "trials.jsonl";
+/// An earlier run's final rows unpacked for a resume to read back (removed at its end).
+inline constexpr const char* kResumeRows = "trials.resume.jsonl";
+/// DIR/trials.jsonl.gz, or DIR/trials.jsonl when only that exists (an earlier build's).
+std::string final_rows_path(const std::string& dir);
+
+/// Checks a row of journal.jsonl or trials.jsonl.gz: "cell" a string, "trial" an integer
 /// >= 0, "success" a boolean, "failure" a string, "metrics" an object or null.
 void check_row(const nlohmann::json& row, const std::string& path, long line);
 /// Every row of a row file, checked; `tail` as for read_json_lines (Drop for a journal).
@@ -94,14 +103,16 @@ class Journal {
   long lines_ = 0;
 };
 
-/// trials.jsonl and, when the rows are a whole sweep, summary.json, rendered in memory
-/// (so that a bad row stops a merge before anything is written), then written atomically.
+/// trials.jsonl.gz's rows (its content, plain) and, when the rows are a whole sweep,
+/// summary.json, rendered in memory (so that a bad row stops a merge before anything is
+/// written), then written atomically (write_final gzips the rows; a legacy plain
+/// trials.jsonl in the directory is removed after).
 struct FinalFiles {
   std::string trials, summary;
 };
 FinalFiles render_final(const nlohmann::json& manifest, const std::vector<nlohmann::json>& rows, bool whole);
 void write_final(const std::string& dir, const FinalFiles& f);
-/// trials.jsonl and, when `whole`, summary.json of the manifest's cells, a row at a
+/// trials.jsonl.gz and, when `whole`, summary.json of the manifest's cells, a row at a
 /// time: rows_of(i, take) hands cell i's rows to `take` in trial order, each written and
 /// added to the cell's summary, then dropped. Both files are written atomically, as by
 /// write_final.

@@ -94,10 +94,11 @@ std::vector<nlohmann::json> gather_rows(ShardSet& set) {
   std::vector<char> have(rows.size(), 0);
   for (int k = 1; k <= n; ++k) {
     const std::string& d = set.by_shard[k];
-    JsonLines lines = read_rows(d + "/trials.jsonl", TornTail::Refuse);
+    const std::string rows_file = final_rows_path(d);
+    JsonLines lines = read_rows(rows_file, TornTail::Refuse);
     for (size_t i = 0; i < lines.rows.size(); ++i) {
       nlohmann::json& r = lines.rows[i];
-      const std::string at = line_of(d + "/trials.jsonl", lines.lines[i]), cell = r["cell"];
+      const std::string at = line_of(rows_file, lines.lines[i]), cell = r["cell"];
       const auto it = cell_index.find(cell);
       const long t = r["trial"].get<long>();
       if (it == cell_index.end() || t >= trials)
@@ -113,7 +114,7 @@ std::vector<nlohmann::json> gather_rows(ShardSet& set) {
   for (size_t g = 0; g < rows.size(); ++g)
     if (!have[g]) {
       const int k = static_cast<int>(g % n) + 1;
-      throw ConfigError(set.by_shard[k], "trials.jsonl", "is missing trial " + std::to_string(g % trials) + " of " +
+      throw ConfigError(set.by_shard[k], kFinalRows, "is missing trial " + std::to_string(g % trials) + " of " +
                                                              set.common["cells"][g / trials]["id"].get<std::string>() +
                                                              " (is shard " + std::to_string(k) + " finished?)");
     }

@@ -12,6 +12,7 @@
 
 #include "swingup/io/atomic_file.hpp"
 #include "swingup/io/closed_loop_io.hpp"
+#include "swingup/io/gzip_file.hpp"
 #include "swingup/io/json_file.hpp"
 #include "swingup/io/params_json.hpp"
 #include "sweep_files.hpp"
@@ -119,7 +120,7 @@ void check_or_write_manifest(const std::string& out_dir, const nlohmann::json& m
 // The trials of this process's shard: where each one's row is once done (the rows stay
 // in their files until the final write reads them back a cell at a time), and what is left.
 struct Ledger {
-  RowFiles files;                                 ///< trials.jsonl of an earlier run, journal.jsonl
+  RowFiles files;                                 ///< the final rows of an earlier run (plain), journal.jsonl
   std::uint32_t journal_file = 0;
   std::vector<std::vector<RowRef>> done;          ///< [cell][trial]; length 0 while not done
   std::vector<std::pair<int, int>> pending;       ///< (cell, trial) still to run
@@ -149,12 +150,29 @@ JsonLines take_rows(const SweepConfig& s, const SweepRunOptions& o, const std::m
   });
 }
 
+// The final rows of an earlier run, as a plain file that RowFiles can read back at offsets:
+// trials.jsonl.gz is unpacked into DIR/trials.resume.jsonl (removed by run_sweep at the
+// end); a legacy plain trials.jsonl is read where it is.
+std::string earlier_rows(const std::string& dir) {
+  const std::string rows = final_rows_path(dir), plain = dir + "/" + kResumeRows;
+  if (rows.size() < 3 || rows.compare(rows.size() - 3, 3, ".gz") != 0 || ::access(rows.c_str(), F_OK) != 0) return rows;
+  try {
+    AtomicFileWriter out(plain);
+    GzipReader in(rows);
+    for (std::string block; in.next(block);) out.write(block);
+    out.commit();
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(rows, "", e.what());
+  }
+  return plain;
+}
+
 // What is already done: the final rows of an earlier complete run, and the journal.
 void load_ledger(const SweepConfig& s, const SweepRunOptions& o, const std::vector<Cell>& cells, Ledger& L) {
   std::map<std::string, int> cell_index;
   for (const Cell& c : cells) cell_index[c.id] = c.index;
   L.done.assign(cells.size(), std::vector<RowRef>(s.trials));
-  take_rows(s, o, cell_index, o.out_dir + "/trials.jsonl", TornTail::Refuse, L);
+  take_rows(s, o, cell_index, earlier_rows(o.out_dir), TornTail::Refuse, L);
   const JsonLines journal = take_rows(s, o, cell_index, o.out_dir + "/journal.jsonl", TornTail::Drop, L);
   L.journal_bytes = journal.complete_bytes;
   L.journal_torn = journal.torn_tail;
@@ -226,6 +244,7 @@ SweepOutcome run_sweep(const SweepConfig& s, const SweepRunOptions& o) {
                         // compare it); the report reloads the config from any directory by this.
                         {"config_file", std::filesystem::absolute(s.path).lexically_normal().string()}});
   std::remove((o.out_dir + "/journal.jsonl").c_str());
+  std::remove((o.out_dir + "/" + kResumeRows).c_str());
   return out;
 }
 

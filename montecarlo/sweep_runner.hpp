@@ -3,12 +3,13 @@
 //   manifest.json  seed, code revision and the resolved config (a resume must match it)
 //   journal.jsonl  one line per finished trial, appended as trials end (crash-safe:
 //                  a torn last line is ignored on resume)
-//   trials.jsonl   the final rows, sorted by (cell, trial)
+//   trials.jsonl.gz  the final rows, sorted by (cell, trial), gzip (JSON Lines inside;
+//                  an earlier build wrote them plain, trials.jsonl, which is still read)
 //   summary.json   per cell: success rate, Wilson 95 % interval, metric percentiles
 //   run.json       this run's timing, threads, machine and git revision
 //   .lock          held (flock) by the process writing the directory
 // The final files are a pure function of (config, seed): thread count, interruptions,
-// resumes, shards merged afterwards, or MPI ranks do not change a byte of trials.jsonl
+// resumes, shards merged afterwards, or MPI ranks do not change a byte of trials.jsonl.gz
 // or summary.json. A shard's directory holds its own rows and no summary.
 // summary.json is written by sweep_summary.hpp's summarise; shards are merged by
 // sweep_merge.hpp.

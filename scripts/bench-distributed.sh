@@ -15,7 +15,7 @@ trap 'rm -rf "$tmp"' EXIT
 rate() { /usr/bin/python3 -c "import json,sys; print('%.1f' % json.load(open(sys.argv[1]))['trials_per_second'])" "$1/run.json"; }
 "$bin" sweep --config "$root/configs/nightly.toml" --shard "$part" --out "$tmp/threads" --threads 2 --quiet
 mpirun -np 2 --oversubscribe "$bin" sweep --config "$root/configs/nightly.toml" --shard "$part" --out "$tmp/ranks" --threads 1 --quiet
-cmp -s "$tmp/threads/trials.jsonl" "$tmp/ranks/trials.jsonl" || { echo "rows differ between the two runs" >&2; exit 1; }
+cmp -s "$tmp/threads/trials.jsonl.gz" "$tmp/ranks/trials.jsonl.gz" || { echo "rows differ between the two runs" >&2; exit 1; }
 r1=$(rate "$tmp/threads") r2=$(rate "$tmp/ranks")
 # 100,000 rows: a manifest of a 100,000-trial sweep (written before any trial runs), and
 # rows cloned from a real one.
@@ -26,12 +26,12 @@ for k in 1 2; do
   rm -f "$tmp/m$k/journal.jsonl"
 done
 rm -f "$root/configs/.merge-bench.toml"
-/usr/bin/python3 - "$tmp" "$tmp/threads/trials.jsonl" <<'PY'
-import json, sys
-d, template = sys.argv[1], json.loads(open(sys.argv[2]).readline())
+/usr/bin/python3 - "$tmp" "$tmp/threads/trials.jsonl.gz" <<'PY'
+import gzip, json, sys
+d, template = sys.argv[1], json.loads(gzip.open(sys.argv[2], "rt").readline())
 cell = json.load(open(f"{d}/m1/manifest.json"))["cells"][0]["id"]
 for k in (1, 2):
-    with open(f"{d}/m{k}/trials.jsonl", "w") as out:
+    with gzip.open(f"{d}/m{k}/trials.jsonl.gz", "wt", compresslevel=1) as out:
         for t in range(k - 1, 100000, 2):
             template["cell"], template["trial"] = cell, t
             out.write(json.dumps(template, separators=(",", ":")) + "\n")
@@ -40,7 +40,7 @@ merge_s=$(/usr/bin/python3 -c "
 import subprocess, sys, time
 t = time.perf_counter(); subprocess.run(sys.argv[1:], check=True); print('%.2f' % (time.perf_counter() - t))" \
   "$bin" merge "$tmp/m1" "$tmp/m2" --out "$tmp/merged" --quiet)
-rows=$(wc -l < "$tmp/merged/trials.jsonl")
+rows=$(zcat "$tmp/merged/trials.jsonl.gz" | wc -l)
 {
   echo "| measurement | value |"
   echo "|---|---|"

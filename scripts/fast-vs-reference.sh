@@ -62,11 +62,11 @@ variant fixed-default 'integrator = "fixed"'  # each case's own steps_per_sample
 names+=(fixed-default)
 
 python3 - "$out" "${require:-0}" "${names[@]}" <<'PY'
-import json, os, sys
+import gzip, json, os, sys
 out, require, names = sys.argv[1], float(sys.argv[2]), sys.argv[3:]
 def rows(name):
     r = {}
-    for line in open(os.path.join(out, name, "trials.jsonl")):
+    for line in gzip.open(os.path.join(out, name, "trials.jsonl.gz"), "rt"):
         j = json.loads(line)
         r[(j["cell"], j["trial"])] = j["success"]
     return r

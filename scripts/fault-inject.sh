@@ -37,7 +37,7 @@ sweep_s=$(python3 -c "print(max(0.05, $t1 - $t0))")
 run --out "$tmp/s1" --shard 1/2 && run --out "$tmp/s2" --shard 2/2 || { echo "FAIL shards"; exit 1; }
 t0=$(now); "$bin" merge "$tmp/s1" "$tmp/s2" --out "$tmp/mref" --quiet || { echo "FAIL reference merge"; exit 1; }; t1=$(now)
 merge_s=$(python3 -c "print(max(0.02, $t1 - $t0))")
-same "$tmp/ref" "$tmp/mref" trials.jsonl summary.json manifest.json || fail=1
+same "$tmp/ref" "$tmp/mref" trials.jsonl.gz summary.json manifest.json || fail=1
 
 ok_sweep=0 ok_merge=0
 for i in $(seq 1 "$cycles"); do
@@ -49,17 +49,17 @@ for i in $(seq 1 "$cycles"); do
     [ "$k" -eq 1 ] && [ $((RANDOM % 2)) -eq 0 ] && break
   done
   run --out "$d" || { echo "FAIL cycle $i: the resumed sweep failed"; fail=1; continue; }
-  same "$tmp/ref" "$d" trials.jsonl summary.json manifest.json && ok_sweep=$((ok_sweep + 1)) || fail=1
+  same "$tmp/ref" "$d" trials.jsonl.gz summary.json manifest.json && ok_sweep=$((ok_sweep + 1)) || fail=1
   rm -rf "$d"
   # A merge killed at a random moment: what it left is whole; the rerun equals the reference.
   m="$tmp/merge-$i"
   merge_bg "$tmp/s1" "$tmp/s2" --out "$m"
   sleep "$(pick "$merge_s")"; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
-  for f in manifest.json trials.jsonl summary.json; do
+  for f in manifest.json trials.jsonl.gz summary.json; do
     [ -e "$m/$f" ] && ! cmp -s "$tmp/mref/$f" "$m/$f" && { echo "FAIL cycle $i: the killed merge left a partial $f"; fail=1; }
   done
   "$bin" merge "$tmp/s1" "$tmp/s2" --out "$m" --quiet || { echo "FAIL cycle $i: the merge rerun failed"; fail=1; continue; }
-  same "$tmp/mref" "$m" trials.jsonl summary.json manifest.json && ok_merge=$((ok_merge + 1)) || fail=1
+  same "$tmp/mref" "$m" trials.jsonl.gz summary.json manifest.json && ok_merge=$((ok_merge + 1)) || fail=1
   ls "$m" | grep -q '\.tmp\.' && { echo "FAIL cycle $i: temporary files left in $m"; fail=1; }
   rm -rf "$m"
 done

@@ -15,6 +15,7 @@ packages=(
   nlohmann-json3-dev        # nlohmann-json: machine-readable outputs
   libcli11-dev              # CLI11: the swingup command line
   librandom123-dev          # Random123: counter-based RNG (Philox) for sweeps
+  zlib1g-dev                # zlib: a sweep's final rows are gzip (trials.jsonl.gz)
   liblapack-dev             # LAPACK: ordered Schur for the Riccati equation
   coinor-libipopt-dev       # Ipopt: the multiple-shooting NLP of collocate (sparse interior point, MUMPS)
   pkg-config                # finds Ipopt for CMake

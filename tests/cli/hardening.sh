@@ -25,8 +25,11 @@ expect() {  # what, expected exit code, words the message must hold, -- command.
   echo "ok   $what: $(head -c 200 "$tmp/err")"
 }
 same() {  # dir_a dir_b what
-  for f in trials.jsonl summary.json; do cmp -s "$1/$f" "$2/$f" || { echo "FAIL $3: $f differs"; fail=1; }; done
+  for f in trials.jsonl.gz summary.json; do cmp -s "$1/$f" "$2/$f" || { echo "FAIL $3: $f differs"; fail=1; }; done
 }
+# A directory's rows unpacked to a plain trials.jsonl (an earlier build's form, still
+# read) so that a line can be edited.
+plain() { gunzip -c "$1/trials.jsonl.gz" > "$1/trials.jsonl" && rm "$1/trials.jsonl.gz"; }
 sweep --out "$tmp/ref" || { echo "FAIL reference sweep"; exit 1; }
 
 # --seed outside 0 .. 2^64 - 1 is refused (CLI11 alone turned both into 2^64 - 1).
@@ -54,7 +57,7 @@ if sweep --out "$tmp/locked"; then same "$tmp/ref" "$tmp/locked" "sweep after th
 # rerun without the limit ends equal to an uninterrupted run.
 ( trap '' XFSZ; ulimit -f 8; exec "$bin" sweep --config "$smoke" --seed 11 --threads 2 --quiet --out "$tmp/full" ) 2>"$tmp/err"; rc=$?
 lines=$(wc -l < "$tmp/full/journal.jsonl" 2>/dev/null || echo 0)
-if [ $rc -eq 1 ] && grep -qF "journal.jsonl" "$tmp/err" && [ "$lines" -ge 1 ] && [ "$lines" -lt 32 ] && [ ! -e "$tmp/full/trials.jsonl" ]; then
+if [ $rc -eq 1 ] && grep -qF "journal.jsonl" "$tmp/err" && [ "$lines" -ge 1 ] && [ "$lines" -lt 32 ] && [ ! -e "$tmp/full/trials.jsonl.gz" ]; then
   echo "ok   write failure at journal line $((lines + 1)): $(head -c 200 "$tmp/err")"
 else
   echo "FAIL write failure: exit $rc, $lines journal lines: $(head -c 300 "$tmp/err")"; fail=1
@@ -85,10 +88,10 @@ else
 fi
 
 # Mixed code revisions: a resume or a merge refuses rows of another build unless told.
-mkdir -p "$tmp/mixed"; cp "$tmp/ref/manifest.json" "$tmp/mixed/"; head -n 10 "$tmp/ref/trials.jsonl" > "$tmp/mixed/journal.jsonl"
+mkdir -p "$tmp/mixed"; cp "$tmp/ref/manifest.json" "$tmp/mixed/"; zcat "$tmp/ref/trials.jsonl.gz" | head -n 10 > "$tmp/mixed/journal.jsonl"
 sed -i 's/"code_revision": "[^"]*"/"code_revision": "0123456789ab"/' "$tmp/mixed/manifest.json"
 expect "resume across revisions" 2 "manifest.json" "code_revision" "--allow-mixed-revisions" -- sweep --out "$tmp/mixed"
-[ -e "$tmp/mixed/trials.jsonl" ] && { echo "FAIL the refused resume wrote rows"; fail=1; }
+[ -e "$tmp/mixed/trials.jsonl.gz" ] && { echo "FAIL the refused resume wrote rows"; fail=1; }
 sweep --out "$tmp/mixed" --allow-mixed-revisions && same "$tmp/ref" "$tmp/mixed" "resume with --allow-mixed-revisions"
 grep -q '"code_revision": "mixed"' "$tmp/mixed/manifest.json" || { echo "FAIL mixed revisions not recorded"; fail=1; }
 sweep --out "$tmp/s1" --shard 1/2 && sweep --out "$tmp/s2" --shard 2/2
@@ -110,11 +113,11 @@ PY
 done
 
 # Bad rows: a merge or a resume names the file and the line, writes nothing.
-cp -r "$tmp/s2" "$tmp/badline"; sed -i '2s/.*/{"cell": tor/' "$tmp/badline/trials.jsonl"
+cp -r "$tmp/s2" "$tmp/badline"; plain "$tmp/badline"; sed -i '2s/.*/{"cell": tor/' "$tmp/badline/trials.jsonl"
 expect "merge of an unparsable row" 2 "trials.jsonl line 2" "cannot parse JSON" -- "$bin" merge "$tmp/s1" "$tmp/badline" --out "$tmp/m-bad" --quiet
-cp -r "$tmp/s2" "$tmp/cut"; truncate -s -10 "$tmp/cut/trials.jsonl"
+cp -r "$tmp/s2" "$tmp/cut"; plain "$tmp/cut"; truncate -s -10 "$tmp/cut/trials.jsonl"
 expect "merge of a cut-short trials.jsonl" 2 "trials.jsonl line 16" "cut short" -- "$bin" merge "$tmp/s1" "$tmp/cut" --out "$tmp/m-bad" --quiet
-cp -r "$tmp/s2" "$tmp/typed"
+cp -r "$tmp/s2" "$tmp/typed"; plain "$tmp/typed"
 python3 - "$tmp/typed/trials.jsonl" <<'PY'
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]; rows[0]["success"] = "yes"
@@ -123,7 +126,7 @@ PY
 expect "merge of a row with a string success" 2 "trials.jsonl line 1" "key 'success'" -- "$bin" merge "$tmp/s1" "$tmp/typed" --out "$tmp/m-bad" --quiet
 [ -e "$tmp/m-bad" ] && { echo "FAIL a refused merge created its --out"; fail=1; }
 mkdir -p "$tmp/garbled"; cp "$tmp/ref/manifest.json" "$tmp/garbled/"
-{ head -n 3 "$tmp/ref/trials.jsonl"; echo '{"cell": oops'; sed -n 5p "$tmp/ref/trials.jsonl"; } > "$tmp/garbled/journal.jsonl"
+{ zcat "$tmp/ref/trials.jsonl.gz" | head -n 3; echo '{"cell": oops'; zcat "$tmp/ref/trials.jsonl.gz" | sed -n 5p; } > "$tmp/garbled/journal.jsonl"
 expect "resume over a garbled journal line" 2 "journal.jsonl line 4" -- sweep --out "$tmp/garbled"
 
 # Params files: upper bounds, numbers beyond double, strings for numbers.

@@ -16,7 +16,9 @@ expect_failure() {  # dir what-the-message-names...
   for w in "$@"; do grep -qF -- "$w" "$tmp/err" || { echo "message lacks '$w':" >&2; cat "$tmp/err" >&2; exit 1; }; done
 }
 variant() {  # name python-edit-of-summary-or-trials
-  mkdir -p "$tmp/$1"; cp "$tmp/good/"*.json* "$tmp/$1/"
+  # The rows unpacked to a plain trials.jsonl (an earlier build's form, still read) so
+  # that the edit can append to them.
+  mkdir -p "$tmp/$1"; cp "$tmp/good/"*.json "$tmp/$1/"; gunzip -c "$tmp/good/trials.jsonl.gz" > "$tmp/$1/trials.jsonl"
   python3 - "$tmp/$1" <<PY
 import json, sys
 d = sys.argv[1]; s = json.load(open(d + "/summary.json"))

@@ -8,8 +8,8 @@ trap 'rm -rf "$tmp"' EXIT
 fail=0
 "$bin" sweep --config "$data/sensing-sweep.toml" --out "$tmp/t1" --threads 1 --seed 3 --quiet || { echo "FAIL sweep 1 thread"; exit 1; }
 "$bin" sweep --config "$data/sensing-sweep.toml" --out "$tmp/t2" --threads 2 --seed 3 --quiet || { echo "FAIL sweep 2 threads"; exit 1; }
-for f in trials.jsonl summary.json; do cmp -s "$tmp/t1/$f" "$tmp/t2/$f" || { echo "FAIL 1 vs 2 threads: $f differs"; fail=1; }; done
-n=$(grep -c '"estimation_error_rms"' "$tmp/t1/trials.jsonl")
+for f in trials.jsonl.gz summary.json; do cmp -s "$tmp/t1/$f" "$tmp/t2/$f" || { echo "FAIL 1 vs 2 threads: $f differs"; fail=1; }; done
+n=$(zgrep -c '"estimation_error_rms"' "$tmp/t1/trials.jsonl.gz")
 [ "$n" -eq 24 ] || { echo "FAIL expected 24 rows with the estimation error, got $n"; fail=1; }
 grep -q '"case2-limited@ekf-4096-d1"' "$tmp/t1/manifest.json" || { echo "FAIL the manifest does not name the expanded case"; fail=1; }
 # The report has a sensing section with every cell and draws the estimate in the example runs.

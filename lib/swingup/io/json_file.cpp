@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "swingup/io/atomic_file.hpp"
+#include "swingup/io/gzip_file.hpp"
 
 namespace swingup {
 
@@ -30,29 +31,34 @@ nlohmann::json read_json_file(const std::string& path) {
 
 JsonLines for_each_json_line(const std::string& path, TornTail tail, bool missing_ok, const JsonLineVisitor& take) {
   JsonLines out;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    if (missing_ok && ::access(path.c_str(), F_OK) != 0) return out;
-    throw ConfigError(path, "", "cannot read " + path + ": " + std::strerror(err));
-  }
-  std::string text;
+  if (missing_ok && ::access(path.c_str(), F_OK) != 0) return out;
+  std::string block, text;
   long line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    if (in.eof()) {  // no newline: the write was cut short
-      if (tail == TornTail::Refuse)
-        throw ConfigError(line_of(path, line), "", "is cut short (no newline at the end of the file)");
-      out.torn_tail = true;
-      break;
-    }
-    if (!text.empty()) {
-      nlohmann::json row = parse_json(text, line_of(path, line));
-      take(row, line, out.complete_bytes, text.size());
-    }
-    out.complete_bytes += text.size() + 1;
+  try {
+    GzipReader in(path);  // gzip or plain: offsets are of the content
+    while (in.next(block))
+      for (size_t from = 0; from < block.size();) {
+        const size_t nl = block.find('\n', from);
+        text.append(block, from, nl == std::string::npos ? std::string::npos : nl - from);
+        if (nl == std::string::npos) break;
+        from = nl + 1;
+        ++line;
+        if (!text.empty()) {
+          nlohmann::json row = parse_json(text, line_of(path, line));
+          take(row, line, out.complete_bytes, text.size());
+        }
+        out.complete_bytes += text.size() + 1;
+        text.clear();
+      }
+  } catch (const std::runtime_error& e) {
+    if (dynamic_cast<const ConfigError*>(&e)) throw;
+    throw ConfigError(path, "", e.what());
   }
-  if (in.bad()) throw ConfigError(path, "", "cannot read " + path + ": " + std::strerror(errno));
+  if (!text.empty()) {  // no newline: the write was cut short
+    if (tail == TornTail::Refuse)
+      throw ConfigError(line_of(path, line + 1), "", "is cut short (no newline at the end of the file)");
+    out.torn_tail = true;
+  }
   return out;
 }
 
