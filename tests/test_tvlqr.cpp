@@ -1,5 +1,6 @@
 // Time-varying LQR: the Riccati ODE, the gain schedule, and the closed loop.
 #include <catch2/catch.hpp>
+#include <Eigen/Eigenvalues>
 
 #include "swingup/simulation/closed_loop.hpp"
 #include "swingup/io/config.hpp"
@@ -180,5 +181,95 @@ TEST_CASE("At 1 kHz the TVLQR's zero-order-hold feedforward brings the nominal p
     INFO("case " << c << ": |x - x*|_1 at the switch " << m.state_error_at_switch_l1);
     CHECK(m.state_error_at_switch_l1 < 0.1);
     CHECK(m.success);
+  }
+}
+
+namespace {
+// The Riccati equation's right-hand side -dP/dt = A^T P + P A - P B R^-1 B^T P + Q on grid
+// interval k of a nominal, with that interval's own A and B (one-sided at its ends: a
+// nominal file's torque is held on [t_k, t_k+1]); `scale` gets the sum of the terms'
+// Frobenius norms, the size a residual is measured against.
+struct RiccatiOnNominal {
+  const PlantCoefficients& c;
+  const NominalTrajectory& n;
+  Mat6 Q;
+  double R;
+  Mat6 operator()(size_t k, double t, const Mat6& P, double* scale = nullptr) const {
+    const Linearisation l = linearise(c, n.state(t), n.held ? n.tau[std::min(k, n.tau.size() - 1)] : n.torque(t));
+    const Mat6 AtP = l.A.transpose() * P, PBBP = (P * l.B) * (P * l.B).transpose() / R;
+    if (scale) *scale = 2 * AtP.norm() + PBBP.norm() + Q.norm();
+    return AtP + AtP.transpose() - PBBP + Q;
+  }
+};
+// The test's own solution: fixed-step RK4 backwards from Pf, m steps per grid interval,
+// each interval with its own A and B.
+std::vector<Mat6> riccati_rk4(const RiccatiOnNominal& f, const Mat6& Pf, double dt, int m) {
+  std::vector<Mat6> P(f.n.x.size());
+  P.back() = Pf;
+  Mat6 p = Pf;
+  const double h = dt / m;
+  for (size_t k = P.size() - 1; k-- > 0;) {
+    for (int j = 0; j < m; ++j) {
+      const double t = (k + 1) * dt - j * h;  // dP/dt = -F, stepped towards smaller t
+      const Mat6 k1 = f(k, t, p), k2 = f(k, t - h / 2, p + h / 2 * k1), k3 = f(k, t - h / 2, p + h / 2 * k2),
+                 k4 = f(k, t - h, p + h * k3);
+      p += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    P[k] = p;
+  }
+  return P;
+}
+}  // namespace
+
+TEST_CASE("On every shipped nominal a fresh TVLQR design solves the Riccati equation", "[tvlqr]") {
+  // [tvlqr] nominal_feedback = false on the six torque-limited nominals (ensemble and
+  // minimum effort). Their torque is held per sample, so A(t) jumps at every grid point
+  // (where case 1 failed, t = 1.977 s, by 14 % of the equation's right-hand side); between
+  // grid points the equation is smooth. Integrated across the jumps, ARKODE failed on
+  // case 1 (ARK_ERR_FAILURE) and on the others erred by 1.4e-4 to 4.6e-4 in P (relative,
+  // the worst grid point):
+  // the first stage of a step from a grid point saw the neighbouring interval's A, and
+  // Dormand-Prince's error estimate weighs that stage 74 times less than its solution does.
+  // Checked at every grid point: P symmetric positive definite; the trapezoidal rule
+  // on the stored P (the interval's own A and B at both ends) vanishes to its truncation
+  // error h^2/12 |P'''| relative to the terms (measured at most 8.5e-3, the same on a
+  // converged reference: asked 2e-2); P equals the test's RK4 (8 steps per interval, its
+  // own error below 1.2e-7 against 64) to 2e-5 (measured at most 2.1e-6); and P(t_s) is
+  // the CARE's.
+  const std::string dir = std::string(SWINGUP_SOURCE_DIR) + "/configs/limited/";
+  for (const std::string name : {"case1", "case2", "case3", "effort/case1", "effort/case2", "effort/case3"}) {
+    INFO(name);
+    const Config cfg = load_config(dir + name + ".toml");
+    REQUIRE(cfg.nominal);
+    const NominalTrajectory& n = *cfg.nominal;
+    TvlqrParams p = cfg.controllers.of<Tvlqr>();
+    p.nominal_feedback = false;
+    const PlantCoefficients c = coefficients(cfg.problem.plant);
+    const RiccatiOnNominal f{c, n, p.Q_diag.asDiagonal(), p.R};
+    const Linearisation up = linearise_at_equilibrium(c, cfg.problem.q_target);
+    const CareSolution care = solve_care(up.A, up.B, f.Q, Eigen::MatrixXd::Constant(1, 1, p.R));
+    Tvlqr tv;
+    REQUIRE_NOTHROW(tv = design_tvlqr(cfg.problem.plant, cfg.problem, n, p));
+    const GainSchedule& g = tv.schedule;
+    REQUIRE(g.P.size() == n.x.size());
+    REQUIRE(g.dt == Approx(n.dt).epsilon(1e-12));
+    CHECK((g.P.back() - care.P).norm() <= 1e-12 * care.P.norm());
+    const std::vector<Mat6> ref = riccati_rk4(f, care.P, g.dt, 8);
+    double residual = 0, condition = INFINITY, deviation = 0;
+    for (size_t k = 0; k < g.P.size(); ++k) {
+      REQUIRE((g.P[k] - g.P[k].transpose()).norm() <= 1e-12 * g.P[k].norm());
+      const Eigen::SelfAdjointEigenSolver<Mat6> eig(g.P[k]);
+      condition = std::min(condition, eig.eigenvalues()(0) / eig.eigenvalues()(5));
+      deviation = std::max(deviation, (g.P[k] - ref[k]).norm() / ref[k].norm());
+      if (k + 1 == g.P.size()) break;
+      double s0, s1;
+      const Mat6 F0 = f(k, k * g.dt, g.P[k], &s0), F1 = f(k, (k + 1) * g.dt, g.P[k + 1], &s1);
+      residual = std::max(residual, ((g.P[k + 1] - g.P[k]) / g.dt + 0.5 * (F0 + F1)).norm() / (0.5 * (s0 + s1)));
+    }
+    INFO("relative residual " << residual << ", min eigenvalue / max " << condition << ", |P - P_rk4| / |P_rk4| "
+                              << deviation);
+    CHECK(condition > 0);
+    CHECK(residual < 2e-2);
+    CHECK(deviation < 2e-5);
   }
 }

@@ -1,6 +1,7 @@
 #include "swingup/control/tvlqr.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -28,16 +29,17 @@ Row6 GainSchedule::gain(double t) const {
 
 namespace {
 struct RiccatiRhs {
-  const std::function<void(double, Mat6&, Vec6&)>* ab;
+  const IntervalLinearisation* ab;
   Mat6 Q;
   double R, tf;
+  size_t interval;  ///< the grid interval being integrated: A and B are its own, one-sided at its ends
 };
 // In reversed time s = tf - t: dP/ds = A^T P + P A - P B R^-1 B^T P + Q.
 int riccati_rhs(double s, const double* y, double* dy, void* user) {
   const auto* r = static_cast<const RiccatiRhs*>(user);
   Mat6 A;
   Vec6 B;
-  (*r->ab)(r->tf - s, A, B);
+  (*r->ab)(r->tf - s, r->interval, A, B);
   // Use the symmetric part: an antisymmetric rounding error would otherwise grow under
   // A itself (rates up to 2 x 18.7 1/s here), not under the stable A - B K.
   const Eigen::Map<const Mat6> Pm(y);
@@ -50,32 +52,41 @@ int riccati_rhs(double s, const double* y, double* dy, void* user) {
 }
 }  // namespace
 
-GainSchedule solve_riccati_backward(const std::function<void(double, Mat6&, Vec6&)>& ab, const Mat6& Q, double R,
-                                    const Mat6& Pf, double tf, double dt, const IntegratorOptions& integ) {
+GainSchedule solve_riccati_backward(const IntervalLinearisation& ab, const Mat6& Q, double R, const Mat6& Pf, double tf,
+                                    double dt, const IntegratorOptions& integ) {
   const size_t steps = std::max<size_t>(1, static_cast<size_t>(std::ceil(tf / dt - 1e-9)));
   GainSchedule g;
   g.t0 = 0;
   g.dt = tf / steps;
   g.K.resize(steps + 1);
   g.P.resize(steps + 1);
-  RiccatiRhs rhs{&ab, Q, R, tf};
+  RiccatiRhs rhs{&ab, Q, R, tf, steps - 1};
   ErkSolver solver(36, integ, riccati_rhs, &rhs);
   Mat6 P = Pf;
-  solver.reset(0.0, P.data());
   for (size_t k = steps + 1; k-- > 0;) {  // grid point k is at t = k dt, i.e. s = tf - k dt
-    const double s = tf - k * g.dt;
     if (k < steps) {
-      const int flag = solver.advance(s, P.data());
+      // One interval [k dt, (k + 1) dt] at a time, restarted at each grid point: A(t) and
+      // B(t) may jump there (a held torque), and a step across a jump, or one whose first
+      // stage sees the neighbouring interval's A, errs far more than its error estimate says.
+      rhs.interval = k;
+      solver.reset(tf - (k + 1) * g.dt, P.data(), g.dt);
+      const int flag = solver.advance(tf - k * g.dt, P.data());
       if (flag != 0) throw std::runtime_error("TVLQR: the Riccati equation's integration failed: " + integrator_error(flag));
       P = 0.5 * (P + P.transpose()).eval();
     }
     Mat6 A;
     Vec6 B;
-    ab(k * g.dt, A, B);
+    ab(k * g.dt, std::min(k, steps - 1), A, B);
     g.P[k] = P;
     g.K[k] = (B.transpose() * P) / R;
   }
   return g;
+}
+
+GainSchedule solve_riccati_backward(const std::function<void(double, Mat6&, Vec6&)>& ab, const Mat6& Q, double R,
+                                    const Mat6& Pf, double tf, double dt, const IntegratorOptions& integ) {
+  const IntervalLinearisation on_interval = [&ab](double t, size_t, Mat6& A, Vec6& B) { ab(t, A, B); };
+  return solve_riccati_backward(on_interval, Q, R, Pf, tf, dt, integ);
 }
 
 Tvlqr design_tvlqr(const PlantParams& nominal, const SwingUpProblem& problem, const TrajectoryParams& traj,
@@ -92,8 +103,11 @@ Tvlqr design_tvlqr(const PlantParams& nominal, const SwingUpProblem& problem, No
   const Mat6 Q = p.Q_diag.asDiagonal();
   const CareSolution terminal = solve_care(lin.A, lin.B, Q, Eigen::MatrixXd::Constant(1, 1, p.R));
   const NominalTrajectory& nt = t.nominal;
-  const auto ab = [&c, &nt](double time, Mat6& A, Vec6& B) {
-    const Linearisation l = linearise(c, nt.state(time), nt.torque(time));
+  // On grid interval i, a held torque is tau[i] up to both ends (torque() at a grid
+  // point is the next interval's); the state's cubic is continuous there.
+  const IntervalLinearisation ab = [&c, &nt](double time, size_t i, Mat6& A, Vec6& B) {
+    const double tau = nt.held ? nt.tau[std::min(i, nt.tau.size() - 1)] : nt.torque(time);
+    const Linearisation l = linearise(c, nt.state(time), tau);
     A = l.A, B = l.B;
   };
   if (!nt.feedback.empty() && p.nominal_feedback) {  // a robust nominal's own gains (docs/collocation.md)

@@ -5,7 +5,9 @@
 // The Riccati differential equation
 //   -dP/dt = A(t)^T P + P A(t) - P B(t) R^-1 B(t)^T P + Q,   P(t_s) = P_f
 // is integrated backwards from t_s with SUNDIALS (ARKODE), P_f being the stationary
-// LQR's solution at the target; the gains K(t) = R^-1 B^T P are stored on a grid and
+// LQR's solution at the target, one grid interval at a time: a nominal file's torque is
+// held per sample, so A(t) jumps at every grid point, and the integrator restarts there
+// with the new interval's A and B. The gains K(t) = R^-1 B^T P are stored on the grid and
 // interpolated linearly. Control: tau = tau_nom(t) - K(t) (x - x_nom(t)) until t_s.
 #include <functional>
 #include <vector>
@@ -40,8 +42,17 @@ struct GainSchedule {
   Row6 gain(double t) const;
 };
 
-/// Backward Riccati integration over [0, tf] for dx = A(t) x + B(t) u; `ab` fills A, B
-/// at t. Throws std::runtime_error on an integrator failure.
+/// A(t), B(t) on grid interval i = [t_i, t_i+1] of the schedule's grid: smooth on it,
+/// and at its ends the limits from inside it (a held torque jumps at the grid points).
+using IntervalLinearisation = std::function<void(double t, size_t i, Mat6& A, Vec6& B)>;
+
+/// Backward Riccati integration over [0, tf] for dx = A(t) x + B(t) u on a grid of
+/// ceil(tf / dt) intervals, one interval at a time (the integrator restarts at each grid
+/// point, where A and B may jump); `ab` fills A, B at t on interval i. Throws
+/// std::runtime_error on an integrator failure.
+GainSchedule solve_riccati_backward(const IntervalLinearisation& ab, const Mat6& Q, double R, const Mat6& Pf, double tf,
+                                    double dt, const IntegratorOptions& integ);
+/// The same for A(t), B(t) continuous in t (`ab` fills them at t).
 GainSchedule solve_riccati_backward(const std::function<void(double, Mat6&, Vec6&)>& ab, const Mat6& Q, double R,
                                     const Mat6& Pf, double tf, double dt, const IntegratorOptions& integ);
 
@@ -70,7 +81,8 @@ struct Tvlqr {
   double torque(double t, const Vec6& x) const { return nominal.torque(t) - schedule.gain(t).dot(x - nominal.state(t)); }
   /// The feedforward is the nominal torque's mean over the sample the command is held
   /// for: holding the value at the sample's start instead lags a fast-changing torque by
-  /// half a sample, and the error grows along the swing-up (docs/controllers.md).
+  /// half a sample, and the error grows along the swing-up (docs/controllers.md, 'The
+  /// feedforward over a held sample').
   Command command(double t, const Vec6& x, double hold) const {
     return {nominal.mean_torque(t, t + hold) - schedule.gain(t).dot(x - nominal.state(t)), 0.0};
   }
