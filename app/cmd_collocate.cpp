@@ -1,6 +1,7 @@
 // swingup collocate: a torque-limited swing-up by direct multiple shooting (beyond the
 // paper), verified by re-integration, written as a nominal file (docs/collocation.md).
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -61,16 +62,32 @@ nlohmann::json refinement_json(const CollocationOptions& co, const OpenLoopRefin
           {"flight", "Fehlberg 7(8), " + std::to_string(co.refine.flight_steps) + " fixed steps per sample, " +
                          (co.refine.flight_precision == Precision::Extended ? "long double" : "double")},
           {"terminal_error_before", f.error_before}, {"terminal_error_after", f.error_after},
-          {"max_torque_change", f.max_torque_change}, {"max_state_change", f.max_state_change}};
+          {"max_torque_change", f.max_torque_change}, {"max_state_change", f.max_state_change},
+          {"terminal_error_history", f.history}, {"seconds", f.seconds}};
+}
+
+// Clears the progress line of solver_options (on a terminal) before a summary is printed.
+void end_progress(bool quiet) {
+  if (!quiet && stderr_is_terminal()) std::fprintf(stderr, "\r\033[K");
+}
+
+// `path` as seen from the directory of `file`: a nominal file names its config and its
+// starting nominal so (as the configs name their nominals), never by a machine's absolute path.
+std::string relative_to_file(const std::string& path, const std::string& file) {
+  namespace fs = std::filesystem;
+  const fs::path base = fs::absolute(fs::path(file)).parent_path().lexically_normal();
+  const fs::path rel = fs::absolute(fs::path(path)).lexically_normal().lexically_relative(base);
+  return rel.empty() ? path : rel.generic_string();
 }
 
 nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const std::string& from, double guess_noise,
-                         unsigned long long seed, const CollocationOptions& co, const CollocationResult& r) {
+                         unsigned long long seed, const CollocationOptions& co, const CollocationResult& r,
+                         const std::string& out) {
   nlohmann::json j;
   j["case"] = cfg.name;
-  j["config"] = cfg.path;
+  j["config"] = relative_to_file(cfg.path, out);  // relative to the nominal file
   j["start"] = {{"params", params_to_json(start)}, {"guess_noise", guess_noise}, {"seed", seed}};
-  if (!from.empty()) j["start"] = {{"nominal", from}, {"guess_noise", guess_noise}, {"seed", seed}};
+  if (!from.empty()) j["start"] = {{"nominal", relative_to_file(from, out)}, {"guess_noise", guess_noise}, {"seed", seed}};
   j["scheme"] = "multiple shooting on the control grid";
   j["hessian"] = {{"free", name_of(collocation::kHessianNames, co.hessian)},
                   {"snapped", name_of(collocation::kHessianNames, co.snap_hessian)}};
@@ -119,6 +136,7 @@ CollocationResult robust_from(const Config& cfg, const Samples6& guess, bool is_
     start = first.samples;
   }
   rn = robust_nominal(cfg.problem, start, co, ro);
+  end_progress(quiet);
   const std::vector<RobustRound>& rounds = rn.rounds;
   for (size_t i = 0; i < rounds.size() && !quiet; ++i)
     std::printf("ensemble round %zu: Ipopt %s after %d iterations, %.1f s; error at t_s (L1): members' mean %.4g -> %.4g, "
@@ -151,8 +169,18 @@ CollocationOptions solver_options(const Config& cfg, const CollocateOptions& o) 
   co.solver.print_level = o.print_level;
   co.refine.max_iterations = o.refine_iterations;
   co.refine.flight_precision = o.refine_precision == "double" ? Precision::Double : Precision::Extended;
+  if (!o.common.quiet && stderr_is_terminal()) {  // one line, rewritten in place; cleared before the summary
+    co.solver.progress = [](int iteration, double violation) {
+      std::fprintf(stderr, "\r\033[K  Ipopt: iteration %d, constraint violation %.2e", iteration, violation);
+    };
+    co.refine.progress = [max = o.refine_iterations](int iteration, double error) {
+      std::fprintf(stderr, "\r\033[K  open-loop refinement: Newton step %d of at most %d, terminal error %.2e (L1)",
+                   iteration, max, error);
+    };
+  }
   return co;
 }
+
 
 // Why a nominal is refused: its defect and the bound, in a format that shows 1e-9.
 std::string defect_refused(double defect, double bound) {
@@ -170,8 +198,10 @@ int refine_only(const Config& cfg, const CollocateOptions& o, const CollocationO
   if (co.refine.max_iterations > 0) r.refinement = refine_open_loop(c, r.samples, target, co.torque_limit, co.refine);
   r.check = check_nominal(c, r.samples, target, co.verify);
   nlohmann::json meta = from.meta;
+  meta["config"] = relative_to_file(cfg.path, o.out);
   meta["check"] = check_json(cfg, co, r);
   meta["refinement"] = refinement_json(co, r.refinement);
+  end_progress(o.common.quiet);
   if (!o.common.quiet)
     std::printf("%s: open-loop refinement %s after %d Newton steps: terminal error (L1) %.3g -> %.3g, torques moved by "
                 "at most %.3g N m\n  re-integrated: max sample defect %.3g, open-loop terminal error %.3g (L1)\n",
@@ -207,7 +237,7 @@ int run_collocate(const CollocateOptions& o) {
   const CollocationResult r = ro.members > 0 ? robust_from(cfg, guess, !o.from.empty(), co, ro, rn, o.common.quiet)
                                              : collocate_swing_up(cfg.problem, guess, co);
   const bool verified = r.solve.success && r.check.max_defect <= o.max_defect;
-  nlohmann::json meta = meta_json(cfg, start, o.from, o.guess_noise, o.common.seed, co, r);
+  nlohmann::json meta = meta_json(cfg, start, o.from, o.guess_noise, o.common.seed, co, r, o.out);
   if (ro.members > 0) {
     meta["robust"] = robust_json(ro, rn);
     // More rounds on an ensemble nominal with the same ensemble continue its record.
@@ -220,6 +250,7 @@ int run_collocate(const CollocateOptions& o) {
       if (from.meta.contains("start")) meta["start"] = from.meta["start"];
     }
   }
+  end_progress(o.common.quiet);
   if (!o.common.quiet)
     std::printf("%s: Ipopt %s after %d iterations (both solves), %.1f s (Ipopt %.1f s); t_s = %.4f s (free: %.4f), %d samples, effort %.6g N^2 m^2 s, "
                 "max |tau1| %.4g N m\n  re-integrated: max sample defect %.3g (sample %d), open-loop terminal error "
@@ -227,6 +258,11 @@ int run_collocate(const CollocateOptions& o) {
                 cfg.name.c_str(), r.solve.status.c_str(), r.solve.iterations, r.seconds, r.solve.seconds, r.samples.T, r.ts_free,
                 r.samples.samples(), r.solve.effort, r.check.max_torque, r.check.max_defect, r.check.worst_sample,
                 r.check.terminal_error_l1);
+  if (!o.common.quiet && r.refinement.iterations > 0)
+    std::printf("  open-loop refinement: %d Newton steps, %.1f s, terminal error (L1) %.3g -> %.3g%s\n",
+                r.refinement.iterations, r.refinement.seconds, r.refinement.error_before, r.refinement.error_after,
+                r.refinement.converged ? "" : r.refinement.applied ? " (above its tolerance, within its acceptance: kept)"
+                                                                   : " (not within its acceptance: not kept)");
   if (!o.summary.empty()) write_file_atomically(o.summary, meta.dump(2) + "\n");
   if (verified || o.keep_failed) write_file_atomically(o.out, nominal_json(meta, r.samples).dump(1) + "\n");
   const std::string kept = o.keep_failed ? "" : "; no nominal written";

@@ -103,10 +103,10 @@ TEST_CASE("FixedErk: each tableau has its order (fixed steps, error ratio when h
     return std::hypot(y[0] - std::cos(4.0), y[1] + std::sin(4.0));
   };
   auto order = [&](auto stepper, int n) { return std::log2(global_error(stepper, n) / global_error(stepper, 2 * n)); };
-  CHECK(order(ode::runge_kutta_dopri5<State2>(), 40) == Approx(5.0).margin(0.3));
+  CHECK(order(detail::zeroed_stepper<ode::runge_kutta_dopri5<State2>>(), 40) == Approx(5.0).margin(0.3));
   CHECK(order(detail::make_verner65<2>(arkode_table(ErkMethod::Verner65), std::make_index_sequence<7>{}), 20) ==
         Approx(6.0).margin(0.3));
-  CHECK(order(ode::runge_kutta_fehlberg78<State2>(), 10) == Approx(8.0).margin(0.4));
+  CHECK(order(detail::zeroed_stepper<ode::runge_kutta_fehlberg78<State2>>(), 10) == Approx(8.0).margin(0.4));
 }
 
 TEST_CASE("FixedErk: failures come back as ARKODE's flags", "[fixed_erk]") {

@@ -77,9 +77,12 @@ json.dump(j, open(sys.argv[2], "w"))
 PY
 "$bin" collocate --config "$configs/limited/effort/case2.toml" --from "$tmp/nudged.json" --refine-only \
   --out "$tmp/refined.json" --quiet || { echo "FAIL --refine-only"; fail=1; }
-python3 - "$tmp/refined.json" "$configs/nominals/effort/case2.json" <<'PY' || fail=1
-import json, sys
+python3 - "$tmp/refined.json" "$configs/nominals/effort/case2.json" "$configs/limited/effort/case2.toml" <<'PY' || fail=1
+import json, os, sys
 j, src = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+# The record names its config relative to the nominal file, never by an absolute path.
+assert not os.path.isabs(j["config"]), j["config"]
+assert os.path.samefile(os.path.join(os.path.dirname(sys.argv[1]), j["config"]), sys.argv[3]), j["config"]
 r, c = j["refinement"], j["check"]
 assert r["applied"] and r["terminal_error_before"] > 1e-4, r
 assert c["terminal_error_l1"] < 1e-6 and c["max_defect"] < 1e-8, c

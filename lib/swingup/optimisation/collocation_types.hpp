@@ -3,6 +3,7 @@
 // report (multiple_shooting.hpp transcribes and solves; this header needs no Ipopt).
 #include <Eigen/Core>
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -89,6 +90,9 @@ struct SolveOptions {
   /// system, without its residual or iterative refinement (docs/collocation.md, 'Solve
   /// time'). For a solve whose end another solve moves, not for the last one.
   bool fast_step_computation = false;
+  /// Called after every Ipopt iteration with its number and the constraint violation
+  /// (a terminal's progress line); none by default. Not part of the solve's result.
+  std::function<void(int iteration, double constraint_violation)> progress;
 };
 
 struct SolveReport {

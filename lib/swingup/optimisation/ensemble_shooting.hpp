@@ -62,6 +62,7 @@ class EnsembleShootingNlp : public Ipopt::TNLP {
   std::vector<Vec> member_terminal;  ///< y_i,K - the target, per member, at the last iterate
   Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
   int iterations = 0;
+  std::function<void(int, double)> progress;  ///< SolveOptions::progress, set by solve_transcription
   double max_defect() const { return max_defect_; }
 
   int M() const { return static_cast<int>(members_.size()); }
@@ -173,9 +174,10 @@ class EnsembleShootingNlp : public Ipopt::TNLP {
     member_terminal.clear();
     for (int i = 0; i < M(); ++i) member_terminal.push_back(Eigen::Map<const Vec>(z + iy(i, K_)) - xf_);
   }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number, Number, Number, Number,
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number inf_pr, Number, Number, Number, Number, Number,
                              Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     iterations = iter;
+    if (progress) progress(iter, inf_pr);
     return true;
   }
 

@@ -9,8 +9,8 @@
 // (rk4.hpp: `steps` fixed RK4 steps per sample), so the transcription's defect is the
 // integration error of that method, which the re-integration check measures and the
 // step count controls (docs/collocation.md). Hermite-Simpson on a uniform mesh, tried
-// first, did not verify to 1e-6 even at 600 intervals (docs/collocation.md, 'Why not
-// Hermite-Simpson').
+// first, did not verify to 1e-6 even at 600 intervals (docs/collocation.md, 'Why multiple
+// shooting on the control grid, and not Hermite-Simpson').
 //
 // Variables z = [x_0 .. x_K, v_0 .. v_K, T, (s)]: the N samples of h = T / N are
 // grouped into K segments of `segment` samples (the last may be shorter); x_k is the
@@ -40,6 +40,7 @@
 #include <map>
 #include <string>
 #include <utility>
+#include <functional>
 #include <vector>
 
 namespace swingup::collocation {
@@ -70,6 +71,7 @@ class ShootingNlp : public Ipopt::TNLP {
   Samples<NX> solution;
   Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
   int iterations = 0;
+  std::function<void(int, double)> progress;  ///< SolveOptions::progress, set by solve_transcription
 
   int ix(int k) const { return NX * k; }
   int iv(int k) const { return NX * (K_ + 1) + k; }
@@ -241,6 +243,7 @@ class ShootingNlp : public Ipopt::TNLP {
   bool eval_h(Index, const Number* z, bool, Number sigma, Index, const Number* lambda, bool, Index nele,
               Index* row, Index* col, Number* val) override {
     if (!val) {
+      if (!row || !col) return false;  // Ipopt asks for the structure with both arrays
       std::copy(h_row_.begin(), h_row_.end(), row);
       std::copy(h_col_.begin(), h_col_.end(), col);
       return true;
@@ -262,10 +265,11 @@ class ShootingNlp : public Ipopt::TNLP {
     warm = {N_, K_, std::vector<double>(z + iv(0), z + iv(K_) + 1), std::vector<double>(lambda, lambda + m),
             std::vector<double>(z_lo, z_lo + n), std::vector<double>(z_hi, z_hi + n)};
   }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number, Number, Number,
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number inf_pr, Number, Number, Number, Number,
                              Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
     iterations = iter;
+    if (progress) progress(iter, inf_pr);
     return true;
   }
 
@@ -470,6 +474,7 @@ SolveReport solve_transcription(Ipopt::SmartPtr<Nlp> nlp, const SolveOptions& o,
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = shooting_application(o);
   if (nlp->provides_hessian()) app->Options()->SetStringValue("hessian_approximation", "exact");
   SolveReport r;
+  nlp->progress = o.progress;
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     r.status = "Ipopt could not be initialised";
     return r;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <chrono>
 #include <vector>
 
 #include "swingup/simulation/rk4.hpp"
@@ -32,6 +33,8 @@ Eigen::MatrixXd open_loop_terminal_jacobian(const PlantCoefficients& c, const st
 OpenLoopRefinementReport refine_open_loop(const PlantCoefficients& c, collocation::Samples<6>& s, const Vec6& target,
                                           double torque_limit, const OpenLoopRefinementOptions& o) {
   OpenLoopRefinementReport r;
+  const auto start = std::chrono::steady_clock::now();
+  const auto done = [&] { r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   const int N = s.samples();
   const double h = s.T / N;
   std::vector<double> u = s.u, trial;
@@ -62,10 +65,13 @@ OpenLoopRefinementReport refine_open_loop(const PlantCoefficients& c, collocatio
       const double e = (xt.back() - target).cwiseAbs().sum();
       if (e < error) reduced = true, error = e, u.swap(trial), x.swap(xt);
     }
+    r.history.push_back(error);
+    if (o.progress) o.progress(r.iterations, error);
     if (!reduced) break;
   }
   r.error_after = error;
   r.converged = error <= o.tolerance;
+  done();
   if (!(error <= o.acceptance)) return r;
   r.applied = true;
   x.back() = target;  // the residual, at most `acceptance`, becomes the last sample's defect

@@ -15,6 +15,7 @@
 // follows (ARKODE, another method) judges it independently.
 #include <Eigen/Core>
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include "swingup/model/model.hpp"
@@ -35,6 +36,9 @@ struct OpenLoopRefinementOptions {
   /// docs/collocation.md, 'Open-loop refinement').
   Precision flight_precision = Precision::Extended;
   int linearisation_steps = 32; ///< RK4 steps per sample for each sample's Jacobian
+  /// Called after every Newton step with its number and the flight's terminal error
+  /// (a terminal's progress line); none by default.
+  std::function<void(int iteration, double terminal_error)> progress;
 };
 
 struct OpenLoopRefinementReport {
@@ -45,6 +49,8 @@ struct OpenLoopRefinementReport {
   double error_after = NAN;     ///< of the refined flight
   double max_torque_change = 0; ///< max_k |tau_k refined - tau_k| [N m]
   double max_state_change = 0;  ///< max_k |x_k refined - x_k|_inf: how far the samples moved
+  std::vector<double> history;  ///< the terminal error after each Newton step
+  double seconds = 0;           ///< wall time of the refinement
 };
 
 /// d x_N / d u_k (6 x N) along the flight x: each sample's RK4 map (`steps` steps) and its

@@ -84,6 +84,16 @@ Verner65Stepper<N> make_verner65(const ButcherTable& t, std::index_sequence<I...
   return Verner65Stepper<N>(boost::fusion::make_vector(row(std::integral_constant<std::size_t, I + 1>{})...), b, db, c);
 }
 
+// A stepper to copy from: odeint's steppers leave their scratch arrays uninitialised, and
+// copying a fresh temporary makes GCC warn that they are read (-Wmaybe-uninitialized). An
+// object of static storage is zero-filled before its constructor runs, so its copy reads
+// defined bytes; the scratch is overwritten before use either way.
+template <class Stepper>
+const Stepper& zeroed_stepper() {
+  static const Stepper s;
+  return s;
+}
+
 using ErrorChecker = ode::default_error_checker<double, ode::array_algebra, ode::default_operations>;
 template <class Stepper>
 using Controlled = ode::controlled_runge_kutta<Stepper, ErrorChecker>;
@@ -147,9 +157,9 @@ class FixedErk {
 
   explicit FixedErk(const IntegratorOptions& opt)
       : opt_(opt),
-        dopri_(checker(), {}, detail::ode::runge_kutta_dopri5<State>()),
+        dopri_(checker(), {}, detail::zeroed_stepper<detail::ode::runge_kutta_dopri5<State>>()),
         verner_(checker(), {}, detail::make_verner65<N>(arkode_table(ErkMethod::Verner65), std::make_index_sequence<7>{})),
-        fehlberg_(checker(), {}, detail::ode::runge_kutta_fehlberg78<State>()) {}
+        fehlberg_(checker(), {}, detail::zeroed_stepper<detail::ode::runge_kutta_fehlberg78<State>>()) {}
 
   /// Integrates from (t0, y) to exactly t1 (the last step is cut to end there) and
   /// overwrites y with y(t1). rhs(t, y, dy) returns false on a non-finite value.
