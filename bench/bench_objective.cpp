@@ -1,6 +1,8 @@
-// The objective against its arithmetic limit (issue 12, part 3): the eq. (10)
-// prediction with FixedErk, the same right-hand sides alone, ARKODE's ErkSolver on the
-// same problem, and the paper's whole IDE run. Speed is recorded here, never asserted.
+// The objective f of eq. (11) against its arithmetic limit (docs/performance.md, 'The
+// objective'): the eq. (10) prediction with FixedErk, the same right-hand sides alone,
+// ARKODE's ErkSolver on the same problem, and the paper's whole IDE run (Algorithm 1).
+// Speed is recorded here, never asserted; the goals and the measurements are in that
+// section.
 #include <benchmark/benchmark.h>
 
 #include <utility>

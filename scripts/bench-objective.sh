@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The objective against its arithmetic limit, ARKODE and scipy, in one run (issue 12,
-# docs/performance.md, 'The objective'): on the paper's vector (32), case 2, rtol 1e-8,
+# The objective against its arithmetic limit, ARKODE and scipy, in one run
+# (docs/performance.md, 'The objective'): on the paper's vector (32), case 2, rtol 1e-8,
 #   - swingup's prediction (FixedErk, dopri5), the same right-hand sides alone, and the
 #     same prediction on ARKODE (BM_Objective_Case2/0/1, BM_Objective_RhsOnly/1,
 #     BM_Objective_Arkode/1; medians of the repetitions, wall time);

@@ -35,11 +35,15 @@ endif()
 add_test(NAME lint.function_lengths
   COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/function_lengths.py --limit 60
           ${CMAKE_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/montecarlo ${CMAKE_SOURCE_DIR}/reports ${CMAKE_SOURCE_DIR}/app)
+# No tracked file names a machine's absolute path (a shipped record must hold on a clone).
+add_test(NAME lint.portable_files COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/portable_files.py ${CMAKE_SOURCE_DIR})
 add_test(NAME bench.compare_flags_regressions
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_compare.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:swingup>)
 # The nightly pages' benchmark trend from synthetic nights (no benchmark runs), and a bad bench.json.
 add_test(NAME cli.bench_trend
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_trend.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
+# scripts/nightly.sh end to end on a small sweep, with the real benchmark binary.
+add_test(NAME cli.nightly COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/nightly.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 # swingup bench-compare's p-values and changes against compare.py's own (Debian's
 # libbenchmark-tools with python3-scipy; scripts/setup.sh --with-bench-tools).
 if(EXISTS /usr/share/benchmark/compare.py)
@@ -91,3 +95,10 @@ if(SWINGUP_MPI_ENABLED)
   add_test(NAME cli.mpi
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi.sh ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 endif()
+
+# The documentation's mechanically checkable claims: repository paths in backticks exist,
+# the controller interface and registry match docs/controllers.md, the OpenMP rule of
+# docs/architecture.md names every parallel loop, cited docs sections exist, and comments cite
+# the paper and docs/ only.
+add_test(NAME lint.doc_claims
+  COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cli/doc_claims.py ${CMAKE_SOURCE_DIR})

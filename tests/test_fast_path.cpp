@@ -29,7 +29,8 @@ double max_diff(const Vec6& a, const Vec6& b) { return (a - b).cwiseAbs().maxCoe
 }  // namespace
 
 // Successful runs end at the upright under the LQR, which contracts differences: the
-// issue's bound of 1e-6 on the final state holds with room (2.5e-9 is the largest seen).
+// bound of 1e-6 on the final state (docs/performance.md, 'Accuracy of the fast path')
+// holds with room (2.5e-9 is the largest seen).
 // Failed runs are compared by classification only: a falling arm amplifies any
 // difference (the reference at rtol 1e-8 and 1e-12 differ there by more than 1).
 TEST_CASE("fast path: nominal runs of the shipped cases classify as the reference does", "[fast_path]") {

@@ -82,7 +82,7 @@ Samples6 guess_from_trajectory(const SwingUpProblem& p, const TrajectoryParams& 
 
 /// Adds sum_m a_m sin(m pi t / t_s), m = 1..8, a_m uniform in [-amplitude, amplitude]
 /// from `seed`, to the guess's torque: a deterministic restart that leads Ipopt to
-/// another local optimum (the swing-up has many; docs/collocation.md, 'Restarts').
+/// another local optimum (the swing-up has many; docs/collocation.md, 'Solve time').
 void perturb_guess(Samples6& guess, unsigned long long seed, double amplitude);
 
 /// The transcription's setup from the options, t_s in [T_min, T_max].
