@@ -57,7 +57,8 @@ nlohmann::json check_json(const Config& cfg, const CollocationOptions& co, const
 
 nlohmann::json refinement_json(const CollocationOptions& co, const OpenLoopRefinementReport& f) {
   return {{"scheme", "Newton on the torques until the open-loop flight arrives (docs/collocation.md, 'Open-loop refinement')"},
-          {"converged", f.converged}, {"applied", f.applied}, {"iterations", f.iterations},
+          {"converged", f.converged}, {"applied", f.applied}, {"stalled", f.stalled}, {"iterations", f.iterations},
+          {"stall_ratio", co.refine.stall_ratio},
           {"tolerance", co.refine.tolerance}, {"acceptance", co.refine.acceptance},
           {"flight", "Fehlberg 7(8), " + std::to_string(co.refine.flight_steps) + " fixed steps per sample, " +
                          (co.refine.flight_precision == Precision::Extended ? "long double" : "double")},
@@ -261,8 +262,10 @@ int run_collocate(const CollocateOptions& o) {
   if (!o.common.quiet && r.refinement.iterations > 0)
     std::printf("  open-loop refinement: %d Newton steps, %.1f s, terminal error (L1) %.3g -> %.3g%s\n",
                 r.refinement.iterations, r.refinement.seconds, r.refinement.error_before, r.refinement.error_after,
-                r.refinement.converged ? "" : r.refinement.applied ? " (above its tolerance, within its acceptance: kept)"
-                                                                   : " (not within its acceptance: not kept)");
+                r.refinement.converged ? ""
+                : r.refinement.stalled ? " (stalled above its tolerance, within its acceptance: kept)"
+                : r.refinement.applied ? " (above its tolerance, within its acceptance: kept)"
+                                       : " (not within its acceptance: not kept)");
   if (!o.summary.empty()) write_file_atomically(o.summary, meta.dump(2) + "\n");
   if (verified || o.keep_failed) write_file_atomically(o.out, nominal_json(meta, r.samples).dump(1) + "\n");
   const std::string kept = o.keep_failed ? "" : "; no nominal written";

@@ -121,3 +121,32 @@ TEST_CASE("In extended precision the fixed-step flights agree where double ones 
   CHECK(spread(ext) < 1e-8);
   CHECK(spread(dbl) > 100 * spread(ext));
 }
+
+TEST_CASE("Refinement stops where Newton's convergence turns linear, below what the flight resolves", "[refinement]") {
+  // The shipped ensemble case-2 nominal with every seventh torque nudged by 1e-6 N m:
+  // Newton removes the miss quadratically (1.7 -> 1.7e-2 -> 6.9e-6 -> 2e-8), then only
+  // halves it a step. Below 1e-8, flights at 8 and 32 steps per sample no longer agree
+  // (docs/collocation.md, 'Open-loop refinement'): the refinement must stop there, within
+  // its acceptance, instead of taking the rest of its 20 steps; with stall_ratio 1 it would go on.
+  const Config cfg = load_config(kSource + "/configs/limited/case2.toml");
+  const PlantCoefficients c = coefficients(cfg.problem.plant);
+  collocation::Samples<6> s = read_nominal_file(kSource + "/configs/nominals/case2.json").samples;
+  for (size_t k = 0; k < s.u.size(); k += 7) s.u[k] += 1e-6;
+  collocation::Samples<6> again = s;
+  const double limit = cfg.closed_loop.actuator.torque_limit;
+  const OpenLoopRefinementReport r = refine_open_loop(c, s, cfg.problem.target(), limit);
+  INFO("terminal errors: " << Catch::Detail::stringify(r.history));
+  REQUIRE(r.history.size() >= 2);
+  CHECK(r.applied);
+  CHECK(r.stalled);
+  CHECK_FALSE(r.converged);
+  CHECK(r.history.size() < 10);
+  CHECK(r.history.back() > 0.5 * r.history[r.history.size() - 2]);
+  CHECK(r.error_after < 1e-8);
+  OpenLoopRefinementOptions on;
+  on.stall_ratio = 1;
+  on.max_iterations = static_cast<int>(r.history.size()) + 1;
+  const OpenLoopRefinementReport m = refine_open_loop(c, again, cfg.problem.target(), limit, on);
+  CHECK_FALSE(m.stalled);
+  CHECK(m.history.size() == r.history.size() + 1);  // the same steps, and one more
+}

@@ -45,6 +45,7 @@ OpenLoopRefinementReport refine_open_loop(const PlantCoefficients& c, collocatio
   const double bound = torque_limit > 0 ? torque_limit : INFINITY;
   while (error > o.tolerance && r.iterations < o.max_iterations) {
     ++r.iterations;
+    const double before_step = error;
     Eigen::MatrixXd J = open_loop_terminal_jacobian(c, u, h, x, o.linearisation_steps);
     // A torque at the bound is not moved: the step is the least-norm one among the others.
     for (int k = 0; k < N; ++k)
@@ -68,6 +69,10 @@ OpenLoopRefinementReport refine_open_loop(const PlantCoefficients& c, collocatio
     r.history.push_back(error);
     if (o.progress) o.progress(r.iterations, error);
     if (!reduced) break;
+    if (error > o.stall_ratio * before_step && error <= o.acceptance) {
+      r.stalled = true;
+      break;
+    }
   }
   r.error_after = error;
   r.converged = error <= o.tolerance;
