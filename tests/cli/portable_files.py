@@ -2,10 +2,10 @@
 """No shipped file names a machine's absolute path.
 
 Scans every file git tracks in the repository (every file under it, build and result
-folders aside, when it is not a git checkout) for paths of a user's or a build
-machine's folders (/work/..., /home/..., /root/..., /Users/..., C:\\Users\\...): a
-shipped record, config or script that names one breaks, or says something untrue, on a
-clone elsewhere. System paths (/usr/bin/..., /tmp/..., /dev/...) are not a machine's.
+folders aside, when it is not a git checkout) for paths into a user's or a build
+machine's folders (the root folders work, home, root, Users and mnt, or a Windows
+Users folder): a shipped record, config or script that names one breaks, or says
+something untrue, on a clone elsewhere. System paths (usr, tmp, dev) are not a machine's.
   portable_files.py REPO
 """
 import os
