@@ -19,8 +19,8 @@ json.dump(s, open(p, "w"))
 PY
 "$bin" roa --config "$configs/case2.toml" --samples 10 --threads 2 --out "$tmp/a/roa.json" --quiet
 "$bin" report "$tmp/a" --baseline "$tmp/b" --out "$tmp/r.html" --quiet
-python3 - "$tmp/r.html" <<'PY'
-import re, sys
+python3 - "$tmp/r.html" "$tmp/a/summary.json" <<'PY'
+import json, re, sys
 h = open(sys.argv[1]).read()
 for sec in ("glance", "about", "trend", "success", "distributions", "roa", "smc-vs-nftsmc", "examples", "cells", "config"):
     assert f"<h2 id='{sec}'" in h, f"missing section {sec}"
@@ -39,6 +39,12 @@ assert section("glance").count("class='moved'") == 1, "the moved cell is not at 
 assert ": 1 cell moved beyond its 95 % interval" in section("glance"), "the glance does not count it"
 assert section("trend").count("class='moved'") == 1, "the moved cell is not flagged exactly once in the trend"
 assert h.count("class='moved'") == 2
+# Every case and pipeline at a glance, level by level, and the verdict on them.
+glance = section("glance")
+cells = json.load(open(sys.argv[2]))["cells"]
+assert glance.count("<tr><td>") == len({(c["case"], c["pipeline"], c["scenario"]) for c in cells}), \
+    "not one glance row per case, pipeline and scenario"
+assert "Most robust: " in glance or "No case and pipeline stabilised 95 %" in glance, "no verdict at a glance"
 assert "WORSE" in h
 assert "Recovered with 95 % confidence up to" in h, "no region-of-attraction estimate"
 assert "git revision" in h and "seed" in h and "machine" in h
