@@ -1,5 +1,7 @@
 // swingup collocate: a torque-limited swing-up by direct multiple shooting (beyond the
 // paper), verified by re-integration, written as a nominal file (docs/collocation.md).
+#include <omp.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -218,6 +220,7 @@ int refine_only(const Config& cfg, const CollocateOptions& o, const CollocationO
 }
 
 int run_collocate(const CollocateOptions& o) {
+  if (o.common.threads > 0) omp_set_num_threads(o.common.threads);  // the ensemble's own OpenMP regions
   const Config cfg = load_config(o.common.config);
   const TrajectoryParams start = o.params.empty() ? cfg.trajectory : load_params_file(o.params);
   const CollocationOptions co = solver_options(cfg, o);
