@@ -83,6 +83,17 @@ std::string relative_to_file(const std::string& path, const std::string& file) {
   return rel.empty() ? path : rel.generic_string();
 }
 
+// A record's start copied from the nominal file `from` into one written at `out`: a
+// relative starting-nominal path is rebased, as it was relative to `from`.
+nlohmann::json rebased_start(nlohmann::json start, const std::string& from, const std::string& out) {
+  if (start.is_object() && start.contains("nominal") && start["nominal"].is_string()) {
+    const std::filesystem::path p = start["nominal"].get<std::string>();
+    if (p.is_relative() && std::filesystem::exists(std::filesystem::path(from).parent_path() / p))
+      start["nominal"] = relative_to_file((std::filesystem::path(from).parent_path() / p).string(), out);
+  }
+  return start;
+}
+
 nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const std::string& from, double guess_noise,
                          unsigned long long seed, const CollocationOptions& co, const CollocationResult& r,
                          const std::string& out) {
@@ -202,6 +213,7 @@ int refine_only(const Config& cfg, const CollocateOptions& o, const CollocationO
   r.check = check_nominal(c, r.samples, target, co.verify);
   nlohmann::json meta = from.meta;
   meta["config"] = relative_to_file(cfg.path, o.out);
+  if (meta.contains("start")) meta["start"] = rebased_start(meta["start"], o.from, o.out);
   meta["check"] = check_json(cfg, co, r);
   meta["refinement"] = refinement_json(co, r.refinement);
   end_progress(o.common.quiet);
@@ -251,7 +263,7 @@ int run_collocate(const CollocateOptions& o) {
       nlohmann::json all = before["rounds"];
       for (const auto& r : meta["robust"]["rounds"]) all.push_back(r);
       meta["robust"]["rounds"] = all;
-      if (from.meta.contains("start")) meta["start"] = from.meta["start"];
+      if (from.meta.contains("start")) meta["start"] = rebased_start(from.meta["start"], o.from, o.out);
     }
   }
   end_progress(o.common.quiet);

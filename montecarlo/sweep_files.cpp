@@ -170,6 +170,7 @@ DirLock::DirLock(const std::string& dir) {
     for (const char* f : {"manifest.json.tmp.", "trials.jsonl.tmp.", "trials.jsonl.gz.tmp.", "trials.resume.jsonl.tmp.", "summary.json.tmp.",
                           "run.json.tmp."})
       if (name.rfind(f, 0) == 0) std::filesystem::remove(e.path(), ec);
+    if (name == kResumeRows) std::filesystem::remove(e.path(), ec);  // a resume's copy, remade from the rows
   }
 }
 DirLock::~DirLock() { ::close(fd_); }  // closing releases the lock

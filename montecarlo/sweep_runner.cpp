@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 
@@ -156,14 +157,18 @@ JsonLines take_rows(const SweepConfig& s, const SweepRunOptions& o, const std::m
 std::string earlier_rows(const std::string& dir) {
   const std::string rows = final_rows_path(dir), plain = dir + "/" + kResumeRows;
   if (rows.size() < 3 || rows.compare(rows.size() - 3, 3, ".gz") != 0 || ::access(rows.c_str(), F_OK) != 0) return rows;
-  try {
-    AtomicFileWriter out(plain);
-    GzipReader in(rows);
-    for (std::string block; in.next(block);) out.write(block);
-    out.commit();
-  } catch (const std::runtime_error& e) {
-    throw ConfigError(rows, "", e.what());
-  }
+  // A bad gzip file is bad input (exit 2, naming it); a failed write of the copy is not.
+  const auto reading = [&rows](const auto& read) {
+    try {
+      return read();
+    } catch (const std::runtime_error& e) {
+      throw ConfigError(rows, "", e.what());
+    }
+  };
+  AtomicFileWriter out(plain);
+  auto in = reading([&] { return std::make_unique<GzipReader>(rows); });
+  for (std::string block; reading([&] { return in->next(block); });) out.write(block);
+  out.commit();
   return plain;
 }
 

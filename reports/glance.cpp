@@ -61,7 +61,7 @@ void slowed_benchmarks(Html& h, const std::vector<BenchNight>& nights) {
     if (n.damage.empty()) good.push_back(&n);
   for (const BenchNight& n : nights)
     if (!n.damage.empty()) h.body << "<p class='warning'>No benchmarks from " << html_escape(n.date) << ": its bench.json is damaged (see Benchmarks).</p>\n";
-  if (good.size() < 2) return;
+  if (good.size() < 2 || !nights.back().damage.empty()) return;  // no comparison of older nights as tonight's
   std::vector<BenchComparison> slow;
   for (const BenchComparison& r : compare_runs(good[good.size() - 2]->run, good.back()->run, SlowdownCriterion{}))
     if (r.slowdown) slow.push_back(r);

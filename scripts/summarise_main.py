@@ -24,7 +24,9 @@ def trial_line(label, j):
     verdict = "stabilised" if m.get("success") else f"FAILED ({m.get('failure') or 'not settled'})"
     peak = m.get("max_torque")
     applied = m.get("max_applied_torque")
-    limit = "" if applied is None or peak is None or applied >= peak else f", {applied:.0f} N m applied"
+    if peak is None:  # a diverged trial: metrics_to_json writes non-finite values as null
+        return f"  {label}: {verdict}; peak torque not finite"
+    limit = "" if applied is None or applied >= peak else f", {applied:.0f} N m applied"
     return f"  {label}: {verdict}; commanded up to {peak:.4g} N m{limit}"
 
 

@@ -43,7 +43,9 @@ add_test(NAME bench.compare_flags_regressions
 add_test(NAME cli.bench_trend
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_trend.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 # scripts/nightly.sh end to end on a small sweep, with the real benchmark binary.
-add_test(NAME cli.nightly COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/nightly.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+if(SWINGUP_BUILD_BENCH)
+  add_test(NAME cli.nightly COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/nightly.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+endif()
 # swingup bench-compare's p-values and changes against compare.py's own (Debian's
 # libbenchmark-tools with python3-scipy; scripts/setup.sh --with-bench-tools).
 if(EXISTS /usr/share/benchmark/compare.py)

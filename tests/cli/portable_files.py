@@ -57,6 +57,9 @@ def main():
             m = MACHINE_PATH.search(line)
             if m:
                 hits.append(f"{f}:{n}: {m.group(0)}")
+    if not files:
+        print("no files to scan: is", repo, "the repository?")
+        return 1
     for h in hits:
         print("absolute machine path:", h)
     print(f"{len(files)} files scanned, {len(hits)} absolute machine paths")

@@ -69,7 +69,7 @@ OpenLoopRefinementReport refine_open_loop(const PlantCoefficients& c, collocatio
     r.history.push_back(error);
     if (o.progress) o.progress(r.iterations, error);
     if (!reduced) break;
-    if (error > o.stall_ratio * before_step && error <= o.acceptance) {
+    if (error > o.stall_ratio * before_step && error <= std::min(o.stall_below, o.acceptance) && error > o.tolerance) {
       r.stalled = true;
       break;
     }

@@ -36,13 +36,14 @@ struct OpenLoopRefinementOptions {
   /// docs/collocation.md, 'Open-loop refinement').
   Precision flight_precision = Precision::Extended;
   int linearisation_steps = 32; ///< RK4 steps per sample for each sample's Jacobian
-  /// Stop once within the acceptance when a Newton step leaves more than this fraction of
+  /// Stop once below stall_below when a Newton step leaves more than this fraction of
   /// the terminal error (1: never): Newton has met its floor there, not the tolerance. A torque is a
   /// double, and one ulp of an early one (7e-15 N m) moves x(t_s) by up to 4e-10, so a
   /// 3000-sample swing-up stalls at about 1e-9, 40 times below what flights at 8 and 32
   /// steps per sample agree to (docs/collocation.md, 'Open-loop refinement'); before this
   /// rule the README's example spent 18 of its 20 steps (37 of 42 s) on 4e-9 -> 1.2e-9.
   double stall_ratio = 0.5;
+  double stall_below = 1e-8;    ///< a stall counts only below this terminal error (the flights' agreement)
   /// Called after every Newton step with its number and the flight's terminal error
   /// (a terminal's progress line); none by default.
   std::function<void(int iteration, double terminal_error)> progress;
