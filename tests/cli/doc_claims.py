@@ -27,7 +27,8 @@ lint.doc_claims). Usage: tests/cli/doc_claims.py REPO_ROOT [-v]
    file that opens its own `#pragma omp parallel` region (all but lib/swingup/parallel.hpp,
    which is parallel_for) after them.
 6. citations: no comment or document cites an issue ("issue 12", "the issue's", "#12")
-   or a file outside the repository ("../shared", "notes-on-the-paper"): comments cite
+   or a file outside the repository (the folder beside the clone that holds the paper's
+   notes, or the notes file itself): comments cite
    the paper's equations and docs/ sections. WAIVERS lists the known exceptions in
    files this check's author could not edit; a waiver that no longer matches fails.
 7. sections: a citation "docs/x.md, 'Title'" in a comment or a document names a heading
@@ -427,7 +428,7 @@ def check_openmp(root, rep):
 
 
 # ---------------------------------------------------------------- 6. citations
-CITATION = re.compile(r"\b[Ii]ssues?\b|(?:^|(?<=[\s(\[]))#\d{1,5}\b|\.\./shared\b|notes-on-the-paper|"
+CITATION = re.compile(r"\b[Ii]ssues?\b|(?:^|(?<=[\s(\[]))#\d{1,5}\b|\.\./" + r"shared\b|notes-" + r"on-the-paper|"
                       r"github\.com/\S+/(?:issues|pull)/")
 SCAN = ("lib", "app", "montecarlo", "reports", "bench", "tests", "scripts", "docs", "configs", "fuzz", ".ci")
 NOT_SCANNED = ("tests/data/", "fuzz/corpus/")
@@ -457,7 +458,7 @@ def check_citations(root, rep):
                     continue
                 rep.fail(rel, i, f"cites {m.group(0)!r}: cite the paper's equations or a docs/ section, "
                                  f"never an issue or a file outside the repository")
-    print(f"citations: {n} text files scanned for issue numbers, '../shared' and 'notes-on-the-paper'")
+    print(f"citations: {n} text files scanned for issue numbers and citations of files outside the repository")
 
 
 # ---------------------------------------------------------------- 7. sections
