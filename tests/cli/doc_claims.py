@@ -411,18 +411,16 @@ def check_openmp(root, rep):
             if rel == "lib/swingup/parallel.hpp":
                 continue
             src = read(root, rel)
-            m = re.search(r"#\s*pragma\s+omp\s+parallel", src)
-            if m:
-                own.append(rel)
-                if not named(rel, regions):
-                    rep.fail(rel, line_of(src, m.start()), f"opens its own OpenMP region, but the rule on parallel "
-                                                           f"regions ({doc}:{line}) does not name it after 'own regions'")
-            m = re.search(r"\bparallel_for\s*\(", src)
-            if m:
-                users.append(rel)
-                if not named(rel, loops):
-                    rep.fail(rel, line_of(src, m.start()), f"calls parallel_for, but the rule on parallel regions "
-                                                           f"({doc}:{line}) does not name it among its loops")
+            for pattern, found, part, what in (
+                    (r"#\s*pragma\s+omp\s+parallel", own, regions, "opens its own OpenMP region, but the rule on "
+                     "parallel regions ({}) does not name it after 'own regions'"),
+                    (r"\bparallel_for\s*\(", users, loops, "calls parallel_for, but the rule on parallel regions ({}) "
+                     "does not name it among its loops")):
+                m = re.search(pattern, src)
+                if m:
+                    found.append(rel)
+                    if not named(rel, part):
+                        rep.fail(rel, line_of(src, m.start()), what.format(f"{doc}:{line}"))
     print(f"openmp: the rule at {doc}:{line} names the {len(users)} files that call parallel_for and the "
           f"{len(own)} that open their own regions ({', '.join(own) or 'none'})")
 
