@@ -31,6 +31,9 @@ if(SWINGUP_CHROMIUM)
 else()
   message(STATUS "chromium not found: cli.report_browser is not registered (scripts/setup.sh --with-browser installs it)")
 endif()
+# The APP's golden outputs: a refactor keeps every number within 1e-12 relative
+# (docs/architecture.md, 'Golden outputs'; scripts/golden.sh --update rewrites them).
+add_test(NAME golden.app COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/golden.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR})
 # No function over 60 lines in the library, the sweep driver, the report or the CLI.
 add_test(NAME lint.function_lengths
   COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/function_lengths.py --limit 60
