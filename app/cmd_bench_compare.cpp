@@ -7,7 +7,7 @@
 
 #include "bench_compare.hpp"
 #include "commands.hpp"
-#include "swingup/io/atomic_file.hpp"
+#include "swingup/files/atomic_file.hpp"
 
 namespace swingup::cli {
 

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "swingup/io/atomic_file.hpp"
+#include "swingup/files/atomic_file.hpp"
 #include "swingup/io/config.hpp"
 #include "swingup/io/nominal_file.hpp"
 #include "swingup/io/params_json.hpp"

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "swingup/io/atomic_file.hpp"
+#include "swingup/files/atomic_file.hpp"
 #include "swingup/io/config.hpp"
 #include "swingup/io/params_json.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
@@ -32,7 +32,7 @@ std::string vec_text(const double* v, int n) {
 // peak torque at the verify tolerance (docs/collocation.md, 'Verification').
 nlohmann::json evaluate_nominal(const Config& cfg, bool quiet) {
   const NominalTrajectory& n = *cfg.nominal;  // its grid states and held torques are the file's samples
-  collocation::Samples<6> samples;
+  Samples<6> samples;
   samples.T = n.ts, samples.x = n.x, samples.u = n.tau;
   const Vec6 target = cfg.problem.target();
   const NominalCheck c = check_nominal(coefficients(cfg.problem.plant), samples, target, cfg.verify_integrator);

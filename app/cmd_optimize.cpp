@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "swingup/io/atomic_file.hpp"
+#include "swingup/files/atomic_file.hpp"
 #include "swingup/io/config.hpp"
 #include "swingup/io/params_json.hpp"
 

@@ -6,7 +6,7 @@
 
 #include "commands.hpp"
 #include "roa.hpp"
-#include "swingup/io/atomic_file.hpp"
+#include "swingup/files/atomic_file.hpp"
 
 namespace swingup::cli {
 

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "swingup/io/atomic_file.hpp"
+#include "swingup/files/atomic_file.hpp"
 #include "swingup/io/config.hpp"
 #include "swingup/io/closed_loop_io.hpp"
 #include "swingup/io/params_json.hpp"

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/config_reader.hpp"
 #include "sweep_merge.hpp"
 #include "sweep_runner.hpp"
 #ifdef SWINGUP_HAVE_MPI

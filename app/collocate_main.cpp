@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/config_reader.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"swingup collocate: torque-limited swing-up by direct collocation"};

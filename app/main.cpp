@@ -8,8 +8,8 @@
 #include <unistd.h>
 
 #include "commands.hpp"
-#include "swingup/io/config_reader.hpp"
-#include "swingup/control/lqr.hpp"
+#include "swingup/files/config_reader.hpp"
+#include "swingup/numerics/riccati.hpp"
 #ifdef SWINGUP_HAVE_MPI
 #include "mpi_executor.hpp"
 #endif
@@ -50,7 +50,7 @@ int dispatch(int argc, char** argv) {
       {"evaluate", register_evaluate(app)}, {"optimize", register_optimize(app)}, {"simulate", register_simulate(app)},
       {"sweep", register_sweep(app)},       {"merge", register_merge(app)},       {"report", register_report(app)},
       {"roa", register_roa(app)},           {"collocate", register_collocate_forward(app, argc, argv)},
-      {"bench-compare", register_bench_compare(app)},
+      {"bench-compare", register_bench_compare(app)}, {"plant", register_plant(app)},
   };
   try {
     app.parse(argc, argv);

@@ -1,8 +1,16 @@
 # The core library, one folder per stage of the data flow (docs/architecture.md):
-# model -> trajectory -> optimisation -> control -> simulation; io reads and writes them.
+# numerics and files below everything, then model -> trajectory -> optimisation -> sensing
+# -> control -> simulation; io (whole configs, results) on top. Listed in that order.
 add_library(swingup_core
+  swingup/numerics/vector_math.cpp
+  swingup/numerics/riccati.cpp
+  swingup/numerics/integrator.cpp
+  swingup/files/config_reader.cpp
+  swingup/files/atomic_file.cpp
+  swingup/files/json_file.cpp
+  swingup/files/gzip_file.cpp
   swingup/model/model.cpp
-  swingup/vector_math.cpp
+  swingup/model/chain_config.cpp
   swingup/trajectory/trajectory.cpp
   swingup/trajectory/passive_prediction.cpp
   swingup/trajectory/nominal.cpp
@@ -14,19 +22,15 @@ add_library(swingup_core
   swingup/optimisation/terminal_correction.cpp
   swingup/optimisation/trajectory_optimizer.cpp
   swingup/optimisation/open_loop_refinement.cpp
-  swingup/control/lqr.cpp
+  swingup/sensing/estimator.cpp
   swingup/control/tvlqr.cpp
+  swingup/control/chain_lqr.cpp
   swingup/control/registry.cpp
   swingup/control/pipeline.cpp
-  swingup/simulation/integrator.cpp
   swingup/simulation/closed_loop.cpp
-  swingup/sensing/estimator.cpp
-  swingup/io/config_reader.cpp
+  swingup/simulation/chain_balance.cpp
   swingup/io/config.cpp
   swingup/io/params_json.cpp
-  swingup/io/atomic_file.cpp
-  swingup/io/json_file.cpp
-  swingup/io/gzip_file.cpp
   swingup/io/closed_loop_io.cpp
   swingup/io/nominal_file.cpp
 )
@@ -37,7 +41,7 @@ target_link_libraries(swingup_core
 target_compile_features(swingup_core PUBLIC cxx_std_17)
 
 # glibc's vector math library (part of libc6 on amd64) for the hot paths' sin, cos and exp
-# (swingup/vector_math.hpp); without it, or with -DSWINGUP_LIBMVEC=OFF, they use std::sin,
+# (swingup/numerics/vector_math.hpp); without it, or with -DSWINGUP_LIBMVEC=OFF, they use std::sin,
 # std::cos and std::exp (results then agree with another path's to a few ulp, not bitwise).
 option(SWINGUP_LIBMVEC "Use glibc's libmvec AVX2 kernels where the CPU has AVX2" ON)
 include(CheckCXXSourceCompiles)

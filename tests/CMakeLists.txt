@@ -31,6 +31,8 @@ if(SWINGUP_CHROMIUM)
 else()
   message(STATUS "chromium not found: cli.report_browser is not registered (scripts/setup.sh --with-browser installs it)")
 endif()
+# swingup plant on every shipped plant file (docs/plants.md).
+add_test(NAME cli.plant COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plant.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs/plants)
 # The APP's golden outputs: a refactor keeps every number within 1e-12 relative
 # (docs/architecture.md, 'Golden outputs'; scripts/golden.sh --update rewrites them).
 add_test(NAME golden.app COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/golden.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR})
@@ -38,6 +40,10 @@ add_test(NAME golden.app COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/golden.sh 
 add_test(NAME lint.function_lengths
   COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/function_lengths.py --limit 60
           ${CMAKE_SOURCE_DIR}/lib ${CMAKE_SOURCE_DIR}/montecarlo ${CMAKE_SOURCE_DIR}/reports ${CMAKE_SOURCE_DIR}/app)
+# Includes follow the data flow: no folder includes one above it, no two folders each
+# other (docs/architecture.md, 'Layers'); the self-test plants both and must catch them.
+add_test(NAME lint.include_layers COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/include_layers.py ${CMAKE_SOURCE_DIR})
+add_test(NAME lint.include_layers_self_test COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/include_layers.py --self-test)
 # No tracked file names a machine's absolute path (a shipped record must hold on a clone).
 add_test(NAME lint.portable_files COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/portable_files.py ${CMAKE_SOURCE_DIR})
 add_test(NAME bench.compare_flags_regressions

@@ -1,4 +1,4 @@
-// The actuator of joint 1 (simulation/actuator.hpp, docs/controllers.md 'The actuator'):
+// The actuator of joint 1 (model/actuator.hpp, docs/controllers.md 'The actuator'):
 // the plant receives the command after noise, delay and lag, saturated at
 // [actuator] torque_limit and slewing at most rate_limit; the command is not clamped.
 #include <catch2/catch.hpp>
@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "swingup/io/config.hpp"
-#include "swingup/simulation/actuator.hpp"
+#include "swingup/model/actuator.hpp"
 #include "swingup/simulation/closed_loop.hpp"
 #include "sweep_config.hpp"
 #include "trial.hpp"

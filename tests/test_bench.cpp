@@ -12,7 +12,7 @@
 
 #include "bench_compare.hpp"
 #include "bench_trend.hpp"
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/config_reader.hpp"
 
 using namespace swingup::report;
 namespace fs = std::filesystem;

@@ -186,7 +186,7 @@ TEST_CASE("An infeasible bound is reported, not returned as a solution", "[collo
 
 #include "swingup/io/config.hpp"
 #include "swingup/optimisation/collocation.hpp"
-#include "swingup/simulation/rk4.hpp"
+#include "swingup/numerics/rk4.hpp"
 
 TEST_CASE("The RK4 map's propagated derivatives match finite differences on the plant", "[collocation]") {
   // The shooting Jacobian: d x_end / d [x, u, h] through one step, from the analytic

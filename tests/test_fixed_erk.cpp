@@ -7,7 +7,7 @@
 
 #include "swingup/io/config.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
-#include "swingup/simulation/fixed_erk.hpp"
+#include "swingup/numerics/fixed_erk.hpp"
 #include "test_util.hpp"
 
 using namespace swingup;

@@ -1,4 +1,4 @@
-// gzip files (swingup/io/gzip_file.hpp) and the JSON Lines reader on them: a sweep's
+// gzip files (swingup/files/gzip_file.hpp) and the JSON Lines reader on them: a sweep's
 // final rows are trials.jsonl.gz, its journal plain.
 #include <stdlib.h>
 #include <unistd.h>
@@ -9,10 +9,10 @@
 
 #include <catch2/catch.hpp>
 
-#include "swingup/io/atomic_file.hpp"
-#include "swingup/io/config_reader.hpp"
-#include "swingup/io/gzip_file.hpp"
-#include "swingup/io/json_file.hpp"
+#include "swingup/files/atomic_file.hpp"
+#include "swingup/files/config_reader.hpp"
+#include "swingup/files/gzip_file.hpp"
+#include "swingup/files/json_file.hpp"
 
 using namespace swingup;
 namespace fs = std::filesystem;

@@ -12,9 +12,9 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "swingup/io/json_file.hpp"
-#include "swingup/parallel.hpp"
-#include "swingup/simulation/counter_rng.hpp"
+#include "swingup/files/json_file.hpp"
+#include "swingup/numerics/parallel.hpp"
+#include "swingup/numerics/counter_rng.hpp"
 #include "sweep_files.hpp"
 #include "sweep_summary.hpp"
 #include "trial.hpp"

@@ -10,9 +10,9 @@
 #include <Eigen/LU>
 #include <cmath>
 
-#include "swingup/simulation/integrator.hpp"
+#include "swingup/numerics/integrator.hpp"
 #include "swingup/model/model.hpp"
-#include "swingup/vector_math.hpp"
+#include "swingup/numerics/vector_math.hpp"
 #include "test_util.hpp"
 
 using namespace swingup;
@@ -337,7 +337,7 @@ TEST_CASE("The extended-precision model evaluates the same equations as the doub
 }
 
 TEST_CASE("sincos3 and exp4 are within 4 ulp of sin, cos and exp, whichever path the CPU takes", "[model]") {
-  // The model's only transcendental calls (swingup/vector_math.hpp). The reference is
+  // The model's only transcendental calls (swingup/numerics/vector_math.hpp). The reference is
   // long double sinl/cosl rounded to double; the passive links tumble to hundreds of
   // radians, so the range reaches 1e4.
   INFO("vectorised: " << vector_math_is_vectorised());

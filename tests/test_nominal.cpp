@@ -8,7 +8,7 @@
 
 #include "sweep_config.hpp"
 #include "trial.hpp"
-#include "swingup/io/atomic_file.hpp"
+#include "swingup/files/atomic_file.hpp"
 #include "swingup/io/config.hpp"
 #include "swingup/io/nominal_file.hpp"
 #include "swingup/simulation/closed_loop.hpp"

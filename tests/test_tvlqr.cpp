@@ -4,7 +4,7 @@
 
 #include "swingup/simulation/closed_loop.hpp"
 #include "swingup/io/config.hpp"
-#include "swingup/control/lqr.hpp"
+#include "swingup/numerics/riccati.hpp"
 #include "swingup/control/tvlqr.hpp"
 #include "sweep_config.hpp"
 #include "test_util.hpp"

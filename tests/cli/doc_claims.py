@@ -24,7 +24,7 @@ lint.doc_claims). Usage: tests/cli/doc_claims.py REPO_ROOT [-v]
 5. OpenMP: docs/architecture.md's rule on parallel regions (the bullet of 'Rules the
    code keeps' that names `parallel_for`) names every file of lib/, montecarlo/, app/,
    reports/, bench/ that calls parallel_for before the words "own regions", and every
-   file that opens its own `#pragma omp parallel` region (all but lib/swingup/parallel.hpp,
+   file that opens its own `#pragma omp parallel` region (all but lib/swingup/numerics/parallel.hpp,
    which is parallel_for) after them.
 6. citations: no comment or document cites an issue ("issue 12", "the issue's", "#12")
    or a file outside the repository (the folder beside the clone that holds the paper's
@@ -408,7 +408,7 @@ def check_openmp(root, rep):
     for d in ("lib", "montecarlo", "app", "reports", "bench"):
         for path in sorted(glob.glob(os.path.join(root, d, "**", "*.[ch]pp"), recursive=True)):
             rel = os.path.relpath(path, root)
-            if rel == "lib/swingup/parallel.hpp":
+            if rel == "lib/swingup/numerics/parallel.hpp":
                 continue
             src = read(root, rel)
             for pattern, found, part, what in (

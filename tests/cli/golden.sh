@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The APP does not move: today's outputs against tests/golden/ (docs/testing.md,
+# The APP does not move: today's outputs against tests/golden/ (docs/architecture.md,
 # 'Golden outputs'), every number within 1e-12 relative.
 set -eu
 bin=$1 repo=$2

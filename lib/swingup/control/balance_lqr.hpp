@@ -4,8 +4,8 @@
 #include <Eigen/Core>
 
 #include "swingup/control/controller.hpp"
-#include "swingup/control/lqr.hpp"
-#include "swingup/io/config_reader.hpp"
+#include "swingup/numerics/riccati.hpp"
+#include "swingup/files/config_reader.hpp"
 #include "swingup/model/model.hpp"
 
 namespace swingup {

@@ -14,7 +14,7 @@
 // them by const reference between threads), never per trial; command() is called once
 // per sample and its torque held over the sample (zero-order hold), so no dispatch
 // reaches the integrator's right-hand side.
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/config_reader.hpp"
 #include "swingup/model/model.hpp"
 #include "swingup/model/problem.hpp"
 #include "swingup/trajectory/nominal.hpp"

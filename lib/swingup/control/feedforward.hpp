@@ -6,7 +6,7 @@
 // disturbance goes uncorrected.
 #include "swingup/control/controller.hpp"
 #include "swingup/control/tvlqr.hpp"
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/config_reader.hpp"
 
 namespace swingup {
 

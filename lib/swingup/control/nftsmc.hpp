@@ -17,7 +17,7 @@
 // sat() is the boundary layer of eq. (21), replacing sign(s).
 #include <cmath>
 
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/config_reader.hpp"
 
 #include "swingup/control/tracking.hpp"
 

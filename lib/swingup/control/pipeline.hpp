@@ -6,7 +6,7 @@
 
 #include "swingup/control/registry.hpp"
 #include "swingup/sensing/estimator.hpp"
-#include "swingup/simulation/integrator.hpp"
+#include "swingup/numerics/integrator.hpp"
 
 namespace swingup {
 

@@ -3,7 +3,7 @@
 // s_r = de + c e (not defined in the paper; docs/paper-deviations.md, 'SMC sliding variable (eq. 23)'):
 //   tau = -(1/B) (F - ddq_ref + eps1 de + eps2 s_r + eps3 sign(s_r)).
 #include "swingup/control/tracking.hpp"
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/config_reader.hpp"
 
 namespace swingup {
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "swingup/control/balance_lqr.hpp"
-#include "swingup/control/lqr.hpp"
+#include "swingup/numerics/riccati.hpp"
 #include "swingup/trajectory/passive_prediction.hpp"
 
 namespace swingup {

@@ -15,7 +15,7 @@
 #include <Eigen/Core>
 
 #include "swingup/control/controller.hpp"
-#include "swingup/simulation/integrator.hpp"
+#include "swingup/numerics/integrator.hpp"
 #include "swingup/model/model.hpp"
 #include "swingup/model/problem.hpp"
 #include "swingup/trajectory/nominal.hpp"

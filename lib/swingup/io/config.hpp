@@ -6,9 +6,9 @@
 
 #include "swingup/control/pipeline.hpp"
 #include "swingup/control/registry.hpp"
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/config_reader.hpp"
 #include "swingup/simulation/closed_loop.hpp"
-#include "swingup/simulation/integrator.hpp"
+#include "swingup/numerics/integrator.hpp"
 #include "swingup/model/problem.hpp"
 #include "swingup/trajectory/trajectory.hpp"
 #include "swingup/optimisation/trajectory_optimizer.hpp"

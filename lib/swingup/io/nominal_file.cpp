@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "swingup/io/config_reader.hpp"
-#include "swingup/io/json_file.hpp"
+#include "swingup/files/config_reader.hpp"
+#include "swingup/files/json_file.hpp"
 #include "swingup/model/model.hpp"
 
 namespace swingup {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "swingup/io/json_file.hpp"
+#include "swingup/files/json_file.hpp"
 
 namespace swingup {
 

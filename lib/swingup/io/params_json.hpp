@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/config_reader.hpp"
 #include "swingup/trajectory/trajectory.hpp"
 
 namespace swingup {

@@ -1,5 +1,5 @@
 #include "swingup/model/model.hpp"
-#include "swingup/vector_math.hpp"
+#include "swingup/numerics/vector_math.hpp"
 
 #include <cmath>
 

@@ -93,7 +93,7 @@ Linearisation linearise_at_equilibrium(const PlantCoefficients& c, const Vec3& q
 /// The TVLQR's Riccati equation and the shooting transcription's Jacobian use it.
 Linearisation linearise(const PlantCoefficients& c, const Vec6& x, double tau1);
 
-/// The plant as simulation/rk4.hpp's model type: eq. (4) and its analytic linearisation
+/// The plant as numerics/rk4.hpp's model type: eq. (4) and its analytic linearisation
 /// (the shooting transcription and the EKF step the RK4 map and its Jacobian with it).
 /// Second order: x = [q, dq], so A's top rows are [0 I] and B's top half is zero.
 struct PlantModel {

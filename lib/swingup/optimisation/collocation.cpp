@@ -3,8 +3,8 @@
 #include <chrono>
 
 #include "swingup/optimisation/multiple_shooting.hpp"
-#include "swingup/simulation/rk4.hpp"
-#include "swingup/simulation/counter_rng.hpp"
+#include "swingup/numerics/rk4.hpp"
+#include "swingup/numerics/counter_rng.hpp"
 #include "swingup/trajectory/nominal.hpp"
 
 namespace swingup {

@@ -18,7 +18,7 @@
 #include "swingup/model/problem.hpp"
 #include "swingup/optimisation/collocation_types.hpp"
 #include "swingup/optimisation/open_loop_refinement.hpp"
-#include "swingup/simulation/integrator.hpp"
+#include "swingup/numerics/integrator.hpp"
 #include "swingup/trajectory/nominal.hpp"
 
 namespace swingup {

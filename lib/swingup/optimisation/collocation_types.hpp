@@ -1,5 +1,5 @@
 #pragma once
-// The value types of a transcription: bounds, samples, objective, solver options and
+// The value types of a transcription: bounds, objective, solver options and
 // report (multiple_shooting.hpp transcribes and solves; this header needs no Ipopt).
 #include <Eigen/Core>
 #include <cmath>
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "swingup/enum_names.hpp"
+#include "swingup/trajectory/samples.hpp"
 
 namespace swingup::collocation {
 
@@ -16,19 +17,8 @@ struct Bounds {
   double T_min = 1, T_max = 1;
 };
 
-/// A trajectory under a zero-order-hold input: N samples of h = T / N, the state at
-/// the N + 1 sample boundaries and the input held over each sample.
-template <int NX>
-struct Samples {
-  using Vec = Eigen::Matrix<double, NX, 1>;
-  double T = 0;
-  std::vector<Vec> x;    ///< N + 1 states
-  std::vector<double> u; ///< N inputs, u[k] on [k h, (k + 1) h)
-  /// Optional: the feedback gain K_k of each sample that a robust nominal was solved
-  /// with (u = u_k - K_k (x - x_k)); empty for a plain nominal.
-  std::vector<Eigen::Matrix<double, 1, NX>> feedback;
-  int samples() const { return static_cast<int>(u.size()); }
-};
+using swingup::Samples;  // the trajectory type (trajectory/samples.hpp) the transcription solves for
+
 
 /// What the solver minimises. Effort is the integral of u^2 (exact for the held input);
 /// Peak minimises max |u| (an epigraph variable s with -s <= u_k <= s) plus

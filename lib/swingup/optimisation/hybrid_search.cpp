@@ -10,7 +10,7 @@
 
 #include "swingup/optimisation/objective.hpp"
 #include "swingup/optimisation/terminal_correction.hpp"
-#include "swingup/parallel.hpp"
+#include "swingup/numerics/parallel.hpp"
 
 namespace swingup {
 

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "swingup/parallel.hpp"
+#include "swingup/numerics/parallel.hpp"
 #include "swingup/enum_names.hpp"
 
 namespace swingup {

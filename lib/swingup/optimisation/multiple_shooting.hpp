@@ -28,7 +28,7 @@
 // (Hessian::Exact) the objective's exact one plus each segment's, differenced from its
 // analytic Jacobian.
 #include "swingup/optimisation/collocation_types.hpp"
-#include "swingup/simulation/rk4.hpp"
+#include "swingup/numerics/rk4.hpp"
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>

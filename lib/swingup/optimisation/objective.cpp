@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "swingup/simulation/counter_rng.hpp"
+#include "swingup/numerics/counter_rng.hpp"
 
 namespace swingup {
 

@@ -5,7 +5,7 @@
 #include <chrono>
 #include <vector>
 
-#include "swingup/simulation/rk4.hpp"
+#include "swingup/numerics/rk4.hpp"
 #include "swingup/trajectory/nominal.hpp"
 
 namespace swingup {

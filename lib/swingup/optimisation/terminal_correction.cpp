@@ -5,7 +5,7 @@
 #include <algorithm>
 
 #include "swingup/optimisation/objective.hpp"
-#include "swingup/parallel.hpp"
+#include "swingup/numerics/parallel.hpp"
 
 namespace swingup {
 

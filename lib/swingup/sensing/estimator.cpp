@@ -6,9 +6,9 @@
 
 #include <Eigen/Cholesky>
 
-#include "swingup/control/lqr.hpp"
-#include "swingup/simulation/actuator.hpp"
-#include "swingup/simulation/rk4.hpp"
+#include "swingup/numerics/riccati.hpp"
+#include "swingup/model/actuator.hpp"
+#include "swingup/numerics/rk4.hpp"
 
 namespace swingup {
 

@@ -21,9 +21,9 @@
 #include <vector>
 
 #include "swingup/control/pipeline.hpp"
-#include "swingup/simulation/actuator.hpp"
-#include "swingup/simulation/counter_rng.hpp"
-#include "swingup/simulation/integrator.hpp"
+#include "swingup/model/actuator.hpp"
+#include "swingup/numerics/counter_rng.hpp"
+#include "swingup/numerics/integrator.hpp"
 
 namespace swingup {
 

@@ -97,7 +97,7 @@ NominalTrajectory make_nominal(const PlantCoefficients& c, const SwingUpProblem&
   return n;
 }
 
-NominalTrajectory nominal_from_samples(const PlantCoefficients& c, const collocation::Samples<6>& s) {
+NominalTrajectory nominal_from_samples(const PlantCoefficients& c, const Samples<6>& s) {
   NominalTrajectory n;
   const size_t N = s.u.size();
   n.ts = s.T;
@@ -127,7 +127,7 @@ struct HeldRhs {
 };
 }  // namespace
 
-NominalCheck check_nominal(const PlantCoefficients& c, const collocation::Samples<6>& s, const Vec6& target,
+NominalCheck check_nominal(const PlantCoefficients& c, const Samples<6>& s, const Vec6& target,
                            const IntegratorOptions& verify) {
   NominalCheck r;
   const int N = s.samples();
@@ -197,7 +197,7 @@ bool fly_open_loop_fixed(const PlantCoefficients& c, const std::vector<double>& 
                                           : fly_fixed<double>(c, u, h, x0, steps, x);
 }
 
-TerminalErrorSpread terminal_error_spread(const PlantCoefficients& c, const collocation::Samples<6>& s, const Vec6& target) {
+TerminalErrorSpread terminal_error_spread(const PlantCoefficients& c, const Samples<6>& s, const Vec6& target) {
   TerminalErrorSpread r;
   const double h = s.T / s.samples();
   std::vector<Vec6> x;

@@ -12,8 +12,8 @@
 
 #include "swingup/model/model.hpp"
 #include "swingup/model/problem.hpp"
-#include "swingup/optimisation/collocation_types.hpp"
-#include "swingup/simulation/integrator.hpp"
+#include "swingup/numerics/integrator.hpp"
+#include "swingup/trajectory/samples.hpp"
 #include "swingup/trajectory/trajectory.hpp"
 
 namespace swingup {
@@ -47,7 +47,7 @@ NominalTrajectory make_nominal(const PlantCoefficients& nominal, const SwingUpPr
 
 /// A nominal file's samples on the plant `nominal`: the grid is the samples', the torque
 /// held, and the derivatives at both ends of each sample from its own torque.
-NominalTrajectory nominal_from_samples(const PlantCoefficients& nominal, const collocation::Samples<6>& s);
+NominalTrajectory nominal_from_samples(const PlantCoefficients& nominal, const Samples<6>& s);
 
 /// Independent check of a nominal's samples (ARKODE at `verify`).
 struct NominalCheck {
@@ -59,7 +59,7 @@ struct NominalCheck {
 
 /// Re-integrates every sample of `s` on the plant `c` under its held torque, each from
 /// its own state and, separately, all in one open-loop run from the first state.
-NominalCheck check_nominal(const PlantCoefficients& c, const collocation::Samples<6>& s, const Vec6& target,
+NominalCheck check_nominal(const PlantCoefficients& c, const Samples<6>& s, const Vec6& target,
                            const IntegratorOptions& verify);
 
 /// The open-loop flight of the held torques u (sample length h) from x0 by ARKODE at
@@ -98,7 +98,7 @@ struct ErrorRange {
 struct TerminalErrorSpread {
   ErrorRange in_double, extended;
 };
-TerminalErrorSpread terminal_error_spread(const PlantCoefficients& c, const collocation::Samples<6>& s, const Vec6& target);
+TerminalErrorSpread terminal_error_spread(const PlantCoefficients& c, const Samples<6>& s, const Vec6& target);
 
 /// The reference at the control samples t_k = k (1 / rate_hz), k = 0 .. ceil(t_s rate_hz):
 /// every trial of a design reads the same values there, so they are computed once per

@@ -8,7 +8,7 @@
 #include <limits>
 #include <memory>
 
-#include "swingup/simulation/fixed_erk.hpp"
+#include "swingup/numerics/fixed_erk.hpp"
 #include "swingup/model/problem.hpp"
 #include "swingup/trajectory/trajectory.hpp"
 

@@ -1,5 +1,5 @@
 #include "swingup/trajectory/trajectory.hpp"
-#include "swingup/vector_math.hpp"
+#include "swingup/numerics/vector_math.hpp"
 
 #include <cmath>
 

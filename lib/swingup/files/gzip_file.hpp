@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "swingup/io/atomic_file.hpp"
+#include "swingup/files/atomic_file.hpp"
 
 namespace swingup {
 

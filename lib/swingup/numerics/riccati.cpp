@@ -1,4 +1,4 @@
-#include "swingup/control/lqr.hpp"
+#include "swingup/numerics/riccati.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>

@@ -28,7 +28,7 @@
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_fehlberg78.hpp>
 
-#include "swingup/simulation/integrator.hpp"
+#include "swingup/numerics/integrator.hpp"
 
 // odeint's generic embedded stepper forms its error estimate only for 1-6 and 13
 // stages; Verner 6(5) has 8. This is the same pattern as odeint's own 1-6 (a compile

@@ -1,4 +1,4 @@
-#include "swingup/io/atomic_file.hpp"
+#include "swingup/files/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "swingup/simulation/integrator.hpp"
+#include "swingup/numerics/integrator.hpp"
 
 #include <cstdio>  // arkode_butcher.h uses FILE without including it
 
@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include "swingup/simulation/fixed_erk.hpp"
+#include "swingup/numerics/fixed_erk.hpp"
 
 namespace swingup {
 

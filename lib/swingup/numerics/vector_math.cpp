@@ -1,4 +1,4 @@
-#include "swingup/vector_math.hpp"
+#include "swingup/numerics/vector_math.hpp"
 
 #include <cmath>
 

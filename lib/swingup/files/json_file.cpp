@@ -1,4 +1,4 @@
-#include "swingup/io/json_file.hpp"
+#include "swingup/files/json_file.hpp"
 
 #include <unistd.h>
 
@@ -6,8 +6,8 @@
 #include <cstring>
 #include <fstream>
 
-#include "swingup/io/atomic_file.hpp"
-#include "swingup/io/gzip_file.hpp"
+#include "swingup/files/atomic_file.hpp"
+#include "swingup/files/gzip_file.hpp"
 
 namespace swingup {
 

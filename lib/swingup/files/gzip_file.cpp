@@ -1,4 +1,4 @@
-#include "swingup/io/gzip_file.hpp"
+#include "swingup/files/gzip_file.hpp"
 
 #include <zlib.h>
 

@@ -1,4 +1,4 @@
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/config_reader.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -246,16 +246,17 @@ bool parse_angle(const std::string& text, double& out) {
   return std::isfinite(out);
 }
 
-Eigen::Vector3d TableReader::angles3(const std::string& key) {
-  const std::string expect =
-      "expected an array of 3 angles in rad (numbers, or strings like \"pi\", \"-2pi\", \"0.5pi\")";
+std::vector<double> TableReader::angles(const std::string& key, int count) {
+  const std::string expect = "expected an array of " + std::to_string(count) +
+                             " angles in rad (numbers, or strings like \"pi\", \"-2pi\", \"0.5pi\")";
   const toml::node* n = t_->get(key);
   if (!n) fail(key, "missing; " + expect);
   seen_.push_back(key);
   auto a = n->as_array();
-  if (!a || a->size() != 3) fail(key, (a ? "has " + std::to_string(a->size()) + " entries" : "is " + type_name(*n)) + "; " + expect);
-  Eigen::Vector3d out;
-  for (int i = 0; i < 3; ++i) {
+  if (!a || static_cast<int>(a->size()) != count)
+    fail(key, (a ? "has " + std::to_string(a->size()) + " entries" : "is " + type_name(*n)) + "; " + expect);
+  std::vector<double> out(count);
+  for (int i = 0; i < count; ++i) {
     const toml::node& e = *a->get(i);
     const std::string ki = key + "[" + std::to_string(i) + "]";
     double v = 0;
@@ -265,9 +266,14 @@ Eigen::Vector3d TableReader::angles3(const std::string& key) {
       fail(ki, "is " + type_name(e) + "; " + expect);
     }
     if (!std::isfinite(v) || std::abs(v) > 1e6) fail(ki, "is not a finite angle in [-1e6, 1e6] rad");
-    out(i) = v;
+    out[i] = v;
   }
   return out;
+}
+
+Eigen::Vector3d TableReader::angles3(const std::string& key) {
+  const std::vector<double> a = angles(key, 3);
+  return Eigen::Vector3d(a[0], a[1], a[2]);
 }
 
 TableReader TableReader::table(const std::string& key, bool optional) {

@@ -75,6 +75,8 @@ class TableReader {
                                       const std::vector<std::string>& allowed);
   /// Array of 3 angles: numbers in rad, or strings such as "pi", "-2pi", "0.5pi".
   Eigen::Vector3d angles3(const std::string& key);
+  /// Array of exactly `count` angles, as angles3.
+  std::vector<double> angles(const std::string& key, int count);
   /// Sub-table; required unless optional, in which case an empty table is read.
   TableReader table(const std::string& key, bool optional = false);
   /// Array of tables ([[key]] in TOML); empty if absent.

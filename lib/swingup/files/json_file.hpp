@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/config_reader.hpp"
 
 namespace swingup {
 

@@ -1,0 +1,119 @@
+// swingup plant: what a plant file describes (docs/plants.md), its LQR at the goal, and
+// that LQR's balance from a seeded offset on the full plant.
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "swingup/files/atomic_file.hpp"
+#include "swingup/files/config_reader.hpp"
+#include "swingup/simulation/chain_balance.hpp"
+
+namespace swingup::cli {
+
+namespace {
+
+struct PlantCmd {
+  CommonOptions common;
+  std::string out;
+  ChainBalanceOptions flight;
+  ChainLqrWeights weights;
+};
+
+nlohmann::json complex_list(const Eigen::VectorXcd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back({v(i).real(), v(i).imag()});
+  return a;
+}
+
+template <int N>
+nlohmann::json describe(const ChainPlantConfig& cfg, const ChainModel<N>& c, const ChainLqr& lqr) {
+  Eigen::Matrix<double, 2 * N, 1> start, goal;
+  for (int i = 0; i < 2 * N; ++i) start(i) = cfg.chain_case.start[i], goal(i) = cfg.chain_case.target[i];
+  nlohmann::json actuated = nlohmann::json::array();
+  for (int j = 0; j < N; ++j)
+    if (c.select(j) != 0) actuated.push_back(j + 1);
+  nlohmann::json K = nlohmann::json::array();
+  for (Eigen::Index a = 0; a < lqr.K.rows(); ++a) {
+    std::vector<double> row(lqr.K.cols());
+    for (Eigen::Index i = 0; i < lqr.K.cols(); ++i) row[i] = lqr.K(a, i);
+    K.push_back(row);
+  }
+  return {{"plant", cfg.name},
+          {"links", N},
+          {"actuated", actuated},
+          {"energy_start", total_energy<N>(c, start.template head<N>(), start.template tail<N>())},
+          {"energy_goal", total_energy<N>(c, goal.template head<N>(), goal.template tail<N>())},
+          {"lqr", {{"K", K},
+                   {"open_loop_eigenvalues", complex_list(lqr.open_loop_eigenvalues)},
+                   {"closed_loop_eigenvalues", complex_list(lqr.closed_loop_eigenvalues)},
+                   {"riccati_relative_residual", lqr.riccati_relative_residual}}}};
+}
+
+int run(const PlantCmd& o) {
+  try {
+    o.flight.validate();
+    o.weights.validate();
+  } catch (const std::invalid_argument& e) {  // name the flag that set the field
+    const std::string what = e.what();
+    const char* flags[][2] = {{"ChainBalanceOptions.offset", "--offset"}, {"ChainBalanceOptions.duration", "--duration"},
+                              {"ChainBalanceOptions.step", "--step"},     {"ChainLqrWeights.angle", "--q-angle"},
+                              {"ChainLqrWeights.velocity", "--q-velocity"}, {"ChainLqrWeights.input", "--r"}};
+    std::string flag;
+    for (const auto& f : flags)
+      if (what.rfind(f[0], 0) == 0) flag = f[1];
+    throw ConfigError("command line", flag, what);
+  }
+  const ChainPlantConfig cfg = load_chain_config(o.common.config);
+  ChainBalanceOptions flight = o.flight;
+  flight.seed = o.common.seed;
+  const AnyChainModel model = make_any_chain_model(cfg.params);
+  nlohmann::json r;
+  ChainLqr lqr;
+  std::visit(
+      [&](const auto& c) {
+        constexpr int N = std::decay_t<decltype(c)>::kLinks;
+        Eigen::Matrix<double, 2 * N, 1> goal;
+        for (int i = 0; i < 2 * N; ++i) goal(i) = cfg.chain_case.target[i];
+        lqr = design_chain_lqr<N>(c, goal, o.weights);
+        r = describe<N>(cfg, c, lqr);
+      },
+      model);
+  const ChainBalanceResult b = fly_chain_balance(model, cfg.chain_case, lqr, flight);
+  r["balance"] = {{"success", b.success},       {"start", b.start},
+                  {"final_state", b.final_state}, {"final_angle_error", b.final_angle_error},
+                  {"final_velocity", b.final_velocity}, {"max_torque", b.max_torque},
+                  {"torque_limit", cfg.chain_case.torque_limit}, {"steps", b.steps},
+                  {"step", flight.step},        {"offset", flight.offset}, {"seed", flight.seed}};
+  if (!o.common.quiet) {
+    std::printf("%s: %d links, actuated %s; E(start) = %.6g J, E(goal) = %.6g J\n", cfg.name.c_str(), r["links"].get<int>(),
+                r["actuated"].dump().c_str(), r["energy_start"].get<double>(), r["energy_goal"].get<double>());
+    std::printf("LQR at the goal: K = %s, Riccati residual %.2g\n", r["lqr"]["K"].dump().c_str(), lqr.riccati_relative_residual);
+    std::printf("balance from an offset of up to %g rad, %g s at %g ms: %s (final angle error %.3g rad, |dq| %.3g rad/s, max |tau| %.3g N m)\n",
+                flight.offset, flight.duration, 1e3 * flight.step, b.success ? "stabilised" : "FAILED", b.final_angle_error,
+                b.final_velocity, b.max_torque);
+  }
+  if (!o.out.empty()) write_file_atomically(o.out, r.dump(2) + "\n");
+  return b.success ? 0 : 1;
+}
+
+}  // namespace
+
+Runner register_plant(CLI::App& app) {
+  auto o = std::make_shared<PlantCmd>();
+  CLI::App* sub = app.add_subcommand("plant", "a plant file (configs/plants/*.toml): its model, its LQR at the goal, that LQR's balance");
+  add_common_options(*sub, o->common);
+  sub->add_option("--out", o->out, "write the description and the balance as JSON");
+  sub->add_option("--offset", o->flight.offset, "largest initial angle error of each joint [rad]")->capture_default_str();
+  sub->add_option("--duration", o->flight.duration, "flight time [s]")->capture_default_str();
+  sub->add_option("--step", o->flight.step, "RK4 step, torque held over it [s]")->capture_default_str();
+  sub->add_option("--q-angle", o->weights.angle, "LQR weight of each joint angle")->capture_default_str();
+  sub->add_option("--q-velocity", o->weights.velocity, "LQR weight of each joint velocity")->capture_default_str();
+  sub->add_option("--r", o->weights.input, "LQR weight of each actuated joint's torque")->capture_default_str();
+  return [o] { return run(*o); };
+}
+
+}  // namespace swingup::cli

@@ -1,0 +1,49 @@
+#include "swingup/control/chain_lqr.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <stdexcept>
+#include <string>
+
+#include "swingup/numerics/riccati.hpp"
+
+namespace swingup {
+
+void ChainLqrWeights::validate() const {
+  const struct {
+    const char* name;
+    double v;
+  } f[] = {{"angle", angle}, {"velocity", velocity}, {"input", input}};
+  for (const auto& x : f)
+    if (!(x.v > 0 && x.v < 1e12))
+      throw std::invalid_argument(std::string("ChainLqrWeights.") + x.name + " = " + std::to_string(x.v) +
+                                  ": allowed (0, 1e12)");
+}
+
+template <int N>
+ChainLqr design_chain_lqr(const ChainModel<N>& model, const Eigen::Matrix<double, 2 * N, 1>& goal, const ChainLqrWeights& w) {
+  w.validate();
+  ChainParams<N> design = model.params;
+  design.coulomb.setZero();
+  const ChainModel<N> m = make_chain_model(design);
+  const ChainLinearisation<N> lin = linearise<N>(m, goal, Eigen::Matrix<double, N, 1>::Zero());
+  int inputs = 0;
+  for (int j = 0; j < N; ++j) inputs += m.select(j) != 0;
+  Eigen::MatrixXd B(2 * N, inputs);
+  for (int j = 0, k = 0; j < N; ++j)
+    if (m.select(j) != 0) B.col(k++) = lin.B.col(j);
+  Eigen::VectorXd q(2 * N);
+  q << Eigen::VectorXd::Constant(N, w.angle), Eigen::VectorXd::Constant(N, w.velocity);
+  const CareSolution s = solve_care(lin.A, B, q.asDiagonal().toDenseMatrix(), Eigen::MatrixXd::Identity(inputs, inputs) * w.input);
+  ChainLqr out;
+  out.K = s.K;
+  out.open_loop_eigenvalues = Eigen::EigenSolver<Eigen::MatrixXd>(lin.A).eigenvalues();
+  out.closed_loop_eigenvalues = s.closed_loop_eigenvalues;
+  out.riccati_relative_residual = s.relative_residual;
+  return out;
+}
+
+template ChainLqr design_chain_lqr<2>(const ChainModel<2>&, const Eigen::Matrix<double, 4, 1>&, const ChainLqrWeights&);
+template ChainLqr design_chain_lqr<3>(const ChainModel<3>&, const Eigen::Matrix<double, 6, 1>&, const ChainLqrWeights&);
+template ChainLqr design_chain_lqr<4>(const ChainModel<4>&, const Eigen::Matrix<double, 8, 1>&, const ChainLqrWeights&);
+
+}  // namespace swingup

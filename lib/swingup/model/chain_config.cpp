@@ -1,0 +1,109 @@
+#include "swingup/model/chain_config.hpp"
+
+#include <cmath>
+#include <utility>
+
+#include "swingup/files/config_reader.hpp"
+
+namespace swingup {
+
+namespace {
+
+// ChainParams' field names (InvalidParameter::field) to the plant file's keys.
+struct FieldKey {
+  const char* field;
+  const char* key;
+};
+constexpr FieldKey kFieldKeys[] = {
+    {"m", "mass"},           {"L", "length"},           {"r", "com"},         {"I", "inertia"},
+    {"rotor_inertia", "rotor_inertia"}, {"gear_ratio", "gear_ratio"}, {"viscous", "viscous"},
+    {"coulomb", "coulomb"},  {"coulomb_scale", "coulomb_scale"},      {"g", "gravity"},
+    {"actuated", "actuated"}};
+
+std::string key_of(const std::string& field) {
+  const std::string base = field.substr(0, field.find('['));
+  for (const FieldKey& f : kFieldKeys)
+    if (base == f.field) return f.key + field.substr(base.size());
+  return field;
+}
+
+template <int N>
+Eigen::Matrix<double, N, 1> per_link(TableReader& t, const std::string& key, Range r, double def, bool required) {
+  Eigen::Matrix<double, N, 1> v = Eigen::Matrix<double, N, 1>::Constant(def);
+  if (!required && !t.has(key)) return v;
+  const std::vector<double> x = t.number_list(key, r);
+  if (static_cast<int>(x.size()) != N)
+    t.fail(key, "has " + std::to_string(x.size()) + " entries; expected " + std::to_string(N) +
+                    " (one per link, as many as plant.mass)");
+  for (int i = 0; i < N; ++i) v(i) = x[i];
+  return v;
+}
+
+template <int N>
+ChainParams<N> read_params(TableReader& t) {
+  ChainParams<N> p;
+  p.m = per_link<N>(t, "mass", Range::positive(), 0, true);
+  p.L = per_link<N>(t, "length", Range::positive(), 0, true);
+  p.r = per_link<N>(t, "com", Range::non_negative(), 0, true);
+  p.I = per_link<N>(t, "inertia", Range::positive(), 0, true);
+  p.inertia_about = t.enum_or("inertia_about", InertiaAbout::CentreOfMass, kInertiaAboutNames);
+  p.rotor_inertia = per_link<N>(t, "rotor_inertia", Range::non_negative(), 0, false);
+  p.gear_ratio = per_link<N>(t, "gear_ratio", Range::positive(), 1, false);
+  p.viscous = per_link<N>(t, "viscous", Range::non_negative(), 0, false);
+  p.coulomb = per_link<N>(t, "coulomb", Range::non_negative(), 0, false);
+  p.coulomb_form = t.enum_or("coulomb_form", CoulombForm::Tanh, kCoulombFormNames);
+  p.coulomb_scale = t.number_or("coulomb_scale", p.coulomb_scale, Range::positive());
+  p.g = t.number_or("gravity", p.g, Range::non_negative());
+  p.zero = t.enum_or("angle_zero", AngleZero::Upright, kAngleZeroNames);
+  const std::vector<double> act = t.number_list("actuated", Range::closed(1, N));
+  if (act.empty()) t.fail("actuated", "is empty; expected the joints a motor drives, numbered 1 to " + std::to_string(N));
+  for (double j : act) {
+    if (j != std::floor(j)) t.fail("actuated", "= " + std::to_string(j) + " is not a joint number 1 to " + std::to_string(N));
+    p.actuated[static_cast<int>(j) - 1] = true;
+  }
+  try {
+    validate(p);
+  } catch (const InvalidParameter& e) {
+    t.fail(key_of(e.field), "= " + std::to_string(e.value) + " is outside " + e.range + " (" + e.what() + ")");
+  }
+  return p;
+}
+
+ChainCase read_case(TableReader& t, int n) {
+  ChainCase c;
+  c.start = t.angles("start", 2 * n);
+  c.target = t.angles("target", 2 * n);
+  c.torque_limit = t.number_or("torque_limit", 0.0, Range::non_negative());
+  t.finish();
+  return c;
+}
+
+}  // namespace
+
+int links_of(const AnyChainParams& p) { return static_cast<int>(p.index()) + 2; }
+
+AnyChainModel make_any_chain_model(const AnyChainParams& p) {
+  return std::visit([](const auto& q) -> AnyChainModel { return make_chain_model(q); }, p);
+}
+
+ChainPlantConfig load_chain_config(const std::string& path) {
+  const TomlDocument doc(path);
+  TableReader root = doc.root();
+  TableReader plant = root.table("plant");
+  ChainPlantConfig out;
+  out.file = path;
+  out.name = plant.string_or("name", "");
+  if (out.name.empty()) plant.fail("name", "missing; expected the plant's name");
+  const int n = static_cast<int>(plant.number_list("mass", Range::positive()).size());
+  if (n < 2 || n > 4) plant.fail("mass", "has " + std::to_string(n) + " entries; expected 2 to 4 (one per link)");
+  if (n == 2) out.params = read_params<2>(plant);
+  if (n == 3) out.params = read_params<3>(plant);
+  if (n == 4) out.params = read_params<4>(plant);
+  plant.finish();
+  TableReader cs = root.table("case");
+  out.chain_case = read_case(cs, n);
+  root.finish();
+  return out;
+}
+
+}  // namespace swingup

@@ -1,0 +1,36 @@
+#pragma once
+// A plant file (docs/plants.md, 'Plant files'): a [plant] table that gives a ChainParams
+// of 2 to 4 links, and the [case] it is flown in (start, target, torque limit). The
+// number of links is the length of plant.mass; every other per-link array must match.
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "swingup/model/chain.hpp"
+
+namespace swingup {
+
+using AnyChainParams = std::variant<ChainParams<2>, ChainParams<3>, ChainParams<4>>;
+using AnyChainModel = std::variant<ChainModel<2>, ChainModel<3>, ChainModel<4>>;
+
+/// Hanging at rest to upright at rest, with a torque limit on each actuated joint.
+struct ChainCase {
+  std::vector<double> start, target;  ///< [q, dq], 2N each
+  double torque_limit = 0;            ///< [N m] on every actuated joint; 0: none
+};
+
+struct ChainPlantConfig {
+  std::string file;   ///< as given
+  std::string name;   ///< plant.name
+  AnyChainParams params;
+  ChainCase chain_case;
+};
+
+/// Reads and validates a plant file; a ConfigError (exit 2) names the file, the key and
+/// the allowed range, also for a parameter that validate() refuses.
+ChainPlantConfig load_chain_config(const std::string& path);
+
+AnyChainModel make_any_chain_model(const AnyChainParams& p);
+int links_of(const AnyChainParams& p);
+
+}  // namespace swingup

@@ -1,0 +1,77 @@
+#include "swingup/simulation/chain_balance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "swingup/numerics/counter_rng.hpp"
+
+namespace swingup {
+
+void ChainBalanceOptions::validate() const {
+  auto bad = [](const char* f, double v, const char* range) {
+    throw std::invalid_argument(std::string("ChainBalanceOptions.") + f + " = " + std::to_string(v) + ": allowed " + range);
+  };
+  if (!(duration > 0 && duration <= 600)) bad("duration", duration, "(0, 600] s");
+  if (!(step > 0 && step <= 0.1)) bad("step", step, "(0, 0.1] s");
+  if (!(duration / step <= 1e7)) bad("step", step, "at least duration / 1e7 (at most 1e7 steps)");
+  if (!(offset >= 0 && offset <= M_PI)) bad("offset", offset, "[0, pi] rad");
+  if (!(angle_tolerance > 0 && angle_tolerance <= M_PI)) bad("angle_tolerance", angle_tolerance, "(0, pi] rad");
+  if (!(velocity_tolerance > 0 && velocity_tolerance < 1e6)) bad("velocity_tolerance", velocity_tolerance, "(0, 1e6) rad/s");
+}
+
+namespace {
+
+double wrap(double a) { return a - 2 * M_PI * std::floor((a + M_PI) / (2 * M_PI)); }
+
+template <int N>
+ChainBalanceResult fly(const ChainModel<N>& c, const ChainCase& cs, const ChainLqr& lqr, const ChainBalanceOptions& o) {
+  using VecX = Eigen::Matrix<double, 2 * N, 1>;
+  using VecN = Eigen::Matrix<double, N, 1>;
+  VecX goal, x;
+  const CounterRng rng{o.seed, 0x6368'6169'6eULL};  // "chain"
+  for (int i = 0; i < 2 * N; ++i) goal(i) = cs.target[i];
+  x = goal;
+  for (int i = 0; i < N; ++i) x(i) += o.offset * rng.symmetric(0, static_cast<std::uint64_t>(i));
+  ChainBalanceResult r;
+  r.start.assign(x.data(), x.data() + 2 * N);
+  const long steps = std::lround(o.duration / o.step);
+  const double h = o.step;
+  for (long k = 0; k < steps; ++k) {
+    VecX e = x - goal;
+    for (int i = 0; i < N; ++i) e(i) = wrap(e(i));
+    VecN tau = VecN::Zero();
+    for (int j = 0, a = 0; j < N; ++j) {  // u = -K e row by row: no allocation in the loop
+      if (c.select(j) == 0) continue;
+      double u = 0;
+      for (int i = 0; i < 2 * N; ++i) u -= lqr.K(a, i) * e(i);
+      ++a;
+      const double lim = cs.torque_limit > 0 ? cs.torque_limit : INFINITY;
+      tau(j) = std::clamp(u, -lim, lim);
+      r.max_torque = std::max(r.max_torque, std::abs(tau(j)));
+    }
+    const VecX k1 = state_derivative<N>(c, x, tau), k2 = state_derivative<N>(c, x + h / 2 * k1, tau);
+    const VecX k3 = state_derivative<N>(c, x + h / 2 * k2, tau), k4 = state_derivative<N>(c, x + h * k3, tau);
+    x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    if (!x.allFinite()) break;
+    r.steps = k + 1;
+  }
+  r.final_state.assign(x.data(), x.data() + 2 * N);
+  for (int i = 0; i < N; ++i) {
+    r.final_angle_error = std::max(r.final_angle_error, std::abs(wrap(x(i) - goal(i))));
+    r.final_velocity = std::max(r.final_velocity, std::abs(x(N + i)));
+  }
+  r.success = x.allFinite() && r.final_angle_error < o.angle_tolerance && r.final_velocity < o.velocity_tolerance;
+  return r;
+}
+
+}  // namespace
+
+ChainBalanceResult fly_chain_balance(const AnyChainModel& model, const ChainCase& cs, const ChainLqr& lqr,
+                                     const ChainBalanceOptions& o) {
+  o.validate();
+  return std::visit([&](const auto& c) { return fly(c, cs, lqr, o); }, model);
+}
+
+}  // namespace swingup
