@@ -17,7 +17,7 @@
 #include "sweep_config.hpp"
 #include "trial.hpp"
 #include "swingup/model/model.hpp"
-#include "swingup/vector_math.hpp"
+#include "swingup/numerics/vector_math.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
 
 using namespace swingup;
@@ -88,7 +88,7 @@ static void BM_Dynamics_PassiveAccelerations(benchmark::State& st) {
 }
 BENCHMARK(BM_Dynamics_PassiveAccelerations);
 
-// swingup/vector_math.hpp against the scalar calls it replaces: `f(x, library)` over
+// swingup/numerics/vector_math.hpp against the scalar calls it replaces: `f(x, library)` over
 // swing-up-sized states returns a sum that keeps the calls alive.
 template <class F>
 void time_vector_math(benchmark::State& st, F f) {

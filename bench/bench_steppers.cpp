@@ -3,7 +3,7 @@
 // sample (1 ms, constant torque) of the full plant, n steps of the classical
 // 4th-order Runge-Kutta method, so every candidate does the same 4 n right-hand sides.
 //   BM_Stepper_RhsOnly      the 4 n right-hand sides alone: the limit
-//   BM_Stepper_Rk4          simulation/rk4.hpp (fixed-size Eigen, the project's own)
+//   BM_Stepper_Rk4          numerics/rk4.hpp (fixed-size Eigen, the project's own)
 //   BM_Stepper_Odeint       Boost.Odeint runge_kutta4 on a fixed-size Eigen state
 //   BM_Stepper_ArkodeFixed  SUNDIALS ARKODE ERKStep in fixed-step mode, the RK4 table
 #include <arkode/arkode_erkstep.h>
@@ -18,7 +18,7 @@
 #include "bench_common.hpp"
 #include "swingup/io/config.hpp"
 #include "swingup/model/model.hpp"
-#include "swingup/simulation/rk4.hpp"
+#include "swingup/numerics/rk4.hpp"
 
 using namespace swingup;
 

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <string>
 
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/config_reader.hpp"
 
 namespace swingup::fuzz {
 
