@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "trial.hpp"
-#include "swingup/parallel.hpp"
+#include "swingup/numerics/parallel.hpp"
 
 namespace swingup::mc {
 

@@ -5,8 +5,8 @@
 
 #include "statistics.hpp"
 #include "swingup/simulation/closed_loop.hpp"
-#include "swingup/simulation/counter_rng.hpp"
-#include "swingup/parallel.hpp"
+#include "swingup/numerics/counter_rng.hpp"
+#include "swingup/numerics/parallel.hpp"
 
 namespace swingup::mc {
 

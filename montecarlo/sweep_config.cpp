@@ -8,7 +8,7 @@
 #include <set>
 #include <tuple>
 
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/config_reader.hpp"
 
 namespace swingup::mc {
 

@@ -1,6 +1,6 @@
 #include "sweep_files.hpp"
 
-#include "swingup/vector_math.hpp"
+#include "swingup/numerics/vector_math.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -18,8 +18,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "swingup/io/atomic_file.hpp"
-#include "swingup/io/gzip_file.hpp"
+#include "swingup/files/atomic_file.hpp"
+#include "swingup/files/gzip_file.hpp"
 #include "sweep_config.hpp"
 #include "sweep_summary.hpp"
 

@@ -1,7 +1,7 @@
 #pragma once
 // A sweep directory's row files and final files (the layout is in sweep_runner.hpp),
 // read and written alike by a run and by a merge of shards. Everything read back is
-// checked (swingup/io/json_file.hpp): a bad file is a ConfigError naming it and the line
+// checked (swingup/files/json_file.hpp): a bad file is a ConfigError naming it and the line
 // or key, never an exception of the JSON library.
 #include <cstdint>
 #include <functional>
@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "swingup/io/json_file.hpp"
+#include "swingup/files/json_file.hpp"
 
 namespace swingup::mc {
 

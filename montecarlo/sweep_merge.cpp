@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <map>
 
-#include "swingup/io/atomic_file.hpp"
-#include "swingup/io/json_file.hpp"
+#include "swingup/files/atomic_file.hpp"
+#include "swingup/files/json_file.hpp"
 #include "sweep_files.hpp"
 #include "sweep_runner.hpp"
 

@@ -11,14 +11,14 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "swingup/io/atomic_file.hpp"
+#include "swingup/files/atomic_file.hpp"
 #include "swingup/io/closed_loop_io.hpp"
-#include "swingup/io/gzip_file.hpp"
-#include "swingup/io/json_file.hpp"
+#include "swingup/files/gzip_file.hpp"
+#include "swingup/files/json_file.hpp"
 #include "swingup/io/params_json.hpp"
 #include "sweep_files.hpp"
 #include "trial.hpp"
-#include "swingup/parallel.hpp"
+#include "swingup/numerics/parallel.hpp"
 
 namespace swingup::mc {
 

@@ -5,10 +5,10 @@
 #include <cstring>
 #include <map>
 
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/config_reader.hpp"
 #include "statistics.hpp"
-#include "swingup/io/atomic_file.hpp"
-#include "swingup/io/json_file.hpp"
+#include "swingup/files/atomic_file.hpp"
+#include "swingup/files/json_file.hpp"
 
 namespace swingup::report {
 

@@ -8,7 +8,7 @@
 #include "gnuplot.hpp"
 #include "statistics.hpp"
 #include "nights.hpp"
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/config_reader.hpp"
 
 namespace swingup::report {
 

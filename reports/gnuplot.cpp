@@ -10,7 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "swingup/io/atomic_file.hpp"
+#include "swingup/files/atomic_file.hpp"
 
 namespace swingup::report {
 

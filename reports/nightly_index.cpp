@@ -10,8 +10,8 @@
 #include "nights.hpp"
 #include "report.hpp"
 #include "report_input.hpp"
-#include "swingup/io/atomic_file.hpp"
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/atomic_file.hpp"
+#include "swingup/files/config_reader.hpp"
 
 namespace swingup::report {
 

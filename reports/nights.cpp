@@ -6,7 +6,7 @@
 #include <ctime>
 #include <regex>
 
-#include "swingup/io/config_reader.hpp"
+#include "swingup/files/config_reader.hpp"
 
 namespace swingup::report {
 

@@ -10,7 +10,7 @@
 #include "report_input.hpp"
 #include "sections.hpp"
 #include "sweep_config.hpp"
-#include "swingup/io/atomic_file.hpp"
+#include "swingup/files/atomic_file.hpp"
 
 namespace swingup::report {
 

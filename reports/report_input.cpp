@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <tuple>
 
-#include "swingup/io/atomic_file.hpp"
-#include "swingup/io/json_file.hpp"
+#include "swingup/files/atomic_file.hpp"
+#include "swingup/files/json_file.hpp"
 #include "sweep_files.hpp"
 
 namespace swingup::report {
