@@ -8,11 +8,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "collocate_chain.hpp"
 #include "commands.hpp"
 #include "swingup/files/atomic_file.hpp"
 #include "swingup/io/config.hpp"
 #include "swingup/io/nominal_file.hpp"
 #include "swingup/io/params_json.hpp"
+#include "swingup/model/chain_config.hpp"
 #include "swingup/control/robust_nominal.hpp"
 #include "swingup/optimisation/collocation.hpp"
 
@@ -32,6 +34,7 @@ struct CollocateOptions {
   std::string hessian = "limited-memory", snap_hessian = "exact";
   double smoothness = 0;
   double guess_noise = 0;
+  bool guess_noise_set = false;  ///< a plant file's default differs (ChainCollocationOptions)
   double max_defect = 1e-6;
   double max_seconds = 600;
   double objective_scaling = -1;  ///< -1: 100 for the effort objective, 1 for the peak
@@ -231,6 +234,29 @@ int refine_only(const Config& cfg, const CollocateOptions& o, const CollocationO
   return 0;
 }
 
+// A plant file (docs/plants.md): the chain's swing-up. What only the APP's nominals
+// have (eq. 6 starts, continuations, the open-loop refinement, ensembles) is refused.
+int run_plant_file(const CollocateOptions& o) {
+  const struct {
+    bool set;
+    const char* flag;
+  } app_only[] = {{!o.from.empty(), "--from"}, {!o.params.empty(), "--params"}, {o.refine_only, "--refine-only"},
+                  {o.robust.members > 0, "--robust-members"}, {o.hessian != "limited-memory", "--hessian"},
+                  {o.snap_hessian != "exact", "--snap-hessian"}};
+  for (const auto& f : app_only)
+    if (f.set)
+      throw ConfigError(o.common.config, f.flag, "is for the APP's case configs; a plant file's swing-up (docs/plants.md) does not take it");
+  ChainCollocateRequest q;
+  q.config = o.common.config, q.out = o.out, q.summary = o.summary;
+  q.torque_limit = o.torque_limit, q.rate_hz = o.rate_hz;
+  q.steps = o.steps, q.free_steps = o.free_steps > 0 ? o.free_steps : o.steps, q.segment = o.segment;
+  q.print_level = o.print_level, q.objective = o.objective, q.smoothness = o.smoothness;
+  q.guess_noise = o.guess_noise_set ? o.guess_noise : -1, q.max_defect = o.max_defect, q.max_seconds = o.max_seconds;
+  q.objective_scaling = o.objective_scaling, q.fast_free_directions = o.free_step_computation == "fast";
+  q.keep_failed = o.keep_failed, q.quiet = o.common.quiet, q.seed = o.common.seed;
+  return run_collocate_chain(q);
+}
+
 int run_collocate(const CollocateOptions& o) {
   if (o.common.threads > 0) omp_set_num_threads(o.common.threads);  // the ensemble's own OpenMP regions
   const Config cfg = load_config(o.common.config);
@@ -346,7 +372,8 @@ void add_options(CLI::App& sub, CollocateOptions& o) {
       ->check(CLI::Range(0.0, 1e3))->capture_default_str();
   sub.add_option("--guess-noise", o.guess_noise,
                  "amplitude [N m] of a seeded smooth perturbation of the initial torque guess (a restart)")
-      ->check(CLI::Range(0.0, 1e4))->capture_default_str();
+      ->check(CLI::Range(0.0, 1e4))->capture_default_str()
+      ->each([&o](const std::string&) { o.guess_noise_set = true; });
   sub.add_option("--max-defect", o.max_defect, "refuse a nominal whose re-integrated sample defect exceeds this")
       ->check(CLI::PositiveNumber)->capture_default_str();
   sub.add_option("--max-seconds", o.max_seconds, "Ipopt's time limit per solve [s]")
@@ -376,7 +403,7 @@ Runner register_collocate(CLI::App& app) {
   sub->footer("Starts from the config's [trajectory] (eq. 6 with its correction), t_s free in [case] ts_interval,\n"
               "then t_s snapped to whole control samples and re-solved. Exit 1 with Ipopt's status when the\n"
               "problem is infeasible or the re-integration check fails; no file then. docs/collocation.md.");
-  return [o] { return run_collocate(*o); };
+  return [o] { return is_chain_plant_file(o->common.config) ? run_plant_file(*o) : run_collocate(*o); };
 }
 
 }  // namespace swingup::cli

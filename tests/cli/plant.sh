@@ -48,3 +48,26 @@ expect2 "plant.actuated" --config "$tmp/three.toml"
 sed 's/^com = .*/com = [0.2, 0.31]/' "$plants/acrobot.toml" > "$tmp/com.toml"
 expect2 "plant.com\[1\]" --config "$tmp/com.toml"
 echo "ok: bad flags and plant files are exit 2"
+# collocate on a plant file: a verified 6 N m swing-up of the pendubot, as JSON.
+"$bin" collocate --config "$plants/pendubot-ideal.toml" --out "$tmp/nominal.json" --seed 2 --quiet
+python3 - "$tmp/nominal.json" <<'PY'
+import json, math, sys
+d = json.load(open(sys.argv[1]))
+x, u = d["samples"]["x"], d["samples"]["u"]
+assert d["kind"] == "chain-nominal" and d["plant"] == "pendubot-ideal" and d["links"] == 2
+assert len(u) == round(d["T"] * d["rate_hz"]) and len(x) == len(u) + 1 and all(len(s) == 4 for s in x)
+assert d["check"]["max_defect"] <= 1e-6 and max(abs(v) for v in u) <= 6.0 + 1e-9
+assert max(abs(a - b) for a, b in zip(x[0], [0, 0, 0, 0])) < 1e-12
+assert max(abs(a - b) for a, b in zip(x[-1], [math.pi, 0, 0, 0])) < 1e-8
+assert not d["plant_file"].startswith("/"), d["plant_file"]
+print(f"ok collocate pendubot-ideal: {len(u)} samples, defect {d['check']['max_defect']:.2g}, {d['solver']['seconds']:.1f} s")
+PY
+set +e
+"$bin" collocate --config "$plants/pendubot-ideal.toml" --out "$tmp/n2.json" --refine-only --quiet 2>"$tmp/err"; rc=$?
+set -e
+[ $rc = 2 ] && grep -q -- "--refine-only" "$tmp/err" || { echo "collocate --refine-only on a plant file: exit $rc"; cat "$tmp/err"; exit 1; }
+set +e
+"$bin" collocate --config "$plants/pendubot-ideal.toml" --out "$tmp/n3.json" --rate 100000 --quiet 2>"$tmp/err"; rc=$?
+set -e
+[ $rc = 2 ] && grep -q "rate_hz" "$tmp/err" && [ ! -e "$tmp/n3.json" ] || { echo "collocate --rate 100000: exit $rc"; cat "$tmp/err"; exit 1; }
+echo "ok: collocate on a plant file, and its refusals"

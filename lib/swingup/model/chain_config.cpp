@@ -74,6 +74,11 @@ ChainCase read_case(TableReader& t, int n) {
   c.start = t.angles("start", 2 * n);
   c.target = t.angles("target", 2 * n);
   c.torque_limit = t.number_or("torque_limit", 0.0, Range::non_negative());
+  if (t.has("swing_up_window")) {
+    const std::vector<double> w = t.numbers("swing_up_window", 2, Range::open_closed(0, 60));
+    if (!(w[1] >= w[0])) t.fail("swing_up_window", "is not an interval [T_min, T_max] with T_min <= T_max");
+    c.T_min = w[0], c.T_max = w[1];
+  }
   t.finish();
   return c;
 }
@@ -84,6 +89,16 @@ int links_of(const AnyChainParams& p) { return static_cast<int>(p.index()) + 2; 
 
 AnyChainModel make_any_chain_model(const AnyChainParams& p) {
   return std::visit([](const auto& q) -> AnyChainModel { return make_chain_model(q); }, p);
+}
+
+bool is_chain_plant_file(const std::string& path) {
+  try {
+    const TomlDocument doc(path);
+    TableReader root = doc.root();
+    return root.has("plant") && root.table("plant").has("mass");
+  } catch (const ConfigError&) {
+    return false;
+  }
 }
 
 ChainPlantConfig load_chain_config(const std::string& path) {

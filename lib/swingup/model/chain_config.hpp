@@ -17,6 +17,7 @@ using AnyChainModel = std::variant<ChainModel<2>, ChainModel<3>, ChainModel<4>>;
 struct ChainCase {
   std::vector<double> start, target;  ///< [q, dq], 2N each
   double torque_limit = 0;            ///< [N m] on every actuated joint; 0: none
+  double T_min = 3.0, T_max = 6.0;    ///< [s]: the window of the swing-up time (collocation)
 };
 
 struct ChainPlantConfig {
@@ -31,6 +32,10 @@ struct ChainPlantConfig {
 ChainPlantConfig load_chain_config(const std::string& path);
 
 AnyChainModel make_any_chain_model(const AnyChainParams& p);
+/// True when `path` is a TOML file whose [plant] table has a `mass` array (a plant file,
+/// not a case config of the APP); false also when it cannot be parsed (its reader then
+/// reports why).
+bool is_chain_plant_file(const std::string& path);
 int links_of(const AnyChainParams& p);
 
 }  // namespace swingup

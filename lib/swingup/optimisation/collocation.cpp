@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "swingup/optimisation/multiple_shooting.hpp"
+#include "swingup/optimisation/shooting_grid.hpp"
 #include "swingup/numerics/rk4.hpp"
 #include "swingup/numerics/counter_rng.hpp"
 #include "swingup/trajectory/nominal.hpp"
@@ -52,27 +53,8 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> shooting_application(const SolveOptions
 
 namespace {
 
-// `s` on a grid of n samples over [0, T], time scaled by T / s.T: each state flown
-// (RK4, the transcription's method) from the sample boundary before it under that
-// sample's torque (a linear interpolation between the boundaries is a poor start: the
-// passive links accelerate at hundreds of rad/s^2), each input taken at its sample's
-// midpoint; the boundary states kept exact.
 Samples6 regrid(const PlantModel& f, const Samples6& s, int n, double T, int steps) {
-  Samples6 r;
-  r.T = T;
-  const int N = s.samples();
-  const double h = s.T / N;
-  for (int k = 0; k <= n; ++k) {
-    const double at = static_cast<double>(k) * N / n;
-    const int i = std::min(static_cast<int>(at), N - 1);
-    Vec6 x = s.x[i];
-    if (at > i) rk4::integrate<6>(f, x, s.u[i], (at - i) * h / steps, steps);
-    r.x.push_back(x);
-  }
-  for (int k = 0; k < n; ++k) r.u.push_back(s.u[std::min(static_cast<int>((k + 0.5) * N / n), N - 1)]);
-  r.x.front() = s.x.front();
-  r.x.back() = s.x.back();
-  return r;
+  return collocation::regrid<6>(f, s, n, T, steps);
 }
 }  // namespace
 
@@ -93,14 +75,7 @@ Samples6 guess_from_trajectory(const SwingUpProblem& p, const TrajectoryParams& 
 }
 
 void perturb_guess(Samples6& guess, unsigned long long seed, double amplitude) {
-  const CounterRng rng{seed, 0x636f6c6cULL};  // the second key word names this stream
-  double a[8];
-  for (int m = 0; m < 8; ++m) a[m] = amplitude * rng.symmetric(static_cast<std::uint64_t>(m), 0);
-  const int N = guess.samples();
-  for (int j = 0; j < N; ++j) {
-    const double t = (j + 0.5) / N;
-    for (int m = 0; m < 8; ++m) guess.u[j] += a[m] * std::sin((m + 1) * 3.14159265358979323846 * t);
-  }
+  collocation::perturb_inputs<6>(guess, seed, amplitude);
 }
 
 collocation::ShootingSetup shooting_setup(const CollocationOptions& o, double T_min, double T_max) {
@@ -135,9 +110,7 @@ CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& gu
   if (r.solve.success && o.rate_hz > 0) {
     // The snap: t_s to whole control samples inside the window, then t_s fixed.
     const double dt = 1.0 / o.rate_hz;
-    int n = static_cast<int>(std::lround(r.samples.T / dt));
-    if (n * dt < p.ts_min - 1e-12) ++n;
-    if (n * dt > p.ts_max + 1e-12) --n;
+    const int n = collocation::snapped_samples(r.samples.T, o.rate_hz, p.ts_min, p.ts_max);
     setup.bounds.T_min = setup.bounds.T_max = n * dt;
     setup.hessian = o.snap_hessian;
     setup.steps = o.steps;

@@ -1,0 +1,115 @@
+#include "collocate_chain.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "swingup/files/atomic_file.hpp"
+#include "swingup/files/config_reader.hpp"
+#include "swingup/optimisation/chain_collocation.hpp"
+
+namespace swingup::cli {
+
+namespace {
+
+ChainCollocationOptions options_of(const ChainCollocateRequest& q) {
+  ChainCollocationOptions o;
+  o.rate_hz = q.rate_hz > 0 ? q.rate_hz : o.rate_hz;
+  o.steps = q.steps, o.free_steps = q.free_steps, o.segment = q.segment;
+  o.torque_limit = q.torque_limit;
+  o.seed = q.seed, o.max_defect = q.max_defect;
+  if (q.guess_noise >= 0) o.guess_noise = q.guess_noise;
+  o.objective.kind = *parse_name(collocation::kObjectiveNames, q.objective);
+  o.objective.smoothness = q.smoothness;
+  o.solver.max_seconds = q.max_seconds;
+  o.solver.max_iterations = 1500;  // per attempt: converged solves took 250-1400 (docs/plants.md, 'Swing-up')
+  o.solver.print_level = q.print_level;
+  o.solver.fast_step_computation = q.fast_free_directions;
+  // As for the APP: the scaled effort of a swing-up is a few % of its bound's; 100 brings
+  // it to order one (docs/collocation.md, 'Solve time').
+  o.solver.objective_scaling = q.objective_scaling > 0 ? q.objective_scaling
+                               : o.objective.kind == collocation::Objective::Effort ? 100.0 : 1.0;
+  if (!q.quiet && stderr_is_terminal())
+    o.solver.progress = [](int iteration, double violation) {
+      std::fprintf(stderr, "\r\033[K  Ipopt: iteration %d, constraint violation %.2e", iteration, violation);
+    };
+  try {
+    o.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError("command line", "", e.what());
+  }
+  return o;
+}
+
+template <int N>
+nlohmann::json nominal_json(const ChainPlantConfig& cfg, const ChainCollocateRequest& q, const ChainCollocationOptions& o,
+                            const ChainCollocationResult<N>& r, bool with_samples) {
+  namespace fs = std::filesystem;
+  const fs::path out_dir = fs::absolute(q.out).parent_path();
+  nlohmann::json x = nlohmann::json::array();
+  if (with_samples)
+    for (const auto& s : r.samples.x) x.push_back(std::vector<double>(s.data(), s.data() + 2 * N));
+  nlohmann::json j = {
+      {"kind", "chain-nominal"},
+      {"plant", cfg.name},
+      {"plant_file", fs::absolute(q.config).lexically_relative(out_dir).generic_string()},
+      {"links", N},
+      {"rate_hz", o.rate_hz},
+      {"T", r.samples.T},
+      {"seed", o.seed},
+      {"guess_noise", o.guess_noise},
+      {"integration", {{"method", "rk4"}, {"steps_per_sample", o.steps}, {"free_solve_steps_per_sample", o.free_steps}}},
+      {"solver", {{"status", r.solve.status}, {"iterations", r.solve.iterations}, {"seconds", r.solve.seconds},
+                  {"effort", r.solve.effort}, {"T_free", r.T_free}, {"objective", q.objective},
+                  {"objective_scaling", o.solver.objective_scaling}, {"attempts", r.attempts}}},
+      {"check", {{"max_defect", r.max_defect}, {"worst_sample", r.worst_sample}, {"peak_torque", r.peak_torque},
+                 {"verify", "ARKODE Fehlberg 7(8), rtol = atol = 1e-12, per sample"}}}};
+  if (with_samples) j["samples"] = {{"x", x}, {"u", r.samples.u}};
+  return j;
+}
+
+template <int N>
+int finish(const ChainPlantConfig& cfg, const ChainCollocateRequest& q, const ChainCollocationOptions& o,
+           const ChainCollocationResult<N>& r) {
+  if (!q.quiet && stderr_is_terminal()) std::fprintf(stderr, "\r\033[K");
+  const bool verified = r.solve.success && r.max_defect <= o.max_defect;
+  if (!q.quiet)
+    std::printf("%s: Ipopt %s after %d iterations (%d attempt%s and the snap), %.1f s; T = %.3f s (free: %.4f), %d samples, "
+                "max |tau| %.4g N m\n  re-integrated: max sample defect %.3g (sample %d)\n",
+                cfg.name.c_str(), r.solve.status.c_str(), r.solve.iterations, r.attempts, r.attempts > 1 ? "s" : "", r.seconds,
+                r.samples.T, r.T_free,
+                r.samples.samples(), r.peak_torque, r.max_defect, r.worst_sample);
+  if (!q.summary.empty()) write_file_atomically(q.summary, nominal_json<N>(cfg, q, o, r, false).dump(2) + "\n");
+  if (verified || q.keep_failed) write_file_atomically(q.out, nominal_json<N>(cfg, q, o, r, true).dump(1) + "\n");
+  const std::string kept = q.keep_failed ? "" : "; no nominal written";
+  if (!r.solve.success) throw std::runtime_error("collocation failed: Ipopt " + r.solve.status + kept);
+  if (!verified)
+    throw std::runtime_error("the nominal's re-integrated sample defect " + std::to_string(r.max_defect) +
+                             " exceeds --max-defect" + kept);
+  return 0;
+}
+
+}  // namespace
+
+int run_collocate_chain(const ChainCollocateRequest& q) {
+  const ChainPlantConfig cfg = load_chain_config(q.config);
+  const ChainCollocationOptions o = options_of(q);
+  const AnyChainModel model = make_any_chain_model(cfg.params);
+  return std::visit(
+      [&](const auto& c) {
+        constexpr int N = std::decay_t<decltype(c)>::kLinks;
+        ChainCollocationResult<N> r;
+        try {
+          r = collocate_chain<N>(c, cfg.chain_case, o);
+        } catch (const std::invalid_argument& e) {  // a plant the transcription cannot take, or too many samples
+          throw ConfigError(q.config, "", e.what());
+        }
+        return finish<N>(cfg, q, o, r);
+      },
+      model);
+}
+
+}  // namespace swingup::cli
