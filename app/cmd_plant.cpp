@@ -1,5 +1,7 @@
 // swingup plant: what a plant file describes (docs/plants.md), its LQR at the goal, and
 // that LQR's balance from a seeded offset on the full plant.
+#include <omp.h>
+
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -10,7 +12,10 @@
 #include "commands.hpp"
 #include "swingup/files/atomic_file.hpp"
 #include "swingup/files/config_reader.hpp"
+#include "swingup/io/chain_nominal_file.hpp"
 #include "swingup/simulation/chain_balance.hpp"
+#include "swingup/simulation/chain_flight.hpp"
+#include "statistics.hpp"
 
 namespace swingup::cli {
 
@@ -18,10 +23,38 @@ namespace {
 
 struct PlantCmd {
   CommonOptions common;
-  std::string out;
+  std::string out, nominal;
   ChainBalanceOptions flight;
   ChainLqrWeights weights;
+  ChainFlightOptions tvlqr;  ///< with --nominal
+  long trials = 200;
 };
+
+// The nominal of --nominal flown under its TVLQR: on the nominal plant, then on `trials`
+// perturbed plants (docs/plants.md, 'TVLQR').
+template <int N>
+nlohmann::json fly_nominal(const PlantCmd& o, const ChainPlantConfig& cfg, const ChainModel<N>& c) {
+  const ChainNominalFile<N> nom = read_chain_nominal_file<N>(o.nominal, cfg.name);
+  int joint = 0;
+  while (c.select(joint) == 0) ++joint;
+  ChainFlightOptions fo = o.tvlqr;
+  fo.seed = o.common.seed, fo.steps = nom.steps;
+  const ChainTvlqr<N> K = design_chain_tvlqr<N>(c, joint, nom.samples, nom.steps, o.weights);
+  ChainFlightOptions nominal_plant = fo;
+  nominal_plant.spread = 0;
+  const ChainFlightResult f0 = fly_chain_nominal<N>(c, joint, cfg.chain_case, nom.samples, K, nominal_plant);
+  const int threads = o.common.threads > 0 ? o.common.threads : omp_get_max_threads();
+  const std::vector<ChainFlightResult> rs =
+      fly_chain_trials<N>(c.params, joint, cfg.chain_case, nom.samples, K, fo, o.trials, threads);
+  long ok = 0;
+  for (const ChainFlightResult& r : rs) ok += r.success ? 1 : 0;
+  const auto ci = mc::wilson95(ok, o.trials);
+  return {{"nominal", o.nominal},
+          {"nominal_plant", {{"success", f0.success}, {"final_angle_error", f0.final_angle_error},
+                             {"final_velocity", f0.final_velocity}, {"max_torque", f0.max_torque}}},
+          {"spread", fo.spread}, {"balance_seconds", fo.balance}, {"trials", o.trials}, {"successes", ok},
+          {"success_rate", static_cast<double>(ok) / o.trials}, {"ci95", {ci.first, ci.second}}};
+}
 
 nlohmann::json complex_list(const Eigen::VectorXcd& v) {
   nlohmann::json a = nlohmann::json::array();
@@ -57,11 +90,13 @@ int run(const PlantCmd& o) {
   try {
     o.flight.validate();
     o.weights.validate();
+    o.tvlqr.validate();
   } catch (const std::invalid_argument& e) {  // name the flag that set the field
     const std::string what = e.what();
     const char* flags[][2] = {{"ChainBalanceOptions.offset", "--offset"}, {"ChainBalanceOptions.duration", "--duration"},
                               {"ChainBalanceOptions.step", "--step"},     {"ChainLqrWeights.angle", "--q-angle"},
-                              {"ChainLqrWeights.velocity", "--q-velocity"}, {"ChainLqrWeights.input", "--r"}};
+                              {"ChainLqrWeights.velocity", "--q-velocity"}, {"ChainLqrWeights.input", "--r"},
+                              {"ChainFlightOptions.spread", "--spread"}, {"ChainFlightOptions.balance", "--balance"}};
     std::string flag;
     for (const auto& f : flags)
       if (what.rfind(f[0], 0) == 0) flag = f[1];
@@ -80,6 +115,7 @@ int run(const PlantCmd& o) {
         for (int i = 0; i < 2 * N; ++i) goal(i) = cfg.chain_case.target[i];
         lqr = design_chain_lqr<N>(c, goal, o.weights);
         r = describe<N>(cfg, c, lqr);
+        if (!o.nominal.empty()) r["tvlqr"] = fly_nominal<N>(o, cfg, c);
       },
       model);
   const ChainBalanceResult b = fly_chain_balance(model, cfg.chain_case, lqr, flight);
@@ -96,8 +132,17 @@ int run(const PlantCmd& o) {
                 flight.offset, flight.duration, 1e3 * flight.step, b.success ? "stabilised" : "FAILED", b.final_angle_error,
                 b.final_velocity, b.max_torque);
   }
+  if (!o.common.quiet && r.contains("tvlqr")) {
+    const nlohmann::json& t = r["tvlqr"];
+    std::printf("TVLQR on %s: nominal plant %s; +-%g %% on every mass, length and inertia: %ld of %ld trials stabilised "
+                "(%.1f %%, 95 %% interval [%.1f, %.1f] %%)\n",
+                o.nominal.c_str(), t["nominal_plant"]["success"].get<bool>() ? "stabilised" : "FAILED",
+                100 * t["spread"].get<double>(), t["successes"].get<long>(), o.trials, 100 * t["success_rate"].get<double>(),
+                100 * t["ci95"][0].get<double>(), 100 * t["ci95"][1].get<double>());
+  }
   if (!o.out.empty()) write_file_atomically(o.out, r.dump(2) + "\n");
-  return b.success ? 0 : 1;
+  const bool tvlqr_ok = !r.contains("tvlqr") || r["tvlqr"]["nominal_plant"]["success"].get<bool>();
+  return b.success && tvlqr_ok ? 0 : 1;
 }
 
 }  // namespace
@@ -113,6 +158,10 @@ Runner register_plant(CLI::App& app) {
   sub->add_option("--q-angle", o->weights.angle, "LQR weight of each joint angle")->capture_default_str();
   sub->add_option("--q-velocity", o->weights.velocity, "LQR weight of each joint velocity")->capture_default_str();
   sub->add_option("--r", o->weights.input, "LQR weight of each actuated joint's torque")->capture_default_str();
+  sub->add_option("--nominal", o->nominal, "also fly this chain nominal (swingup collocate on the plant file) under its TVLQR");
+  sub->add_option("--trials", o->trials, "perturbed plants the TVLQR flies the nominal on")->check(CLI::Range(1L, 1000000L))->capture_default_str();
+  sub->add_option("--spread", o->tvlqr.spread, "relative spread of every mass, length and inertia (uniform)")->capture_default_str();
+  sub->add_option("--balance", o->tvlqr.balance, "seconds of the goal's LQR after the nominal's end")->capture_default_str();
   return [o] { return run(*o); };
 }
 

@@ -25,14 +25,17 @@ add_library(swingup_core
   swingup/sensing/estimator.cpp
   swingup/control/tvlqr.cpp
   swingup/control/chain_lqr.cpp
+  swingup/control/chain_tvlqr.cpp
   swingup/control/registry.cpp
   swingup/control/pipeline.cpp
   swingup/simulation/closed_loop.cpp
   swingup/simulation/chain_balance.cpp
+  swingup/simulation/chain_flight.cpp
   swingup/io/config.cpp
   swingup/io/params_json.cpp
   swingup/io/closed_loop_io.cpp
   swingup/io/nominal_file.cpp
+  swingup/io/chain_nominal_file.cpp
 )
 target_include_directories(swingup_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swingup_core

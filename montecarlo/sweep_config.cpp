@@ -1,5 +1,7 @@
 #include "sweep_config.hpp"
 
+#include "swingup/model/chain_config.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -221,6 +223,7 @@ void check_cells_and_work(const std::string& path, const SweepConfig& c) {
 }  // namespace
 
 SweepConfig load_sweep_config(const std::string& path, bool design) {
+  refuse_plant_file(path, "a sweep config (the sweeps fly the APP's cases only, so far)");
   TomlDocument doc(path);
   TableReader root = doc.root();
   SweepConfig c;

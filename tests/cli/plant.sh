@@ -71,3 +71,30 @@ set +e
 set -e
 [ $rc = 2 ] && grep -q "rate_hz" "$tmp/err" && [ ! -e "$tmp/n3.json" ] || { echo "collocate --rate 100000: exit $rc"; cat "$tmp/err"; exit 1; }
 echo "ok: collocate on a plant file, and its refusals"
+# The TVLQR flies that nominal: on the nominal plant it ends at the goal; with no spread
+# every trial is the nominal plant; the trials do not depend on the thread count.
+"$bin" plant --config "$plants/pendubot-ideal.toml" --nominal "$tmp/nominal.json" --trials 40 --threads 1 --out "$tmp/t1.json" --quiet
+"$bin" plant --config "$plants/pendubot-ideal.toml" --nominal "$tmp/nominal.json" --trials 40 --threads 2 --out "$tmp/t2.json" --quiet
+cmp "$tmp/t1.json" "$tmp/t2.json"
+"$bin" plant --config "$plants/pendubot-ideal.toml" --nominal "$tmp/nominal.json" --trials 5 --spread 0 --out "$tmp/t0.json" --quiet
+python3 - "$tmp/t1.json" "$tmp/t0.json" <<'PY'
+import json, sys
+t, t0 = (json.load(open(p))["tvlqr"] for p in sys.argv[1:3])
+assert t["nominal_plant"]["success"] and t["nominal_plant"]["final_angle_error"] < 0.01, t["nominal_plant"]
+assert t["nominal_plant"]["max_torque"] <= 6.0 + 1e-12
+assert 0 <= t["successes"] <= t["trials"] == 40 and t["ci95"][0] <= t["success_rate"] <= t["ci95"][1]
+assert t0["successes"] == t0["trials"] == 5, t0  # no spread: five copies of the nominal plant
+print(f"ok TVLQR: nominal plant {t['nominal_plant']['final_angle_error']:.2g} rad; +-10 %: {t['successes']}/40")
+PY
+sed 's/"plant": "pendubot-ideal"/"plant": "acrobot-ideal"/' "$tmp/nominal.json" > "$tmp/other.json"
+set +e
+"$bin" plant --config "$plants/pendubot-ideal.toml" --nominal "$tmp/other.json" --quiet 2>"$tmp/err"; rc=$?
+set -e
+[ $rc = 2 ] && grep -q "key 'plant'" "$tmp/err" || { echo "a nominal of another plant: exit $rc"; cat "$tmp/err"; exit 1; }
+echo "ok: TVLQR on the chain nominal, and a nominal of another plant refused"
+# The APP's stages refuse a plant file by name.
+set +e
+"$bin" evaluate --config "$plants/acrobot.toml" --quiet 2>"$tmp/err"; rc=$?
+set -e
+[ $rc = 2 ] && grep -q "is a plant file" "$tmp/err" || { echo "evaluate on a plant file: exit $rc"; cat "$tmp/err"; exit 1; }
+echo "ok: evaluate refuses a plant file"

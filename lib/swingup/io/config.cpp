@@ -1,4 +1,5 @@
 #include "swingup/io/config.hpp"
+#include "swingup/model/chain_config.hpp"
 
 #include "swingup/io/params_json.hpp"
 
@@ -304,6 +305,7 @@ SensingParams parse_sensing(TableReader& t, const ClosedLoopOptions& cl) {
 }
 
 Config load_config(const std::string& path) {
+  refuse_plant_file(path, "a case config of the APP (the paper's stages fly the APP only)");
   TomlDocument doc(path);
   TableReader root = doc.root();
   Config c;

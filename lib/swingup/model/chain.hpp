@@ -317,4 +317,20 @@ ChainLinearisation<N> linearise(const ChainModel<N>& c, const chain_detail::NonD
   return lin;
 }
 
+/// The chain as rk4.hpp's model type: x = [q, dq], the input the torque of `joint`.
+template <int N>
+struct ChainInputModel {
+  static constexpr bool kSecondOrder = true;
+  const ChainModel<N>* c;
+  int joint;
+  Eigen::Matrix<double, 2 * N, 1> derivative(const Eigen::Matrix<double, 2 * N, 1>& x, double u) const {
+    return state_derivative<N>(*c, x, Eigen::Matrix<double, N, 1>::Unit(joint) * u);
+  }
+  void linearise(const Eigen::Matrix<double, 2 * N, 1>& x, double u, Eigen::Matrix<double, 2 * N, 1>& dx,
+                 Eigen::Matrix<double, 2 * N, 2 * N>& A, Eigen::Matrix<double, 2 * N, 1>& B) const {
+    const ChainLinearisation<N> lin = swingup::linearise<N>(*c, x, Eigen::Matrix<double, N, 1>::Unit(joint) * u);
+    dx = lin.dx, A = lin.A, B = lin.B.col(joint);
+  }
+};
+
 }  // namespace swingup

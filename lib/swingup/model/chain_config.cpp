@@ -101,6 +101,12 @@ bool is_chain_plant_file(const std::string& path) {
   }
 }
 
+void refuse_plant_file(const std::string& path, const std::string& command_kind) {
+  if (is_chain_plant_file(path))
+    throw ConfigError(path, "", "is a plant file (docs/plants.md), not " + command_kind +
+                                    "; plant files go to `swingup plant` and `swingup collocate`");
+}
+
 ChainPlantConfig load_chain_config(const std::string& path) {
   const TomlDocument doc(path);
   TableReader root = doc.root();

@@ -36,6 +36,9 @@ AnyChainModel make_any_chain_model(const AnyChainParams& p);
 /// not a case config of the APP); false also when it cannot be parsed (its reader then
 /// reports why).
 bool is_chain_plant_file(const std::string& path);
+/// ConfigError (exit 2) if `path` is a plant file: for the readers of the APP's case and
+/// sweep configs, whose stages (eq. 6, eq. 10, NFTSMC, SMC, the sweeps) fly the APP only.
+void refuse_plant_file(const std::string& path, const std::string& command_kind);
 int links_of(const AnyChainParams& p);
 
 }  // namespace swingup

@@ -10,22 +10,6 @@
 
 namespace swingup {
 
-/// The chain as rk4.hpp's model type: x = [q, dq], the input the torque of `joint`.
-template <int N>
-struct ChainInputModel {
-  static constexpr bool kSecondOrder = true;
-  const ChainModel<N>* c;
-  int joint;
-  Eigen::Matrix<double, 2 * N, 1> derivative(const Eigen::Matrix<double, 2 * N, 1>& x, double u) const {
-    return state_derivative<N>(*c, x, Eigen::Matrix<double, N, 1>::Unit(joint) * u);
-  }
-  void linearise(const Eigen::Matrix<double, 2 * N, 1>& x, double u, Eigen::Matrix<double, 2 * N, 1>& dx,
-                 Eigen::Matrix<double, 2 * N, 2 * N>& A, Eigen::Matrix<double, 2 * N, 1>& B) const {
-    const ChainLinearisation<N> lin = swingup::linearise<N>(*c, x, Eigen::Matrix<double, N, 1>::Unit(joint) * u);
-    dx = lin.dx, A = lin.A, B = lin.B.col(joint);
-  }
-};
-
 /// One set of defaults; validate() names the field, its value and the range.
 struct ChainCollocationOptions {
   double rate_hz = 500.0;    ///< the control grid (2 ms, DFKI's); the nominal holds each torque one sample

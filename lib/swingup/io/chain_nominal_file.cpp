@@ -1,0 +1,48 @@
+#include "swingup/io/chain_nominal_file.hpp"
+
+#include <cmath>
+
+#include "swingup/files/json_file.hpp"
+
+namespace swingup {
+
+template <int N>
+ChainNominalFile<N> read_chain_nominal_file(const std::string& path, const std::string& plant) {
+  const nlohmann::json j = read_json_file(path);
+  if (!j.is_object()) throw ConfigError(path, "", "is not a JSON object");
+  if (need_as<std::string>(j, "kind", path) != "chain-nominal")
+    throw ConfigError(path, "kind", "is not \"chain-nominal\" (a nominal of a plant file, from swingup collocate)");
+  ChainNominalFile<N> f;
+  f.plant = need_as<std::string>(j, "plant", path);
+  if (f.plant != plant) throw ConfigError(path, "plant", "= \"" + f.plant + "\", but the plant file is \"" + plant + "\"");
+  if (need_as<int>(j, "links", path) != N) throw ConfigError(path, "links", "is not " + std::to_string(N));
+  f.rate_hz = need_as<double>(j, "rate_hz", path);
+  f.samples.T = need_as<double>(j, "T", path);
+  if (!(f.rate_hz >= 10 && f.rate_hz <= 10000)) throw ConfigError(path, "rate_hz", "is outside [10, 10000]");
+  if (!(f.samples.T > 0 && f.samples.T <= 60)) throw ConfigError(path, "T", "is outside (0, 60] s");
+  const nlohmann::json& integ = need(j, "integration", path);
+  f.steps = need_as<int>(integ, "steps_per_sample", path, "integration.");
+  if (!(f.steps >= 1 && f.steps <= 64)) throw ConfigError(path, "integration.steps_per_sample", "is outside [1, 64]");
+  const nlohmann::json& s = need(j, "samples", path);
+  f.samples.u = need_as<std::vector<double>>(s, "u", path, "samples.");
+  const auto x = need_as<std::vector<std::vector<double>>>(s, "x", path, "samples.");
+  const size_t n = f.samples.u.size();
+  if (n != static_cast<size_t>(std::lround(f.samples.T * f.rate_hz)) || n == 0)
+    throw ConfigError(path, "samples.u", "has " + std::to_string(n) + " entries; expected T rate_hz");
+  if (x.size() != n + 1) throw ConfigError(path, "samples.x", "has " + std::to_string(x.size()) + " states; expected one more than samples.u");
+  for (size_t k = 0; k <= n; ++k) {
+    if (x[k].size() != 2 * N) throw ConfigError(path, "samples.x[" + std::to_string(k) + "]", "is not a state of " + std::to_string(2 * N));
+    Eigen::Matrix<double, 2 * N, 1> v;
+    for (int i = 0; i < 2 * N; ++i) v(i) = x[k][i];
+    if (!v.allFinite() || (k < n && !std::isfinite(f.samples.u[k])))
+      throw ConfigError(path, "samples", "holds a value that is not finite at sample " + std::to_string(k));
+    f.samples.x.push_back(v);
+  }
+  return f;
+}
+
+template ChainNominalFile<2> read_chain_nominal_file<2>(const std::string&, const std::string&);
+template ChainNominalFile<3> read_chain_nominal_file<3>(const std::string&, const std::string&);
+template ChainNominalFile<4> read_chain_nominal_file<4>(const std::string&, const std::string&);
+
+}  // namespace swingup
