@@ -1,4 +1,4 @@
-add_executable(swingup_bench bench_main.cpp bench_objective.cpp bench_steppers.cpp bench_sensing.cpp bench_collocation.cpp)
+add_executable(swingup_bench bench_main.cpp bench_objective.cpp bench_steppers.cpp bench_sensing.cpp bench_collocation.cpp bench_chain.cpp)
 target_link_libraries(swingup_bench PRIVATE swingup_core swingup_collocation swingup_montecarlo benchmark::benchmark
                                             SUNDIALS::arkode_shared)
 target_compile_definitions(swingup_bench PRIVATE SWINGUP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -182,33 +182,63 @@ V<S, N> suffix(const V<S, N>& v) {
 }
 }  // namespace chain_detail
 
+namespace chain_detail {
+/// sin and cos of the absolute angles, once: every sin and cos of a difference follows
+/// by angle subtraction (N sincos instead of N^2 of each in M and h).
+template <class S, int N>
+struct Trig {
+  V<S, N> s, c;
+  explicit Trig(const V<S, N>& q) {
+    using std::cos;
+    using std::sin;
+    const V<S, N> th = cumulative<S, N>(q);
+    for (int i = 0; i < N; ++i) s(i) = sin(th(i)), c(i) = cos(th(i));
+  }
+  S cos_diff(int i, int j) const { return c(i) * c(j) + s(i) * s(j); }  // cos(th_i - th_j)
+  S sin_diff(int i, int j) const { return s(i) * c(j) - c(i) * s(j); }  // sin(th_i - th_j)
+};
+
+template <int N, class S>
+M<S, N> mass_matrix(const ChainModel<N>& c, const Trig<S, N>& t) {
+  M<S, N> D;
+  for (int i = 0; i < N; ++i) {
+    D(i, i) = S(c.d(i));
+    for (int j = i + 1; j < N; ++j) D(i, j) = D(j, i) = S(c.b(i, j)) * t.cos_diff(i, j);
+  }
+  // T^T D T: (T^T D T)_ij = sum_{k >= i, l >= j} D_kl, by suffix sums along both axes.
+  M<S, N> R;
+  for (int i = N - 1; i >= 0; --i)
+    for (int j = N - 1; j >= 0; --j)
+      R(i, j) = D(i, j) + (i + 1 < N ? R(i + 1, j) : S(0)) + (j + 1 < N ? R(i, j + 1) : S(0)) -
+                (i + 1 < N && j + 1 < N ? R(i + 1, j + 1) : S(0));
+  return R + c.rotor.template cast<S>();
+}
+
+template <int N, class S>
+V<S, N> bias(const ChainModel<N>& c, const Trig<S, N>& t, const V<S, N>& dq) {
+  const V<S, N> w = cumulative<S, N>(dq);
+  const S sign = c.offset == 0 ? S(1) : S(-1);  // sin(th + pi) = -sin(th)
+  V<S, N> f;  // per absolute angle: sum_j b_ij sin(th_i - th_j) w_j^2 - g a_i sin(th_i + offset)
+  for (int i = 0; i < N; ++i) {
+    S v = -S(c.params.g * c.a(i)) * sign * t.s(i);
+    for (int j = 0; j < N; ++j)
+      if (j != i) v += S(c.b(i, j)) * t.sin_diff(i, j) * w(j) * w(j);
+    f(i) = v;
+  }
+  return suffix<S, N>(f);
+}
+}  // namespace chain_detail
+
 /// M(q) = T^T D(theta) T + Mr: symmetric positive definite.
 template <int N, class S = double>
 Eigen::Matrix<S, N, N> mass_matrix(const ChainModel<N>& c, const chain_detail::NonDeduced<Eigen::Matrix<S, N, 1>>& q) {
-  using std::cos;
-  const auto th = chain_detail::cumulative<S, N>(q);
-  chain_detail::M<S, N> D;
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j) D(i, j) = i == j ? S(c.d(i)) : S(c.b(i, j)) * cos(th(i) - th(j));
-  chain_detail::M<S, N> T = chain_detail::M<S, N>::Zero();
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j <= i; ++j) T(i, j) = 1;
-  return T.transpose() * D * T + c.rotor.template cast<S>();
+  return chain_detail::mass_matrix<N, S>(c, chain_detail::Trig<S, N>(q));
 }
 
 /// h(q, dq) = C(q, dq) dq + dV/dq: the Coriolis, centrifugal and gravity torques.
 template <int N, class S = double>
 Eigen::Matrix<S, N, 1> bias(const ChainModel<N>& c, const chain_detail::NonDeduced<Eigen::Matrix<S, N, 1>>& q, const chain_detail::NonDeduced<Eigen::Matrix<S, N, 1>>& dq) {
-  using std::sin;
-  const auto th = chain_detail::cumulative<S, N>(q), w = chain_detail::cumulative<S, N>(dq);
-  chain_detail::V<S, N> f;  // per absolute angle: sum_j b_ij sin(th_i - th_j) w_j^2 - g a_i sin(th_i + offset)
-  for (int i = 0; i < N; ++i) {
-    S s = -S(c.params.g * c.a(i)) * sin(th(i) + S(c.offset));
-    for (int j = 0; j < N; ++j)
-      if (j != i) s += S(c.b(i, j)) * sin(th(i) - th(j)) * w(j) * w(j);
-    f(i) = s;
-  }
-  return chain_detail::suffix<S, N>(f);
+  return chain_detail::bias<N, S>(c, chain_detail::Trig<S, N>(q), dq);
 }
 
 /// Joint friction b dq + cf s(k dq) (s = tanh or atan).
@@ -232,8 +262,10 @@ template <int N, class S = double>
 Eigen::Matrix<S, N, 1> forward_dynamics(const ChainModel<N>& c, const chain_detail::NonDeduced<Eigen::Matrix<S, N, 1>>& q,
                                         const chain_detail::NonDeduced<Eigen::Matrix<S, N, 1>>& dq, const chain_detail::NonDeduced<Eigen::Matrix<S, N, 1>>& tau,
                                         const chain_detail::NonDeduced<Eigen::Matrix<S, N, 1>>& d = Eigen::Matrix<S, N, 1>::Zero()) {
-  const Eigen::Matrix<S, N, 1> rhs = c.select.template cast<S>().cwiseProduct(tau) - bias(c, q, dq) - friction(c, dq) + d;
-  return mass_matrix(c, q).llt().solve(rhs);
+  const chain_detail::Trig<S, N> t(q);
+  const Eigen::Matrix<S, N, 1> rhs =
+      c.select.template cast<S>().cwiseProduct(tau) - chain_detail::bias<N, S>(c, t, dq) - friction<N, S>(c, dq) + d;
+  return chain_detail::mass_matrix<N, S>(c, t).llt().solve(rhs);
 }
 
 /// dx/dt for x = [q, dq].
@@ -248,7 +280,7 @@ Eigen::Matrix<S, 2 * N, 1> state_derivative(const ChainModel<N>& c, const chain_
 
 template <int N, class S = double>
 S kinetic_energy(const ChainModel<N>& c, const chain_detail::NonDeduced<Eigen::Matrix<S, N, 1>>& q, const chain_detail::NonDeduced<Eigen::Matrix<S, N, 1>>& dq) {
-  return S(0.5) * dq.dot(mass_matrix(c, q) * dq);
+  return S(0.5) * dq.dot(mass_matrix<N, S>(c, q) * dq);
 }
 template <int N, class S = double>
 S potential_energy(const ChainModel<N>& c, const chain_detail::NonDeduced<Eigen::Matrix<S, N, 1>>& q) {
@@ -260,7 +292,7 @@ S potential_energy(const ChainModel<N>& c, const chain_detail::NonDeduced<Eigen:
 }
 template <int N, class S = double>
 S total_energy(const ChainModel<N>& c, const chain_detail::NonDeduced<Eigen::Matrix<S, N, 1>>& q, const chain_detail::NonDeduced<Eigen::Matrix<S, N, 1>>& dq) {
-  return kinetic_energy(c, q, dq) + potential_energy(c, q);
+  return kinetic_energy<N, S>(c, q, dq) + potential_energy<N, S>(c, q);
 }
 
 /// dx/dt ~ A dx + B dtau about (x, tau), analytic. With E(theta, w, a) = D a + c + g_theta

@@ -95,7 +95,9 @@ bool is_chain_plant_file(const std::string& path) {
   try {
     const TomlDocument doc(path);
     TableReader root = doc.root();
-    return root.has("plant") && root.table("plant").has("mass");
+    if (!root.has("plant")) return false;
+    const TableReader plant = root.table("plant");
+    return plant.has("mass") && plant.has("actuated");  // both required here, neither an APP key
   } catch (const ConfigError&) {
     return false;
   }

@@ -32,9 +32,10 @@ struct ChainPlantConfig {
 ChainPlantConfig load_chain_config(const std::string& path);
 
 AnyChainModel make_any_chain_model(const AnyChainParams& p);
-/// True when `path` is a TOML file whose [plant] table has a `mass` array (a plant file,
-/// not a case config of the APP); false also when it cannot be parsed (its reader then
-/// reports why).
+/// True when `path` is a TOML file whose [plant] table has `mass` and `actuated` (a plant
+/// file, not a case config of the APP, whose [plant] has neither; a case config with a
+/// mistyped `mass` stays a case config and is refused for that key); false also when it
+/// cannot be parsed (its reader then reports why).
 bool is_chain_plant_file(const std::string& path);
 /// ConfigError (exit 2) if `path` is a plant file: for the readers of the APP's case and
 /// sweep configs, whose stages (eq. 6, eq. 10, NFTSMC, SMC, the sweeps) fly the APP only.
