@@ -34,9 +34,13 @@ struct PlantCmd {
 // perturbed plants (docs/plants.md, 'TVLQR').
 template <int N>
 nlohmann::json fly_nominal(const PlantCmd& o, const ChainPlantConfig& cfg, const ChainModel<N>& c) {
-  const ChainNominalFile<N> nom = read_chain_nominal_file<N>(o.nominal, cfg.name);
-  int joint = 0;
-  while (c.select(joint) == 0) ++joint;
+  const ChainNominalFile<N> nom = read_chain_nominal_file<N>(o.nominal, cfg.name, cfg.chain_case);
+  int joint = -1, actuated = 0;
+  for (int j = 0; j < N; ++j)
+    if (c.select(j) != 0) joint = j, ++actuated;
+  if (actuated != 1)
+    throw ConfigError(cfg.file, "plant.actuated", "has " + std::to_string(actuated) +
+                                                      " joints; the TVLQR along a nominal takes exactly one");
   ChainFlightOptions fo = o.tvlqr;
   fo.seed = o.common.seed, fo.steps = nom.steps;
   const ChainTvlqr<N> K = design_chain_tvlqr<N>(c, joint, nom.samples, nom.steps, o.weights);

@@ -58,6 +58,7 @@ nlohmann::json nominal_json(const ChainPlantConfig& cfg, const ChainCollocateReq
       {"plant_file", fs::absolute(q.config).lexically_relative(out_dir).generic_string()},
       {"links", N},
       {"rate_hz", o.rate_hz},
+      {"torque_limit", o.torque_limit >= 0 ? o.torque_limit : cfg.chain_case.torque_limit},
       {"T", r.samples.T},
       {"seed", o.seed},
       {"guess_noise", o.guess_noise},

@@ -91,7 +91,22 @@ set +e
 "$bin" plant --config "$plants/pendubot-ideal.toml" --nominal "$tmp/other.json" --quiet 2>"$tmp/err"; rc=$?
 set -e
 [ $rc = 2 ] && grep -q "key 'plant'" "$tmp/err" || { echo "a nominal of another plant: exit $rc"; cat "$tmp/err"; exit 1; }
-echo "ok: TVLQR on the chain nominal, and a nominal of another plant refused"
+python3 - "$tmp/nominal.json" "$tmp/moved.json" "$tmp/over.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+d["samples"]["x"][0][0] += 0.01  # no longer starts at case.start
+json.dump(d, open(sys.argv[2], "w"))
+d = json.load(open(sys.argv[1]))
+d["samples"]["u"][5] = 6.5  # beyond case.torque_limit
+json.dump(d, open(sys.argv[3], "w"))
+PY
+for bad in moved:samples.x over:samples.u; do
+  set +e
+  "$bin" plant --config "$plants/pendubot-ideal.toml" --nominal "$tmp/${bad%%:*}.json" --quiet 2>"$tmp/err"; rc=$?
+  set -e
+  [ $rc = 2 ] && grep -q "${bad#*:}" "$tmp/err" || { echo "nominal $bad: exit $rc"; cat "$tmp/err"; exit 1; }
+done
+echo "ok: TVLQR on the chain nominal; nominals of another plant, start or limit refused"
 # The APP's stages refuse a plant file by name.
 set +e
 "$bin" evaluate --config "$plants/acrobot.toml" --quiet 2>"$tmp/err"; rc=$?

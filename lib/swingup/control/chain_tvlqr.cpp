@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <stdexcept>
 
+#include "swingup/numerics/riccati.hpp"
 #include "swingup/numerics/rk4.hpp"
 
 namespace swingup {
@@ -69,7 +70,7 @@ ChainTvlqr<N> design_chain_tvlqr(const ChainModel<N>& model, int joint, const Sa
     if ((P - before).norm() <= 1e-12 * P.norm()) break;
   }
   if (it == 200000 || !P.allFinite())
-    throw std::invalid_argument("TVLQR: the goal's discrete Riccati iteration did not converge (not stabilisable?)");
+    throw RiccatiError("TVLQR: the goal's discrete Riccati iteration did not converge (not stabilisable?)");
   out.riccati_iterations_at_goal = it;
   out.K.resize(n);
   for (int k = n - 1; k >= 0; --k) {

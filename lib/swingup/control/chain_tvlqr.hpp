@@ -19,8 +19,8 @@ struct ChainTvlqr {
 };
 
 /// Q = diag(angle, velocity) h and R = input h per sample of length h (the continuous
-/// cost's weights). Throws std::invalid_argument if the goal's discrete Riccati iteration
-/// does not converge (not stabilisable from the actuated joint).
+/// cost's weights). Throws RiccatiError if the goal's discrete Riccati iteration does not
+/// converge (not stabilisable from the actuated joint).
 template <int N>
 ChainTvlqr<N> design_chain_tvlqr(const ChainModel<N>& model, int joint, const Samples<2 * N>& nominal, int steps,
                                  const ChainLqrWeights& w);

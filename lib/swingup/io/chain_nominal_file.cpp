@@ -7,7 +7,23 @@
 namespace swingup {
 
 template <int N>
-ChainNominalFile<N> read_chain_nominal_file(const std::string& path, const std::string& plant) {
+void check_against_case(const ChainNominalFile<N>& f, const ChainCase& cs, const std::string& path) {
+  const Samples<2 * N>& s = f.samples;
+  for (int i = 0; i < 2 * N; ++i) {
+    if (std::abs(s.x.front()(i) - cs.start[i]) > 1e-9)
+      throw ConfigError(path, "samples.x[0]", "does not start at the plant file's case.start (component " + std::to_string(i) + ")");
+    if (std::abs(s.x.back()(i) - cs.target[i]) > 1e-9)
+      throw ConfigError(path, "samples.x", "does not end at the plant file's case.target (component " + std::to_string(i) + ")");
+  }
+  const double limit = cs.torque_limit > 0 ? cs.torque_limit : INFINITY;
+  for (size_t k = 0; k < s.u.size(); ++k)
+    if (std::abs(s.u[k]) > limit + 1e-9)
+      throw ConfigError(path, "samples.u[" + std::to_string(k) + "]",
+                        "= " + std::to_string(s.u[k]) + " exceeds the plant file's case.torque_limit " + std::to_string(limit));
+}
+
+template <int N>
+ChainNominalFile<N> read_chain_nominal_file(const std::string& path, const std::string& plant, const ChainCase& cs) {
   const nlohmann::json j = read_json_file(path);
   if (!j.is_object()) throw ConfigError(path, "", "is not a JSON object");
   if (need_as<std::string>(j, "kind", path) != "chain-nominal")
@@ -15,14 +31,14 @@ ChainNominalFile<N> read_chain_nominal_file(const std::string& path, const std::
   ChainNominalFile<N> f;
   f.plant = need_as<std::string>(j, "plant", path);
   if (f.plant != plant) throw ConfigError(path, "plant", "= \"" + f.plant + "\", but the plant file is \"" + plant + "\"");
-  if (need_as<int>(j, "links", path) != N) throw ConfigError(path, "links", "is not " + std::to_string(N));
+  need_integer(j, "links", N, N, path);
   f.rate_hz = need_as<double>(j, "rate_hz", path);
   f.samples.T = need_as<double>(j, "T", path);
   if (!(f.rate_hz >= 10 && f.rate_hz <= 10000)) throw ConfigError(path, "rate_hz", "is outside [10, 10000]");
   if (!(f.samples.T > 0 && f.samples.T <= 60)) throw ConfigError(path, "T", "is outside (0, 60] s");
   const nlohmann::json& integ = need(j, "integration", path);
-  f.steps = need_as<int>(integ, "steps_per_sample", path, "integration.");
-  if (!(f.steps >= 1 && f.steps <= 64)) throw ConfigError(path, "integration.steps_per_sample", "is outside [1, 64]");
+  f.steps = static_cast<int>(need_integer(integ, "steps_per_sample", 1, 64, path, "integration."));
+  f.torque_limit = need_as<double>(j, "torque_limit", path);
   const nlohmann::json& s = need(j, "samples", path);
   f.samples.u = need_as<std::vector<double>>(s, "u", path, "samples.");
   const auto x = need_as<std::vector<std::vector<double>>>(s, "x", path, "samples.");
@@ -38,11 +54,12 @@ ChainNominalFile<N> read_chain_nominal_file(const std::string& path, const std::
       throw ConfigError(path, "samples", "holds a value that is not finite at sample " + std::to_string(k));
     f.samples.x.push_back(v);
   }
+  check_against_case<N>(f, cs, path);
   return f;
 }
 
-template ChainNominalFile<2> read_chain_nominal_file<2>(const std::string&, const std::string&);
-template ChainNominalFile<3> read_chain_nominal_file<3>(const std::string&, const std::string&);
-template ChainNominalFile<4> read_chain_nominal_file<4>(const std::string&, const std::string&);
+template ChainNominalFile<2> read_chain_nominal_file<2>(const std::string&, const std::string&, const ChainCase&);
+template ChainNominalFile<3> read_chain_nominal_file<3>(const std::string&, const std::string&, const ChainCase&);
+template ChainNominalFile<4> read_chain_nominal_file<4>(const std::string&, const std::string&, const ChainCase&);
 
 }  // namespace swingup

@@ -287,8 +287,8 @@ S potential_energy(const ChainModel<N>& c, const chain_detail::NonDeduced<Eigen:
   using std::cos;
   const auto th = chain_detail::cumulative<S, N>(q);
   S v = 0;
-  for (int i = 0; i < N; ++i) v += S(c.a(i)) * cos(th(i) + S(c.offset));
-  return S(c.params.g) * v;
+  for (int i = 0; i < N; ++i) v += S(c.a(i)) * cos(th(i));
+  return S(c.params.g) * (c.offset == 0 ? v : -v);  // cos(th + pi) = -cos(th), exactly
 }
 template <int N, class S = double>
 S total_energy(const ChainModel<N>& c, const chain_detail::NonDeduced<Eigen::Matrix<S, N, 1>>& q, const chain_detail::NonDeduced<Eigen::Matrix<S, N, 1>>& dq) {

@@ -118,6 +118,10 @@ ChainCollocationResult<N> collocate_chain(const ChainModel<N>& c, const ChainCas
   setup.input_scale = limit > 0 ? limit : 1.0;
   const ChainInputModel<N> model{&c, joint};
   const double T0 = 0.5 * (cs.T_min + cs.T_max);
+  const int n_lo = collocation::snapped_samples(cs.T_min, o.rate_hz, cs.T_min, cs.T_max);
+  if (n_lo < 1 || n_lo / o.rate_hz > cs.T_max + 1e-12)
+    throw std::invalid_argument("case.swing_up_window = [" + std::to_string(cs.T_min) + ", " + std::to_string(cs.T_max) +
+                                "] s holds no whole number of samples of 1 / rate_hz = " + std::to_string(1 / o.rate_hz) + " s");
   ChainCollocationResult<N> r;
   int iterations = 0;
   double seconds = 0;

@@ -29,9 +29,11 @@ ChainParams<N> perturbed_chain(const ChainParams<N>& p, const ChainFlightOptions
   for (int i = 0; i < N; ++i) {  // streams 3 i + {0, 1, 2}: mass, length, inertia of link i
     const double fm = 1 + o.spread * rng.symmetric(trial, 3 * i), fl = 1 + o.spread * rng.symmetric(trial, 3 * i + 1);
     const double fi = 1 + o.spread * rng.symmetric(trial, 3 * i + 2);
-    q.m(i) *= fm, q.L(i) *= fl, q.r(i) *= fl, q.I(i) *= fi;
-    if (q.inertia_about == InertiaAbout::Pivot)  // keep the part about the centre of mass positive
-      q.I(i) = std::max(q.I(i), 1.0001 * q.m(i) * q.r(i) * q.r(i));
+    q.m(i) *= fm, q.L(i) *= fl, q.r(i) *= fl;
+    if (q.inertia_about == InertiaAbout::Pivot)  // the link's own inertia moves by fi; its m r^2 with m and r
+      q.I(i) = fi * (p.I(i) - p.m(i) * p.r(i) * p.r(i)) + q.m(i) * q.r(i) * q.r(i);
+    else
+      q.I(i) *= fi;
   }
   validate(q);
   return q;
