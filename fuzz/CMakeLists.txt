@@ -2,7 +2,7 @@
 # SWINGUP_FUZZ=ON (scripts/fuzz.sh) they are libFuzzer programs, and ctest runs each for
 # a few seconds; otherwise each is a replay program that runs the harness once on every
 # seed input, so the corpus stays a regression test of any build.
-set(SWINGUP_FUZZ_HARNESSES case_config sweep_config params sweep_rows report_input nominal_file)
+set(SWINGUP_FUZZ_HARNESSES case_config sweep_config params sweep_rows report_input nominal_file plant_file chain_nominal)
 set(SWINGUP_FUZZ_SECONDS 5 CACHE STRING "seconds of each fuzzer's ctest run (SWINGUP_FUZZ=ON)")
 set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 set(seeds_case_config ${CMAKE_SOURCE_DIR}/configs ${CMAKE_SOURCE_DIR}/tests/data/bad)
@@ -11,6 +11,8 @@ set(seeds_params ${corpus}/params)
 set(seeds_sweep_rows ${corpus}/sweep_rows)
 set(seeds_report_input ${corpus}/report_input)
 set(seeds_nominal_file ${corpus}/nominal_file)
+set(seeds_plant_file ${CMAKE_SOURCE_DIR}/configs/plants ${corpus}/plant_file)
+set(seeds_chain_nominal ${corpus}/chain_nominal)
 foreach(h ${SWINGUP_FUZZ_HARNESSES})
   if(SWINGUP_FUZZ)
     add_executable(fuzz_${h} fuzz_${h}.cpp)

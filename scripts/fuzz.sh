@@ -24,7 +24,7 @@ command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (apt-get ins
 build="${SWINGUP_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSWINGUP_FUZZ=ON \
   -DSWINGUP_SANITIZE=ON -DSWINGUP_BUILD_TESTS=OFF -DSWINGUP_BUILD_BENCH=OFF -DSWINGUP_FUZZ_SECONDS="$seconds" >/dev/null
-harnesses=(case_config sweep_config params sweep_rows report_input nominal_file)
+harnesses=(case_config sweep_config params sweep_rows report_input nominal_file plant_file chain_nominal)
 [ -n "$only" ] && harnesses=("$only")
 cmake --build "$build" -j "$jobs" --target "${harnesses[@]/#/fuzz_}"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
