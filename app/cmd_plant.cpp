@@ -35,12 +35,12 @@ struct PlantCmd {
 template <int N>
 nlohmann::json fly_nominal(const PlantCmd& o, const ChainPlantConfig& cfg, const ChainModel<N>& c) {
   const ChainNominalFile<N> nom = read_chain_nominal_file<N>(o.nominal, cfg.name, cfg.chain_case);
-  int joint = -1, actuated = 0;
-  for (int j = 0; j < N; ++j)
-    if (c.select(j) != 0) joint = j, ++actuated;
-  if (actuated != 1)
-    throw ConfigError(cfg.file, "plant.actuated", "has " + std::to_string(actuated) +
-                                                      " joints; the TVLQR along a nominal takes exactly one");
+  int joint = 0;
+  try {
+    joint = single_actuated_joint(c);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(cfg.file, "plant.actuated", e.what());
+  }
   ChainFlightOptions fo = o.tvlqr;
   fo.seed = o.common.seed, fo.steps = nom.steps;
   const ChainTvlqr<N> K = design_chain_tvlqr<N>(c, joint, nom.samples, nom.steps, o.weights);

@@ -22,9 +22,7 @@ void ChainLqrWeights::validate() const {
 template <int N>
 ChainLqr design_chain_lqr(const ChainModel<N>& model, const Eigen::Matrix<double, 2 * N, 1>& goal, const ChainLqrWeights& w) {
   w.validate();
-  ChainParams<N> design = model.params;
-  design.coulomb.setZero();
-  const ChainModel<N> m = make_chain_model(design);
+  const ChainModel<N> m = design_model(model);
   const ChainLinearisation<N> lin = linearise<N>(m, goal, Eigen::Matrix<double, N, 1>::Zero());
   int inputs = 0;
   for (int j = 0; j < N; ++j) inputs += m.select(j) != 0;

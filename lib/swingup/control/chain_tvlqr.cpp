@@ -1,8 +1,5 @@
 #include "swingup/control/chain_tvlqr.hpp"
 
-#include <Eigen/Cholesky>
-#include <stdexcept>
-
 #include "swingup/numerics/riccati.hpp"
 #include "swingup/numerics/rk4.hpp"
 
@@ -48,9 +45,7 @@ template <int N>
 ChainTvlqr<N> design_chain_tvlqr(const ChainModel<N>& model, int joint, const Samples<2 * N>& nominal, int steps,
                                  const ChainLqrWeights& w) {
   w.validate();
-  ChainParams<N> p = model.params;
-  p.coulomb.setZero();  // as the LQR: the smoothed Coulomb slope is no damping the plant has
-  const ChainModel<N> design = make_chain_model(p);
+  const ChainModel<N> design = design_model(model);
   const ChainInputModel<N> m{&design, joint};
   const int n = nominal.samples();
   const double h = nominal.T / n;
@@ -71,7 +66,6 @@ ChainTvlqr<N> design_chain_tvlqr(const ChainModel<N>& model, int joint, const Sa
   }
   if (it == 200000 || !P.allFinite())
     throw RiccatiError("TVLQR: the goal's discrete Riccati iteration did not converge (not stabilisable?)");
-  out.riccati_iterations_at_goal = it;
   out.K.resize(n);
   for (int k = n - 1; k >= 0; --k) {
     sample_map<N>(m, nominal.x[k], nominal.u[k], h, steps, A, B);

@@ -15,7 +15,6 @@ template <int N>
 struct ChainTvlqr {
   std::vector<Eigen::Matrix<double, 1, 2 * N>> K;  ///< per sample: u = u_k - K_k (x - x_k)
   Eigen::Matrix<double, 1, 2 * N> K_goal;         ///< the discrete LQR at the goal, after the nominal
-  double riccati_iterations_at_goal = 0;          ///< of the goal's discrete Riccati iteration
 };
 
 /// Q = diag(angle, velocity) h and R = input h per sample of length h (the continuous

@@ -38,7 +38,6 @@ ChainNominalFile<N> read_chain_nominal_file(const std::string& path, const std::
   if (!(f.samples.T > 0 && f.samples.T <= 60)) throw ConfigError(path, "T", "is outside (0, 60] s");
   const nlohmann::json& integ = need(j, "integration", path);
   f.steps = static_cast<int>(need_integer(integ, "steps_per_sample", 1, 64, path, "integration."));
-  f.torque_limit = need_as<double>(j, "torque_limit", path);
   const nlohmann::json& s = need(j, "samples", path);
   f.samples.u = need_as<std::vector<double>>(s, "u", path, "samples.");
   const auto x = need_as<std::vector<std::vector<double>>>(s, "x", path, "samples.");

@@ -15,7 +15,6 @@ struct ChainNominalFile {
   std::string plant;
   double rate_hz = 0;
   int steps = 4;  ///< RK4 steps per sample it was solved with
-  double torque_limit = 0;  ///< [N m] it was solved under
   Samples<2 * N> samples;
 };
 

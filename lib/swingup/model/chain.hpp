@@ -110,7 +110,7 @@ template <int N>
 struct ChainModel {
   using VecN = Eigen::Matrix<double, N, 1>;
   using MatN = Eigen::Matrix<double, N, N>;
-  static constexpr int kLinks = N, kStates = 2 * N;
+  static constexpr int kLinks = N;
   ChainParams<N> params;
   VecN d, a;
   MatN b;          ///< symmetric, zero diagonal
@@ -347,6 +347,28 @@ ChainLinearisation<N> linearise(const ChainModel<N>& c, const chain_detail::NonD
   lin.B.template bottomRows<N>() = llt.solve(MatN(c.select.asDiagonal()));
   lin.dx << dq, ddq;
   return lin;
+}
+
+/// The one actuated joint (0-based); throws std::invalid_argument unless exactly one is
+/// (the swing-up transcription and the TVLQR take a scalar input).
+template <int N>
+int single_actuated_joint(const ChainModel<N>& c) {
+  int joint = -1, count = 0;
+  for (int j = 0; j < N; ++j)
+    if (c.select(j) != 0) joint = j, ++count;
+  if (count != 1)
+    throw std::invalid_argument("the plant has " + std::to_string(count) +
+                                " actuated joints; the swing-up and its TVLQR take exactly one");
+  return joint;
+}
+
+/// The model an LQR is designed on: the plant without Coulomb friction, whose smoothed
+/// slope at rest is no damping the plant has (docs/plants.md, 'Measured').
+template <int N>
+ChainModel<N> design_model(const ChainModel<N>& c) {
+  ChainParams<N> p = c.params;
+  p.coulomb.setZero();
+  return make_chain_model(p);
 }
 
 /// The chain as rk4.hpp's model type: x = [q, dq], the input the torque of `joint`.

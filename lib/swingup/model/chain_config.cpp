@@ -1,7 +1,6 @@
 #include "swingup/model/chain_config.hpp"
 
 #include <cmath>
-#include <utility>
 
 #include "swingup/files/config_reader.hpp"
 

@@ -48,17 +48,6 @@ int chain_rhs(const void* model, double u, const double* y, double* dy) {
   return d.allFinite() ? 0 : 1;
 }
 
-template <int N>
-int actuated_joint(const ChainModel<N>& c) {
-  int joint = -1, count = 0;
-  for (int j = 0; j < N; ++j)
-    if (c.select(j) != 0) joint = j, ++count;
-  if (count != 1)
-    throw std::invalid_argument("collocate: the plant has " + std::to_string(count) +
-                                " actuated joints; the swing-up transcription takes exactly one");
-  return joint;
-}
-
 // The states on a straight line from start to target (the velocities the line's), no
 // torque, plus the seeded smooth torque: the shooting's defects pull it onto the dynamics.
 template <int N>
@@ -106,7 +95,7 @@ ChainCollocationResult<N> collocate_chain(const ChainModel<N>& c, const ChainCas
                                 ": at most 200000 samples over the case's swing_up_window, i.e. rate_hz <= " +
                                 std::to_string(200000 / cs.T_max) + " Hz");
   const auto start = std::chrono::steady_clock::now();
-  const int joint = actuated_joint(c);
+  const int joint = single_actuated_joint(c);
   Eigen::Matrix<double, 2 * N, 1> x0, xf;
   for (int i = 0; i < 2 * N; ++i) x0(i) = cs.start[i], xf(i) = cs.target[i];
   const double limit = o.torque_limit >= 0 ? o.torque_limit : cs.torque_limit;

@@ -51,13 +51,6 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> shooting_application(const SolveOptions
 }
 }  // namespace collocation
 
-namespace {
-
-Samples6 regrid(const PlantModel& f, const Samples6& s, int n, double T, int steps) {
-  return collocation::regrid<6>(f, s, n, T, steps);
-}
-}  // namespace
-
 Samples6 guess_from_trajectory(const SwingUpProblem& p, const TrajectoryParams& traj, int samples) {
   TrajectoryParams t = traj;
   t.ts = std::clamp(t.ts, p.ts_min, p.ts_max);
@@ -114,7 +107,7 @@ CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& gu
     setup.bounds.T_min = setup.bounds.T_max = n * dt;
     setup.hessian = o.snap_hessian;
     setup.steps = o.steps;
-    const Samples6 first = regrid(PlantModel{&c}, r.samples, n, n * dt, o.steps);
+    const Samples6 first = collocation::regrid<6>(PlantModel{&c}, r.samples, n, n * dt, o.steps);
     const collocation::SolveReport free = r.solve;
     collocation::SolveOptions snapped = o.solver;
     snapped.warm_start = true;  // the free solve's neighbour: begin at its multipliers

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "swingup/numerics/counter_rng.hpp"
+#include "swingup/optimisation/switching_cost.hpp"
 
 namespace swingup {
 
@@ -23,7 +24,6 @@ void ChainBalanceOptions::validate() const {
 
 namespace {
 
-double wrap(double a) { return a - 2 * M_PI * std::floor((a + M_PI) / (2 * M_PI)); }
 
 template <int N>
 ChainBalanceResult fly(const ChainModel<N>& c, const ChainCase& cs, const ChainLqr& lqr, const ChainBalanceOptions& o) {
@@ -40,7 +40,7 @@ ChainBalanceResult fly(const ChainModel<N>& c, const ChainCase& cs, const ChainL
   const double h = o.step;
   for (long k = 0; k < steps; ++k) {
     VecX e = x - goal;
-    for (int i = 0; i < N; ++i) e(i) = wrap(e(i));
+    for (int i = 0; i < N; ++i) e(i) = wrap_to_upright(e(i));
     VecN tau = VecN::Zero();
     for (int j = 0, a = 0; j < N; ++j) {  // u = -K e row by row: no allocation in the loop
       if (c.select(j) == 0) continue;
@@ -59,7 +59,7 @@ ChainBalanceResult fly(const ChainModel<N>& c, const ChainCase& cs, const ChainL
   }
   r.final_state.assign(x.data(), x.data() + 2 * N);
   for (int i = 0; i < N; ++i) {
-    r.final_angle_error = std::max(r.final_angle_error, std::abs(wrap(x(i) - goal(i))));
+    r.final_angle_error = std::max(r.final_angle_error, std::abs(wrap_to_upright(x(i) - goal(i))));
     r.final_velocity = std::max(r.final_velocity, std::abs(x(N + i)));
   }
   r.success = x.allFinite() && r.final_angle_error < o.angle_tolerance && r.final_velocity < o.velocity_tolerance;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "swingup/numerics/counter_rng.hpp"
+#include "swingup/optimisation/switching_cost.hpp"
 #include "swingup/numerics/parallel.hpp"
 #include "swingup/numerics/rk4.hpp"
 
@@ -39,9 +40,6 @@ ChainParams<N> perturbed_chain(const ChainParams<N>& p, const ChainFlightOptions
   return q;
 }
 
-namespace {
-double wrap(double a) { return a - 2 * M_PI * std::floor((a + M_PI) / (2 * M_PI)); }
-}  // namespace
 
 template <int N>
 ChainFlightResult fly_chain_nominal(const ChainModel<N>& plant, int joint, const ChainCase& cs, const Samples<2 * N>& nominal,
@@ -61,7 +59,7 @@ ChainFlightResult fly_chain_nominal(const ChainModel<N>& plant, int joint, const
       u = nominal.u[k] - tvlqr.K[k].dot(x - nominal.x[k]);
     } else {
       VecX e = x - goal;
-      for (int i = 0; i < N; ++i) e(i) = wrap(e(i));
+      for (int i = 0; i < N; ++i) e(i) = wrap_to_upright(e(i));
       u = -tvlqr.K_goal.dot(e);
     }
     u = std::clamp(u, -lim, lim);
@@ -69,7 +67,7 @@ ChainFlightResult fly_chain_nominal(const ChainModel<N>& plant, int joint, const
     rk4::integrate<2 * N>(m, x, u, h / o.steps, o.steps);
   }
   for (int i = 0; i < N; ++i) {
-    r.final_angle_error = std::max(r.final_angle_error, std::abs(wrap(x(i) - goal(i))));
+    r.final_angle_error = std::max(r.final_angle_error, std::abs(wrap_to_upright(x(i) - goal(i))));
     r.final_velocity = std::max(r.final_velocity, std::abs(x(N + i)));
   }
   if (!x.allFinite()) r.final_angle_error = r.final_velocity = INFINITY;
