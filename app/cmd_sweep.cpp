@@ -7,7 +7,9 @@
 #include "commands.hpp"
 #include "swingup/files/config_reader.hpp"
 #include "sweep_merge.hpp"
+#include "chain_sweep.hpp"
 #include "sweep_runner.hpp"
+#include "trial.hpp"
 #ifdef SWINGUP_HAVE_MPI
 #include "mpi_executor.hpp"
 #endif
@@ -44,7 +46,14 @@ int processes() {
 }
 
 int run_sweep_command(const SweepOptions& o) {
-  const mc::SweepConfig s = mc::load_sweep_config(o.common.config);  // every error before any trial
+  // Every error before any trial: an APP sweep, or a chain sweep ([[case]] plant files).
+  std::unique_ptr<mc::SweepConfig> app;
+  std::unique_ptr<mc::ChainSweepConfig> chain;
+  if (mc::is_chain_sweep_file(o.common.config))
+    chain = std::make_unique<mc::ChainSweepConfig>(mc::load_chain_sweep_config(o.common.config));
+  else
+    app = std::make_unique<mc::SweepConfig>(mc::load_sweep_config(o.common.config));
+  const mc::SweepPlan plan = chain ? mc::sweep_plan(*chain) : mc::sweep_plan(*app);
   mc::SweepRunOptions ro;
   ro.out_dir = o.out;
   ro.seed = o.common.seed;
@@ -54,7 +63,7 @@ int run_sweep_command(const SweepOptions& o) {
 #ifdef SWINGUP_HAVE_MPI
   if (mc::mpi_size() > 1) {
     if (mc::mpi_rank() != 0) {  // a worker: rank 0 owns the directory and the files
-      mc::mpi_worker(s, ro.seed, ro.threads);
+      mc::mpi_worker(plan, ro.seed, ro.threads);
       return 0;
     }
     ro.executor = mc::mpi_master_executor();
@@ -72,11 +81,11 @@ int run_sweep_command(const SweepOptions& o) {
       std::fprintf(stderr, "\r[%.*s%*s] cells %ld/%ld  trials %ld/%ld  %.1f trials/s  ETA %.0f s ", fill,
                    "##############################", width - fill, "", p.cells_done, p.cells, p.done, p.total, rate, eta);
     };
-  const mc::SweepOutcome r = mc::run_sweep(s, ro);
+  const mc::SweepOutcome r = mc::run_sweep(plan, ro);
   if (show) std::fprintf(stderr, "\n");
   if (!o.common.quiet)
     std::printf("%s: %ld trials (%ld run now, %.1f s, %.1f trials/s on %d threads x %d processes), %ld successes -> "
-                "%s\n", s.name.c_str(), r.trials_total, r.trials_run, r.seconds, r.trials_run / std::max(r.seconds, 1e-9),
+                "%s\n", plan.name.c_str(), r.trials_total, r.trials_run, r.seconds, r.trials_run / std::max(r.seconds, 1e-9),
                 ro.threads, processes(), r.successes, o.out.c_str());
   return 0;
 }

@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "trial.hpp"
 #include "swingup/numerics/parallel.hpp"
 
 namespace swingup::mc {
@@ -50,11 +49,10 @@ int mpi_size() {
 
 namespace {
 // Rows of a chunk, one JSON line each, in chunk order.
-std::string run_chunk(const SweepConfig& s, const std::vector<Cell>& cells, const std::vector<int>& pairs,
-                      std::uint64_t seed, int threads) {
+std::string run_chunk(const SweepPlan& s, const std::vector<int>& pairs, std::uint64_t seed, int threads) {
   const int n = static_cast<int>(pairs.size() / 2);
   std::vector<std::string> lines(n);
-  parallel_for(n, threads, [&](long i) { lines[i] = run_trial(s, cells[pairs[2 * i]], pairs[2 * i + 1], seed).dump() + "\n"; });
+  parallel_for(n, threads, [&](long i) { lines[i] = s.run(pairs[2 * i], pairs[2 * i + 1], seed).dump() + "\n"; });
   std::string out;
   for (const std::string& l : lines) out += l;
   return out;
@@ -62,11 +60,10 @@ std::string run_chunk(const SweepConfig& s, const std::vector<Cell>& cells, cons
 }  // namespace
 
 TrialExecutor mpi_master_executor() {
-  return [](const SweepConfig& s, const std::vector<std::pair<int, int>>& pending, std::uint64_t seed, int threads,
+  return [](const SweepPlan& s, const std::vector<std::pair<int, int>>& pending, std::uint64_t seed, int threads,
             const RowSink& sink) {
-    const std::vector<Cell> cells = enumerate_cells(s);
     std::map<std::string, int> index;
-    for (const Cell& c : cells) index[c.id] = c.index;
+    for (size_t i = 0; i < s.cells.size(); ++i) index[s.cells[i].id] = static_cast<int>(i);
     size_t next = 0;
     auto take = [&](size_t count) {
       std::vector<int> pairs;
@@ -114,14 +111,13 @@ TrialExecutor mpi_master_executor() {
           MPI_Send(pairs.data(), static_cast<int>(pairs.size()), MPI_INT, st.MPI_SOURCE, kTagWork, MPI_COMM_WORLD);
         }
       } else if (next < pending.size()) {
-        deliver(run_chunk(s, cells, take(static_cast<size_t>(threads)), seed, threads));  // rank 0 works too
+        deliver(run_chunk(s, take(static_cast<size_t>(threads)), seed, threads));  // rank 0 works too
       }
     }
   };
 }
 
-void mpi_worker(const SweepConfig& s, std::uint64_t seed, int threads) {
-  const std::vector<Cell> cells = enumerate_cells(s);
+void mpi_worker(const SweepPlan& s, std::uint64_t seed, int threads) {
   std::string rows;
   for (;;) {
     const std::string msg = std::to_string(threads) + "\n" + rows;
@@ -133,7 +129,7 @@ void mpi_worker(const SweepConfig& s, std::uint64_t seed, int threads) {
     std::vector<int> pairs(static_cast<size_t>(n));
     MPI_Recv(pairs.data(), n, MPI_INT, 0, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (st.MPI_TAG == kTagStop) return;
-    rows = run_chunk(s, cells, pairs, seed, threads);
+    rows = run_chunk(s, pairs, seed, threads);
   }
 }
 

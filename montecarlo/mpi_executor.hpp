@@ -23,6 +23,6 @@ int mpi_size();
 /// Rank 0's executor (pass as SweepRunOptions::executor).
 TrialExecutor mpi_master_executor();
 /// The loop of ranks other than 0: run chunks until rank 0 says stop.
-void mpi_worker(const SweepConfig& s, std::uint64_t seed, int threads);
+void mpi_worker(const SweepPlan& s, std::uint64_t seed, int threads);
 
 }  // namespace swingup::mc

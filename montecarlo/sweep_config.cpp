@@ -1,5 +1,6 @@
 #include "sweep_config.hpp"
 
+#include "chain_sweep.hpp"
 #include "swingup/model/chain_config.hpp"
 
 #include <algorithm>
@@ -14,44 +15,17 @@
 
 namespace swingup::mc {
 
-const std::vector<std::string>& parameter_names() {
-  static const std::vector<std::string> n = {"mass",     "inertia",  "com",          "length", "gravity",
-                                             "viscous",  "coulomb",  "q_noise",      "dq_noise",
-                                             "torque_noise", "delay", "lag",         "initial_error",
-                                             "torque_limit"};  // new groups here: the order keys the streams
+std::vector<std::string> parameter_names() {
+  std::vector<std::string> n;
+  for (const AppGroup& g : app_groups()) n.push_back(g.name);
   return n;
 }
-
-namespace {
-double* field(PerturbationSpread& s, const std::string& name) {
-  double* f[] = {&s.mass,     &s.inertia,      &s.com,   &s.length, &s.gravity,       &s.viscous, &s.coulomb,
-                 &s.q_noise,  &s.dq_noise,     &s.torque_noise, &s.delay, &s.lag, &s.initial_error,
-                 &s.torque_limit};
-  const auto& n = parameter_names();
-  for (size_t i = 0; i < n.size(); ++i)
-    if (n[i] == name) return f[i];
-  return nullptr;
-}
-}  // namespace
 
 std::string level_id(double level) {
   char lv[32];
   std::snprintf(lv, sizeof lv, "%g", level);
   return lv;
 }
-
-double max_absolute_spread(const std::string& name) {
-  static const std::map<std::string, double> max = {{"viscous", 100.0},     {"coulomb", 1000.0},     {"q_noise", 3.15},
-                                                    {"dq_noise", 100.0},    {"torque_noise", 1e4},   {"delay", 1.0},
-                                                    {"lag", 10.0},          {"initial_error", 3.15}};
-  const auto it = max.find(name);
-  return it == max.end() ? 1e300 : it->second;
-}
-
-double spread_of(const PerturbationSpread& s, const std::string& name) {
-  return *field(const_cast<PerturbationSpread&>(s), name);
-}
-void set_spread(PerturbationSpread& s, const std::string& name, double v) { *field(s, name) = v; }
 
 namespace {
 std::string case_id(const SweepConfig& s, size_t c) {
@@ -145,18 +119,6 @@ void expand_sensing(TableReader& root, SweepConfig& c) {
   c.case_files = std::move(files);
 }
 
-void parse_perturbations(TableReader t, SweepConfig& c) {
-  for (const std::string& n : parameter_names())
-    set_spread(c.spread, n, t.number_or(n, 0.0, Range::closed(0.0, max_absolute_spread(n))));
-  t.finish();
-  // A relative spread must not be able to zero or negate a physical parameter.
-  const double worst = c.levels.back() / 100.0 * (c.distribution == Distribution::Uniform ? 1.0 : kNormalLimit);
-  for (const char* n : {"mass", "inertia", "com", "length", "gravity", "torque_limit"})
-    if (spread_of(c.spread, n) * worst >= 1.0)
-      t.fail(n, "= " + std::to_string(spread_of(c.spread, n)) + " can make the parameter <= 0 at level " +
-                    std::to_string(c.levels.back()) + " %; allowed: spread x level / 100 < 1 (uniform), < 1/4 (normal)");
-}
-
 // A [lo, hi] range of a [[scenario.step]].
 std::pair<double, double> draw_range(TableReader& d, const char* key, Range r) {
   const auto v = d.numbers(key, 2, r);
@@ -185,8 +147,7 @@ Scenario parse_scenario(TableReader& t) {
 
 // What the simulator refuses must be refused now, before any trial runs.
 void check_cases_can_run(const std::string& path, const SweepConfig& c) {
-  const bool digital_only = c.spread.q_noise > 0 || c.spread.dq_noise > 0 || c.spread.torque_noise > 0 ||
-                            c.spread.delay > 0 || c.spread.lag > 0;
+  const bool digital_only = needs_digital(app_groups(), c.spread);
   for (const Config& cc : c.cases) {
     const double rate = cc.closed_loop.rate_hz;  // the sweep's, when it sets one (load_sweep_config)
     if (rate <= 0 && digital_only)
@@ -223,7 +184,10 @@ void check_cells_and_work(const std::string& path, const SweepConfig& c) {
 }  // namespace
 
 SweepConfig load_sweep_config(const std::string& path, bool design) {
-  refuse_plant_file(path, "a sweep config (the sweeps fly the APP's cases only, so far)");
+  refuse_plant_file(path, "a sweep config (a plant is swept by a chain sweep config whose [[case]] names it, docs/plants.md 'Sweeps')");
+  if (is_chain_sweep_file(path))
+    throw ConfigError(path, "case", "makes this a chain sweep (docs/plants.md, 'Sweeps'), which `swingup sweep` runs; "
+                                    "this reader takes the APP's sweeps ([sweep] cases = [...])");
   TomlDocument doc(path);
   TableReader root = doc.root();
   SweepConfig c;
@@ -249,7 +213,7 @@ SweepConfig load_sweep_config(const std::string& path, bool design) {
                             std::to_string(cc.sensing.cutoff_hz) + " Hz); allowed: a digital rate of at least 2 x cutoff_hz");
   }
   expand_sensing(root, c);  // after the rate override: an entry's cutoff_hz is bounded by the rate that runs
-  parse_perturbations(root.table("perturbations", true), c);
+  read_spreads(root.table("perturbations", true), app_groups(), c.levels.back(), c.distribution, c.spread);
   for (TableReader& t : root.array_of_tables("scenario")) {
     Scenario s = parse_scenario(t);
     for (const Scenario& o : c.scenarios)
@@ -278,14 +242,7 @@ double torque_limit_of(const SweepConfig& s, const Config& c) {
 }
 
 std::vector<Cell> enumerate_cells(const SweepConfig& s) {
-  std::vector<std::string> params;
-  if (s.one_at_a_time) {
-    for (const std::string& n : parameter_names())
-      if (spread_of(s.spread, n) > 0) params.push_back(n);
-    if (params.empty()) params.push_back("all");
-  } else {
-    params.push_back("all");
-  }
+  const std::vector<std::string> params = perturbed_groups(app_groups(), s.spread, s.one_at_a_time);
   std::vector<Cell> cells;
   for (size_t p = 0; p < s.pipelines.size(); ++p)
     for (size_t c = 0; c < s.cases.size(); ++c)

@@ -8,14 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "perturbation_groups.hpp"
 #include "swingup/io/config.hpp"
 
 namespace swingup::mc {
-
-enum class Distribution { Uniform, Normal };  ///< +-p % uniform, or normal with sigma p %, truncated at kNormalLimit sigma
-inline constexpr double kNormalLimit = 4.0;   ///< normal draws lie within +-4 sigma (redrawn beyond)
-inline constexpr Named<Distribution> kDistributionNames[] = {{Distribution::Uniform, "uniform"},
-                                                             {Distribution::Normal, "normal"}};
 
 /// Spread of each perturbation at level 100 %; a cell at level p uses p / 100 of it.
 /// Relative ones scale the nominal value: m_i (1 + spread p/100 u), u in [-1, 1]
@@ -33,10 +29,13 @@ struct PerturbationSpread {
   double initial_error = 0; // [rad] on each q_i, +-
   double torque_limit = 0;  // relative, of the case's [actuator] torque_limit (or the sweep's)
 };
-/// Names of the parameter groups, in the fixed order their random streams use.
-const std::vector<std::string>& parameter_names();
-double spread_of(const PerturbationSpread& s, const std::string& name);
-void set_spread(PerturbationSpread& s, const std::string& name, double v);
+struct TrialDraw;  // trial.hpp
+/// The APP's perturbation groups (perturbation_groups.hpp), defined with their draws in
+/// trial.cpp; their order keys the random streams.
+using AppGroup = PerturbationGroup<PerturbationSpread, TrialDraw>;
+const std::vector<AppGroup>& app_groups();
+/// Names of the groups, in table order.
+std::vector<std::string> parameter_names();
 
 /// Step disturbance drawn per trial: joint, amplitude, onset, duration in ranges.
 struct DisturbanceDraw {
@@ -90,9 +89,6 @@ double torque_limit_of(const SweepConfig& s, const Config& c);
 /// trials of rate_hz x (t_s + t_after)).
 inline constexpr long kMaxSweepTrials = 500000;  // merge: about 5 KB of memory each
 inline constexpr double kMaxSweepSamples = 1e11;
-/// Largest spread at level 100 % of each absolute perturbation group; relative groups are
-/// bounded by the level (spread x level / 100 < 1, or < 1/4 for normal draws).
-double max_absolute_spread(const std::string& name);
 /// A level as it appears in cell ids ("%g": 6 significant digits).
 std::string level_id(double level);
 

@@ -12,12 +12,9 @@
 #include <stdexcept>
 
 #include "swingup/files/atomic_file.hpp"
-#include "swingup/io/closed_loop_io.hpp"
 #include "swingup/files/gzip_file.hpp"
 #include "swingup/files/json_file.hpp"
-#include "swingup/io/params_json.hpp"
 #include "sweep_files.hpp"
-#include "trial.hpp"
 #include "swingup/numerics/parallel.hpp"
 
 namespace swingup::mc {
@@ -29,61 +26,26 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
-nlohmann::json sweep_config_json(const SweepConfig& s) {
-  nlohmann::json j;
-  j["name"] = s.name;
-  j["path"] = s.path;
-  j["trials"] = s.trials;
-  j["mode"] = s.one_at_a_time ? "one_at_a_time" : "joint";
-  j["distribution"] = name_of(kDistributionNames, s.distribution);
-  j["levels"] = s.levels;
-  j["rate_hz"] = s.rate_hz;
-  j["pipelines"] = s.pipelines;
-  nlohmann::json cases = nlohmann::json::array();
-  for (size_t i = 0; i < s.cases.size(); ++i)
-    cases.push_back({{"file", s.case_paths[i]}, {"name", s.cases[i].name}, {"params", params_to_json(s.cases[i].trajectory)},
-                     {"rate_hz", s.cases[i].closed_loop.rate_hz},
-                     {"integrator", plant_integrator_json(s.cases[i].closed_loop)},
-                     {"sensing", sensing_json(s.cases[i].sensing)}});
-  j["cases"] = cases;
-  nlohmann::json spread;
-  for (const std::string& n : parameter_names()) spread[n] = spread_of(s.spread, n);
-  j["perturbations"] = spread;
-  nlohmann::json sc = nlohmann::json::array();
-  for (const Scenario& x : s.scenarios) {
-    nlohmann::json steps = nlohmann::json::array();
-    for (const DisturbanceDraw& d : x.steps)
-      steps.push_back({{"joint", d.joint + 1},
-                       {"amplitude", {d.amplitude_lo, d.amplitude_hi}},
-                       {"onset", {d.onset_lo, d.onset_hi}},
-                       {"duration", {d.duration_lo, d.duration_hi}}});
-    sc.push_back({{"name", x.name}, {"steps", steps}});
-  }
-  j["scenarios"] = sc;
-  return j;
-}
-
-nlohmann::json sweep_manifest(const SweepConfig& s, std::uint64_t seed, int shard, int shards) {
+nlohmann::json sweep_manifest(const SweepPlan& s, std::uint64_t seed, int shard, int shards) {
   nlohmann::json cells = nlohmann::json::array();
-  for (const Cell& c : enumerate_cells(s))
+  for (const PlanCell& c : s.cells)
     cells.push_back({{"id", c.id},
-                     {"pipeline", s.pipelines[c.pipeline]},
-                     {"case", s.cases[c.case_index].name},
+                     {"pipeline", c.pipeline},
+                     {"case", c.case_name},
                      {"parameter", c.parameter},
-                     {"level", s.levels[c.level_index]},
-                     {"scenario", s.scenarios[c.scenario_index].name}});
-  nlohmann::json m = {{"seed", seed}, {"code_revision", code_revision()}, {"config", sweep_config_json(s)}, {"cells", cells}};
+                     {"level", c.level},
+                     {"scenario", c.scenario}});
+  nlohmann::json m = {{"seed", seed}, {"code_revision", code_revision()}, {"config", s.config}, {"cells", cells}};
   if (shards > 1) m["shard"] = {shard, shards};
   return m;
 }
 
-void run_trials_locally(const SweepConfig& s, const std::vector<std::pair<int, int>>& pending, std::uint64_t seed,
+void run_trials_locally(const SweepPlan& s, const std::vector<std::pair<int, int>>& pending, std::uint64_t seed,
                         int threads, const RowSink& sink) {
-  const std::vector<Cell> cells = enumerate_cells(s);
   // The sink throws when the journal cannot be written: the loop stops and rethrows.
   parallel_for(static_cast<long>(pending.size()), threads, [&](long i) {
     const auto [ci, t] = pending[i];
-    sink(ci, t, run_trial(s, cells[ci], t, seed));
+    sink(ci, t, s.run(ci, t, seed));
   });
 }
 
@@ -131,13 +93,13 @@ struct Ledger {
   bool journal_torn = false;                      ///< its last line was cut short (a kill)
 };
 
-bool owned(const SweepConfig& s, const SweepRunOptions& o, int ci, int t) {
+bool owned(const SweepPlan& s, const SweepRunOptions& o, int ci, int t) {
   return in_shard(static_cast<long>(ci) * s.trials + t, o.shard, o.shards);
 }
 
 // Where the rows of an earlier run are, into the ledger (a later row of a trial wins);
 // a row of no cell or trial of this shard is an error.
-JsonLines take_rows(const SweepConfig& s, const SweepRunOptions& o, const std::map<std::string, int>& cell_index,
+JsonLines take_rows(const SweepPlan& s, const SweepRunOptions& o, const std::map<std::string, int>& cell_index,
                     const std::string& path, TornTail tail, Ledger& L) {
   const std::uint32_t file = L.files.add(path);
   if (tail == TornTail::Drop) L.journal_file = file;  // the journal: this run appends to it
@@ -173,22 +135,22 @@ std::string earlier_rows(const std::string& dir) {
 }
 
 // What is already done: the final rows of an earlier complete run, and the journal.
-void load_ledger(const SweepConfig& s, const SweepRunOptions& o, const std::vector<Cell>& cells, Ledger& L) {
+void load_ledger(const SweepPlan& s, const SweepRunOptions& o, const std::vector<PlanCell>& cells, Ledger& L) {
   std::map<std::string, int> cell_index;
-  for (const Cell& c : cells) cell_index[c.id] = c.index;
+  for (size_t i = 0; i < cells.size(); ++i) cell_index[cells[i].id] = static_cast<int>(i);
   L.done.assign(cells.size(), std::vector<RowRef>(s.trials));
   take_rows(s, o, cell_index, earlier_rows(o.out_dir), TornTail::Refuse, L);
   const JsonLines journal = take_rows(s, o, cell_index, o.out_dir + "/journal.jsonl", TornTail::Drop, L);
   L.journal_bytes = journal.complete_bytes;
   L.journal_torn = journal.torn_tail;
   L.left.assign(cells.size(), 0);
-  for (const Cell& c : cells)
+  for (int ci = 0; ci < static_cast<int>(cells.size()); ++ci)
     for (int t = 0; t < s.trials; ++t) {
-      if (!owned(s, o, c.index, t)) continue;
+      if (!owned(s, o, ci, t)) continue;
       ++L.total;
-      if (L.done[c.index][t].length == 0) {
-        L.pending.emplace_back(c.index, t);
-        ++L.left[c.index];
+      if (L.done[ci][t].length == 0) {
+        L.pending.emplace_back(ci, t);
+        ++L.left[ci];
       }
     }
   L.finished = L.total - static_cast<long>(L.pending.size());
@@ -197,7 +159,7 @@ void load_ledger(const SweepConfig& s, const SweepRunOptions& o, const std::vect
 
 // Runs the pending trials, appending each row to journal.jsonl as it ends (a crash loses
 // no finished trial; a failed write stops the sweep at once) and reporting progress.
-void run_pending(const SweepConfig& s, const SweepRunOptions& o, Ledger& L, std::chrono::steady_clock::time_point t0) {
+void run_pending(const SweepPlan& s, const SweepRunOptions& o, Ledger& L, std::chrono::steady_clock::time_point t0) {
   Journal journal(o.out_dir + "/journal.jsonl", L.journal_bytes, L.journal_torn);
   const long cells = static_cast<long>(L.left.size());
   std::mutex mu;
@@ -217,7 +179,7 @@ void run_pending(const SweepConfig& s, const SweepRunOptions& o, Ledger& L, std:
 }
 }  // namespace
 
-SweepOutcome run_sweep(const SweepConfig& s, const SweepRunOptions& o) {
+SweepOutcome run_sweep(const SweepPlan& s, const SweepRunOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (o.shards < 1 || o.shard < 1 || o.shard > o.shards)
     throw ConfigError("--shard", "", std::to_string(o.shard) + "/" + std::to_string(o.shards) + " is not a shard; allowed: K/N with 1 <= K <= N");
@@ -225,9 +187,8 @@ SweepOutcome run_sweep(const SweepConfig& s, const SweepRunOptions& o) {
   const DirLock lock(o.out_dir);  // one process writes a directory at a time
   const nlohmann::json manifest = sweep_manifest(s, o.seed, o.shard, o.shards);
   check_or_write_manifest(o.out_dir, manifest, o.allow_mixed_revisions);
-  const std::vector<Cell> cells = enumerate_cells(s);
   Ledger L;
-  load_ledger(s, o, cells, L);
+  load_ledger(s, o, s.cells, L);
   run_pending(s, o, L, t0);
 
   SweepOutcome out;

@@ -21,7 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sweep_config.hpp"
+#include "sweep_plan.hpp"
 
 namespace swingup::mc {
 
@@ -36,9 +36,9 @@ struct SweepProgress {
 using RowSink = std::function<void(int cell, int trial, nlohmann::json row)>;
 /// Runs the given (cell, trial) pairs and hands every row to the sink. The default runs
 /// them with OpenMP on this process; the MPI build spreads them over ranks.
-using TrialExecutor = std::function<void(const SweepConfig& s, const std::vector<std::pair<int, int>>& pending,
+using TrialExecutor = std::function<void(const SweepPlan& s, const std::vector<std::pair<int, int>>& pending,
                                          std::uint64_t seed, int threads, const RowSink& sink)>;
-void run_trials_locally(const SweepConfig& s, const std::vector<std::pair<int, int>>& pending, std::uint64_t seed,
+void run_trials_locally(const SweepPlan& s, const std::vector<std::pair<int, int>>& pending, std::uint64_t seed,
                         int threads, const RowSink& sink);
 
 struct SweepRunOptions {
@@ -56,16 +56,14 @@ struct SweepOutcome {
   double seconds = 0;
 };
 
-/// The resolved config as JSON (what summary.json calls "config").
-nlohmann::json sweep_config_json(const SweepConfig& s);
 /// manifest.json: seed, code revision, config, the cell list, and for a shard its [k, n].
-nlohmann::json sweep_manifest(const SweepConfig& s, std::uint64_t seed, int shard = 1, int shards = 1);
+nlohmann::json sweep_manifest(const SweepPlan& s, std::uint64_t seed, int shard = 1, int shards = 1);
 /// Whether global trial index (cell x trials + trial) belongs to shard k of n.
 inline bool in_shard(long global, int k, int n) { return global % n == k - 1; }
 
 /// Throws ConfigError if out_dir holds a sweep of another config, seed or code revision
 /// (unless allow_mixed_revisions), or another process is writing it (DIR/.lock);
 /// std::runtime_error at the first journal write that fails.
-SweepOutcome run_sweep(const SweepConfig& s, const SweepRunOptions& o);
+SweepOutcome run_sweep(const SweepPlan& s, const SweepRunOptions& o);
 
 }  // namespace swingup::mc

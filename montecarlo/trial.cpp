@@ -1,9 +1,9 @@
 #include "trial.hpp"
 
 #include <cmath>
-#include <functional>
 
 #include "swingup/io/closed_loop_io.hpp"
+#include "swingup/io/params_json.hpp"
 
 namespace swingup::mc {
 
@@ -14,91 +14,73 @@ std::uint64_t cell_key(const std::string& id) {
 }
 
 namespace {
-// One trial's draws: stream (trial, 16 g + i) is group g's i-th draw, so the order of
-// the groups never changes with the grid; steps use streams from 1000.
-struct Drawer {
-  const SweepConfig& s;
-  const CounterRng rng;
-  const int trial;
-  TrialDraw& d;
+// Step disturbances: streams from 1000, 8 per step.
+void draw_steps(const Scenario& sc, const CounterRng& rng, int trial, TrialDraw& d) {
+  for (size_t k = 0; k < sc.steps.size(); ++k) {
+    const DisturbanceDraw& dd = sc.steps[k];
+    auto u = [&](int i) { return rng.uniform(trial, 1000 + 8 * k + i); };
+    StepDisturbance st;
+    st.joint = dd.joint;
+    st.amplitude = dd.amplitude_lo + u(0) * (dd.amplitude_hi - dd.amplitude_lo);
+    st.t_on = dd.onset_lo + u(1) * (dd.onset_hi - dd.onset_lo);
+    st.t_off = st.t_on + dd.duration_lo + u(2) * (dd.duration_hi - dd.duration_lo);
+    d.disturbances.push_back(st);
+    const std::string key = "step" + std::to_string(k + 1) + "_";
+    d.sampled[key + "joint"] = st.joint + 1;
+    d.sampled[key + "amplitude"] = st.amplitude;
+    d.sampled[key + "onset"] = st.t_on;
+    d.sampled[key + "duration"] = st.t_off - st.t_on;
+  }
+}
 
-  std::uint64_t stream(size_t g, int i) const { return static_cast<std::uint64_t>(16 * g + i); }
-  double rel(size_t g, int i) const {
-    return s.distribution == Distribution::Uniform ? rng.symmetric(trial, stream(g, i)) : rng.normal_within(trial, stream(g, i), kNormalLimit);
-  }
-  void per_joint(const std::string& n, Vec3& v, const std::function<double(int)>& value) {
-    for (int i = 0; i < 3; ++i) {
-      v(i) = value(i);
-      d.sampled[n + std::to_string(i + 1)] = v(i);
-    }
-  }
-  // Group g (parameter_names()[g]) at its spread for this cell's level.
-  void group(size_t g, const std::string& n, double spread, double rate_hz) {
-    if (n == "mass" || n == "inertia" || n == "com" || n == "length") {  // relative, per link
-      Vec3& v = n == "mass" ? d.plant.m : n == "inertia" ? d.plant.J : n == "com" ? d.plant.l : d.plant.L;
-      const Vec3 nominal = v;
-      per_joint(n, v, [&](int i) { return nominal(i) * (1.0 + spread * rel(g, i)); });
-    } else if (n == "gravity") {
-      d.plant.g *= 1.0 + spread * rel(g, 0);
-      d.sampled["g"] = d.plant.g;
-    } else if (n == "viscous" || n == "coulomb") {  // absolute, in [0, spread]
-      per_joint(n, n == "viscous" ? d.imperfections.viscous : d.imperfections.coulomb,
-                [&](int i) { return spread * rng.uniform(trial, stream(g, i)); });
-    } else if (n == "q_noise" || n == "dq_noise" || n == "torque_noise") {  // a sigma
-      double& sigma = n == "q_noise" ? d.imperfections.q_noise
-                      : n == "dq_noise" ? d.imperfections.dq_noise : d.imperfections.torque_noise;
-      d.sampled[n] = sigma = spread;
-    } else if (n == "delay") {  // whole control periods
-      d.imperfections.delay_samples = static_cast<int>(std::lround(spread * rng.uniform(trial, stream(g, 0)) * rate_hz));
-      d.sampled["delay"] = d.imperfections.delay_samples / rate_hz;
-    } else if (n == "lag") {
-      d.sampled[n] = d.imperfections.lag = spread * rng.uniform(trial, stream(g, 0));
-    } else if (n == "torque_limit") {  // relative, like a mass; 0 (none) stays none
-      d.sampled[n] = d.torque_limit *= 1.0 + spread * rel(g, 0);
-    } else if (n == "initial_error") {
-      for (int i = 0; i < 3; ++i) {
-        d.x0(i) += spread * rng.symmetric(trial, stream(g, i));
-        d.sampled["q0_" + std::to_string(i + 1)] = d.x0(i);
-      }
-    }
-  }
-  void steps(const Scenario& sc) {
-    for (size_t k = 0; k < sc.steps.size(); ++k) {
-      const DisturbanceDraw& dd = sc.steps[k];
-      auto u = [&](int i) { return rng.uniform(trial, 1000 + 8 * k + i); };
-      StepDisturbance st;
-      st.joint = dd.joint;
-      st.amplitude = dd.amplitude_lo + u(0) * (dd.amplitude_hi - dd.amplitude_lo);
-      st.t_on = dd.onset_lo + u(1) * (dd.onset_hi - dd.onset_lo);
-      st.t_off = st.t_on + dd.duration_lo + u(2) * (dd.duration_hi - dd.duration_lo);
-      d.disturbances.push_back(st);
-      const std::string key = "step" + std::to_string(k + 1) + "_";
-      d.sampled[key + "joint"] = st.joint + 1;
-      d.sampled[key + "amplitude"] = st.amplitude;
-      d.sampled[key + "onset"] = st.t_on;
-      d.sampled[key + "duration"] = st.t_off - st.t_on;
-    }
-  }
-};
+void record(TrialDraw& d, const std::string& name, int i, double v) { d.sampled[name + std::to_string(i + 1)] = v; }
 }  // namespace
+
+// The table's order keys the streams (16 g + i): new groups go last.
+const std::vector<AppGroup>& app_groups() {
+  using D = GroupDraw;
+  using S = PerturbationSpread;
+  constexpr GroupScope once = GroupScope::Once, link = GroupScope::PerLink;
+  static const std::vector<AppGroup> table = {
+      {"mass", &S::mass, D::Relative, link, 0, false, [](TrialDraw& d, int i, double f) { record(d, "mass", i, d.plant.m(i) *= f); }},
+      {"inertia", &S::inertia, D::Relative, link, 0, false, [](TrialDraw& d, int i, double f) { record(d, "inertia", i, d.plant.J(i) *= f); }},
+      {"com", &S::com, D::Relative, link, 0, false, [](TrialDraw& d, int i, double f) { record(d, "com", i, d.plant.l(i) *= f); }},
+      {"length", &S::length, D::Relative, link, 0, false, [](TrialDraw& d, int i, double f) { record(d, "length", i, d.plant.L(i) *= f); }},
+      {"gravity", &S::gravity, D::Relative, once, 0, false, [](TrialDraw& d, int, double f) { d.sampled["g"] = d.plant.g *= f; }},
+      {"viscous", &S::viscous, D::Uniform, link, 100.0, false,
+       [](TrialDraw& d, int i, double v) { record(d, "viscous", i, d.imperfections.viscous(i) = v); }},
+      {"coulomb", &S::coulomb, D::Uniform, link, 1000.0, false,
+       [](TrialDraw& d, int i, double v) { record(d, "coulomb", i, d.imperfections.coulomb(i) = v); }},
+      {"q_noise", &S::q_noise, D::Fixed, once, 3.15, true, [](TrialDraw& d, int, double v) { d.sampled["q_noise"] = d.imperfections.q_noise = v; }},
+      {"dq_noise", &S::dq_noise, D::Fixed, once, 100.0, true, [](TrialDraw& d, int, double v) { d.sampled["dq_noise"] = d.imperfections.dq_noise = v; }},
+      {"torque_noise", &S::torque_noise, D::Fixed, once, 1e4, true,
+       [](TrialDraw& d, int, double v) { d.sampled["torque_noise"] = d.imperfections.torque_noise = v; }},
+      {"delay", &S::delay, D::Uniform, once, 1.0, true, [](TrialDraw& d, int, double v) {  // whole control periods
+         d.imperfections.delay_samples = static_cast<int>(std::lround(v * d.rate_hz));
+         d.sampled["delay"] = d.imperfections.delay_samples / d.rate_hz;
+       }},
+      {"lag", &S::lag, D::Uniform, once, 10.0, true, [](TrialDraw& d, int, double v) { d.sampled["lag"] = d.imperfections.lag = v; }},
+      {"initial_error", &S::initial_error, D::Symmetric, link, 3.15, false,
+       [](TrialDraw& d, int i, double v) { d.sampled["q0_" + std::to_string(i + 1)] = d.x0(i) += v; }},
+      // relative, like a mass; 0 (none) stays none
+      {"torque_limit", &S::torque_limit, D::Relative, once, 0, false,
+       [](TrialDraw& d, int, double f) { d.sampled["torque_limit"] = d.torque_limit *= f; }},
+  };
+  return table;
+}
 
 TrialDraw draw_trial(const SweepConfig& s, const Cell& cell, int trial, std::uint64_t seed) {
   const Config& cfg = s.cases[cell.case_index];
-  const double p = s.levels[cell.level_index] / 100.0;
   TrialDraw d;
   d.plant = cfg.problem.plant;
   d.x0 = cfg.problem.x0;
   d.torque_limit = torque_limit_of(s, cfg);
-  Drawer draw{s, CounterRng{seed, cell_key(cell.id)}, trial, d};
-  const double rate = cfg.closed_loop.rate_hz;  // with the sweep's override applied
-  const auto& names = parameter_names();
-  for (size_t g = 0; g < names.size(); ++g) {
-    const double spread = spread_of(s.spread, names[g]) * p;
-    if ((cell.parameter == "all" || cell.parameter == names[g]) && spread != 0) draw.group(g, names[g], spread, rate);
-  }
+  d.rate_hz = cfg.closed_loop.rate_hz;  // with the sweep's override applied
+  const CounterRng rng{seed, cell_key(cell.id)};
+  draw_groups(app_groups(), s.spread, s.levels[cell.level_index], cell.parameter, s.distribution, rng, trial, 3, d);
   // Measurement and torque noise: a key per trial, counters = sample index.
   d.imperfections.noise = CounterRng{seed ^ 0xA5A5A5A5A5A5A5A5ULL, cell_key(cell.id) + 0x9E3779B97F4A7C15ULL * (trial + 1)};
-  draw.steps(s.scenarios[cell.scenario_index]);
+  draw_steps(s.scenarios[cell.scenario_index], rng, trial, d);
   if (d.sampled.is_null()) d.sampled = nlohmann::json::object();
   return d;
 }
@@ -125,6 +107,52 @@ nlohmann::json run_trial(const SweepConfig& s, const Cell& cell, int trial, std:
     row["metrics"] = nullptr;
   }
   return row;
+}
+
+nlohmann::json sweep_config_json(const SweepConfig& s) {
+  nlohmann::json j;
+  j["name"] = s.name;
+  j["path"] = s.path;
+  j["trials"] = s.trials;
+  j["mode"] = s.one_at_a_time ? "one_at_a_time" : "joint";
+  j["distribution"] = name_of(kDistributionNames, s.distribution);
+  j["levels"] = s.levels;
+  j["rate_hz"] = s.rate_hz;
+  j["pipelines"] = s.pipelines;
+  nlohmann::json cases = nlohmann::json::array();
+  for (size_t i = 0; i < s.cases.size(); ++i)
+    cases.push_back({{"file", s.case_paths[i]}, {"name", s.cases[i].name}, {"params", params_to_json(s.cases[i].trajectory)},
+                     {"rate_hz", s.cases[i].closed_loop.rate_hz},
+                     {"integrator", plant_integrator_json(s.cases[i].closed_loop)},
+                     {"sensing", sensing_json(s.cases[i].sensing)}});
+  j["cases"] = cases;
+  j["perturbations"] = spreads_json(app_groups(), s.spread);
+  nlohmann::json sc = nlohmann::json::array();
+  for (const Scenario& x : s.scenarios) {
+    nlohmann::json steps = nlohmann::json::array();
+    for (const DisturbanceDraw& d : x.steps)
+      steps.push_back({{"joint", d.joint + 1},
+                       {"amplitude", {d.amplitude_lo, d.amplitude_hi}},
+                       {"onset", {d.onset_lo, d.onset_hi}},
+                       {"duration", {d.duration_lo, d.duration_hi}}});
+    sc.push_back({{"name", x.name}, {"steps", steps}});
+  }
+  j["scenarios"] = sc;
+  return j;
+}
+
+SweepPlan sweep_plan(const SweepConfig& s) {
+  SweepPlan p;
+  p.path = s.path;
+  p.name = s.name;
+  p.trials = s.trials;
+  const std::vector<Cell> cells = enumerate_cells(s);
+  for (const Cell& c : cells)
+    p.cells.push_back({c.id, s.pipelines[c.pipeline], s.cases[c.case_index].name, c.parameter, s.scenarios[c.scenario_index].name,
+                       s.levels[c.level_index]});
+  p.config = sweep_config_json(s);
+  p.run = [&s, cells](int cell, int trial, std::uint64_t seed) { return run_trial(s, cells[cell], trial, seed); };
+  return p;
 }
 
 }  // namespace swingup::mc

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sweep_config.hpp"
+#include "sweep_plan.hpp"
 
 namespace swingup::mc {
 
@@ -16,6 +17,7 @@ struct TrialDraw {
   Vec6 x0;
   std::vector<StepDisturbance> disturbances;
   double torque_limit = 0;  ///< the actuator's [N m]; 0: none
+  double rate_hz = 0;       ///< the control rate a delay is quantised to
   nlohmann::json sampled;  ///< every drawn value, by name
 };
 
@@ -24,6 +26,11 @@ TrialDraw draw_trial(const SweepConfig& s, const Cell& cell, int trial, std::uin
 /// The trial's row: ids, sampled values, success, failure reason and metrics. Never
 /// throws for numerical trouble: a failed trial is a row with its reason.
 nlohmann::json run_trial(const SweepConfig& s, const Cell& cell, int trial, std::uint64_t seed);
+
+/// The resolved config as JSON (what manifest.json and summary.json call "config").
+nlohmann::json sweep_config_json(const SweepConfig& s);
+/// The APP sweep as the runner sees it; `s` must outlive the plan (its trials read it).
+SweepPlan sweep_plan(const SweepConfig& s);
 
 /// FNV-1a of a cell id: the key half that makes a cell's stream independent of the
 /// cell's position in the grid (so shards and grid edits do not move randomness).

@@ -167,18 +167,24 @@ void distributions_section(Html& h, const SweepInput& in, const TorqueLimits& li
       return f.is_array() && f.size() > static_cast<size_t>(j) ? num_at(f[j], "delta") : NAN;
     };
   };
-  const std::vector<Metric> metrics = {
-      {"Fluctuation delta of q2 after the switch", "delta q2 [rad]", true, true, false, fluct(1)},
-      {"Fluctuation delta of q1 after the switch", "delta q1 [rad]", true, true, false, fluct(0)},
-      {"Max commanded torque", "max |tau1| commanded [N m]", true, true, true,
+  // A chain's torque is its actuated joint's; it has no fluctuation deltas (eq. 37 is the APP's).
+  const std::string tau = in.chain ? "tau (actuated joint)" : "tau1";
+  std::vector<Metric> metrics;
+  if (!in.chain) {
+    metrics.push_back({"Fluctuation delta of q2 after the switch", "delta q2 [rad]", true, true, false, fluct(1)});
+    metrics.push_back({"Fluctuation delta of q1 after the switch", "delta q1 [rad]", true, true, false, fluct(0)});
+  }
+  const std::vector<Metric> rest = {
+      {"Max commanded torque", "max |" + tau + "| commanded [N m]", true, true, true,
        [](const json& m) { return num_at(m, "max_torque"); }},
-      {"Max applied torque (after the actuator's saturation)", "max |tau1| applied [N m]", true, true, true,
+      {"Max applied torque (after the actuator's saturation)", "max |" + tau + "| applied [N m]", true, true, true,
        [](const json& m) { return num_at(m, "max_applied_torque"); }},
       {"State error at the switch", "|x - x*|_1 at t_s", true, false, false,
        [](const json& m) { return num_at(m, "state_error_at_switch_l1"); }},
       {"Settle time", "settle time after t_s [s]", false, true, false,
        [](const json& m) { return num_at(m, "settle_time"); }},
   };
+  metrics.insert(metrics.end(), rest.begin(), rest.end());
   for (const Metric& m : metrics) distribution_figure(h, in, m, limits);
 }
 

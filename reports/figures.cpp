@@ -40,8 +40,10 @@ void success_panel(Html& h, const PanelCells& by_pipe, const std::string& captio
 // case and a column per scenario, a line per pipeline in every panel (one legend above).
 void success_section(Html& h, const SweepInput& in) {
   h.section("success", "Success rate against perturbation level");
-  h.body << "<p>Success: the state stays within the success tolerance of the target for the last "
-            "second. Bands: Wilson 95 % intervals. Rows: cases; columns: scenarios.</p>\n<p class='legend'>";
+  h.body << (in.chain ? "<p>Success: at the end, every angle within the sweep's angle_tolerance of the goal (wrapped) "
+                        "and every velocity within its velocity_tolerance."
+                      : "<p>Success: the state stays within the success tolerance of the target for the last second.")
+         << " Bands: Wilson 95 % intervals. Rows: cases; columns: scenarios.</p>\n<p class='legend'>";
   for (size_t p = 0; p < in.pipelines.size(); ++p) h.body << legend_item(colour(p), in.pipelines[p]);
   h.body << "</p>\n";
   std::map<std::string, std::map<std::pair<int, int>, PanelCells>> grids;  // parameter -> (case, scenario)

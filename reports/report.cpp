@@ -9,6 +9,7 @@
 #include "nights.hpp"
 #include "report_input.hpp"
 #include "sections.hpp"
+#include "chain_sweep.hpp"
 #include "sweep_config.hpp"
 #include "swingup/files/atomic_file.hpp"
 
@@ -50,17 +51,19 @@ std::vector<BenchNight> bench_history(const ReportOptions& o) {
 // limits and sensing: by the absolute path run.json records, else as the summary names
 // it (relative to where the sweep ran: a sweep from another machine); the report still
 // renders (without them, and says so) when it has moved or changed.
-std::optional<mc::SweepConfig> reload_sweep(const SweepInput& in, std::string& why) {
+template <class Config>
+std::optional<Config> reload_sweep(const SweepInput& in, std::string& why, Config (*load)(const std::string&)) {
   const std::string given = in.summary["config"].value("path", "");
   const std::string recorded = in.run.is_object() ? in.run.value("config_file", "") : "";
   const bool use_recorded = !recorded.empty() && fs::exists(recorded);
   try {
-    return mc::load_sweep_config(use_recorded ? recorded : given);
+    return load(use_recorded ? recorded : given);
   } catch (const std::exception& e) {
     why = e.what();
     return std::nullopt;
   }
 }
+mc::SweepConfig load_app_sweep(const std::string& path) { return mc::load_sweep_config(path); }
 }  // namespace
 
 void write_report(const ReportOptions& o) {
@@ -68,7 +71,13 @@ void write_report(const ReportOptions& o) {
   json base;
   if (!o.baseline_dir.empty()) base = read_summary(o.baseline_dir + "/summary.json");
   std::string why;
-  const std::optional<mc::SweepConfig> sweep = reload_sweep(in, why);
+  // A chain sweep reloads as one (its examples); its limits are in the summary's cases.
+  std::optional<mc::SweepConfig> sweep;
+  std::optional<mc::ChainSweepConfig> chain;
+  if (in.chain)
+    chain = reload_sweep(in, why, &mc::load_chain_sweep_config);
+  else
+    sweep = reload_sweep(in, why, &load_app_sweep);
   const bool bench = fs::exists(fs::path(o.sweep_dir) / "bench.json");
   const std::vector<BenchNight> bench_nights = bench ? bench_history(o) : std::vector<BenchNight>{};
   TorqueLimits limits;
@@ -78,21 +87,25 @@ void write_report(const ReportOptions& o) {
       limits[c.name] = mc::torque_limit_of(*sweep, c);
       sensing[c.name] = c.sensing;
     }
+  if (in.chain)
+    for (const json& c : in.summary["config"]["cases"]) limits[c.value("name", "")] = num_at(c, "torque_limit");
 
   Html h;
   glance_section(h, in, o.baseline_dir.empty() ? nullptr : &base, o.baseline_dir, bench_nights, limits);
   about_section(h, in);
-  if (!sweep)
+  const bool reloaded = sweep || chain;
+  if (!reloaded)
     h.body << "<p class='warning'>The sweep config could not be reloaded (" << html_escape(why)
            << "): the example runs and the cases' actuator limits and sensing settings are left out.</p>\n";
   if (!o.baseline_dir.empty()) trend_section(h, in, base, o.baseline_dir);
   success_section(h, in);
   distributions_section(h, in, limits);
-  roa_section(h, in);
+  if (!in.chain) roa_section(h, in);  // the APP's balance LQR at t_s
   comparison_section(h, in);
   sensing_section(h, in, sensing);
   if (o.examples && sweep) examples_section(h, in, *sweep);
-  if (o.examples && !sweep) {
+  if (o.examples && chain) chain_examples_section(h, *chain);
+  if (o.examples && !reloaded) {
     h.section("examples", "Example runs (nominal plant)");
     h.body << "<p>Example runs skipped: " << html_escape(why) << "</p>\n";
   }

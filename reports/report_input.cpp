@@ -130,6 +130,7 @@ SweepInput load_sweep_input(const std::string& dir) {
   in.pipelines = config["pipelines"].get<std::vector<std::string>>();
   in.cases = names(need(config, "cases", sp, "config."), sp, "config.cases");
   in.scenarios = names(need(config, "scenarios", sp, "config."), sp, "config.scenarios");
+  if (config.contains("kind")) in.chain = need_as<std::string>(config, "kind", sp, "config.") == "chain";
   for (size_t i = 0; i < in.summary["cells"].size(); ++i)
     in.cells.push_back(read_cell(in.summary["cells"][i], sp, "cells[" + std::to_string(i) + "]."));
   read_trials(in, mc::final_rows_path(dir));

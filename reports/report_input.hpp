@@ -33,6 +33,7 @@ struct SweepInput {
   nlohmann::json summary, run, roa;  ///< run, roa: null when the file is absent
   std::vector<nlohmann::json> rows;
   std::vector<std::string> pipelines, cases, scenarios;  ///< in the sweep config's order
+  bool chain = false;  ///< a chain sweep (config.kind "chain", docs/plants.md 'Sweeps'): no fluctuation, no RoA
   std::vector<CellInfo> cells;
   std::vector<TrialInfo> trials;
 

@@ -10,6 +10,7 @@
 
 namespace swingup::mc {
 struct SweepConfig;
+struct ChainSweepConfig;
 }
 
 namespace swingup::report {
@@ -45,5 +46,7 @@ void sensing_section(Html& h, const SweepInput& in, const SensingOf& of);
 void sensing_figures(Html& h, const SweepInput& in, const SensingOf& of);
 /// Nominal runs of every case and pipeline; `sweep` is the sweep config, reloaded.
 void examples_section(Html& h, const SweepInput& in, const mc::SweepConfig& sweep);
+/// The same for a chain sweep: one panel per joint, then velocities and torque.
+void chain_examples_section(Html& h, const mc::ChainSweepConfig& sweep);
 
 }  // namespace swingup::report

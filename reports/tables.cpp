@@ -124,14 +124,25 @@ void trend_section(Html& h, const SweepInput& in, const json& base, const std::s
   h.body << "</table>\n";
 }
 
+// A chain sweep has no fluctuation deltas (the APP paper's eq. 37 metric): success alone.
 void comparison_section(Html& h, const SweepInput& in) {
-  h.section("smc-vs-nftsmc", "Pipelines side by side; SMC against NFTSMC");
-  h.body << "<p>Per condition: the success of every pipeline and the median fluctuation delta of each joint after "
-            "the switch (q1, q2, q3); eta = (delta<sub>SMC</sub> &minus; delta<sub>NFTSMC</sub>) / delta<sub>SMC</sub> "
-            "(paper, eq. 37: 56.8 %), shown where both stabilised every trial of the condition.</p>\n<table><tr><th>case</th><th>parameter</th><th>level [%]</th><th>scenario</th>";
+  const bool deltas_too = !in.chain;
+  if (deltas_too) {
+    h.section("smc-vs-nftsmc", "Pipelines side by side; SMC against NFTSMC");
+    h.body << "<p>Per condition: the success of every pipeline and the median fluctuation delta of each joint after "
+              "the switch (q1, q2, q3); eta = (delta<sub>SMC</sub> &minus; delta<sub>NFTSMC</sub>) / delta<sub>SMC</sub> "
+              "(paper, eq. 37: 56.8 %), shown where both stabilised every trial of the condition.</p>\n";
+  } else {
+    h.section("pipelines-side-by-side", "Pipelines side by side");
+    h.body << "<p>Per condition: the trials every pipeline stabilised.</p>\n";
+  }
+  h.body << "<table><tr><th>case</th><th>parameter</th><th>level [%]</th><th>scenario</th>";
   for (const std::string& p : in.pipelines) h.body << "<th>" << html_escape(p) << " success</th>";
-  for (const std::string& p : in.pipelines) h.body << "<th>delta " << html_escape(p) << "</th>";
-  h.body << "<th>eta SMC vs NFTSMC</th></tr>\n";
+  if (deltas_too) {
+    for (const std::string& p : in.pipelines) h.body << "<th>delta " << html_escape(p) << "</th>";
+    h.body << "<th>eta SMC vs NFTSMC</th>";
+  }
+  h.body << "</tr>\n";
   std::vector<std::vector<const CellInfo*>> rows;  // one per condition, by pipeline index
   const CellInfo* prev = nullptr;
   for (const CellInfo* c : sorted_cells(in)) {
@@ -150,8 +161,11 @@ void comparison_section(Html& h, const SweepInput& in) {
     h.body << "<tr>" << td(html_escape(any->case_name)) << td(html_escape(any->parameter)) << td(fmt(any->level), true)
            << td(html_escape(any->scenario));
     for (const CellInfo* c : r) h.body << td(c ? ratio(c->successes, c->trials) : "&ndash;", true);
-    for (const CellInfo* c : r) h.body << td(deltas(c));
-    h.body << td(eta(at(r, n), at(r, s))) << "</tr>\n";
+    if (deltas_too) {
+      for (const CellInfo* c : r) h.body << td(deltas(c));
+      h.body << td(eta(at(r, n), at(r, s)));
+    }
+    h.body << "</tr>\n";
   }
   h.body << "</table>\n";
 }

@@ -33,6 +33,13 @@ else()
 endif()
 # swingup plant on every shipped plant file (docs/plants.md).
 add_test(NAME cli.plant COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plant.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs/plants)
+# With MPI built in, the chain sweep also runs on two ranks.
+set(SWINGUP_CHAIN_MPIEXEC "")
+if(SWINGUP_MPI_ENABLED)
+  set(SWINGUP_CHAIN_MPIEXEC ${MPIEXEC_EXECUTABLE})
+endif()
+add_test(NAME cli.chain_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/chain_sweep.sh $<TARGET_FILE:swingup>
+         ${CMAKE_CURRENT_SOURCE_DIR}/data ${SWINGUP_CHAIN_MPIEXEC})
 # The APP's golden outputs: a refactor keeps every number within 1e-12 relative
 # (docs/architecture.md, 'Golden outputs'; scripts/golden.sh --update rewrites them).
 add_test(NAME golden.app COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/golden.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR})

@@ -34,7 +34,7 @@ lint.doc_claims). Usage: tests/cli/doc_claims.py REPO_ROOT [-v]
 7. sections: a citation "docs/x.md, 'Title'" in a comment or a document names a heading
    of docs/x.md, and a link "(x.md#anchor)" in docs/*.md and README.md one of its anchors.
 8. perturbation groups: every function or struct of montecarlo/ that lists two or more
-   of the groups of parameter_names() (as names or as PerturbationSpread fields) is
+   of the groups of the APP's table, app_groups() (as names or as spread fields), is
    named in docs/architecture.md's recipe for adding a group.
 
 Prints each check and each failure as FILE:LINE: message; exit status 1 on any failure.
@@ -587,11 +587,11 @@ def check_perturbation_groups(root, rep):
         rep.fail(doc, 1, "no recipe for a perturbation group ('- A perturbation group of the sweeps')")
         return
     recipe, line = b.group(0), line_of(text, b.start())
-    src = read(root, "montecarlo/sweep_config.cpp")
-    m = re.search(r"parameter_names\(\)\s*\{(.*?)\}", src, re.S)
-    groups = re.findall(r'"(\w+)"', m.group(1)) if m else []
+    # The groups are the rows of the APP's table, app_groups() in trial.cpp: {"name", &S::field, ...}.
+    src = read(root, "montecarlo/trial.cpp")
+    groups = re.findall(r'\{"(\w+)", &S::\w+', src)
     if len(groups) < 2:
-        rep.fail("montecarlo/sweep_config.cpp", 1, "cannot read the groups of parameter_names()")
+        rep.fail("montecarlo/trial.cpp", 1, "cannot read the groups of app_groups()")
         return
     hit = re.compile(r'"(%s)"|\.(%s)\b|\b(%s)\s*=\s*0\b' % (("|".join(groups),) * 3))
     places = []

@@ -42,6 +42,7 @@ inline constexpr Named<AngleZero> kAngleZeroNames[] = {{AngleZero::Upright, "upr
 template <int N>
 struct ChainParams {
   static_assert(N >= 2 && N <= 4, "chains of 2 to 4 links");
+  static constexpr int kLinks = N;
   using VecN = Eigen::Matrix<double, N, 1>;
   VecN m = VecN::Ones();                 ///< link masses [kg]
   VecN L = VecN::Ones();                 ///< link lengths, joint i to joint i + 1 [m]

@@ -24,54 +24,123 @@ void ChainFlightOptions::validate() const {
 }
 
 template <int N>
-ChainParams<N> perturbed_chain(const ChainParams<N>& p, const ChainFlightOptions& o, std::uint64_t trial) {
-  const CounterRng rng{o.seed, 0x666c6967ULL};  // "flig"
+ChainParams<N> varied_chain(const ChainParams<N>& p, const ChainVariation& v) {
   ChainParams<N> q = p;
-  for (int i = 0; i < N; ++i) {  // streams 3 i + {0, 1, 2}: mass, length, inertia of link i
-    const double fm = 1 + o.spread * rng.symmetric(trial, 3 * i), fl = 1 + o.spread * rng.symmetric(trial, 3 * i + 1);
-    const double fi = 1 + o.spread * rng.symmetric(trial, 3 * i + 2);
-    q.m(i) *= fm, q.L(i) *= fl, q.r(i) *= fl;
-    if (q.inertia_about == InertiaAbout::Pivot)  // the link's own inertia moves by fi; its m r^2 with m and r
-      q.I(i) = fi * (p.I(i) - p.m(i) * p.r(i) * p.r(i)) + q.m(i) * q.r(i) * q.r(i);
+  for (int i = 0; i < N; ++i) {
+    q.m(i) *= v.mass[i], q.L(i) *= v.length[i], q.r(i) *= v.length[i] * v.com[i];
+    if (q.inertia_about == InertiaAbout::Pivot)  // the link's own inertia moves; its m r^2 with m and r
+      q.I(i) = v.inertia[i] * (p.I(i) - p.m(i) * p.r(i) * p.r(i)) + q.m(i) * q.r(i) * q.r(i);
     else
-      q.I(i) *= fi;
+      q.I(i) *= v.inertia[i];
+    q.viscous(i) += v.viscous[i], q.coulomb(i) += v.coulomb[i];
   }
+  q.g *= v.gravity;
   validate(q);
   return q;
 }
 
+template <int N>
+ChainParams<N> perturbed_chain(const ChainParams<N>& p, const ChainFlightOptions& o, std::uint64_t trial) {
+  const CounterRng rng{o.seed, 0x666c6967ULL};  // "flig"
+  ChainVariation v;
+  for (int i = 0; i < N; ++i) {  // streams 3 i + {0, 1, 2}: mass, length, inertia of link i
+    v.mass[i] = 1 + o.spread * rng.symmetric(trial, 3 * i), v.length[i] = 1 + o.spread * rng.symmetric(trial, 3 * i + 1);
+    v.inertia[i] = 1 + o.spread * rng.symmetric(trial, 3 * i + 2);
+  }
+  return varied_chain(p, v);
+}
+
+template <int N>
+ChainTrialInputs<N> ChainTrialInputs<N>::nominal(const ChainCase& cs, const Samples<2 * N>& nominal) {
+  ChainTrialInputs in;
+  in.x0 = nominal.x.front();
+  in.torque_limit = cs.torque_limit;
+  return in;
+}
 
 template <int N>
 ChainFlightResult fly_chain_nominal(const ChainModel<N>& plant, int joint, const ChainCase& cs, const Samples<2 * N>& nominal,
                                     const ChainTvlqr<N>& tvlqr, const ChainFlightOptions& o) {
+  Eigen::Matrix<double, 2 * N, 1> goal;
+  for (int i = 0; i < 2 * N; ++i) goal(i) = cs.target[i];
+  return fly_chain<N>(plant, joint, nominal, tvlqr, o, ChainTrialInputs<N>::nominal(cs, nominal), goal);
+}
+
+namespace {
+// The error from the goal, its angles wrapped.
+template <int N>
+Eigen::Matrix<double, 2 * N, 1> goal_error(const Eigen::Matrix<double, 2 * N, 1>& x, const Eigen::Matrix<double, 2 * N, 1>& goal) {
+  Eigen::Matrix<double, 2 * N, 1> e = x - goal;
+  for (int i = 0; i < N; ++i) e(i) = wrap_to_upright(e(i));
+  return e;
+}
+template <int N>
+bool within(const Eigen::Matrix<double, 2 * N, 1>& e, const ChainFlightOptions& o) {
+  return e.template head<N>().cwiseAbs().maxCoeff() < o.angle_tolerance && e.template tail<N>().cwiseAbs().maxCoeff() < o.velocity_tolerance;
+}
+// The end-of-flight metrics of the final state x after `flown` samples of length h, the
+// nominal's n among them; `last_outside`: the last sample after the hand-over outside the tolerances.
+template <int N>
+void finish(ChainFlightResult& r, const Eigen::Matrix<double, 2 * N, 1>& x, const Eigen::Matrix<double, 2 * N, 1>& goal,
+            const ChainFlightOptions& o, long flown, long saturated, long n, long last_outside, double h) {
+  r.saturated_fraction = flown > 0 ? static_cast<double>(saturated) / flown : 0.0;
+  r.finite = x.allFinite();
+  if (!r.finite) {
+    r.final_angle_error = r.final_velocity = INFINITY;
+    return;
+  }
+  const Eigen::Matrix<double, 2 * N, 1> e = goal_error<N>(x, goal);
+  r.final_angle_error = e.template head<N>().cwiseAbs().maxCoeff();
+  r.final_velocity = e.template tail<N>().cwiseAbs().maxCoeff();
+  r.final_error_l1 = e.template lpNorm<1>();
+  r.success = within<N>(e, o);
+  if (r.success) r.settle_time = (std::max(last_outside + 1, n) - n) * h;
+}
+}  // namespace
+
+template <int N>
+ChainFlightResult fly_chain(const ChainModel<N>& plant, int joint, const Samples<2 * N>& nominal, const ChainTvlqr<N>& tvlqr,
+                            const ChainFlightOptions& o, const ChainTrialInputs<N>& in,
+                            const Eigen::Matrix<double, 2 * N, 1>& goal, std::vector<ChainTraceRow>* trace) {
   o.validate();
+  if (in.delay_samples < 0 || in.delay_samples > kMaxChainDelay)
+    throw std::invalid_argument("ChainTrialInputs.delay_samples = " + std::to_string(in.delay_samples) + ": allowed [0, " +
+                                std::to_string(kMaxChainDelay) + "]");
   using VecX = Eigen::Matrix<double, 2 * N, 1>;
   const ChainInputModel<N> m{&plant, joint};
-  const int n = nominal.samples();
-  const double h = nominal.T / n, lim = cs.torque_limit > 0 ? cs.torque_limit : INFINITY;
+  const long n = nominal.samples();
+  const double h = nominal.T / n, lim = in.torque_limit > 0 ? in.torque_limit : INFINITY;
   const long balance = std::lround(o.balance / h);
-  VecX goal, x = nominal.x.front();
-  for (int i = 0; i < 2 * N; ++i) goal(i) = cs.target[i];
+  std::array<VecX, kMaxChainDelay + 1> past;  // past[k % size]: the state at the start of sample k
+  VecX x = in.x0;
   ChainFlightResult r;
-  for (long k = 0; k < n + balance && x.allFinite(); ++k) {
-    double u;
-    if (k < n) {
-      u = nominal.u[k] - tvlqr.K[k].dot(x - nominal.x[k]);
-    } else {
-      VecX e = x - goal;
-      for (int i = 0; i < N; ++i) e(i) = wrap_to_upright(e(i));
-      u = -tvlqr.K_goal.dot(e);
-    }
+  long saturated = 0, k = 0, last_outside = -1;
+  const auto row = [&](double command, double applied) {
+    ChainTraceRow t;
+    t.t = k * h, t.command = command, t.applied = applied;
+    for (int j = 0; j < 2 * N; ++j) t.x[j] = x(j);
+    trace->push_back(t);
+  };
+  if (trace) trace->reserve(trace->size() + n + balance + 1);
+  for (; k < n + balance && x.allFinite(); ++k) {
+    past[k % past.size()] = x;
+    VecX y = past[std::max(0L, k - in.delay_samples) % past.size()];  // what the controller sees
+    if (in.q_noise > 0 || in.dq_noise > 0)
+      for (int j = 0; j < 2 * N; ++j) y(j) += (j < N ? in.q_noise : in.dq_noise) * in.noise.normal(k, 10 + j);
+    double u = k < n ? nominal.u[k] - (in.feedback ? tvlqr.K[k].dot(y - nominal.x[k]) : 0.0) : -tvlqr.K_goal.dot(goal_error<N>(y, goal));
+    if (in.torque_noise > 0) u += in.torque_noise * in.noise.normal(k, 2);
+    const double command = u;
+    r.max_commanded_torque = std::max(r.max_commanded_torque, std::abs(u));
+    saturated += std::abs(u) >= lim;
     u = std::clamp(u, -lim, lim);
     r.max_torque = std::max(r.max_torque, std::abs(u));
+    if (k == n) r.switch_error_l1 = goal_error<N>(x, goal).template lpNorm<1>();
+    if (k >= n && !within<N>(goal_error<N>(x, goal), o)) last_outside = k;
+    if (trace) row(command, u);
     rk4::integrate<2 * N>(m, x, u, h / o.steps, o.steps);
   }
-  for (int i = 0; i < N; ++i) {
-    r.final_angle_error = std::max(r.final_angle_error, std::abs(wrap_to_upright(x(i) - goal(i))));
-    r.final_velocity = std::max(r.final_velocity, std::abs(x(N + i)));
-  }
-  if (!x.allFinite()) r.final_angle_error = r.final_velocity = INFINITY;
-  r.success = r.final_angle_error < o.angle_tolerance && r.final_velocity < o.velocity_tolerance;
+  if (trace) row(0, 0);
+  finish<N>(r, x, goal, o, k, saturated, n, last_outside, h);
   return r;
 }
 
@@ -89,6 +158,11 @@ std::vector<ChainFlightResult> fly_chain_trials(const ChainParams<N>& p, int joi
 }
 
 #define SWINGUP_CHAIN_FLIGHT(N)                                                                                  \
+  template ChainParams<N> varied_chain<N>(const ChainParams<N>&, const ChainVariation&);                         \
+  template struct ChainTrialInputs<N>;                                                                          \
+  template ChainFlightResult fly_chain<N>(const ChainModel<N>&, int, const Samples<2 * N>&, const ChainTvlqr<N>&,  \
+                                          const ChainFlightOptions&, const ChainTrialInputs<N>&,                 \
+                                          const Eigen::Matrix<double, 2 * N, 1>&, std::vector<ChainTraceRow>*);  \
   template ChainParams<N> perturbed_chain<N>(const ChainParams<N>&, const ChainFlightOptions&, std::uint64_t);  \
   template ChainFlightResult fly_chain_nominal<N>(const ChainModel<N>&, int, const ChainCase&, const Samples<2 * N>&, \
                                                   const ChainTvlqr<N>&, const ChainFlightOptions&); \

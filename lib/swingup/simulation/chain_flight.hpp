@@ -6,8 +6,15 @@
 // sample; after the nominal's end the goal's LQR balances for `balance` seconds.
 // Success as for the balance: every angle within 0.1 rad of the goal (wrapped), every
 // velocity within 1 rad/s, at the end.
+//
+// fly_chain is the loop itself, with what a sweep's trial changes beyond the plant
+// (ChainTrialInputs: start, limit, measurement noise and delay, torque noise, feedback
+// off); its metrics are accumulated as it runs, no trace is kept.
+#include <array>
 #include <cstdint>
 #include <vector>
+
+#include "swingup/numerics/counter_rng.hpp"
 
 #include "swingup/control/chain_tvlqr.hpp"
 #include "swingup/model/chain_config.hpp"
@@ -26,12 +33,65 @@ struct ChainFlightOptions {
 
 struct ChainFlightResult {
   bool success = false;
-  double final_angle_error = 0, final_velocity = 0, max_torque = 0;
+  bool finite = true;             ///< false: the state left the finite numbers
+  double final_angle_error = 0;   ///< max over joints of |q - q*| (wrapped) at the end
+  double final_velocity = 0;      ///< max |dq| at the end
+  double max_torque = 0;          ///< max |u| applied (after the clip)
+  double max_commanded_torque = 0;  ///< max |u| the controller asked for (torque noise included)
+  double saturated_fraction = 0;  ///< samples with the command at or beyond the limit
+  double switch_error_l1 = NAN;   ///< |x - x*|_1 (angles wrapped) at the nominal's end, where the goal's LQR takes over
+  double final_error_l1 = NAN;    ///< the same at the end
+  double settle_time = NAN;       ///< after the hand-over, until the state stays within the tolerances (success only)
 };
+
+/// A perturbed chain: relative factors on each link's mass, length (its centre of mass
+/// moves with it), centre-of-mass distance and own inertia (about its centre of mass:
+/// with a pivot inertia, the m r^2 part follows m and r), friction added on each joint,
+/// gravity scaled. The identity leaves the plant as it is.
+struct ChainVariation {
+  std::array<double, 4> mass{1, 1, 1, 1}, length{1, 1, 1, 1}, com{1, 1, 1, 1}, inertia{1, 1, 1, 1};
+  std::array<double, 4> viscous{}, coulomb{};  ///< added [N m s/rad], [N m]
+  double gravity = 1;
+};
+/// Throws InvalidParameter (model/chain.hpp) when the varied plant is not a valid one.
+template <int N>
+ChainParams<N> varied_chain(const ChainParams<N>& p, const ChainVariation& v);
 
 /// The plant of trial `trial` (trial 0 of spread 0 is the nominal one); validated.
 template <int N>
 ChainParams<N> perturbed_chain(const ChainParams<N>& p, const ChainFlightOptions& o, std::uint64_t trial);
+
+/// The longest measurement delay a flight holds (its ring of past states is fixed-size).
+inline constexpr int kMaxChainDelay = 32;
+
+/// What one trial changes beyond the plant.
+template <int N>
+struct ChainTrialInputs {
+  Eigen::Matrix<double, 2 * N, 1> x0;  ///< the start
+  double torque_limit = 0;             ///< [N m] on the actuated joint; 0: none
+  double q_noise = 0, dq_noise = 0;    ///< measurement noise sigmas, drawn each sample [rad], [rad/s]
+  double torque_noise = 0;             ///< [N m] sigma, added to the command before the clip
+  int delay_samples = 0;               ///< the controller sees the state of this many samples ago, 0..kMaxChainDelay
+  CounterRng noise{1, 0};              ///< counters: (sample, channel)
+  bool feedback = true;                ///< false: the nominal's torques alone until the goal's LQR (feedforward)
+  /// The nominal's start, the case's limit, nothing else.
+  static ChainTrialInputs nominal(const ChainCase& cs, const Samples<2 * N>& nominal);
+};
+
+/// One sample of a flight: the state at its start and the torque held over it (the last
+/// row: the final state, no torque).
+struct ChainTraceRow {
+  double t = 0;
+  std::array<double, 8> x{};  ///< [q, dq], 2N used
+  double command = 0, applied = 0;
+};
+
+/// Flies `nominal` from in.x0 and returns the metrics; with `trace`, also every sample
+/// (reserved before the loop, which then does not allocate).
+template <int N>
+ChainFlightResult fly_chain(const ChainModel<N>& plant, int joint, const Samples<2 * N>& nominal,
+                            const ChainTvlqr<N>& tvlqr, const ChainFlightOptions& o, const ChainTrialInputs<N>& in,
+                            const Eigen::Matrix<double, 2 * N, 1>& goal, std::vector<ChainTraceRow>* trace = nullptr);
 
 template <int N>
 ChainFlightResult fly_chain_nominal(const ChainModel<N>& plant, int joint, const ChainCase& cs, const Samples<2 * N>& nominal,

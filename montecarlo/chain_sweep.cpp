@@ -1,0 +1,319 @@
+#include "chain_sweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include "swingup/files/config_reader.hpp"
+#include "swingup/optimisation/switching_cost.hpp"
+#include "sweep_config.hpp"
+#include "trial.hpp"
+
+namespace swingup::mc {
+
+namespace {
+void record(ChainTrialDraw& d, const char* name, int i, double v) { d.sampled[name + std::to_string(i + 1)] = v; }
+}  // namespace
+
+// The table's order keys the streams (16 g + i): new groups go last. Relative groups
+// record the varied value (the nominal times the drawn factor).
+const std::vector<ChainGroup>& chain_groups() {
+  using D = GroupDraw;
+  using S = ChainSpread;
+  using T = ChainTrialDraw;
+  constexpr GroupScope once = GroupScope::Once, link = GroupScope::PerLink;
+  static const std::vector<ChainGroup> table = {
+      {"mass", &S::mass, D::Relative, link, 0, false, [](T& d, int i, double f) { record(d, "mass", i, d.nominal.mass[i] * (d.variation.mass[i] = f)); }},
+      {"length", &S::length, D::Relative, link, 0, false,
+       [](T& d, int i, double f) { record(d, "length", i, d.nominal.length[i] * (d.variation.length[i] = f)); }},
+      {"com", &S::com, D::Relative, link, 0, false, [](T& d, int i, double f) { record(d, "com", i, d.nominal.com[i] * (d.variation.com[i] = f)); }},
+      {"inertia", &S::inertia, D::Relative, link, 0, false,
+       [](T& d, int i, double f) { record(d, "inertia", i, d.nominal.inertia[i] * (d.variation.inertia[i] = f)); }},
+      {"gravity", &S::gravity, D::Relative, once, 0, false, [](T& d, int, double f) { d.sampled["g"] = d.nominal.gravity * (d.variation.gravity = f); }},
+      {"viscous", &S::viscous, D::Uniform, link, 100.0, false, [](T& d, int i, double v) { record(d, "viscous", i, d.variation.viscous[i] = v); }},
+      {"coulomb", &S::coulomb, D::Uniform, link, 1000.0, false, [](T& d, int i, double v) { record(d, "coulomb", i, d.variation.coulomb[i] = v); }},
+      {"q_noise", &S::q_noise, D::Fixed, once, 3.15, true, [](T& d, int, double v) { d.sampled["q_noise"] = d.q_noise = v; }},
+      {"dq_noise", &S::dq_noise, D::Fixed, once, 100.0, true, [](T& d, int, double v) { d.sampled["dq_noise"] = d.dq_noise = v; }},
+      {"torque_noise", &S::torque_noise, D::Fixed, once, 1e4, true, [](T& d, int, double v) { d.sampled["torque_noise"] = d.torque_noise = v; }},
+      {"delay", &S::delay, D::Uniform, once, 1.0, true, [](T& d, int, double v) {  // whole samples of the nominal
+         d.delay_samples = static_cast<int>(std::lround(v * d.sample_hz));
+         d.sampled["delay"] = d.delay_samples / d.sample_hz;
+       }},
+      {"initial_error", &S::initial_error, D::Symmetric, link, 3.15, false,
+       [](T& d, int i, double v) { record(d, "q0_offset", i, d.q0_offset[i] = v); }},
+      {"torque_limit", &S::torque_limit, D::Relative, once, 0, false,
+       [](T& d, int, double f) { d.sampled["torque_limit"] = d.nominal.torque_limit * (d.torque_limit_factor = f); }},
+  };
+  return table;
+}
+
+bool is_chain_sweep_file(const std::string& path) {
+  try {
+    const TomlDocument doc(path);
+    return !doc.root().array_of_tables("case").empty();
+  } catch (const ConfigError&) {
+    return false;
+  }
+}
+
+namespace {
+template <int N>
+ChainDesign<N> design_case(const ChainSweepConfig& s, const ChainPlantConfig& plant, const ChainParams<N>& p,
+                           const std::string& nominal_file) {
+  ChainDesign<N> d;
+  d.model = make_chain_model(p);
+  try {
+    d.joint = single_actuated_joint(d.model);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(plant.file, "plant.actuated", std::string(e.what()) + " (a chain sweep flies one actuated joint)");
+  }
+  d.nominal = read_chain_nominal_file<N>(nominal_file, plant.name, plant.chain_case);
+  d.tvlqr = design_chain_tvlqr<N>(d.model, d.joint, d.nominal.samples, d.nominal.steps, s.weights);
+  for (int i = 0; i < 2 * N; ++i) d.goal(i) = plant.chain_case.target[i];
+  return d;
+}
+
+// What a trial's draws cannot be allowed to break, checked at the highest level: a centre
+// of mass beyond its (stretched) link, a delay longer than a flight holds.
+template <int N>
+void check_case(const TableReader& t, const ChainSweepConfig& s, const ChainPlantConfig& plant, const ChainDesign<N>& d) {
+  const double worst = s.levels.back() / 100.0 * (s.distribution == Distribution::Uniform ? 1.0 : kNormalLimit);
+  const ChainParams<N>& p = d.model.params;
+  for (int i = 0; i < N; ++i)
+    if (p.r(i) * (1.0 + s.spread.com * worst) > p.L(i))
+      t.fail("perturbations.com", "= " + std::to_string(s.spread.com) + " can move link " + std::to_string(i + 1) + "'s centre of mass (r = " +
+                                      std::to_string(p.r(i)) + " m) beyond its length (" + std::to_string(p.L(i)) + " m) in " + plant.file +
+                                      " at level " + std::to_string(s.levels.back()) + " %; allowed: r (1 + spread x level / 100) <= L");
+  const double hz = d.nominal.samples.samples() / d.nominal.samples.T;
+  if (std::lround(s.spread.delay * s.levels.back() / 100.0 * hz) > kMaxChainDelay)
+    t.fail("perturbations.delay", "= " + std::to_string(s.spread.delay) + " s is more than " + std::to_string(kMaxChainDelay) +
+                                      " samples of the nominal of " + plant.file + " (" + std::to_string(hz) +
+                                      " Hz) at level " + std::to_string(s.levels.back()) + " %; allowed: at most " +
+                                      std::to_string(kMaxChainDelay / hz) + " s");
+}
+
+void read_sweep_table(TableReader t, ChainSweepConfig& c) {
+  c.name = t.string_or("name", "chain-sweep");
+  if (c.name.empty() || c.name.find('/') != std::string::npos) t.fail("name", "= \"" + c.name + "\"; expected a non-empty name without '/'");
+  c.trials = static_cast<int>(t.integer("trials", 1, 10000000));
+  c.one_at_a_time = t.choice_or("mode", "joint", {"joint", "one_at_a_time"}) == "one_at_a_time";
+  c.distribution = t.enum_or("distribution", Distribution::Uniform, kDistributionNames);
+  c.pipelines = t.strings_or("pipelines", {"tvlqr"}, kChainPipelines);
+  if (c.pipelines.empty()) t.fail("pipelines", "is empty; allowed: some of \"tvlqr\", \"feedforward\"");
+  for (size_t i = 1; i < c.pipelines.size(); ++i)
+    if (std::find(c.pipelines.begin(), c.pipelines.begin() + static_cast<long>(i), c.pipelines[i]) != c.pipelines.begin() + static_cast<long>(i))
+      t.fail("pipelines", "names \"" + c.pipelines[i] + "\" twice; allowed: each pipeline once");
+  c.levels = t.number_list("levels", Range::closed(0.0, 100.0));
+  std::sort(c.levels.begin(), c.levels.end());
+  if (c.levels.empty()) t.fail("levels", "is empty; expected perturbation levels in % (e.g. [0, 5, 10])");
+  for (size_t i = 1; i < c.levels.size(); ++i)
+    if (level_id(c.levels[i]) == level_id(c.levels[i - 1]))
+      t.fail("levels", "holds two levels that are both \"" + level_id(c.levels[i]) + "\" in cell ids; allowed: distinct levels");
+  const ChainFlightOptions defaults;
+  c.flight.balance = t.number_or("balance", defaults.balance, Range::closed(0.0, 600.0));
+  c.flight.angle_tolerance = t.number_or("angle_tolerance", defaults.angle_tolerance, Range::open_closed(0.0, M_PI));
+  c.flight.velocity_tolerance = t.number_or("velocity_tolerance", defaults.velocity_tolerance, Range::open_closed(0.0, 1e6));
+  t.finish();
+}
+
+void read_tvlqr_table(TableReader t, ChainLqrWeights& w) {
+  const ChainLqrWeights defaults;
+  w.angle = t.number_or("q_angle", defaults.angle, Range::open_closed(0.0, 1e12));
+  w.velocity = t.number_or("q_velocity", defaults.velocity, Range::open_closed(0.0, 1e12));
+  w.input = t.number_or("r", defaults.input, Range::open_closed(0.0, 1e12));
+  t.finish();
+}
+
+ChainTrialDraw draw_chain_trial(const ChainSweepConfig& s, const PlanCell& cell, const ChainSweepCase& cs, int trial,
+                                std::uint64_t seed) {
+  ChainTrialDraw d;
+  int links = 0;
+  std::visit(
+      [&](const auto& design) {
+        constexpr int N = std::decay_t<decltype(design.model)>::kLinks;
+        links = N;
+        const ChainParams<N>& p = design.model.params;
+        for (int i = 0; i < N; ++i) {
+          d.nominal.mass[i] = p.m(i), d.nominal.length[i] = p.L(i), d.nominal.com[i] = p.r(i);
+          d.nominal.inertia[i] = p.inertia_about == InertiaAbout::Pivot ? p.I(i) - p.m(i) * p.r(i) * p.r(i) : p.I(i);
+        }
+        d.nominal.gravity = p.g;
+        d.sample_hz = design.nominal.samples.samples() / design.nominal.samples.T;
+      },
+      cs.design);
+  d.nominal.torque_limit = cs.plant.chain_case.torque_limit;
+  draw_groups(chain_groups(), s.spread, cell.level, cell.parameter, s.distribution, CounterRng{seed, cell_key(cell.id)}, trial,
+              links, d);
+  return d;
+}
+
+nlohmann::json metrics_json(const ChainFlightResult& r) {
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return {{"max_torque", num(r.max_commanded_torque)},    {"max_applied_torque", num(r.max_torque)},
+          {"saturated_fraction", num(r.saturated_fraction)}, {"state_error_at_switch_l1", num(r.switch_error_l1)},
+          {"final_error_l1", num(r.final_error_l1)},       {"settle_time", num(r.settle_time)},
+          {"final_angle_error", num(r.final_angle_error)}, {"final_velocity", num(r.final_velocity)}};
+}
+
+struct ChainCellRef {
+  PlanCell cell;
+  int case_index;
+  bool feedback;
+};
+
+std::vector<ChainCellRef> chain_cells(const ChainSweepConfig& s) {
+  std::vector<ChainCellRef> out;
+  const std::vector<std::string> params = perturbed_groups(chain_groups(), s.spread, s.one_at_a_time);
+  for (const std::string& pipeline : s.pipelines)
+    for (size_t c = 0; c < s.cases.size(); ++c)
+      for (const std::string& par : params)
+        for (double level : s.levels) {
+          const std::string& plant = s.cases[c].plant.name;
+          out.push_back({{pipeline + "/" + plant + "/" + par + "/" + level_id(level) + "/none", pipeline, plant, par, "none", level},
+                         static_cast<int>(c),
+                         pipeline == "tvlqr"});
+        }
+  return out;
+}
+
+nlohmann::json run_chain_trial(const ChainSweepConfig& s, const ChainCellRef& ref, int trial, std::uint64_t seed) {
+  const ChainSweepCase& cs = s.cases[ref.case_index];
+  const ChainTrialDraw d = draw_chain_trial(s, ref.cell, cs, trial, seed);
+  nlohmann::json row = {{"cell", ref.cell.id}, {"trial", trial}, {"sampled", d.sampled}};
+  try {
+    std::visit(
+        [&](const auto& design) {
+          constexpr int N = std::decay_t<decltype(design.model)>::kLinks;
+          const ChainModel<N> plant = make_chain_model(varied_chain<N>(design.model.params, d.variation));
+          ChainTrialInputs<N> in = ChainTrialInputs<N>::nominal(cs.plant.chain_case, design.nominal.samples);
+          for (int i = 0; i < N; ++i) in.x0(i) += d.q0_offset[i];
+          in.torque_limit *= d.torque_limit_factor;
+          in.q_noise = d.q_noise, in.dq_noise = d.dq_noise, in.torque_noise = d.torque_noise;
+          in.delay_samples = d.delay_samples;
+          in.noise = CounterRng{seed ^ 0xA5A5A5A5A5A5A5A5ULL, cell_key(ref.cell.id) + 0x9E3779B97F4A7C15ULL * (trial + 1)};
+          in.feedback = ref.feedback;
+          ChainFlightOptions fo = s.flight;
+          fo.steps = design.nominal.steps;
+          const ChainFlightResult r = fly_chain<N>(plant, design.joint, design.nominal.samples, design.tvlqr, fo, in, design.goal);
+          row["success"] = r.success;
+          row["failure"] = r.success ? "" : !r.finite ? "diverged (the state left the finite numbers)"
+                                                      : "not within the tolerances at the end";
+          row["metrics"] = metrics_json(r);
+        },
+        cs.design);
+  } catch (const std::exception& e) {  // a drawn plant that is not one (InvalidParameter)
+    row["success"] = false;
+    row["failure"] = std::string("error: ") + e.what();
+    row["metrics"] = nullptr;
+  }
+  return row;
+}
+
+nlohmann::json chain_sweep_json(const ChainSweepConfig& s) {
+  nlohmann::json cases = nlohmann::json::array();
+  for (const ChainSweepCase& c : s.cases)
+    std::visit(
+        [&](const auto& d) {
+          cases.push_back({{"file", c.plant_path}, {"nominal", c.nominal_path}, {"name", c.plant.name},
+                           {"links", std::decay_t<decltype(d.model)>::kLinks}, {"actuated_joint", d.joint + 1},
+                           {"torque_limit", c.plant.chain_case.torque_limit}, {"samples", d.nominal.samples.samples()},
+                           {"duration", d.nominal.samples.T}, {"steps_per_sample", d.nominal.steps}});
+        },
+        c.design);
+  return {{"kind", "chain"},
+          {"name", s.name},
+          {"path", s.path},
+          {"trials", s.trials},
+          {"mode", s.one_at_a_time ? "one_at_a_time" : "joint"},
+          {"distribution", name_of(kDistributionNames, s.distribution)},
+          {"levels", s.levels},
+          {"pipelines", s.pipelines},
+          {"cases", cases},
+          {"perturbations", spreads_json(chain_groups(), s.spread)},
+          {"scenarios", nlohmann::json::array({{{"name", "none"}, {"steps", nlohmann::json::array()}}})},
+          {"flight", {{"balance", s.flight.balance}, {"angle_tolerance", s.flight.angle_tolerance},
+                      {"velocity_tolerance", s.flight.velocity_tolerance}}},
+          {"tvlqr", {{"q_angle", s.weights.angle}, {"q_velocity", s.weights.velocity}, {"r", s.weights.input}}}};
+}
+}  // namespace
+
+ChainSweepConfig load_chain_sweep_config(const std::string& path) {
+  const TomlDocument doc(path);
+  TableReader root = doc.root();
+  ChainSweepConfig c;
+  c.path = path;
+  read_sweep_table(root.table("sweep"), c);
+  read_tvlqr_table(root.table("tvlqr", true), c.weights);
+  read_spreads(root.table("perturbations", true), chain_groups(), c.levels.back(), c.distribution, c.spread);
+  std::set<std::string> names;
+  for (TableReader& e : root.array_of_tables("case")) {
+    ChainSweepCase cs;
+    cs.plant_path = e.string_or("plant", "");
+    cs.nominal_path = e.string_or("nominal", "");
+    const std::string plant_file = e.path_or("plant", ""), nominal_file = e.path_or("nominal", "");
+    if (cs.plant_path.empty()) e.fail("plant", "missing; expected a plant file (configs/plants/)");
+    if (cs.nominal_path.empty()) e.fail("nominal", "missing; expected its chain nominal (swingup collocate on the plant file)");
+    e.finish();
+    cs.plant = load_chain_config(plant_file);
+    if (cs.plant.name.find('/') != std::string::npos || !names.insert(cs.plant.name).second)
+      e.fail("plant", "names " + plant_file + ", whose plant.name \"" + cs.plant.name +
+                          "\" is used twice or contains '/'; allowed: each plant once, names without '/'");
+    std::visit(
+        [&](const auto& p) {
+          constexpr int N = std::decay_t<decltype(p)>::kLinks;
+          ChainDesign<N> d = design_case<N>(c, cs.plant, p, nominal_file);
+          check_case<N>(root, c, cs.plant, d);
+          cs.design = std::move(d);
+        },
+        cs.plant.params);
+    c.cases.push_back(std::move(cs));
+  }
+  if (c.cases.empty()) root.fail("case", "is missing; expected [[case]] tables with plant and nominal");
+  root.finish();
+  const double trials = static_cast<double>(chain_cells(c).size()) * c.trials;
+  if (trials > kMaxSweepTrials)
+    throw ConfigError(path, "sweep.trials", "= " + std::to_string(c.trials) + " gives " + std::to_string(static_cast<long>(trials)) +
+                                                " trials; allowed: cells x trials <= 500000 (split the grid into several sweeps)");
+  return c;
+}
+
+ChainExample chain_example(const ChainSweepConfig& s, size_t c, const std::string& pipeline) {
+  const ChainSweepCase& cs = s.cases.at(c);
+  ChainExample ex;
+  ex.plant = cs.plant.name, ex.pipeline = pipeline, ex.torque_limit = cs.plant.chain_case.torque_limit;
+  std::visit(
+      [&](const auto& d) {
+        constexpr int N = std::decay_t<decltype(d.model)>::kLinks;
+        ex.links = N, ex.actuated_joint = d.joint, ex.switch_time = d.nominal.samples.T;
+        ChainTrialInputs<N> in = ChainTrialInputs<N>::nominal(cs.plant.chain_case, d.nominal.samples);
+        in.feedback = pipeline != "feedforward";
+        ChainFlightOptions fo = s.flight;
+        fo.steps = d.nominal.steps;
+        ex.result = fly_chain<N>(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, in, d.goal, &ex.trace);
+        const int n = d.nominal.samples.samples();
+        for (int k = 0; k <= n; ++k) {
+          ChainTraceRow r;
+          r.t = k * d.nominal.samples.T / n;
+          for (int j = 0; j < 2 * N; ++j) r.x[j] = d.nominal.samples.x[k](j);
+          if (k < n) r.command = r.applied = d.nominal.samples.u[k];
+          ex.reference.push_back(r);
+        }
+      },
+      cs.design);
+  return ex;
+}
+
+SweepPlan sweep_plan(const ChainSweepConfig& s) {
+  SweepPlan p;
+  p.path = s.path;
+  p.name = s.name;
+  p.trials = s.trials;
+  const std::vector<ChainCellRef> cells = chain_cells(s);
+  for (const ChainCellRef& c : cells) p.cells.push_back(c.cell);
+  p.config = chain_sweep_json(s);
+  p.run = [&s, cells](int cell, int trial, std::uint64_t seed) { return run_chain_trial(s, cells[cell], trial, seed); };
+  return p;
+}
+
+}  // namespace swingup::mc

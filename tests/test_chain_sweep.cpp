@@ -1,0 +1,204 @@
+// Chain sweeps (montecarlo/chain_sweep.hpp, docs/plants.md 'Sweeps'): the perturbation
+// table draws what it says, a trial at level 0 is the nominal flight, the nominal's own
+// torques reproduce its samples on the nominal plant, the limit holds under torque noise,
+// rows do not depend on the thread count, and bad sweeps are refused before any trial.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <string>
+
+#include "chain_sweep.hpp"
+#include "sweep_config.hpp"
+#include "sweep_runner.hpp"
+#include "swingup/files/config_reader.hpp"
+#include "swingup/numerics/parallel.hpp"
+
+using namespace swingup;
+using namespace swingup::mc;
+
+namespace {
+std::string src(const std::string& rel) { return std::string(SWINGUP_SOURCE_DIR) + "/" + rel; }
+
+const ChainSweepConfig& test_sweep() {
+  static const ChainSweepConfig s = load_chain_sweep_config(src("tests/data/chain_sweep.toml"));
+  return s;
+}
+
+int cell_of(const SweepPlan& p, const std::string& id) {
+  for (size_t i = 0; i < p.cells.size(); ++i)
+    if (p.cells[i].id == id) return static_cast<int>(i);
+  FAIL("no cell " << id);
+  return -1;
+}
+
+// A sweep file in a directory of its own (its plant and nominal paths are absolute).
+std::string write_sweep(const std::string& text) {
+  char dir[] = "/tmp/swingup-chain-sweep-XXXXXX";
+  REQUIRE(::mkdtemp(dir) != nullptr);
+  const std::string path = std::string(dir) + "/sweep.toml";
+  std::ofstream(path) << text;
+  return path;
+}
+std::string entry(const std::string& plant, const std::string& nominal) {
+  return "[[case]]\nplant = \"" + src("configs/plants/" + plant + ".toml") + "\"\nnominal = \"" +
+         src("configs/nominals/" + nominal + ".json") + "\"\n";
+}
+const std::string kCase = entry("pendubot-ideal", "pendubot-ideal");
+}  // namespace
+
+TEST_CASE("Chain sweep: a cell at level 0 flies the nominal plant, as swingup plant does", "[chain][chain_sweep]") {
+  const ChainSweepConfig& s = test_sweep();
+  const SweepPlan p = sweep_plan(s);
+  for (size_t c = 0; c < s.cases.size(); ++c) {
+    const std::string plant = s.cases[c].plant.name;
+    INFO(plant);
+    const auto& d = std::get<ChainDesign<2>>(s.cases[c].design);
+    ChainFlightOptions fo = s.flight;
+    fo.steps = d.nominal.steps;
+    const ChainFlightResult ref = fly_chain_nominal<2>(d.model, d.joint, s.cases[c].plant.chain_case, d.nominal.samples, d.tvlqr, fo);
+    REQUIRE(ref.success);
+    for (int t = 0; t < 3; ++t) {
+      const nlohmann::json row = p.run(cell_of(p, "tvlqr/" + plant + "/mass/0/none"), t, 7);
+      CHECK(row["success"].get<bool>());
+      CHECK(row["sampled"].empty());  // nothing drawn at level 0
+      CHECK(row["metrics"]["final_error_l1"].get<double>() == Approx(ref.final_error_l1).epsilon(1e-12));
+      CHECK(row["metrics"]["max_applied_torque"].get<double>() == Approx(ref.max_torque).epsilon(1e-12));
+    }
+  }
+}
+
+// Open loop, the plant's instability grows the nominal's 1e-10 sample defects (the acrobot's
+// by about 1e7 over its 4 s); the TVLQR holds the flight on the nominal.
+TEST_CASE("Chain sweep: on the nominal plant the TVLQR holds the nominal, its torques alone drift", "[chain][chain_sweep]") {
+  const ChainSweepConfig& s = test_sweep();
+  for (size_t c = 0; c < s.cases.size(); ++c) {
+    const auto& d = std::get<ChainDesign<2>>(s.cases[c].design);
+    const int n = d.nominal.samples.samples();
+    auto drift = [&](const ChainExample& ex, int upto) {
+      REQUIRE(ex.trace.size() > static_cast<size_t>(n));
+      double worst = 0;
+      for (int k = 0; k <= upto; ++k)
+        for (int j = 0; j < 4; ++j) worst = std::max(worst, std::abs(ex.trace[k].x[j] - d.nominal.samples.x[k](j)));
+      return worst;
+    };
+    const ChainExample ff = chain_example(s, c, "feedforward"), tv = chain_example(s, c, "tvlqr");
+    INFO(ff.plant << ": feedforward drift " << drift(ff, n) << " (first 10 samples " << drift(ff, 10) << "), TVLQR "
+                  << drift(tv, n));
+    CHECK(drift(ff, 10) < 1e-9);  // one sample of the same RK4 under the same held torque
+    CHECK(drift(tv, n) < 1e-6);
+    CHECK(drift(tv, n) < drift(ff, n));
+    CHECK(ff.result.success);
+    CHECK(tv.result.success);
+  }
+}
+
+TEST_CASE("Chain sweep: each group draws within its spread and touches only its own parameters", "[chain][chain_sweep]") {
+  const ChainSweepConfig& s = test_sweep();
+  const SweepPlan p = sweep_plan(s);
+  const auto& d = std::get<ChainDesign<2>>(s.cases[1].design);  // pendubot
+  const ChainParams<2>& q = d.model.params;
+  std::set<double> masses;
+  for (int t = 0; t < 6; ++t) {
+    const nlohmann::json mass = p.run(cell_of(p, "tvlqr/pendubot-ideal/mass/10/none"), t, 3)["sampled"];
+    REQUIRE(mass.size() == 2);  // mass1, mass2 and nothing else
+    for (int i = 0; i < 2; ++i) {
+      const double m = mass["mass" + std::to_string(i + 1)].get<double>();
+      CHECK(std::abs(m / q.m(i) - 1) <= 0.1 + 1e-12);  // spread 1.0 at level 10 %: +-10 %
+      masses.insert(m);
+    }
+    const nlohmann::json delay = p.run(cell_of(p, "tvlqr/pendubot-ideal/delay/10/none"), t, 3)["sampled"];
+    REQUIRE(delay.size() == 1);
+    const double hz = d.nominal.samples.samples() / d.nominal.samples.T;
+    CHECK(delay["delay"].get<double>() * hz == Approx(std::round(delay["delay"].get<double>() * hz)));  // whole samples
+    CHECK(delay["delay"].get<double>() <= 0.02 + 0.5 / hz);
+    const nlohmann::json q0 = p.run(cell_of(p, "tvlqr/pendubot-ideal/initial_error/10/none"), t, 3)["sampled"];
+    REQUIRE(q0.size() == 2);
+    CHECK(std::abs(q0["q0_offset1"].get<double>()) <= 0.05);
+  }
+  CHECK(masses.size() == 12);  // every draw its own
+  // Another seed, other draws; the same seed, the same row.
+  const int cell = cell_of(p, "tvlqr/pendubot-ideal/mass/10/none");
+  CHECK(p.run(cell, 0, 3).dump() == p.run(cell, 0, 3).dump());
+  CHECK(p.run(cell, 0, 3)["sampled"] != p.run(cell, 0, 4)["sampled"]);
+}
+
+TEST_CASE("Chain sweep: the torque limit holds in the plant under torque noise and a lowered limit", "[chain][chain_sweep]") {
+  const ChainSweepConfig& s = test_sweep();
+  const SweepPlan p = sweep_plan(s);
+  for (const char* group : {"torque_noise", "torque_limit"})
+    for (const char* plant : {"acrobot-ideal", "pendubot-ideal"})
+      for (int t = 0; t < 6; ++t) {
+        const nlohmann::json row = p.run(cell_of(p, std::string("tvlqr/") + plant + "/" + group + "/10/none"), t, 5);
+        const double limit = row["sampled"].contains("torque_limit") ? row["sampled"]["torque_limit"].get<double>() : 6.0;
+        INFO(row.dump());
+        CHECK(row["metrics"]["max_applied_torque"].get<double>() <= limit + 1e-12);
+        CHECK(row["metrics"]["saturated_fraction"].get<double>() >= 0);
+      }
+}
+
+TEST_CASE("Chain sweep: rows do not depend on the thread count or the order trials run in", "[chain][chain_sweep]") {
+  const SweepPlan p = sweep_plan(test_sweep());
+  std::vector<std::pair<int, int>> pending;
+  for (int c = 0; c < static_cast<int>(p.cells.size()); c += 7)
+    for (int t = 0; t < p.trials; ++t) pending.emplace_back(c, t);
+  auto run = [&](int threads, bool reversed) {
+    std::vector<std::pair<int, int>> order = pending;
+    if (reversed) std::reverse(order.begin(), order.end());
+    std::map<std::pair<int, int>, std::string> rows;
+    std::mutex mu;
+    run_trials_locally(p, order, 11, threads, [&](int c, int t, nlohmann::json row) {
+      std::lock_guard<std::mutex> lock(mu);
+      rows[{c, t}] = row.dump();
+    });
+    return rows;
+  };
+  const auto one = run(1, false);
+  CHECK(one.size() == pending.size());
+  CHECK(one == run(2, true));
+}
+
+TEST_CASE("Chain sweep: inconsistent sweeps are refused naming file, key and range", "[chain][chain_sweep]") {
+  const std::string head = "[sweep]\ntrials = 2\nlevels = [0, 10]\n";
+  struct Bad {
+    const char* why;
+    std::string text, key;
+  };
+  const std::vector<Bad> bad = {
+      {"com beyond link 1 (r1 = L1)", head + kCase + "[perturbations]\ncom = 0.5\n", "perturbations.com"},
+      {"a delay longer than the flight holds", head + kCase + "[perturbations]\ndelay = 1.0\n", "perturbations.delay"},
+      {"an APP-only group", head + kCase + "[perturbations]\nlag = 0.1\n", "perturbations.lag"},
+      {"a relative spread that can zero a mass", head + kCase + "[perturbations]\nmass = 10\n", "perturbations.mass"},
+      {"an unknown pipeline", "[sweep]\ntrials = 2\nlevels = [0]\npipelines = [\"nftsmc\"]\n" + kCase, "sweep.pipelines"},
+      {"no nominal", head + "[[case]]\nplant = \"" + src("configs/plants/pendubot-ideal.toml") + "\"\n", "case[0].nominal"},
+      {"the nominal of another plant", head + entry("acrobot-ideal", "pendubot-ideal"), "plant"},
+      {"the same plant twice", head + kCase + kCase, "case[1].plant"},
+      {"too many trials", "[sweep]\ntrials = 400000\nlevels = [0, 10]\n" + kCase, "sweep.trials"},
+  };
+  for (const Bad& b : bad) {
+    INFO(b.why);
+    const std::string path = write_sweep(b.text);
+    try {
+      load_chain_sweep_config(path);
+      FAIL("accepted");
+    } catch (const ConfigError& e) {
+      const std::string what = e.what();
+      INFO(what);
+      CHECK(what.find(b.key) != std::string::npos);
+    }
+    std::remove(path.c_str());
+    std::remove(path.substr(0, path.rfind('/')).c_str());
+  }
+  // The APP's sweep reader says what a chain sweep is, rather than a missing key.
+  try {
+    load_sweep_config(src("tests/data/chain_sweep.toml"), false);
+    FAIL("accepted");
+  } catch (const ConfigError& e) {
+    CHECK(std::string(e.what()).find("chain sweep") != std::string::npos);
+  }
+}
