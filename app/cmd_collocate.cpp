@@ -26,18 +26,19 @@ struct CollocateOptions {
   std::string out, params, summary, from;
   double torque_limit = -1;  ///< -1: the case's [actuator] torque_limit
   double rate_hz = -1;       ///< -1: the case's [simulation] rate_hz
-  int steps = 4;
-  int free_steps = 1;  ///< the free-time solve's; 0: steps (docs/collocation.md, 'Solve time')
-  std::string free_step_computation = "fast";  ///< fast | refined: the free solve's search directions
-  int segment = 10;
+  // The library's defaults (CollocationOptions), so that the flags and a library call agree.
+  int steps = CollocationOptions{}.steps;
+  int free_steps = CollocationOptions{}.free_steps;  ///< the free-time solve's; 0: steps (docs/collocation.md, 'Solve time')
+  std::string free_step_computation = CollocationOptions{}.free_fast_directions ? "fast" : "refined";
+  int segment = CollocationOptions{}.segment;
   std::string objective = "effort";
   std::string hessian = "limited-memory", snap_hessian = "exact";
   double smoothness = 0;
   double guess_noise = 0;
   bool guess_noise_set = false;  ///< a plant file's default differs (ChainCollocationOptions)
   double max_defect = 1e-6;
-  double max_seconds = 600;
-  double objective_scaling = -1;  ///< -1: 100 for the effort objective, 1 for the peak
+  double max_seconds = CollocationOptions{}.solver.max_seconds;
+  double objective_scaling = -1;  ///< -1: the library's (collocation::with_objective_scaling)
   bool keep_failed = false;
   bool refine_only = false;
   int refine_iterations = OpenLoopRefinementOptions{}.max_iterations;
@@ -121,7 +122,7 @@ nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const
                  {"iterations", r.solve.iterations}, {"seconds", r.seconds}, {"ipopt_seconds", r.solve.seconds},
                  {"free_solve", {{"iterations", r.free_iterations}, {"seconds", r.free_seconds}}},
                  {"ts_free", r.ts_free}, {"max_transcription_defect", r.solve.max_defect},
-                 {"objective_scaling", co.solver.objective_scaling}};
+                 {"objective_scaling", collocation::with_objective_scaling(co.solver, co.objective.kind).objective_scaling}};
   j["check"] = check_json(cfg, co, r);
   j["refinement"] = refinement_json(co, r.refinement);
   return j;
@@ -178,11 +179,7 @@ CollocationOptions solver_options(const Config& cfg, const CollocateOptions& o) 
   co.hessian = *parse_name(collocation::kHessianNames, o.hessian);
   co.snap_hessian = *parse_name(collocation::kHessianNames, o.snap_hessian);
   co.solver.max_seconds = o.max_seconds;
-  // The effort is scaled to at most 1 under the bound held throughout; minimum-effort
-  // swing-ups use about 1 % of that, and Ipopt then all but ignores the objective while
-  // it restores feasibility. 100 brings it to order one (docs/collocation.md, 'Solve time').
-  co.solver.objective_scaling =
-      o.objective_scaling > 0 ? o.objective_scaling : (co.objective.kind == collocation::Objective::Effort ? 100.0 : 1.0);
+  if (o.objective_scaling > 0) co.solver.objective_scaling = o.objective_scaling;
   co.solver.print_level = o.print_level;
   co.refine.max_iterations = o.refine_iterations;
   co.refine.flight_precision = o.refine_precision == "double" ? Precision::Double : Precision::Extended;

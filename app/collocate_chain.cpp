@@ -28,10 +28,7 @@ ChainCollocationOptions options_of(const ChainCollocateRequest& q) {
   o.solver.max_iterations = 1500;  // per attempt: converged solves took 250-1400 (docs/plants.md, 'Swing-up')
   o.solver.print_level = q.print_level;
   o.solver.fast_step_computation = q.fast_free_directions;
-  // As for the APP: the scaled effort of a swing-up is a few % of its bound's; 100 brings
-  // it to order one (docs/collocation.md, 'Solve time').
-  o.solver.objective_scaling = q.objective_scaling > 0 ? q.objective_scaling
-                               : o.objective.kind == collocation::Objective::Effort ? 100.0 : 1.0;
+  if (q.objective_scaling > 0) o.solver.objective_scaling = q.objective_scaling;  // else the library's, as for the APP
   if (!q.quiet && stderr_is_terminal())
     o.solver.progress = [](int iteration, double violation) {
       std::fprintf(stderr, "\r\033[K  Ipopt: iteration %d, constraint violation %.2e", iteration, violation);
@@ -65,7 +62,7 @@ nlohmann::json nominal_json(const ChainPlantConfig& cfg, const ChainCollocateReq
       {"integration", {{"method", "rk4"}, {"steps_per_sample", o.steps}, {"free_solve_steps_per_sample", o.free_steps}}},
       {"solver", {{"status", r.solve.status}, {"iterations", r.solve.iterations}, {"seconds", r.solve.seconds},
                   {"effort", r.solve.effort}, {"T_free", r.T_free}, {"objective", q.objective},
-                  {"objective_scaling", o.solver.objective_scaling}, {"attempts", r.attempts}}},
+                  {"objective_scaling", collocation::with_objective_scaling(o.solver, o.objective.kind).objective_scaling}, {"attempts", r.attempts}}},
       {"check", {{"max_defect", r.max_defect}, {"worst_sample", r.worst_sample}, {"peak_torque", r.peak_torque},
                  {"verify", "ARKODE Fehlberg 7(8), rtol = atol = 1e-12, per sample"}}}};
   if (with_samples) j["samples"] = {{"x", x}, {"u", r.samples.u}};

@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "swingup/files/config_reader.hpp"
+#include "swingup/invalid_option.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"swingup collocate: torque-limited swing-up by direct collocation"};
@@ -20,6 +21,9 @@ int main(int argc, char** argv) {
   try {
     return run();
   } catch (const swingup::ConfigError& e) {
+    std::cerr << "swingup: error: " << e.what() << "\n";
+    return 2;
+  } catch (const swingup::InvalidOption& e) {  // an options struct's check, reached from a flag
     std::cerr << "swingup: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "swingup/invalid_option.hpp"
 #include "swingup/files/config_reader.hpp"
 #include "swingup/numerics/riccati.hpp"
 #ifdef SWINGUP_HAVE_MPI
@@ -65,6 +66,9 @@ int dispatch(int argc, char** argv) {
     std::cerr << "swingup: error: " << e.what() << "\n";
     return 2;
   } catch (const swingup::RiccatiError& e) {
+    std::cerr << "swingup: error: " << e.what() << "\n";
+    return 2;
+  } catch (const swingup::InvalidOption& e) {  // an options struct's check, reached from a flag
     std::cerr << "swingup: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

@@ -1,6 +1,7 @@
 #include "chain_sweep.hpp"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -27,7 +28,8 @@ const std::vector<ChainGroup>& chain_groups() {
       {"mass", &S::mass, D::Relative, link, 0, false, [](T& d, int i, double f) { record(d, "mass", i, d.nominal.mass[i] * (d.variation.mass[i] = f)); }},
       {"length", &S::length, D::Relative, link, 0, false,
        [](T& d, int i, double f) { record(d, "length", i, d.nominal.length[i] * (d.variation.length[i] = f)); }},
-      {"com", &S::com, D::Relative, link, 0, false, [](T& d, int i, double f) { record(d, "com", i, d.nominal.com[i] * (d.variation.com[i] = f)); }},
+      {"com", &S::com, D::Relative, link, 0, false,  // r moves with the length (drawn before) and by its own factor
+       [](T& d, int i, double f) { record(d, "com", i, d.nominal.com[i] * d.variation.length[i] * (d.variation.com[i] = f)); }},
       {"inertia", &S::inertia, D::Relative, link, 0, false,
        [](T& d, int i, double f) { record(d, "inertia", i, d.nominal.inertia[i] * (d.variation.inertia[i] = f)); }},
       {"gravity", &S::gravity, D::Relative, once, 0, false, [](T& d, int, double f) { d.sampled["g"] = d.nominal.gravity * (d.variation.gravity = f); }},
@@ -85,12 +87,27 @@ void check_case(const TableReader& t, const ChainSweepConfig& s, const ChainPlan
       t.fail("perturbations.com", "= " + std::to_string(s.spread.com) + " can move link " + std::to_string(i + 1) + "'s centre of mass (r = " +
                                       std::to_string(p.r(i)) + " m) beyond its length (" + std::to_string(p.L(i)) + " m) in " + plant.file +
                                       " at level " + std::to_string(s.levels.back()) + " %; allowed: r (1 + spread x level / 100) <= L");
+  if (s.spread.torque_limit > 0 && plant.chain_case.torque_limit <= 0)
+    t.fail("perturbations.torque_limit", "= " + std::to_string(s.spread.torque_limit) + ", but " + plant.file +
+                                             " has no torque limit to perturb (case.torque_limit = 0); allowed: 0 for this plant");
   const double hz = d.nominal.samples.samples() / d.nominal.samples.T;
   if (std::lround(s.spread.delay * s.levels.back() / 100.0 * hz) > kMaxChainDelay)
     t.fail("perturbations.delay", "= " + std::to_string(s.spread.delay) + " s is more than " + std::to_string(kMaxChainDelay) +
                                       " samples of the nominal of " + plant.file + " (" + std::to_string(hz) +
                                       " Hz) at level " + std::to_string(s.levels.back()) + " %; allowed: at most " +
                                       std::to_string(kMaxChainDelay / hz) + " s");
+}
+
+// An options struct's validate() as the ConfigError of the table's key (`keys`: the
+// fields whose key is spelt otherwise).
+template <class Check>
+void validated(const TableReader& t, const Check& check, const std::map<std::string, std::string>& keys = {}) {
+  try {
+    check();
+  } catch (const InvalidOption& e) {
+    const auto it = keys.find(e.field);
+    t.fail(it == keys.end() ? e.field : it->second, e.problem());
+  }
 }
 
 void read_sweep_table(TableReader t, ChainSweepConfig& c) {
@@ -110,18 +127,19 @@ void read_sweep_table(TableReader t, ChainSweepConfig& c) {
   for (size_t i = 1; i < c.levels.size(); ++i)
     if (level_id(c.levels[i]) == level_id(c.levels[i - 1]))
       t.fail("levels", "holds two levels that are both \"" + level_id(c.levels[i]) + "\" in cell ids; allowed: distinct levels");
-  const ChainFlightOptions defaults;
-  c.flight.balance = t.number_or("balance", defaults.balance, Range::closed(0.0, 600.0));
-  c.flight.angle_tolerance = t.number_or("angle_tolerance", defaults.angle_tolerance, Range::open_closed(0.0, M_PI));
-  c.flight.velocity_tolerance = t.number_or("velocity_tolerance", defaults.velocity_tolerance, Range::open_closed(0.0, 1e6));
+  // The defaults and the ranges are ChainFlightOptions' (its validate(), as the key).
+  c.flight.balance = t.number_or("balance", c.flight.balance, Range::any());
+  c.flight.angle_tolerance = t.number_or("angle_tolerance", c.flight.angle_tolerance, Range::any());
+  c.flight.velocity_tolerance = t.number_or("velocity_tolerance", c.flight.velocity_tolerance, Range::any());
+  validated(t, [&] { c.flight.validate(); });
   t.finish();
 }
 
 void read_tvlqr_table(TableReader t, ChainLqrWeights& w) {
-  const ChainLqrWeights defaults;
-  w.angle = t.number_or("q_angle", defaults.angle, Range::open_closed(0.0, 1e12));
-  w.velocity = t.number_or("q_velocity", defaults.velocity, Range::open_closed(0.0, 1e12));
-  w.input = t.number_or("r", defaults.input, Range::open_closed(0.0, 1e12));
+  w.angle = t.number_or("q_angle", w.angle, Range::any());  // ranges: ChainLqrWeights::validate
+  w.velocity = t.number_or("q_velocity", w.velocity, Range::any());
+  w.input = t.number_or("r", w.input, Range::any());
+  validated(t, [&] { w.validate(); }, {{"angle", "q_angle"}, {"velocity", "q_velocity"}, {"input", "r"}});
   t.finish();
 }
 
@@ -271,10 +289,18 @@ ChainSweepConfig load_chain_sweep_config(const std::string& path) {
   }
   if (c.cases.empty()) root.fail("case", "is missing; expected [[case]] tables with plant and nominal");
   root.finish();
-  const double trials = static_cast<double>(chain_cells(c).size()) * c.trials;
+  const std::vector<ChainCellRef> cells = chain_cells(c);
+  const double trials = static_cast<double>(cells.size()) * c.trials;
   if (trials > kMaxSweepTrials)
     throw ConfigError(path, "sweep.trials", "= " + std::to_string(c.trials) + " gives " + std::to_string(static_cast<long>(trials)) +
                                                 " trials; allowed: cells x trials <= 500000 (split the grid into several sweeps)");
+  double samples = 0;  // the sum over the trials of the samples each flies, as for the APP's sweeps
+  for (const ChainCellRef& x : cells)
+    std::visit([&](const auto& d) { samples += c.trials * (d.nominal.samples.samples() + c.flight.balance * d.nominal.samples.samples() / d.nominal.samples.T); },
+               c.cases[x.case_index].design);
+  if (samples > kMaxSweepSamples)
+    throw ConfigError(path, "sweep.trials", "= " + std::to_string(c.trials) + " flies " + std::to_string(samples) +
+                                                " samples; allowed: at most 1e11 per sweep (fewer trials or cells, a shorter balance)");
   return c;
 }
 

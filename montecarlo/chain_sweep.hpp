@@ -51,8 +51,13 @@ struct ChainTrialDraw {
 using ChainGroup = PerturbationGroup<ChainSpread, ChainTrialDraw>;
 const std::vector<ChainGroup>& chain_groups();
 
-/// The pipelines a chain sweep flies.
+/// The pipelines a chain sweep flies, and their one-line summaries (the report's legend).
 inline const std::vector<std::string> kChainPipelines = {"tvlqr", "feedforward"};
+inline const char* chain_pipeline_summary(const std::string& name) {
+  return name == "tvlqr"         ? "the chain nominal under its discrete TVLQR (docs/plants.md, 'TVLQR')"
+         : name == "feedforward" ? "the chain nominal's torques alone"
+                                 : "(not a chain pipeline)";
+}
 
 /// What a case designs once and every trial shares.
 template <int N>
@@ -102,8 +107,9 @@ struct ChainExample {
 };
 ChainExample chain_example(const ChainSweepConfig& s, size_t c, const std::string& pipeline);
 
-/// The sweep as the runner sees it; `s` must outlive the plan. A trial's row holds its
+/// The sweep as the runner sees it; `s` must outlive the plan (a temporary cannot bind). A trial's row holds its
 /// ids, the sampled values, success, failure and the metrics of fly_chain.
 SweepPlan sweep_plan(const ChainSweepConfig& s);
+SweepPlan sweep_plan(ChainSweepConfig&&) = delete;
 
 }  // namespace swingup::mc

@@ -206,6 +206,11 @@ SweepConfig load_sweep_config(const std::string& path, bool design) {
     if (c.rtol > 0) cc.closed_loop.integrator.rtol = c.rtol;
     if (c.atol > 0) cc.closed_loop.integrator.atol = c.atol;
     if (c.success_tolerance_dq >= 0) cc.closed_loop.success_tolerance_dq = c.success_tolerance_dq;
+    try {
+      cc.closed_loop.validate();
+    } catch (const InvalidOption& e) {
+      throw ConfigError(path, "sweep", "makes the case \"" + cc.name + "\" invalid: " + e.what());
+    }
     const double rate = cc.closed_loop.rate_hz;
     if (cc.sensing.active() && (rate <= 0 || cc.sensing.cutoff_hz > rate / 2))
       throw ConfigError(path, "sweep.rate_hz",

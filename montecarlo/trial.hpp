@@ -29,8 +29,10 @@ nlohmann::json run_trial(const SweepConfig& s, const Cell& cell, int trial, std:
 
 /// The resolved config as JSON (what manifest.json and summary.json call "config").
 nlohmann::json sweep_config_json(const SweepConfig& s);
-/// The APP sweep as the runner sees it; `s` must outlive the plan (its trials read it).
+/// The APP sweep as the runner sees it; `s` must outlive the plan (its trials read it; a
+/// temporary cannot bind).
 SweepPlan sweep_plan(const SweepConfig& s);
+SweepPlan sweep_plan(SweepConfig&&) = delete;
 
 /// FNV-1a of a cell id: the key half that makes a cell's stream independent of the
 /// cell's position in the grid (so shards and grid edits do not move randomness).

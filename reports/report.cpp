@@ -96,7 +96,8 @@ void write_report(const ReportOptions& o) {
   const bool reloaded = sweep || chain;
   if (!reloaded)
     h.body << "<p class='warning'>The sweep config could not be reloaded (" << html_escape(why)
-           << "): the example runs and the cases' actuator limits and sensing settings are left out.</p>\n";
+           << (in.chain ? "): the example runs are left out.</p>\n"
+                        : "): the example runs and the cases' actuator limits and sensing settings are left out.</p>\n");
   if (!o.baseline_dir.empty()) trend_section(h, in, base, o.baseline_dir);
   success_section(h, in);
   distributions_section(h, in, limits);

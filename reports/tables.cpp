@@ -7,6 +7,7 @@
 
 #include "gnuplot.hpp"
 #include "report.hpp"
+#include "chain_sweep.hpp"
 #include "sections.hpp"
 #include "swingup/control/registry.hpp"
 
@@ -96,7 +97,7 @@ void pipelines_table(Html& h, const SweepInput& in) {
     long n = 0, ok = 0;
     for (const CellInfo& c : in.cells)
       if (c.pipeline == p) n += c.trials, ok += c.successes;
-    h.body << "<tr>" << td(html_escape(p) + " + LQR") << td(html_escape(controller_summary(p)))
+    h.body << "<tr>" << td(html_escape(p) + " + LQR") << td(html_escape(in.chain ? mc::chain_pipeline_summary(p) : controller_summary(p)))
            << td(std::to_string(n), true) << td(std::to_string(ok), true)
            << td(n ? fmt(100.0 * ok / n, "%.1f %%") : "&ndash;", true) << "</tr>\n";
   }

@@ -18,6 +18,7 @@
 #include "sweep_runner.hpp"
 #include "swingup/files/config_reader.hpp"
 #include "swingup/numerics/parallel.hpp"
+#include "test_util.hpp"
 
 using namespace swingup;
 using namespace swingup::mc;
@@ -37,14 +38,7 @@ int cell_of(const SweepPlan& p, const std::string& id) {
   return -1;
 }
 
-// A sweep file in a directory of its own (its plant and nominal paths are absolute).
-std::string write_sweep(const std::string& text) {
-  char dir[] = "/tmp/swingup-chain-sweep-XXXXXX";
-  REQUIRE(::mkdtemp(dir) != nullptr);
-  const std::string path = std::string(dir) + "/sweep.toml";
-  std::ofstream(path) << text;
-  return path;
-}
+std::string write_sweep(const std::string& text) { return swingup::test::write_temp("sweep.toml", text); }
 std::string entry(const std::string& plant, const std::string& nominal) {
   return "[[case]]\nplant = \"" + src("configs/plants/" + plant + ".toml") + "\"\nnominal = \"" +
          src("configs/nominals/" + nominal + ".json") + "\"\n";
@@ -191,8 +185,7 @@ TEST_CASE("Chain sweep: inconsistent sweeps are refused naming file, key and ran
       INFO(what);
       CHECK(what.find(b.key) != std::string::npos);
     }
-    std::remove(path.c_str());
-    std::remove(path.substr(0, path.rfind('/')).c_str());
+    swingup::test::remove_temp(path);
   }
   // The APP's sweep reader says what a chain sweep is, rather than a missing key.
   try {
@@ -201,4 +194,36 @@ TEST_CASE("Chain sweep: inconsistent sweeps are refused naming file, key and ran
   } catch (const ConfigError& e) {
     CHECK(std::string(e.what()).find("chain sweep") != std::string::npos);
   }
+}
+
+TEST_CASE("Chain sweep: joint mode records the flown centre of mass; no balance still reports the hand-over", "[chain][chain_sweep]") {
+  // The acrobot's link 2 has its centre of mass inside the link (r2 < L2): com can move.
+  const std::string text = "[sweep]\ntrials = 4\nlevels = [10]\nbalance = 0\n" + entry("acrobot-ideal", "acrobot-ideal") +
+                           "[perturbations]\nlength = 1.0\n";
+  const std::string path = write_sweep(text);
+  const ChainSweepConfig s = load_chain_sweep_config(path);
+  const SweepPlan p = sweep_plan(s);
+  REQUIRE(p.cells.size() == 1);  // joint mode: one cell
+  for (int t = 0; t < 4; ++t) {
+    const nlohmann::json row = p.run(0, t, 9);
+    INFO(row.dump());
+    CHECK(row["metrics"]["state_error_at_switch_l1"].is_number());  // the nominal's end is the flight's end
+    CHECK(row["metrics"]["final_error_l1"].get<double>() == Approx(row["metrics"]["state_error_at_switch_l1"].get<double>()));
+    CHECK(!row["sampled"].contains("com1"));
+  }
+  swingup::test::remove_temp(path);
+  // The table's com row records r as flown: the nominal's, stretched with its link, times its own factor.
+  ChainTrialDraw draw;
+  draw.nominal.com[1] = 0.25, draw.nominal.length[1] = 0.3;
+  const auto row = [](const char* name) {
+    for (const ChainGroup& g : chain_groups())
+      if (std::string(g.name) == name) return g;
+    FAIL(name);
+    return chain_groups().front();
+  };
+  row("length").apply(draw, 1, 1.1);
+  row("com").apply(draw, 1, 0.9);
+  CHECK(draw.sampled["com2"].get<double>() == Approx(0.25 * 1.1 * 0.9).epsilon(1e-15));
+  CHECK(draw.sampled["length2"].get<double>() == Approx(0.3 * 1.1).epsilon(1e-15));
+  CHECK(draw.variation.com[1] == 0.9);
 }

@@ -1,4 +1,8 @@
 #pragma once
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
 #include <array>
 #include <random>
 #include <string>
@@ -86,6 +90,20 @@ inline std::vector<Vec6> rk4_passive(const SwingUpProblem& pb, const TrajectoryP
     out.push_back(full((k + 1) * h, y));
   }
   return out;
+}
+
+/// `text` written as DIR/`name` in a new directory of its own under /tmp (remove_temp
+/// removes both); configs that name other files there use absolute paths.
+inline std::string write_temp(const std::string& name, const std::string& text) {
+  char dir[] = "/tmp/swingup-test-XXXXXX";
+  if (::mkdtemp(dir) == nullptr) throw std::runtime_error("mkdtemp failed");
+  const std::string path = std::string(dir) + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+inline void remove_temp(const std::string& path) {
+  std::remove(path.c_str());
+  std::remove(path.substr(0, path.rfind('/')).c_str());
 }
 
 }  // namespace swingup::test

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "swingup/invalid_option.hpp"
 #include "swingup/numerics/riccati.hpp"
 
 namespace swingup {
@@ -15,8 +16,7 @@ void ChainLqrWeights::validate() const {
   } f[] = {{"angle", angle}, {"velocity", velocity}, {"input", input}};
   for (const auto& x : f)
     if (!(x.v > 0 && x.v < 1e12))
-      throw std::invalid_argument(std::string("ChainLqrWeights.") + x.name + " = " + std::to_string(x.v) +
-                                  ": allowed (0, 1e12)");
+      throw InvalidOption("ChainLqrWeights", x.name, x.v, "(0, 1e12)");
 }
 
 template <int N>

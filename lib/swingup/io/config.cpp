@@ -14,6 +14,20 @@ namespace swingup {
 
 namespace {
 constexpr double kTwoPi = 6.28318530717958647692;
+// Integer keys whose ranges an options struct's validate() gives are read within an int's.
+constexpr long kIntMin = -2147483647L, kIntMax = 2147483647L;
+
+// An options struct's validate(), its InvalidOption as the ConfigError of the key that set
+// the field: `key` maps a field to its key under `table`.
+template <class Check, class Key>
+void checked(const std::string& file, const std::string& table, const Check& check, const Key& key) {
+  try {
+    check();
+  } catch (const InvalidOption& e) {
+    throw ConfigError(file, table + "." + key(e.field), e.problem());
+  }
+}
+
 
 PlantParams parse_plant(TableReader t) {
   PlantParams p;
@@ -33,10 +47,10 @@ PlantParams parse_plant(TableReader t) {
 
 IntegratorOptions parse_integrator(TableReader& t) {
   IntegratorOptions o;
-  o.method = t.enum_or("method", ErkMethod::DormandPrince45, kErkMethodNames);
-  o.rtol = t.number_or("rtol", 1e-8, Range::closed(1e-14, 1e-2));
-  o.atol = t.number_or("atol", 1e-8, Range::closed(1e-16, 1e-2));
-  o.max_steps = t.integer_or("max_steps", 500000, 100, 100000000);
+  o.method = t.enum_or("method", o.method, kErkMethodNames);  // ranges: IntegratorOptions::validate (parse_integrators)
+  o.rtol = t.number_or("rtol", o.rtol, Range::any());
+  o.atol = t.number_or("atol", o.atol, Range::any());
+  o.max_steps = t.integer_or("max_steps", o.max_steps, 0, 1L << 40);
   return o;
 }
 }  // namespace
@@ -87,74 +101,72 @@ void parse_case(TableReader t, Config& c) {
 void parse_integrators(TableReader t, Config& c) {
   c.integrator = parse_integrator(t);
   c.verify_integrator = c.integrator;
-  c.verify_integrator.rtol = t.number_or("verify_rtol", 1e-12, Range::closed(1e-14, 1e-2));
-  c.verify_integrator.atol = t.number_or("verify_atol", 1e-12, Range::closed(1e-16, 1e-2));
+  c.verify_integrator.rtol = t.number_or("verify_rtol", 1e-12, Range::any());
+  c.verify_integrator.atol = t.number_or("verify_atol", 1e-12, Range::any());
   c.verify_integrator.method = ErkMethod::Fehlberg78;  // an independent, higher-order check
   c.verify_integrator.reference = true;                // with ARKODE (integrator.hpp says why)
+  checked(t.file(), "integrator", [&] { c.integrator.validate(); }, [](const std::string& f) { return f; });
+  checked(t.file(), "integrator", [&] { c.verify_integrator.validate(); }, [](const std::string& f) { return "verify_" + f; });
   t.finish();
 }
 
 void parse_ide(TableReader& t, IdeOptions& o) {  // Algorithm 1
-  o.np = static_cast<int>(t.integer_or("np", 50, 5, 100000));
-  o.gmax = static_cast<int>(t.integer_or("gmax", 500, 1, 10000000));
-  o.F0 = t.number_or("F0", 0.5, Range::open_closed(0.0, 2.0));
-  o.cr0 = t.number_or("cr0", 0.75, Range::closed(0.0, 1.0));
-  o.elite_fraction = t.number_or("elite_fraction", 0.1, Range::closed(0.0, 0.5));
-  o.reset_period = static_cast<int>(t.integer_or("reset_period", 100, 0, 10000000));
-  o.reset_fraction = t.number_or("reset_fraction", 0.2, Range::closed(0.0, 1.0));
-  o.target = t.number_or("target", 1e-3, Range::positive());
-  o.mutation = t.enum_or("mutation", Mutation::Rand1, kMutationNames);
+  // The defaults are IdeOptions', the ranges its validate() (check_optimizer).
+  o.np = static_cast<int>(t.integer_or("np", o.np, kIntMin, kIntMax));
+  o.gmax = static_cast<int>(t.integer_or("gmax", o.gmax, kIntMin, kIntMax));
+  o.F0 = t.number_or("F0", o.F0, Range::any());
+  o.cr0 = t.number_or("cr0", o.cr0, Range::any());
+  o.elite_fraction = t.number_or("elite_fraction", o.elite_fraction, Range::any());
+  o.reset_period = static_cast<int>(t.integer_or("reset_period", o.reset_period, kIntMin, kIntMax));
+  o.reset_fraction = t.number_or("reset_fraction", o.reset_fraction, Range::any());
+  o.target = t.number_or("target", o.target, Range::any());
+  o.mutation = t.enum_or("mutation", o.mutation, kMutationNames);
 }
 
 void parse_search_space(TableReader& t, OptimizerOptions& o) {
-  o.n_gauss = static_cast<int>(t.integer_or("gaussians", kPaperGaussians, 1, kMaxGaussians));
-  o.bounds.A_max = t.number_or("A_max", 10.0, Range::positive());
-  o.bounds.s_min = t.number_or("s_min", 0.05, Range::positive());
-  o.bounds.s_max = t.number_or("s_max", 1.0, Range::positive());
-  o.bounds.k_min = t.number_or("k_min", 1.0, Range::positive());
-  o.bounds.k_max = t.number_or("k_max", 10.0, Range::positive());
-  if (o.bounds.s_min >= o.bounds.s_max) t.fail("s_min", "must be below s_max; allowed: (0, s_max)");
-  if (o.bounds.k_min >= o.bounds.k_max) t.fail("k_min", "must be below k_max; allowed: (0, k_max)");
+  o.n_gauss = static_cast<int>(t.integer_or("gaussians", o.n_gauss, kIntMin, kIntMax));
+  for (auto [key, field] : {std::pair<const char*, double*>{"A_max", &o.bounds.A_max}, {"s_min", &o.bounds.s_min},
+                            {"s_max", &o.bounds.s_max}, {"k_min", &o.bounds.k_min}, {"k_max", &o.bounds.k_max}})
+    *field = t.number_or(key, *field, Range::any());
 }
 
 void parse_hybrid(TableReader& t, OptimizerOptions& o) {
-  o.hybrid_generations = static_cast<int>(t.integer_or("hybrid_generations", 150, 1, 10000000));
-  o.polish_candidates = static_cast<int>(t.integer_or("polish_candidates", 8, 1, 10000));
-  o.restarts = static_cast<int>(t.integer_or("restarts", 4, 0, 100000));
-  o.shooting_segments = static_cast<int>(t.integer_or("shooting_segments", 1, 1, 1000));
-  o.robust_plants = static_cast<int>(t.integer_or("robust_plants", 0, 0, 1000));
-  o.robust_mass = t.number_or("robust_mass", 0.05, Range{0.0, 1.0, false, true});
-  o.robust_inertia = t.number_or("robust_inertia", 0.05, Range{0.0, 1.0, false, true});
-  o.robust_seed = static_cast<std::uint64_t>(t.integer_or("robust_seed", 1, 0, 1L << 62));
-  if (o.robust_plants > 0 && o.shooting_segments > 1)
-    t.fail("shooting_segments", "multiple shooting is for the nominal plant only; allowed: 1 with robust_plants > 0");
-  o.lm.max_iterations = static_cast<int>(t.integer_or("lm_iterations", 100, 1, 1000000));
-  o.max_seconds = t.number_or("max_seconds", 1800.0, Range::positive());
+  for (auto [key, field] : {std::pair<const char*, int*>{"hybrid_generations", &o.hybrid_generations},
+                            {"polish_candidates", &o.polish_candidates}, {"restarts", &o.restarts},
+                            {"shooting_segments", &o.shooting_segments}, {"robust_plants", &o.robust_plants},
+                            {"lm_iterations", &o.lm.max_iterations}})
+    *field = static_cast<int>(t.integer_or(key, *field, kIntMin, kIntMax));
+  o.robust_mass = t.number_or("robust_mass", o.robust_mass, Range::any());
+  o.robust_inertia = t.number_or("robust_inertia", o.robust_inertia, Range::any());
+  o.robust_seed = static_cast<std::uint64_t>(t.integer_or("robust_seed", static_cast<long>(o.robust_seed), 0, 1L << 62));
+  o.max_seconds = t.number_or("max_seconds", o.max_seconds, Range::any());
 }
 
 void parse_correction_stage(TableReader& t, OptimizerOptions& o) {
-  o.correction_terms = static_cast<int>(t.integer_or("correction_terms", 0, 0, kMaxCorrectionTerms));
+  o.correction_terms = static_cast<int>(t.integer_or("correction_terms", o.correction_terms, kIntMin, kIntMax));
   if (t.has("correction_powers")) {
     o.correction_powers.clear();
     for (double m : t.number_list("correction_powers", Range::closed(2, 16))) {
       if (m != std::floor(m)) t.fail("correction_powers", "has a non-integer entry; allowed: integers 2 to 16");
       o.correction_powers.push_back(static_cast<int>(m));
     }
-    if (o.correction_powers.empty()) t.fail("correction_powers", "is empty; allowed: integers 2 to 16");
   }
-  o.correction_candidates = static_cast<int>(t.integer_or("correction_candidates", 2, 1, 1000));
-  o.correction_iterations = static_cast<int>(t.integer_or("correction_iterations", 200, 1, 1000000));
-  o.correction_rtol = t.number_or("correction_rtol", 1e-10, Range::closed(1e-14, 1e-4));
-  if (o.correction_terms > 0 && o.mode != OptimizerMode::Hybrid)
-    t.fail("correction_terms", "needs mode = \"hybrid\"; allowed: 0 with mode = \"paper\"");
+  o.correction_candidates = static_cast<int>(t.integer_or("correction_candidates", o.correction_candidates, kIntMin, kIntMax));
+  o.correction_iterations = static_cast<int>(t.integer_or("correction_iterations", o.correction_iterations, kIntMin, kIntMax));
+  o.correction_rtol = t.number_or("correction_rtol", o.correction_rtol, Range::any());
 }
 
 void parse_optimizer(TableReader t, OptimizerOptions& o) {
-  o.mode = t.enum_or("mode", OptimizerMode::Paper, kOptimizerModeNames);
+  o.mode = t.enum_or("mode", o.mode, kOptimizerModeNames);
   parse_ide(t, o.ide);
   parse_search_space(t, o);
   parse_hybrid(t, o);
   parse_correction_stage(t, o);
+  checked(t.file(), "optimizer", [&] { o.validate(); }, [](const std::string& f) {
+    if (f.rfind("ide.", 0) == 0) return f.substr(4);
+    if (f.rfind("bounds.", 0) == 0) return f.substr(7);
+    return f == "lm.max_iterations" ? std::string("lm_iterations") : f == "n_gauss" ? std::string("gaussians") : f;
+  });
   t.finish();
 }
 
@@ -166,11 +178,11 @@ void parse_plant_integrator(TableReader& t, ClosedLoopOptions& cl) {
   cl.plant_integrator = t.enum_or("integrator", def, kPlantIntegratorNames);
   if (cl.plant_integrator == PlantIntegrator::Fixed && cl.rate_hz <= 0)
     t.fail("integrator", "= \"fixed\" steps between control samples, but rate_hz = 0 (continuous); allowed: \"reference\"");
-  cl.steps_per_sample = static_cast<int>(t.integer_or("steps_per_sample", kDefaultStepsPerSample, 1, kMaxStepsPerSample));
-  cl.balance_steps_per_sample =
-      static_cast<int>(t.integer_or("balance_steps_per_sample", kDefaultBalanceStepsPerSample, 1, kMaxStepsPerSample));
-  cl.integrator.rtol = t.number_or("rtol", 1e-8, Range::closed(1e-14, 1e-2));
-  cl.integrator.atol = t.number_or("atol", 1e-8, Range::closed(1e-16, 1e-2));
+  // Ranges: ClosedLoopOptions::validate (check_closed_loop below); the defaults are the struct's.
+  cl.steps_per_sample = static_cast<int>(t.integer_or("steps_per_sample", cl.steps_per_sample, -1000000, 1000000));
+  cl.balance_steps_per_sample = static_cast<int>(t.integer_or("balance_steps_per_sample", cl.balance_steps_per_sample, -1000000, 1000000));
+  cl.integrator.rtol = t.number_or("rtol", cl.integrator.rtol, Range::any());
+  cl.integrator.atol = t.number_or("atol", cl.integrator.atol, Range::any());
 }
 
 // [simulation]: which registered controllers fill the pipeline, and how a trial runs.
@@ -178,30 +190,40 @@ void parse_simulation(TableReader t, PipelineSpec& p, ClosedLoopOptions& cl) {
   p.swing_up = t.choice_or("controller", p.swing_up, controller_names(kSwingUp));
   p.balance = t.choice_or("balance", p.balance, controller_names(kBalance));
   p.rule = t.enum_or("switch", p.rule, kSwitchRuleNames);
-  cl.rate_hz = t.number_or("rate_hz", 1000.0, Range::closed(0.0, 1e7));
-  cl.t_after = t.number_or("t_after", 5.0, Range::open_closed(0.0, 1000.0));
+  // Ranges: ClosedLoopOptions::validate (check_closed_loop below); the defaults are the struct's.
+  cl.rate_hz = t.number_or("rate_hz", cl.rate_hz, Range::any());
+  cl.t_after = t.number_or("t_after", cl.t_after, Range::any());
   if (t.has("torque_limit"))  // saturation is the actuator's physics (docs/controllers.md, 'The actuator')
     t.fail("torque_limit", "has moved to [actuator] torque_limit; remove it from [simulation]");
-  cl.region_q = t.number_or("region_q", 0.1, Range::positive());
-  cl.region_dq = t.number_or("region_dq", 0.5, Range::positive());
-  cl.success_tolerance = t.number_or("success_tolerance", 0.05, Range::positive());
-  cl.success_window = t.number_or("success_window", 1.0, Range::positive());
-  cl.success_tolerance_dq = t.number_or("success_tolerance_dq", 0.0, Range::non_negative());
-  cl.fluctuation_window = t.number_or("fluctuation_window", 2.0, Range::positive());
-  cl.recovery_threshold = t.number_or("recovery_threshold", 0.01, Range::positive());
-  cl.divergence_limit = t.number_or("divergence_limit", 1e3, Range::positive());
+  for (auto [key, field] : {std::pair<const char*, double*>{"region_q", &cl.region_q}, {"region_dq", &cl.region_dq},
+                            {"success_tolerance", &cl.success_tolerance}, {"success_window", &cl.success_window},
+                            {"success_tolerance_dq", &cl.success_tolerance_dq}, {"fluctuation_window", &cl.fluctuation_window},
+                            {"recovery_threshold", &cl.recovery_threshold}, {"divergence_limit", &cl.divergence_limit}})
+    *field = t.number_or(key, *field, Range::any());
+  if (!(cl.rate_hz >= 0)) t.fail("rate_hz", "= " + std::to_string(cl.rate_hz) + "; allowed: [0, 1e7] Hz (0: continuous)");
   parse_plant_integrator(t, cl);
-  if (cl.success_window > cl.t_after) t.fail("success_window", "exceeds t_after; allowed: (0, t_after]");
   t.finish();
 }
 
+// ClosedLoopOptions::validate, its InvalidOption as the ConfigError of the key that set
+// the field: [simulation] and [actuator] name theirs as the struct does.
+void check_closed_loop(const std::string& file, const ClosedLoopOptions& cl) {
+  try {
+    cl.validate();
+  } catch (const InvalidOption& e) {
+    const std::string& f = e.field;
+    const std::string key = f.rfind("actuator.", 0) == 0 ? f
+                            : f.rfind("integrator.", 0) == 0 ? "simulation." + f.substr(11)
+                                                             : "simulation." + f;
+    throw ConfigError(file, key, e.problem());
+  }
+}
+
 // [actuator]: required, so that every case says what its drive can deliver.
-ActuatorParams parse_actuator(TableReader t, const ClosedLoopOptions& cl) {
+ActuatorParams parse_actuator(TableReader t) {
   ActuatorParams a;
-  a.torque_limit = t.number("torque_limit", Range::non_negative());
-  a.rate_limit = t.number_or("rate_limit", 0.0, Range::non_negative());
-  if (a.rate_limit > 0 && cl.rate_hz <= 0)
-    t.fail("rate_limit", "needs a digital controller ([simulation] rate_hz > 0); allowed: 0 with rate_hz = 0");
+  a.torque_limit = t.number("torque_limit", Range::any());  // ranges: ClosedLoopOptions::validate
+  a.rate_limit = t.number_or("rate_limit", a.rate_limit, Range::any());
   t.finish();
   return a;
 }
@@ -321,7 +343,8 @@ Config load_config(const std::string& path) {
   }
   parse_optimizer(root.table("optimizer", true), c.optimizer);
   parse_simulation(root.table("simulation", true), c.pipeline, c.closed_loop);
-  c.closed_loop.actuator = parse_actuator(root.table("actuator"), c.closed_loop);
+  c.closed_loop.actuator = parse_actuator(root.table("actuator"));
+  check_closed_loop(c.path, c.closed_loop);
   c.controllers = read_controller_tables(root);
   c.closed_loop.disturbances = parse_disturbances(root);
   {

@@ -1,5 +1,7 @@
 #include "swingup/numerics/integrator.hpp"
 
+#include "swingup/invalid_option.hpp"
+
 #include <cstdio>  // arkode_butcher.h uses FILE without including it
 
 #include <arkode/arkode_butcher_erk.h>
@@ -13,6 +15,13 @@
 #include "swingup/numerics/fixed_erk.hpp"
 
 namespace swingup {
+
+void IntegratorOptions::validate() const {
+  const char* S = "IntegratorOptions";
+  require_option(rtol >= 1e-14 && rtol <= 1e-2, S, "rtol", rtol, "[1e-14, 1e-2]");
+  require_option(atol >= 1e-16 && atol <= 1e-2, S, "atol", atol, "[1e-16, 1e-2]");
+  require_option(max_steps >= 100 && max_steps <= 100000000, S, "max_steps", static_cast<double>(max_steps), "[100, 1e8]");
+}
 
 namespace {
 ARKODE_ERKTableID table_of(ErkMethod m) {
@@ -40,6 +49,7 @@ void silent_error_handler(int, const char*, const char*, char*, void*) {}
 
 ErkSolver::ErkSolver(int n, const IntegratorOptions& opt, RhsCallback rhs, void* user)
     : n_(n), opt_(opt), binding_{rhs, user} {
+  opt.validate();
   SUNContext ctx = nullptr;
   check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
   ctx_ = ctx;

@@ -36,6 +36,8 @@ struct IntegratorOptions {
   /// (docs/performance.md, 'The objective'). Integrators other than the prediction's
   /// are ARKODE's anyway.
   bool reference = false;
+  /// Throws InvalidOption naming the field, its value and range; ErkSolver calls it.
+  void validate() const;
 };
 
 /// Right-hand side dy = f(t, y). Return 0 on success, non-zero to abort the step

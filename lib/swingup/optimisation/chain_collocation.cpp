@@ -5,15 +5,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "swingup/invalid_option.hpp"
 #include "swingup/optimisation/multiple_shooting.hpp"
 #include "swingup/optimisation/shooting_grid.hpp"
 
 namespace swingup {
 
 void ChainCollocationOptions::validate() const {
-  auto bad = [](const char* f, double v, const std::string& range) {
-    throw std::invalid_argument(std::string("ChainCollocationOptions.") + f + " = " + std::to_string(v) + ": allowed " + range);
-  };
+  auto bad = [](const char* f, double v, const std::string& range) { throw InvalidOption("ChainCollocationOptions", f, v, range); };
   if (!(rate_hz >= 10 && rate_hz <= 10000)) bad("rate_hz", rate_hz, "[10, 10000] Hz");
   if (!(steps >= 1 && steps <= 64)) bad("steps", steps, "[1, 64]");
   if (!(free_steps >= 1 && free_steps <= 64)) bad("free_steps", free_steps, "[1, 64]");
@@ -111,6 +110,7 @@ ChainCollocationResult<N> collocate_chain(const ChainModel<N>& c, const ChainCas
   if (n_lo < 1 || n_lo / o.rate_hz > cs.T_max + 1e-12)
     throw std::invalid_argument("case.swing_up_window = [" + std::to_string(cs.T_min) + ", " + std::to_string(cs.T_max) +
                                 "] s holds no whole number of samples of 1 / rate_hz = " + std::to_string(1 / o.rate_hz) + " s");
+  const collocation::SolveOptions solver = collocation::with_objective_scaling(o.solver, o.objective.kind);
   ChainCollocationResult<N> r;
   int iterations = 0;
   double seconds = 0;
@@ -119,7 +119,7 @@ ChainCollocationResult<N> collocate_chain(const ChainModel<N>& c, const ChainCas
     if (r.attempts > 1) attempt.seed = o.seed + r.attempts - 1, attempt.guess_noise = std::max(o.guess_noise, o.restart_noise);
     const Samples<2 * N> guess =
         straight_guess<N>(x0, xf, T0, collocation::snapped_samples(T0, o.rate_hz, cs.T_min, cs.T_max), attempt);
-    r.solve = collocation::solve_shooting<2 * N>(model, x0, xf, setup, guess, o.solver, r.samples);
+    r.solve = collocation::solve_shooting<2 * N>(model, x0, xf, setup, guess, solver, r.samples);
     iterations += r.solve.iterations, seconds += r.solve.seconds;
     if (r.solve.success) break;
   }
@@ -133,7 +133,7 @@ ChainCollocationResult<N> collocate_chain(const ChainModel<N>& c, const ChainCas
     setup.steps = o.steps;
     const Samples<2 * N> first = collocation::regrid<2 * N>(model, r.samples, n, n / o.rate_hz, o.steps);
     const collocation::SolveReport free = r.solve;
-    collocation::SolveOptions snapped = o.solver;
+    collocation::SolveOptions snapped = solver;
     snapped.warm_start = true;
     r.solve = collocation::solve_shooting<2 * N>(model, x0, xf, setup, first, snapped, r.samples, free.warm);
     r.solve.iterations += free.iterations;

@@ -27,6 +27,18 @@ std::string solver_return_name(Ipopt::SolverReturn s) {
   }
 }
 
+void SolveOptions::validate() const {
+  const char* S = "SolveOptions";
+  require_option(max_iterations >= 0 && max_iterations <= 1000000, S, "max_iterations", max_iterations, "[0, 1e6]");
+  require_option(tolerance > 0 && tolerance < 1, S, "tolerance", tolerance, "(0, 1)");
+  require_option(constraint_tolerance > 0 && constraint_tolerance < 1, S, "constraint_tolerance", constraint_tolerance, "(0, 1)");
+  require_option(max_seconds > 0 && max_seconds <= 1e6, S, "max_seconds", max_seconds, "(0, 1e6] s");
+  require_option(print_level >= 0 && print_level <= 12, S, "print_level", print_level, "[0, 12]");
+  require_option(warm_mu > 0 && warm_mu < 1, S, "warm_mu", warm_mu, "(0, 1)");
+  require_option(objective_scaling >= 0 && objective_scaling <= 1e6, S, "objective_scaling", objective_scaling,
+                 "[0, 1e6] (0: the solve's default)");
+}
+
 Ipopt::SmartPtr<Ipopt::IpoptApplication> shooting_application(const SolveOptions& o) {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("hessian_approximation", "limited-memory");
@@ -36,7 +48,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> shooting_application(const SolveOptions
   app->Options()->SetNumericValue("tol", o.tolerance);
   app->Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance);
   app->Options()->SetNumericValue("max_cpu_time", o.max_seconds);
-  app->Options()->SetNumericValue("obj_scaling_factor", o.objective_scaling);
+  app->Options()->SetNumericValue("obj_scaling_factor", o.objective_scaling > 0 ? o.objective_scaling : 1.0);
   if (o.fast_step_computation) app->Options()->SetStringValue("fast_step_computation", "yes");
   if (o.warm_start) {
     // Begin near the neighbour's solution and its central path, not pushed back into
@@ -90,7 +102,26 @@ void refine_and_check(const SwingUpProblem& p, const CollocationOptions& o, Coll
   r.check = check_nominal(c, r.samples, p.target(), o.verify);
 }
 
+void CollocationOptions::validate() const {
+  const char* S = "CollocationOptions";
+  require_option(rate_hz == 0 || (rate_hz >= 10 && rate_hz <= 1e5), S, "rate_hz", rate_hz, "0 (no snap) or [10, 1e5] Hz");
+  require_option(steps >= 1 && steps <= 64, S, "steps", steps, "[1, 64]");
+  require_option(free_steps >= 0 && free_steps <= 64, S, "free_steps", free_steps, "[0, 64] (0: steps)");
+  require_option(segment >= 1 && segment <= 1000, S, "segment", segment, "[1, 1000]");
+  require_option(torque_limit >= 0 && torque_limit <= 1e5, S, "torque_limit", torque_limit, "[0, 1e5] N m (0: none)");
+  require_option(objective.smoothness >= 0 && objective.smoothness <= 1e3, S, "objective.smoothness", objective.smoothness, "[0, 1e3] s^2");
+  require_option(objective.peak_effort_weight >= 0 && objective.peak_effort_weight < 1e6, S, "objective.peak_effort_weight",
+                 objective.peak_effort_weight, "[0, 1e6)");
+  require_option(refine.max_iterations >= 0 && refine.max_iterations <= 100, S, "refine.max_iterations", refine.max_iterations, "[0, 100]");
+  try {
+    solver.validate();
+  } catch (const InvalidOption& e) {
+    throw InvalidOption(S, "solver." + e.field, e.value, e.range);
+  }
+}
+
 CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& guess, const CollocationOptions& o) {
+  o.validate();
   const auto start = std::chrono::steady_clock::now();
   const PlantCoefficients c = coefficients(p.plant);
   collocation::ShootingSetup setup = shooting_setup(o, p.ts_min, p.ts_max);
@@ -109,7 +140,7 @@ CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& gu
     setup.steps = o.steps;
     const Samples6 first = collocation::regrid<6>(PlantModel{&c}, r.samples, n, n * dt, o.steps);
     const collocation::SolveReport free = r.solve;
-    collocation::SolveOptions snapped = o.solver;
+    collocation::SolveOptions snapped = collocation::with_objective_scaling(o.solver, o.objective.kind);
     snapped.warm_start = true;  // the free solve's neighbour: begin at its multipliers
     r.solve = collocation::solve_shooting<6>(PlantModel{&c}, p.x0, p.target(), setup, first, snapped, r.samples,
                                              free.warm);

@@ -23,16 +23,18 @@
 
 namespace swingup {
 
+/// One set of defaults (`swingup collocate`'s flags start from them); validate() names the
+/// field, its value and the range, and collocate_swing_up calls it.
 struct CollocationOptions {
-  double rate_hz = 1000.0;      ///< the control grid: one sample is 1 / rate_hz (after the snap)
+  double rate_hz = 1000.0;      ///< the control grid: one sample is 1 / rate_hz (after the snap); 0: no snap
   int steps = 4;                ///< RK4 steps per sample (the snapped re-solve's: the nominal's)
   /// The free-time solve's RK4 steps per sample; 0: `steps`. Its iterations are a long
   /// descent whose end the snapped re-solve moves anyway, so it can fly a coarser RK4
   /// (docs/collocation.md, 'Solve time').
-  int free_steps = 0;
+  int free_steps = 1;
   /// The free-time solve's search directions without iterative refinement (Ipopt's
   /// fast_step_computation), for the same reason; the snapped re-solve refines its own.
-  bool free_fast_directions = false;
+  bool free_fast_directions = true;
   int segment = 10;             ///< samples per shooting segment and torque knot interval
   double torque_limit = 186.0;  ///< [N m] |tau1| bound; 0: none
   collocation::ObjectiveOptions objective;
@@ -45,6 +47,8 @@ struct CollocationOptions {
   collocation::SolveOptions solver;
   IntegratorOptions verify{1e-12, 1e-12, ErkMethod::Fehlberg78, 10000000};
   OpenLoopRefinementOptions refine;  ///< after the solve, on the verify integrator
+  /// solver.objective_scaling 0 (the default) is resolved by collocation::with_objective_scaling.
+  void validate() const;
 };
 
 using Samples6 = collocation::Samples<6>;
@@ -59,7 +63,7 @@ inline int free_solve_steps(const CollocationOptions& o) {
 /// The free-time solve's Ipopt options: `solver`, with the search directions unrefined
 /// when `free_fast_directions` asks and a snap follows (rate_hz > 0) to refine its end.
 inline collocation::SolveOptions free_solve_options(const CollocationOptions& o) {
-  collocation::SolveOptions s = o.solver;
+  collocation::SolveOptions s = collocation::with_objective_scaling(o.solver, o.objective.kind);
   s.fast_step_computation = s.fast_step_computation || (o.free_fast_directions && o.rate_hz > 0);
   return s;
 }

@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <functional>
+
+#include "swingup/invalid_option.hpp"
 #include <string>
 #include <vector>
 
@@ -75,7 +77,8 @@ struct SolveOptions {
   double warm_mu = 1e-8;               ///< the barrier parameter a warm start begins at
   /// Ipopt's obj_scaling_factor: the objective as Ipopt sees it is this times ours. Ipopt
   /// scales gradients down (above 100), never up, so a small objective is left small.
-  double objective_scaling = 1.0;
+  /// 0: the solve's default, with_objective_scaling below (a bare solve: 1).
+  double objective_scaling = 0.0;
   /// Ipopt's fast_step_computation: the search direction from one solve of the KKT
   /// system, without its residual or iterative refinement (docs/collocation.md, 'Solve
   /// time'). For a solve whose end another solve moves, not for the last one.
@@ -83,7 +86,19 @@ struct SolveOptions {
   /// Called after every Ipopt iteration with its number and the constraint violation
   /// (a terminal's progress line); none by default. Not part of the solve's result.
   std::function<void(int iteration, double constraint_violation)> progress;
+  /// Throws InvalidOption naming the field ("solver.max_iterations", ...), value and range.
+  void validate() const;
 };
+
+/// `o` with its objective scaling resolved for a swing-up under `kind`: as set, or where it
+/// is 0, 100 for the effort objective and 1 for the peak. The scaled effort of a swing-up is
+/// about 1 % of that of its bound held throughout, and Ipopt then all but ignores the
+/// objective while it restores feasibility; 100 brings it to order one (docs/collocation.md,
+/// 'Solve time').
+inline SolveOptions with_objective_scaling(SolveOptions o, Objective kind) {
+  if (o.objective_scaling <= 0) o.objective_scaling = kind == Objective::Effort ? 100.0 : 1.0;
+  return o;
+}
 
 struct SolveReport {
   bool success = false;        ///< Ipopt converged (to its tolerance or an acceptable point)

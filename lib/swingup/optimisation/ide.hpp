@@ -48,6 +48,8 @@ struct IdeOptions {
   Mutation mutation = Mutation::Rand1;
   std::uint64_t seed = 1;
   int threads = 1;
+  /// Throws InvalidOption naming the field, its value and range (optimizer_options.cpp).
+  void validate() const;
 };
 
 /// F_g of eq. (13) for progress eta = g / Gmax.

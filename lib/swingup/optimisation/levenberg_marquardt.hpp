@@ -19,6 +19,8 @@ struct LmOptions {
   double cost_tolerance = 1e-14;  ///< stop when 0.5 |r|^2 falls below
   double step_tolerance = 1e-12;  ///< stop when the step is this small relative to |x|
   int max_inner = 30;             ///< rejected steps per iteration before giving up
+  /// Throws InvalidOption naming the field, its value and range.
+  void validate() const;
 };
 
 /// Why a solve ended.

@@ -52,6 +52,10 @@ struct OptimizerOptions {
   int correction_iterations = 200;                ///< LM iterations per attempt
   double correction_rtol = 1e-10;                 ///< rtol = atol of the stage's integrator
   double max_seconds = 1800.0;    ///< wall-clock budget for the hybrid mode
+  /// Throws InvalidOption naming the field ("ide.np", "bounds.s_min", "lm.max_iterations",
+  /// ...), its value and range: the one check, which the case reader and
+  /// optimise_trajectory call.
+  void validate() const;
 };
 
 /// The box of the packed decision vector (trajectory.hpp's pack): t_s in the case's

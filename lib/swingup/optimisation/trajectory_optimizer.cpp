@@ -11,6 +11,9 @@ namespace swingup {
 OptimizationResult optimise_trajectory(const SwingUpProblem& problem, const IntegratorOptions& integ,
                                        const IntegratorOptions& verify, const OptimizerOptions& o,
                                        const OptimizerMonitor& monitor) {
+  o.validate();
+  integ.validate();
+  verify.validate();
   const SearchSetup s{std::chrono::steady_clock::now(),
                       problem,
                       integ,

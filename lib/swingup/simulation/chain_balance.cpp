@@ -5,15 +5,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "swingup/invalid_option.hpp"
 #include "swingup/numerics/counter_rng.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
 
 namespace swingup {
 
 void ChainBalanceOptions::validate() const {
-  auto bad = [](const char* f, double v, const char* range) {
-    throw std::invalid_argument(std::string("ChainBalanceOptions.") + f + " = " + std::to_string(v) + ": allowed " + range);
-  };
+  auto bad = [](const char* f, double v, const std::string& range) { throw InvalidOption("ChainBalanceOptions", f, v, range); };
   if (!(duration > 0 && duration <= 600)) bad("duration", duration, "(0, 600] s");
   if (!(step > 0 && step <= 0.1)) bad("step", step, "(0, 0.1] s");
   if (!(duration / step <= 1e7)) bad("step", step, "at least duration / 1e7 (at most 1e7 steps)");

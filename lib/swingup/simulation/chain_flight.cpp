@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "swingup/invalid_option.hpp"
 #include "swingup/numerics/counter_rng.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
 #include "swingup/numerics/parallel.hpp"
@@ -13,9 +14,7 @@
 namespace swingup {
 
 void ChainFlightOptions::validate() const {
-  auto bad = [](const char* f, double v, const char* range) {
-    throw std::invalid_argument(std::string("ChainFlightOptions.") + f + " = " + std::to_string(v) + ": allowed " + range);
-  };
+  auto bad = [](const char* f, double v, const std::string& range) { throw InvalidOption("ChainFlightOptions", f, v, range); };
   if (!(spread >= 0 && spread <= 0.5)) bad("spread", spread, "[0, 0.5] (relative)");
   if (!(balance >= 0 && balance <= 600)) bad("balance", balance, "[0, 600] s");
   if (!(steps >= 1 && steps <= 64)) bad("steps", steps, "[1, 64]");
@@ -84,6 +83,7 @@ template <int N>
 void finish(ChainFlightResult& r, const Eigen::Matrix<double, 2 * N, 1>& x, const Eigen::Matrix<double, 2 * N, 1>& goal,
             const ChainFlightOptions& o, long flown, long saturated, long n, long last_outside, double h) {
   r.saturated_fraction = flown > 0 ? static_cast<double>(saturated) / flown : 0.0;
+  if (flown == n && x.allFinite()) r.switch_error_l1 = goal_error<N>(x, goal).template lpNorm<1>();  // no balance after it
   r.finite = x.allFinite();
   if (!r.finite) {
     r.final_angle_error = r.final_velocity = INFINITY;

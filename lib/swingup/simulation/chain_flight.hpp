@@ -35,7 +35,7 @@ struct ChainFlightResult {
   bool success = false;
   bool finite = true;             ///< false: the state left the finite numbers
   double final_angle_error = 0;   ///< max over joints of |q - q*| (wrapped) at the end
-  double final_velocity = 0;      ///< max |dq| at the end
+  double final_velocity = 0;      ///< max |dq - dq*| at the end (the cases' targets are at rest: |dq|)
   double max_torque = 0;          ///< max |u| applied (after the clip)
   double max_commanded_torque = 0;  ///< max |u| the controller asked for (torque noise included)
   double saturated_fraction = 0;  ///< samples with the command at or beyond the limit

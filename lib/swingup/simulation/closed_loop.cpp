@@ -332,8 +332,51 @@ struct Run {
 
 }  // namespace
 
+void ClosedLoopOptions::validate() const {
+  const char* S = "ClosedLoopOptions";
+  auto positive = [S](const char* f, double v) { require_option(v > 0 && v < 1e300, S, f, v, "(0, 1e300)"); };
+  auto non_negative = [S](const char* f, double v) { require_option(v >= 0 && v < 1e300, S, f, v, "[0, 1e300)"); };
+  require_option(rate_hz >= 0 && rate_hz <= 1e7, S, "rate_hz", rate_hz, "[0, 1e7] Hz (0: continuous)");
+  require_option(t_after > 0 && t_after <= 1000, S, "t_after", t_after, "(0, 1000] s");
+  positive("region_q", region_q);
+  positive("region_dq", region_dq);
+  positive("success_tolerance", success_tolerance);
+  non_negative("success_tolerance_dq", success_tolerance_dq);
+  require_option(success_window > 0 && success_window <= t_after, S, "success_window", success_window,
+                 "(0, t_after = " + std::to_string(t_after) + "] s");
+  positive("fluctuation_window", fluctuation_window);
+  positive("recovery_threshold", recovery_threshold);
+  positive("divergence_limit", divergence_limit);
+  for (const auto& [f, n] : {std::pair<const char*, int>{"steps_per_sample", steps_per_sample},
+                             std::pair<const char*, int>{"balance_steps_per_sample", balance_steps_per_sample}})
+    require_option(n >= 1 && n <= kMaxStepsPerSample, S, f, n, "[1, " + std::to_string(kMaxStepsPerSample) + "]");
+  require_option(integrator.rtol >= 1e-14 && integrator.rtol <= 1e-2, S, "integrator.rtol", integrator.rtol, "[1e-14, 1e-2]");
+  require_option(integrator.atol >= 1e-16 && integrator.atol <= 1e-2, S, "integrator.atol", integrator.atol, "[1e-16, 1e-2]");
+  non_negative("actuator.torque_limit", actuator.torque_limit);
+  non_negative("actuator.rate_limit", actuator.rate_limit);
+  require_option(actuator.rate_limit == 0 || rate_hz > 0, S, "actuator.rate_limit", actuator.rate_limit,
+                 "0 with a continuous controller (rate_hz = 0): a rate limit needs samples");
+  const Imperfections& im = imperfections;
+  for (int j = 0; j < 3; ++j) {
+    non_negative("imperfections.viscous", im.viscous(j));
+    non_negative("imperfections.coulomb", im.coulomb(j));
+  }
+  positive("imperfections.coulomb_width", im.coulomb_width);
+  for (const auto& [f, v] : {std::pair<const char*, double>{"imperfections.q_noise", im.q_noise},
+                             {"imperfections.dq_noise", im.dq_noise}, {"imperfections.torque_noise", im.torque_noise},
+                             {"imperfections.lag", im.lag}}) {
+    non_negative(f, v);
+    require_option(v == 0 || rate_hz > 0, S, f, v, "0 with a continuous controller (rate_hz = 0): noise and lag need samples");
+  }
+  require_option(im.delay_samples >= 0 && im.delay_samples <= kMaxSamplesPerTrial, S, "imperfections.delay_samples",
+                 im.delay_samples, "[0, 1e6] samples");
+  require_option(im.delay_samples == 0 || rate_hz > 0, S, "imperfections.delay_samples", im.delay_samples,
+                 "0 with a continuous controller (rate_hz = 0)");
+}
+
 ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& pipeline, const Vec6& x0,
                                       const ClosedLoopOptions& o) {
+  o.validate();
   const Imperfections& im = o.imperfections;
   Run run;
   Loop& L = run.L;
@@ -341,23 +384,16 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& 
   L.pipe = &pipeline;
   L.o = &o;
   L.continuous = o.rate_hz <= 0;
-  if (L.continuous && (im.any_digital_only() || o.actuator.rate_limit > 0))
-    throw std::invalid_argument("measurement noise, torque noise, delay, actuator lag and rate limit need a digital controller");
   const double t_end = pipeline.ts() + o.t_after;
-  if (!L.continuous && !(o.rate_hz * t_end <= kMaxSamplesPerTrial))
-    throw std::invalid_argument("rate_hz x (t_s + t_after) = " + std::to_string(o.rate_hz * t_end) +
-                                " control samples; allowed: at most 1e6 per trial");
-  if (im.delay_samples < 0 || im.delay_samples > kMaxSamplesPerTrial)
-    throw std::invalid_argument("a delay of " + std::to_string(im.delay_samples) + " samples; allowed: 0 to 1e6");
+  require_option(L.continuous || o.rate_hz * t_end <= kMaxSamplesPerTrial, "ClosedLoopOptions", "rate_hz", o.rate_hz,
+                 "at most 1e6 control samples per trial: rate_hz x (t_s + t_after) <= 1e6 with t_s + t_after = " +
+                     std::to_string(t_end) + " s");
   run.pending.assign(static_cast<size_t>(im.delay_samples) + 1, 0.0);
   run.start_sensing();
 
   const std::vector<Mark> marks = event_marks(o, pipeline.ts(), t_end);
   run.r.trace.reserve(marks.size());
   const bool fixed = !L.continuous && o.plant_integrator == PlantIntegrator::Fixed;
-  for (const int n : {o.steps_per_sample, o.balance_steps_per_sample})
-    if (fixed && !(n >= 1 && n <= kMaxStepsPerSample))
-      throw std::invalid_argument("steps per sample = " + std::to_string(n) + "; allowed: 1 to 64");
   std::optional<ErkSolver> solver;  // the reference path only: its set-up is not free
   if (!fixed) solver.emplace(6, o.integrator, &Loop::rhs, &L);
   FixedStepper stepper;

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "swingup/control/pipeline.hpp"
+#include "swingup/invalid_option.hpp"
 #include "swingup/model/actuator.hpp"
 #include "swingup/numerics/counter_rng.hpp"
 #include "swingup/numerics/integrator.hpp"
@@ -46,9 +47,6 @@ struct Imperfections {
   int delay_samples = 0;         ///< actuation delay in whole control periods
   double lag = 0.0;              ///< actuator first-order time constant [s]
   CounterRng noise;              ///< key of the noise streams (counter = sample index)
-  bool any_digital_only() const {
-    return q_noise > 0 || dq_noise > 0 || torque_noise > 0 || delay_samples > 0 || lag > 0;
-  }
 };
 
 /// The most control samples one trial may simulate, rate_hz x (t_s + t_after): 1 kHz over
@@ -86,6 +84,10 @@ struct ClosedLoopOptions {
   int balance_steps_per_sample = kDefaultBalanceStepsPerSample;  ///< Fixed: the same after the switch
   IntegratorOptions integrator{1e-8, 1e-8, ErkMethod::DormandPrince45, 100000};  ///< Reference
   Imperfections imperfections;
+  /// Throws InvalidOption naming the field ("actuator.rate_limit", "imperfections.lag",
+  /// "integrator.rtol", ...), its value and range: the one check of these options, which
+  /// the case reader (config.cpp), the sweep reader and simulate_closed_loop all call.
+  void validate() const;
 };
 
 struct TraceRow {
