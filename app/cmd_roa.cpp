@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "roa.hpp"
+#include "swingup/model/chain_config.hpp"
 #include "swingup/files/atomic_file.hpp"
 
 namespace swingup::cli {
@@ -22,15 +23,26 @@ Runner register_roa(CLI::App& app) {
   sub->add_option("--samples", o->samples, "random directions per radius")->check(CLI::Range(10, 1000000))->capture_default_str();
   sub->add_option("--out", o->out, "write the estimate as JSON");
   return [o] {
-    const Config cfg = load_config(o->common.config);
     mc::RoaOptions ro;
     ro.samples = o->samples;
     ro.seed = o->common.seed;
     ro.threads = o->common.threads > 0 ? o->common.threads : omp_get_max_threads();
-    const nlohmann::json r = mc::region_of_attraction(cfg, ro);
+    // A plant file (docs/plants.md): its LQR at the goal, on the full plant; else a case config.
+    nlohmann::json r;
+    std::string what;
+    if (is_chain_plant_file(o->common.config)) {
+      const ChainPlantConfig plant = load_chain_config(o->common.config);
+      r = mc::region_of_attraction(plant, ChainLqrWeights{}, ChainBalanceOptions{}, ro);
+      what = plant.name + "'s goal (its LQR, the torque held over 2 ms steps)";
+    } else {
+      const Config cfg = load_config(o->common.config);
+      r = mc::region_of_attraction(cfg, ro);
+      char rate[32];
+      std::snprintf(rate, sizeof rate, "%g", cfg.closed_loop.rate_hz);
+      what = cfg.name + "'s target (LQR controller at " + rate + " Hz)";
+    }
     if (!o->common.quiet) {
-      std::printf("LQR region of attraction at %s's target (%s controller at %g Hz):\n", cfg.name.c_str(), "LQR",
-                  cfg.closed_loop.rate_hz);
+      std::printf("LQR region of attraction at %s:\n", what.c_str());
       for (const auto& d : r["per_direction"])
         std::printf("  %-4s recovered up to +%.3f / -%.3f\n", d["state"].get<std::string>().c_str(),
                     d["positive"].get<double>(), d["negative"].get<double>());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "statistics.hpp"
 #include "swingup/simulation/closed_loop.hpp"
@@ -28,26 +29,30 @@ bool recovers(const Config& cfg, const Pipeline& p, const Vec6& offset) {
 }
 }  // namespace
 
-nlohmann::json region_of_attraction(const Config& cfg, const RoaOptions& o) {
-  static const char* names[] = {"q1", "q2", "q3", "dq1", "dq2", "dq3"};
+nlohmann::json region_of_attraction(const std::vector<std::string>& names,
+                                    const std::function<bool(const std::vector<double>& offset)>& recovers,
+                                    const RoaOptions& o) {
+  const int n = static_cast<int>(names.size());
   nlohmann::json out;
-  std::vector<double> pos(6), neg(6);
-  const Pipeline p = balance_only(cfg);
-  parallel_for(12, o.threads, [&](long k) {
-    const int i = k / 2;
+  std::vector<double> pos(n), neg(n);
+  parallel_for(2 * n, o.threads, [&](long k) {
+    const int i = static_cast<int>(k / 2);
     const double sign = k % 2 ? -1.0 : 1.0;
     double lo = 0.0, hi = o.max_offset;
-    Vec6 e = Vec6::Zero();
-    e(i) = sign;
-    if (recovers(cfg, p, hi * e)) lo = hi;  // recovered at the bracket's end
+    auto along = [&](double a) {
+      std::vector<double> e(n, 0.0);
+      e[i] = sign * a;
+      return recovers(e);
+    };
+    if (along(hi)) lo = hi;  // recovered at the bracket's end
     else
       for (int b = 0; b < o.bisections; ++b) {
         const double mid = 0.5 * (lo + hi);
-        (recovers(cfg, p, mid * e) ? lo : hi) = mid;
+        (along(mid) ? lo : hi) = mid;
       }
     (k % 2 ? neg : pos)[i] = lo;
   });
-  for (int i = 0; i < 6; ++i) out["per_direction"].push_back({{"state", names[i]}, {"positive", pos[i]}, {"negative", neg[i]}});
+  for (int i = 0; i < n; ++i) out["per_direction"].push_back({{"state", names[i]}, {"positive", pos[i]}, {"negative", neg[i]}});
   const CounterRng rng{o.seed, 0x524F41ULL};  // "ROA"
   out["radii"] = nlohmann::json::array();
   nlohmann::json r95 = nullptr;
@@ -56,12 +61,15 @@ nlohmann::json region_of_attraction(const Config& cfg, const RoaOptions& o) {
     std::vector<char> back(static_cast<size_t>(o.samples), 0);
     parallel_for(o.samples, o.threads, [&](long s) {
       // Uniform on the L1 sphere: exponential magnitudes, normalised, random signs.
-      Vec6 d;
-      for (int j = 0; j < 6; ++j) {
+      std::vector<double> d(n);
+      double l1 = 0;
+      for (int j = 0; j < n; ++j) {
         const auto w = rng.words(ri * 1000003ULL + s, j);
-        d(j) = -std::log(CounterRng::to_unit(w[0])) * (w[1] & 1 ? 1.0 : -1.0);
+        d[j] = -std::log(CounterRng::to_unit(w[0])) * (w[1] & 1 ? 1.0 : -1.0);
+        l1 += std::abs(d[j]);
       }
-      back[s] = recovers(cfg, p, r * d / d.cwiseAbs().sum());
+      for (double& v : d) v = r * v / l1;
+      back[s] = recovers(d);
     });
     const long ok = std::count(back.begin(), back.end(), 1);
     const auto ci = wilson95(ok, o.samples);
@@ -69,6 +77,14 @@ nlohmann::json region_of_attraction(const Config& cfg, const RoaOptions& o) {
     if (ci.first >= 0.95) r95 = r;
   }
   out["radius_95"] = r95;
+  return out;
+}
+
+nlohmann::json region_of_attraction(const Config& cfg, const RoaOptions& o) {
+  const Pipeline p = balance_only(cfg);
+  nlohmann::json out = region_of_attraction({"q1", "q2", "q3", "dq1", "dq2", "dq3"}, [&](const std::vector<double>& e) {
+    return recovers(cfg, p, Eigen::Map<const Vec6>(e.data()));
+  }, o);
   out["norm"] = "L1 of [q - q*, dq]";
   const LqrParams& lqr = cfg.controllers.of<BalanceLqr>();
   out["controller"] = {{"Q", std::vector<double>(lqr.Q_diag.data(), lqr.Q_diag.data() + 6)},
@@ -77,4 +93,31 @@ nlohmann::json region_of_attraction(const Config& cfg, const RoaOptions& o) {
   return out;
 }
 
+nlohmann::json region_of_attraction(const ChainPlantConfig& plant, const ChainLqrWeights& w, const ChainBalanceOptions& b,
+                                    const RoaOptions& o) {
+  const AnyChainModel model = make_any_chain_model(plant.params);
+  const int n = links_of(plant.params);
+  ChainLqr lqr;
+  std::visit(
+      [&](const auto& c) {
+        constexpr int N = std::decay_t<decltype(c)>::kLinks;
+        Eigen::Matrix<double, 2 * N, 1> goal;
+        for (int i = 0; i < 2 * N; ++i) goal(i) = plant.chain_case.target[i];
+        lqr = design_chain_lqr<N>(c, goal, w);
+      },
+      model);
+  std::vector<std::string> names;
+  for (const char* kind : {"q", "dq"})
+    for (int i = 0; i < n; ++i) names.push_back(kind + std::to_string(i + 1));
+  nlohmann::json out = region_of_attraction(names, [&](const std::vector<double>& e) {
+    std::vector<double> start(plant.chain_case.target);
+    for (size_t i = 0; i < start.size(); ++i) start[i] += e[i];
+    return fly_chain_balance_from(model, plant.chain_case, lqr, b, start).success;
+  }, o);
+  out["norm"] = "L1 of [q - q*, dq]";
+  out["plant"] = plant.name;
+  out["controller"] = {{"q_angle", w.angle}, {"q_velocity", w.velocity}, {"r", w.input}, {"step", b.step},
+                       {"duration", b.duration}, {"torque_limit", plant.chain_case.torque_limit}};
+  return out;
+}
 }  // namespace swingup::mc

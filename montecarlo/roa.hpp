@@ -6,11 +6,14 @@
 // counter-based generator), the success fraction and its Wilson 95 % interval; the
 // largest radius whose lower bound is at least 0.95 is "recovered with 95 % confidence".
 #include <cstdint>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "swingup/io/config.hpp"
+#include "swingup/simulation/chain_balance.hpp"
 
 namespace swingup::mc {
 
@@ -27,5 +30,17 @@ struct RoaOptions {
 ///        "radii": [{"radius": r, "samples": n, "recovered": k, "ci95": [lo, hi]}, ...],
 ///        "radius_95": r or null}
 nlohmann::json region_of_attraction(const Config& cfg, const RoaOptions& o);
+
+/// The same estimate for any state of `names.size()` dimensions: `recovers(offset)` says
+/// whether the controller settles from the target plus `offset` (thread-safe). The APP's
+/// and the chains' estimates are this one with their own flights.
+nlohmann::json region_of_attraction(const std::vector<std::string>& names,
+                                    const std::function<bool(const std::vector<double>& offset)>& recovers,
+                                    const RoaOptions& o);
+
+/// A chain plant's LQR at its goal (docs/plants.md, 'Region of attraction'), flown by
+/// fly_chain_balance_from on the full plant with the case's limit.
+nlohmann::json region_of_attraction(const ChainPlantConfig& plant, const ChainLqrWeights& w, const ChainBalanceOptions& b,
+                                    const RoaOptions& o);
 
 }  // namespace swingup::mc

@@ -15,6 +15,7 @@
 
 #include "chain_sweep.hpp"
 #include "sweep_config.hpp"
+#include "roa.hpp"
 #include "sweep_runner.hpp"
 #include "swingup/files/config_reader.hpp"
 #include "swingup/numerics/parallel.hpp"
@@ -226,4 +227,29 @@ TEST_CASE("Chain sweep: joint mode records the flown centre of mass; no balance 
   CHECK(draw.sampled["com2"].get<double>() == Approx(0.25 * 1.1 * 0.9).epsilon(1e-15));
   CHECK(draw.sampled["length2"].get<double>() == Approx(0.3 * 1.1).epsilon(1e-15));
   CHECK(draw.variation.com[1] == 0.9);
+}
+
+// The chain's region of attraction (montecarlo/roa.hpp) on the same machinery as the APP's.
+TEST_CASE("Chain region of attraction: mirror-symmetric, non-empty ideally, empty against Coulomb friction", "[chain][roa]") {
+  RoaOptions o;
+  o.samples = 40;
+  o.radii = {0.02, 0.1};
+  o.threads = 2;
+  const ChainPlantConfig ideal = load_chain_config(src("configs/plants/pendubot-ideal.toml"));
+  const nlohmann::json r = region_of_attraction(ideal, ChainLqrWeights{}, ChainBalanceOptions{}, o);
+  REQUIRE(r["per_direction"].size() == 4);  // q1, q2, dq1, dq2
+  for (const auto& d : r["per_direction"]) {
+    INFO(d.dump());
+    // The plant is its own mirror image about the upright: +e and -e recover alike, to the
+    // bisection's resolution (4 / 2^12).
+    CHECK(std::abs(d["positive"].get<double>() - d["negative"].get<double>()) <= 4.0 / 4096 + 1e-12);
+    CHECK(d["positive"].get<double>() > 0.05);
+  }
+  CHECK(r["radii"][0]["recovered"].get<long>() == 40);
+  // Model 1.0 (Coulomb friction 0.16 / 0.12 N m, left out of the LQR's design): the LQR
+  // never settles within 0.1 rad and 1 rad/s (docs/plants.md, 'Measured').
+  const nlohmann::json f = region_of_attraction(load_chain_config(src("configs/plants/pendubot.toml")), ChainLqrWeights{},
+                                                ChainBalanceOptions{}, o);
+  INFO(f.dump());
+  CHECK(f["radii"][0]["recovered"].get<long>() < 40);
 }

@@ -25,14 +25,18 @@ namespace {
 
 
 template <int N>
-ChainBalanceResult fly(const ChainModel<N>& c, const ChainCase& cs, const ChainLqr& lqr, const ChainBalanceOptions& o) {
+ChainBalanceResult fly(const ChainModel<N>& c, const ChainCase& cs, const ChainLqr& lqr, const ChainBalanceOptions& o,
+                       const std::vector<double>* start) {
   using VecX = Eigen::Matrix<double, 2 * N, 1>;
   using VecN = Eigen::Matrix<double, N, 1>;
   VecX goal, x;
   const CounterRng rng{o.seed, 0x6368'6169'6eULL};  // "chain"
   for (int i = 0; i < 2 * N; ++i) goal(i) = cs.target[i];
   x = goal;
-  for (int i = 0; i < N; ++i) x(i) += o.offset * rng.symmetric(0, static_cast<std::uint64_t>(i));
+  if (start)
+    for (int i = 0; i < 2 * N; ++i) x(i) = (*start)[i];
+  else
+    for (int i = 0; i < N; ++i) x(i) += o.offset * rng.symmetric(0, static_cast<std::uint64_t>(i));
   ChainBalanceResult r;
   r.start.assign(x.data(), x.data() + 2 * N);
   const long steps = std::lround(o.duration / o.step);
@@ -70,7 +74,16 @@ ChainBalanceResult fly(const ChainModel<N>& c, const ChainCase& cs, const ChainL
 ChainBalanceResult fly_chain_balance(const AnyChainModel& model, const ChainCase& cs, const ChainLqr& lqr,
                                      const ChainBalanceOptions& o) {
   o.validate();
-  return std::visit([&](const auto& c) { return fly(c, cs, lqr, o); }, model);
+  return std::visit([&](const auto& c) { return fly(c, cs, lqr, o, nullptr); }, model);
+}
+
+ChainBalanceResult fly_chain_balance_from(const AnyChainModel& model, const ChainCase& cs, const ChainLqr& lqr,
+                                          const ChainBalanceOptions& o, const std::vector<double>& start) {
+  o.validate();
+  if (start.size() != cs.target.size())
+    throw std::invalid_argument("fly_chain_balance_from: a start of " + std::to_string(start.size()) + " values for a state of " +
+                                std::to_string(cs.target.size()));
+  return std::visit([&](const auto& c) { return fly(c, cs, lqr, o, &start); }, model);
 }
 
 }  // namespace swingup
