@@ -88,6 +88,7 @@ int run_simulate(const SimulateOptions& o) {
   const TrajectoryParams params = o.params.empty() ? cfg.trajectory : load_params_file(o.params);
   check_trial_length(o.rate >= 0 ? "--rate" : cfg.path, o.rate >= 0 ? "" : "simulation.rate_hz", cl.rate_hz, params.ts, cl.t_after);
   const Pipeline pipeline = design_pipeline(cfg, pipeline_spec(o, cfg), params);
+  cl.record_trace = !o.trace.empty();  // --trace asks for it
   const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, pipeline, cfg.problem.x0, cl);
   if (!o.common.quiet) print_summary(cfg, pipeline, cl, r.metrics);
   if (!o.trace.empty()) write_file_atomically(o.trace, trace_csv(r.trace));

@@ -28,7 +28,9 @@ const Recorded& recorded(EstimatorKind k) {
     out.cfg.sensing.sensor.counts_per_rev = Vec3::Constant(4096);
     out.cfg.sensing.sensor.delay_samples = 1;
     out.pipe = design_pipeline(out.cfg);
-    const ClosedLoopResult run = simulate_closed_loop(out.cfg.problem.plant, out.pipe, out.cfg.problem.x0, out.cfg.closed_loop);
+    ClosedLoopOptions traced = out.cfg.closed_loop;
+    traced.record_trace = true;
+    const ClosedLoopResult run = simulate_closed_loop(out.cfg.problem.plant, out.pipe, out.cfg.problem.x0, traced);
     DelayLine line(1);
     for (size_t i = 0; i < run.trace.size(); ++i) {
       out.y.push_back(line.push(static_cast<long>(i), encoder_reading(out.cfg.sensing.sensor, run.trace[i].x.head<3>())));

@@ -31,6 +31,7 @@ ClosedLoopResult run_example(const mc::SweepConfig& s, const Config& cfg, const 
   if (s.rate_hz >= 0) o.rate_hz = s.rate_hz;
   o.actuator.torque_limit = mc::torque_limit_of(s, cfg);
   o.disturbances = disturbances;
+  o.record_trace = true;  // the figures draw it
   PipelineSpec spec = cfg.pipeline;
   spec.swing_up = pipeline;  // a registry name: design_pipeline refuses any other
   return simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg, spec, cfg.trajectory), cfg.problem.x0, o);

@@ -11,13 +11,14 @@
 #include "swingup/simulation/closed_loop.hpp"
 #include "sweep_config.hpp"
 #include "trial.hpp"
+#include "test_util.hpp"
 
 using namespace swingup;
 
 namespace {
 std::string src(const std::string& rel) { return std::string(SWINGUP_SOURCE_DIR) + "/" + rel; }
 ClosedLoopResult run(const Config& cfg, const ClosedLoopOptions& o) {
-  return simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, o);
+  return simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, swingup::test::traced(o));
 }
 double max_abs(const std::vector<TraceRow>& tr, double TraceRow::*f) {
   double m = 0;

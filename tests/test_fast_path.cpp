@@ -6,6 +6,7 @@
 
 #include "swingup/io/config.hpp"
 #include "swingup/simulation/closed_loop.hpp"
+#include "test_util.hpp"
 
 using namespace swingup;
 
@@ -23,7 +24,7 @@ ClosedLoopOptions with(const Config& cfg, PlantIntegrator k, int steps = kDefaul
   return o;
 }
 ClosedLoopResult run(const Config& cfg, const Pipeline& p, const ClosedLoopOptions& o) {
-  return simulate_closed_loop(cfg.problem.plant, p, cfg.problem.x0, o);
+  return simulate_closed_loop(cfg.problem.plant, p, cfg.problem.x0, swingup::test::traced(o));
 }
 double max_diff(const Vec6& a, const Vec6& b) { return (a - b).cwiseAbs().maxCoeff(); }
 }  // namespace

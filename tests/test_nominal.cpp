@@ -12,6 +12,7 @@
 #include "swingup/io/config.hpp"
 #include "swingup/io/nominal_file.hpp"
 #include "swingup/simulation/closed_loop.hpp"
+#include "test_util.hpp"
 
 using namespace swingup;
 
@@ -71,7 +72,7 @@ TEST_CASE("On the nominal plant at 1 kHz the TVLQR flies the collocation nominal
   // 0.017 from the target (docs/controllers.md).
   for (int k = 1; k <= 3; ++k) {
     const Config cfg = load_config(kSource + "/configs/limited/case" + std::to_string(k) + ".toml");
-    const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, cfg.closed_loop);
+    const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, swingup::test::traced(cfg.closed_loop));
     INFO("case " << k << ": error at the switch " << r.metrics.state_error_at_switch_l1 << ", max applied "
                  << r.metrics.max_applied_torque);
     CHECK(r.metrics.success);

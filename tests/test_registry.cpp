@@ -51,7 +51,7 @@ TEST_CASE("Registry: every controller, every stage, every APP case: finite, limi
         const Config cfg = load_config(src(file));
         INFO(info.name << (stage == kSwingUp ? " (swing-up)" : " (balance)") << " on " << file);
         const Pipeline shared = design_pipeline(cfg, spec_with(cfg, info.name, stage), cfg.trajectory);
-        const ClosedLoopOptions& o = cfg.closed_loop;
+        const ClosedLoopOptions o = swingup::test::traced(cfg.closed_loop);
         const double limit = o.actuator.torque_limit > 0 ? o.actuator.torque_limit : INFINITY;
         const ClosedLoopResult first = simulate_closed_loop(cfg.problem.plant, shared, cfg.problem.x0, o);
         REQUIRE(!first.trace.empty());

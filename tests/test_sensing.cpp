@@ -12,6 +12,7 @@
 #include "swingup/sensing/estimator.hpp"
 #include "swingup/simulation/closed_loop.hpp"
 #include "sweep_config.hpp"
+#include "test_util.hpp"
 
 using namespace swingup;
 
@@ -26,7 +27,7 @@ std::string src(const std::string& rel) { return std::string(SWINGUP_SOURCE_DIR)
 ClosedLoopResult fly(const SensingParams& s, const std::string& file = "configs/limited/effort/case2.toml") {
   Config cfg = load_config(src(file));
   cfg.sensing = s;
-  return simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, cfg.closed_loop);
+  return simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, swingup::test::traced(cfg.closed_loop));
 }
 SensingParams with(EstimatorKind k, double counts = 0, int delay = 0) {
   SensingParams s;
@@ -118,7 +119,7 @@ TEST_CASE("The EKF's covariance stays symmetric positive definite over a swing-u
   Config cfg = load_config(src("configs/limited/case2.toml"));
   cfg.sensing = with(EstimatorKind::Ekf, 4096, 1);
   const Pipeline p = design_pipeline(cfg);
-  const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, p, cfg.problem.x0, cfg.closed_loop);
+  const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, p, cfg.problem.x0, swingup::test::traced(cfg.closed_loop));
   // Replay the run's readings through a fresh estimator and inspect P at every sample.
   Estimator e(&p.estimator);
   DelayLine line(1);
@@ -268,7 +269,7 @@ TEST_CASE("A switch between two control samples neither reads the sensors nor st
   Config cfg = load_config(src("configs/case2.toml"));
   cfg.closed_loop.actuator.torque_limit = 0;  // the paper's pipeline flies this nominal unbounded
   cfg.sensing = with(EstimatorKind::Ekf);
-  const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, cfg.closed_loop);
+  const ClosedLoopResult r = simulate_closed_loop(cfg.problem.plant, design_pipeline(cfg), cfg.problem.x0, swingup::test::traced(cfg.closed_loop));
   REQUIRE(r.metrics.success);
   int off_grid = 0;
   for (size_t k = 50; k < r.trace.size(); ++k) {

@@ -11,6 +11,7 @@
 #include <Eigen/LU>
 
 #include "swingup/io/config.hpp"
+#include "swingup/simulation/closed_loop.hpp"
 #include "swingup/model/model.hpp"
 #include "swingup/model/problem.hpp"
 #include "swingup/trajectory/trajectory.hpp"
@@ -104,6 +105,12 @@ inline std::string write_temp(const std::string& name, const std::string& text) 
 inline void remove_temp(const std::string& path) {
   std::remove(path.c_str());
   std::remove(path.substr(0, path.rfind('/')).c_str());
+}
+
+/// `o` with the trace kept (ClosedLoopOptions::record_trace), for tests that read it.
+inline ClosedLoopOptions traced(ClosedLoopOptions o) {
+  o.record_trace = true;
+  return o;
 }
 
 }  // namespace swingup::test

@@ -109,99 +109,108 @@ std::vector<Mark> event_marks(const ClosedLoopOptions& o, double ts, double t_en
   return out;
 }
 
-// Tracking-phase figures (errors, disturbance response) and the fluctuation of each
-// joint over the window after the switch (the paper's Table 3 comparison).
-void tracking_metrics(const std::vector<TraceRow>& tr, const Vec6& xs, const ClosedLoopOptions& o,
-                      ClosedLoopMetrics& m) {
-  const auto& ds = o.disturbances;
-  const double t_first_dist =
-      ds.empty() ? INFINITY
-                 : std::min_element(ds.begin(), ds.end(), [](auto& a, auto& b) { return a.t_on < b.t_on; })->t_on;
-  const double t_last_off =
-      ds.empty() ? -INFINITY
-                 : std::max_element(ds.begin(), ds.end(), [](auto& a, auto& b) { return a.t_off < b.t_off; })->t_off;
-  for (int j = 0; j < 3; ++j) m.fluctuation[j] = {-INFINITY, INFINITY, NAN};
-  double last_above = -1;  // last time |e| >= threshold after the disturbance
-  bool above_at_switch = false;
-  auto nan_max = [](double& acc, double v) { acc = std::isnan(acc) ? v : std::max(acc, v); };
-  for (const TraceRow& row : tr) {
+// The metrics, accumulated row by row as the trial runs (no trace needed): tracking-phase
+// figures (errors, disturbance response), the fluctuation of each joint over the window
+// after the switch (the paper's Table 3 comparison), what the actuator delivered at the
+// samples, and settling and success on the max-norm of x - x* after the switch. The rows
+// come in time order; the switch is known from the first balancing row on, and the run's
+// end t_end (the last mark) from the start, so each figure is the one a pass over the
+// finished trace would give, in the same order of operations.
+class MetricsAccumulator {
+ public:
+  MetricsAccumulator(const Vec6& xs, const ClosedLoopOptions& o, double t_end) : xs_(xs), o_(o), t_end_(t_end) {
+    const auto& ds = o.disturbances;
+    t_first_dist_ = ds.empty() ? INFINITY
+                               : std::min_element(ds.begin(), ds.end(), [](auto& a, auto& b) { return a.t_on < b.t_on; })->t_on;
+    t_last_off_ = ds.empty() ? -INFINITY
+                             : std::max_element(ds.begin(), ds.end(), [](auto& a, auto& b) { return a.t_off < b.t_off; })->t_off;
+    tol_dq_ = o.success_tolerance_dq > 0 ? o.success_tolerance_dq : o.success_tolerance;
+  }
+
+  void add(const TraceRow& row, ClosedLoopMetrics& m) {
+    if (rows_ == 0)
+      for (int j = 0; j < 3; ++j) m.fluctuation[j] = {-INFINITY, INFINITY, NAN};
+    ++rows_;
+    last_x_ = row.x;
+    track(row, m);
+    m.max_applied_torque = std::max(m.max_applied_torque, std::abs(row.applied));
+    saturated_ += o_.actuator.at_limit(row.applied);
+    if (row.phase == 1) settle(row, m);  // the rows from the switch on (t >= switch_time)
+  }
+
+  long rows() const { return rows_; }
+
+  void finish(ClosedLoopMetrics& m) const {
+    if (rows_ == 0)
+      for (int j = 0; j < 3; ++j) m.fluctuation[j] = {-INFINITY, INFINITY, NAN};
+    for (int j = 0; j < 3; ++j) m.fluctuation[j].delta = m.fluctuation[j].max_peak - m.fluctuation[j].min_trough;
+    if (!o_.disturbances.empty() && m.switch_time > t_last_off_ && !above_at_switch_)  // NaN: not recovered by the switch
+      m.recovery_time = last_above_ < 0 ? 0.0 : last_above_ - t_last_off_;
+    m.saturated_fraction = rows_ == 0 ? 0.0 : static_cast<double>(saturated_) / static_cast<double>(rows_);
+    if (rows_ == 0) return;
+    m.final_error_l1 = cost_to_target(last_x_, xs_.head<3>());
+    if (!m.failure.empty()) return;
+    if (m.switch_time < 0) {
+      m.failure = "never switched";
+      return;
+    }
+    m.residual_q = residual_q_, m.residual_dq = residual_dq_;
+    if (window_ok_) m.settle_time = ever_out_ ? last_out_ - m.switch_time : 0.0;
+    m.success = window_ok_;
+    if (!window_ok_) m.failure = "not settled";
+  }
+
+ private:
+  void track(const TraceRow& row, ClosedLoopMetrics& m) {
+    auto nan_max = [](double& acc, double v) { acc = std::isnan(acc) ? v : std::max(acc, v); };
     m.max_torque = std::max(m.max_torque, std::abs(row.tau));
     if (row.phase == 0) {
       const double e = std::abs(row.x(0) - row.q_ref);
       m.max_torque_tracking = std::max(m.max_torque_tracking, std::abs(row.tau));
       m.peak_tracking_error = std::max(m.peak_tracking_error, e);
-      if (row.t < t_first_dist) m.peak_tracking_error_undisturbed = std::max(m.peak_tracking_error_undisturbed, e);
-      if (row.t >= t_first_dist) {
+      if (row.t < t_first_dist_) m.peak_tracking_error_undisturbed = std::max(m.peak_tracking_error_undisturbed, e);
+      if (row.t >= t_first_dist_) {
         nan_max(m.peak_disturbed_error, e);
         nan_max(m.peak_sliding_disturbed, std::abs(row.s));
       }
-      if (row.t >= t_last_off) {
-        above_at_switch = e >= o.recovery_threshold;
-        if (above_at_switch) last_above = row.t;
+      if (row.t >= t_last_off_) {
+        above_at_switch_ = e >= o_.recovery_threshold;
+        if (above_at_switch_) last_above_ = row.t;
       }
-    } else if (m.switch_time >= 0 && row.t <= m.switch_time + o.fluctuation_window) {
+    } else if (m.switch_time >= 0 && row.t <= m.switch_time + o_.fluctuation_window) {
       for (int j = 0; j < 3; ++j) {
-        const double v = row.x(j) - xs(j);
+        const double v = row.x(j) - xs_(j);
         m.fluctuation[j].max_peak = std::max(m.fluctuation[j].max_peak, v);
         m.fluctuation[j].min_trough = std::min(m.fluctuation[j].min_trough, v);
       }
     }
   }
-  for (int j = 0; j < 3; ++j) m.fluctuation[j].delta = m.fluctuation[j].max_peak - m.fluctuation[j].min_trough;
-  if (!ds.empty() && m.switch_time > t_last_off && !above_at_switch)  // NaN: not recovered by the switch
-    m.recovery_time = last_above < 0 ? 0.0 : last_above - t_last_off;
-}
 
-// Settling and success on the max-norm of x - x* after the switch.
-void settling_metrics(const std::vector<TraceRow>& tr, const Vec6& xs, const ClosedLoopOptions& o,
-                      ClosedLoopMetrics& m) {
-  double last_out = m.switch_time;
-  bool ever_out = false;
-  const double t_end = tr.back().t;
-  bool window_ok = true;
-  const double tol_dq = o.success_tolerance_dq > 0 ? o.success_tolerance_dq : o.success_tolerance;
-  m.residual_q = m.residual_dq = 0.0;
-  for (const TraceRow& row : tr) {
-    if (row.t < m.switch_time) continue;
-    const double eq = (row.x.head<3>() - xs.head<3>()).cwiseAbs().maxCoeff(), edq = row.x.tail<3>().cwiseAbs().maxCoeff();
-    if (row.t >= t_end - o.success_window) {
-      m.residual_q = std::max(m.residual_q, eq);
-      m.residual_dq = std::max(m.residual_dq, edq);
+  void settle(const TraceRow& row, const ClosedLoopMetrics& m) {
+    if (!settling_) last_out_ = m.switch_time, settling_ = true;
+    const double eq = (row.x.head<3>() - xs_.head<3>()).cwiseAbs().maxCoeff(), edq = row.x.tail<3>().cwiseAbs().maxCoeff();
+    if (row.t >= t_end_ - o_.success_window) {
+      residual_q_ = std::max(residual_q_, eq);
+      residual_dq_ = std::max(residual_dq_, edq);
     }
-    if (eq >= o.success_tolerance || edq >= tol_dq) {
-      last_out = row.t;
-      ever_out = true;
-      if (row.t >= t_end - o.success_window) window_ok = false;
+    if (eq >= o_.success_tolerance || edq >= tol_dq_) {
+      last_out_ = row.t;
+      ever_out_ = true;
+      if (row.t >= t_end_ - o_.success_window) window_ok_ = false;
     }
   }
-  if (window_ok) m.settle_time = ever_out ? last_out - m.switch_time : 0.0;
-  m.success = window_ok;
-  if (!window_ok) m.failure = "not settled";
-}
 
-// What the actuator delivered, at the samples: its peak and how often it sat at the limit.
-void actuator_metrics(const std::vector<TraceRow>& tr, const ActuatorParams& a, ClosedLoopMetrics& m) {
-  long saturated = 0;
-  for (const TraceRow& row : tr) {
-    m.max_applied_torque = std::max(m.max_applied_torque, std::abs(row.applied));
-    saturated += a.at_limit(row.applied);
-  }
-  m.saturated_fraction = tr.empty() ? 0.0 : static_cast<double>(saturated) / static_cast<double>(tr.size());
-}
-
-void compute_metrics(const std::vector<TraceRow>& tr, const Vec6& xs, const ClosedLoopOptions& o,
-                     ClosedLoopMetrics& m) {
-  tracking_metrics(tr, xs, o, m);
-  actuator_metrics(tr, o.actuator, m);
-  if (tr.empty()) return;
-  m.final_error_l1 = cost_to_target(tr.back().x, xs.head<3>());
-  if (!m.failure.empty()) return;
-  if (m.switch_time < 0) {
-    m.failure = "never switched";
-    return;
-  }
-  settling_metrics(tr, xs, o, m);
-}
+  const Vec6 xs_;
+  const ClosedLoopOptions& o_;
+  const double t_end_;
+  double t_first_dist_, t_last_off_, tol_dq_;
+  long rows_ = 0, saturated_ = 0;
+  Vec6 last_x_ = Vec6::Zero();
+  double last_above_ = -1;  // last time |e| >= threshold after the disturbance
+  bool above_at_switch_ = false;
+  bool settling_ = false, ever_out_ = false, window_ok_ = true;
+  double last_out_ = 0, residual_q_ = 0, residual_dq_ = 0;
+};
 
 // How long a command issued at mark i is held: until the next control sample.
 double hold_after(const std::vector<Mark>& marks, size_t i) {
@@ -216,6 +225,7 @@ struct Run {
   std::vector<double> pending;  // commands waiting out the actuation delay (ring buffer)
   long sample = 0;
   ClosedLoopResult r;
+  std::optional<MetricsAccumulator> metrics;  // made once the run's end is known
   // [sensing]: the sensors' delay lines, the estimator, the last command, the error sums.
   DelayLine q_line, dq_line;
   Estimator estimator;
@@ -290,7 +300,9 @@ struct Run {
     }
     ++sample;
     const ReferenceSample rs = L.phase == 0 ? p.reference(ta) : ReferenceSample{p.x_star(0), 0.0, 0.0};
-    r.trace.push_back({ta, x, c.tau, L.continuous ? L.saturate(c.tau) : L.act.at(ta), rs.q, rs.dq, L.phase, c.s, xm});
+    const TraceRow row{ta, x, c.tau, L.continuous ? L.saturate(c.tau) : L.act.at(ta), rs.q, rs.dq, L.phase, c.s, xm};
+    metrics->add(row, r.metrics);
+    if (o.record_trace) r.trace.push_back(row);
     return switched;
   }
 
@@ -392,7 +404,8 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& 
   run.start_sensing();
 
   const std::vector<Mark> marks = event_marks(o, pipeline.ts(), t_end);
-  run.r.trace.reserve(marks.size());
+  run.metrics.emplace(pipeline.x_star, o, marks.back().t);
+  if (o.record_trace) run.r.trace.reserve(marks.size());
   const bool fixed = !L.continuous && o.plant_integrator == PlantIntegrator::Fixed;
   std::optional<ErkSolver> solver;  // the reference path only: its set-up is not free
   if (!fixed) solver.emplace(6, o.integrator, &Loop::rhs, &L);
@@ -421,11 +434,11 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& 
       break;
     }
   }
-  m.samples = static_cast<long>(run.r.trace.size());
+  m.samples = run.metrics->rows();
   run.finish_sensing();
   if (pipeline.has_prediction && m.switch_time >= 0)
     m.deviation_from_prediction_l1 = (m.state_error_at_switch + pipeline.x_star - pipeline.predicted_at_switch).cwiseAbs().sum();
-  compute_metrics(run.r.trace, pipeline.x_star, o, m);
+  run.metrics->finish(m);
   return std::move(run.r);
 }
 

@@ -51,7 +51,7 @@ struct Imperfections {
 
 /// The most control samples one trial may simulate, rate_hz x (t_s + t_after): 1 kHz over
 /// 1000 s, or 100 kHz over 10 s. Configs are checked against it before any work starts;
-/// simulate_closed_loop refuses more (its trace is reserved up front).
+/// simulate_closed_loop refuses more (its marks, and a trace when asked for, are reserved up front).
 inline constexpr double kMaxSamplesPerTrial = 1e6;
 
 /// How the plant is integrated between control samples ([simulation] integrator).
@@ -84,6 +84,9 @@ struct ClosedLoopOptions {
   int balance_steps_per_sample = kDefaultBalanceStepsPerSample;  ///< Fixed: the same after the switch
   IntegratorOptions integrator{1e-8, 1e-8, ErkMethod::DormandPrince45, 100000};  ///< Reference
   Imperfections imperfections;
+  /// Keep the trace (ClosedLoopResult::trace): a row per control sample. Off, a trial
+  /// allocates nothing per sample; its metrics are accumulated as it runs either way.
+  bool record_trace = false;
   /// Throws InvalidOption naming the field ("actuator.rate_limit", "imperfections.lag",
   /// "integrator.rtol", ...), its value and range: the one check of these options, which
   /// the case reader (config.cpp), the sweep reader and simulate_closed_loop all call.
@@ -135,7 +138,7 @@ struct ClosedLoopMetrics {
 
 struct ClosedLoopResult {
   ClosedLoopMetrics metrics;
-  std::vector<TraceRow> trace;  ///< one row per control sample (continuous: per ms)
+  std::vector<TraceRow> trace;  ///< one row per control sample (continuous: per ms); ClosedLoopOptions::record_trace
 };
 
 /// Runs one closed-loop trial of `pipeline` (designed on the nominal model) on the
