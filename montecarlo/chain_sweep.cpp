@@ -143,8 +143,8 @@ void read_tvlqr_table(TableReader t, ChainLqrWeights& w) {
   t.finish();
 }
 
-ChainTrialDraw draw_chain_trial(const ChainSweepConfig& s, const PlanCell& cell, const ChainSweepCase& cs, int trial,
-                                std::uint64_t seed) {
+ChainTrialDraw draw_chain_trial(const ChainSweepConfig& s, const PlanCell& cell, const ChainSweepCase& cs, size_t scenario,
+                                int trial, std::uint64_t seed) {
   ChainTrialDraw d;
   int links = 0;
   std::visit(
@@ -161,8 +161,9 @@ ChainTrialDraw draw_chain_trial(const ChainSweepConfig& s, const PlanCell& cell,
       },
       cs.design);
   d.nominal.torque_limit = cs.plant.chain_case.torque_limit;
-  draw_groups(chain_groups(), s.spread, cell.level, cell.parameter, s.distribution, CounterRng{seed, cell_key(cell.id)}, trial,
-              links, d);
+  const CounterRng rng{seed, cell_key(cell.id)};
+  draw_groups(chain_groups(), s.spread, cell.level, cell.parameter, s.distribution, rng, trial, links, d);
+  d.steps = draw_scenario(s.scenarios[scenario], rng, trial, d.sampled);
   return d;
 }
 
@@ -176,7 +177,7 @@ nlohmann::json metrics_json(const ChainFlightResult& r) {
 
 struct ChainCellRef {
   PlanCell cell;
-  int case_index;
+  int case_index, scenario_index;
   bool feedback;
 };
 
@@ -186,18 +187,19 @@ std::vector<ChainCellRef> chain_cells(const ChainSweepConfig& s) {
   for (const std::string& pipeline : s.pipelines)
     for (size_t c = 0; c < s.cases.size(); ++c)
       for (const std::string& par : params)
-        for (double level : s.levels) {
-          const std::string& plant = s.cases[c].plant.name;
-          out.push_back({{pipeline + "/" + plant + "/" + par + "/" + level_id(level) + "/none", pipeline, plant, par, "none", level},
-                         static_cast<int>(c),
-                         pipeline == "tvlqr"});
-        }
+        for (double level : s.levels)
+          for (size_t sc = 0; sc < s.scenarios.size(); ++sc) {
+            const std::string& plant = s.cases[c].plant.name, &scenario = s.scenarios[sc].name;
+            out.push_back({{pipeline + "/" + plant + "/" + par + "/" + level_id(level) + "/" + scenario, pipeline, plant, par,
+                            scenario, level},
+                           static_cast<int>(c), static_cast<int>(sc), pipeline == "tvlqr"});
+          }
   return out;
 }
 
 nlohmann::json run_chain_trial(const ChainSweepConfig& s, const ChainCellRef& ref, int trial, std::uint64_t seed) {
   const ChainSweepCase& cs = s.cases[ref.case_index];
-  const ChainTrialDraw d = draw_chain_trial(s, ref.cell, cs, trial, seed);
+  const ChainTrialDraw d = draw_chain_trial(s, ref.cell, cs, static_cast<size_t>(ref.scenario_index), trial, seed);
   nlohmann::json row = {{"cell", ref.cell.id}, {"trial", trial}, {"sampled", d.sampled}};
   try {
     std::visit(
@@ -211,6 +213,9 @@ nlohmann::json run_chain_trial(const ChainSweepConfig& s, const ChainCellRef& re
           in.delay_samples = d.delay_samples;
           in.noise = CounterRng{seed ^ 0xA5A5A5A5A5A5A5A5ULL, cell_key(ref.cell.id) + 0x9E3779B97F4A7C15ULL * (trial + 1)};
           in.feedback = ref.feedback;
+          in.n_steps = static_cast<int>(d.steps.size());  // the reader bounds it by kMaxChainSteps
+          for (int i = 0; i < in.n_steps; ++i)
+            in.steps[i] = {d.steps[i].joint, d.steps[i].amplitude, d.steps[i].t_on, d.steps[i].t_off};
           ChainFlightOptions fo = s.flight;
           fo.steps = design.nominal.steps;
           const ChainFlightResult r = fly_chain<N>(plant, design.joint, design.nominal.samples, design.tvlqr, fo, in, design.goal);
@@ -249,10 +254,26 @@ nlohmann::json chain_sweep_json(const ChainSweepConfig& s) {
           {"pipelines", s.pipelines},
           {"cases", cases},
           {"perturbations", spreads_json(chain_groups(), s.spread)},
-          {"scenarios", nlohmann::json::array({{{"name", "none"}, {"steps", nlohmann::json::array()}}})},
+          {"scenarios", scenarios_json(s.scenarios)},
           {"flight", {{"balance", s.flight.balance}, {"angle_tolerance", s.flight.angle_tolerance},
                       {"velocity_tolerance", s.flight.velocity_tolerance}}},
           {"tvlqr", {{"q_angle", s.weights.angle}, {"q_velocity", s.weights.velocity}, {"r", s.weights.input}}}};
+}
+
+// [[scenario]]: named sets of torque steps, each step on a joint every case has, at most
+// kMaxChainSteps a scenario; "none" when the sweep names none.
+void read_scenarios(TableReader& root, ChainSweepConfig& c) {
+  int joints = 4;
+  for (const ChainSweepCase& cs : c.cases) joints = std::min(joints, links_of(cs.plant.params));
+  for (TableReader& t : root.array_of_tables("scenario")) {
+    Scenario sc = parse_scenario(t, joints);
+    if (sc.steps.size() > static_cast<size_t>(kMaxChainSteps))
+      t.fail("step", "has " + std::to_string(sc.steps.size()) + " steps; allowed: at most " + std::to_string(kMaxChainSteps));
+    for (const Scenario& o : c.scenarios)
+      if (o.name == sc.name) t.fail("name", "= \"" + sc.name + "\" is used twice; scenario names must be unique");
+    c.scenarios.push_back(std::move(sc));
+  }
+  if (c.scenarios.empty()) c.scenarios.push_back({"none", {}});
 }
 }  // namespace
 
@@ -288,6 +309,7 @@ ChainSweepConfig load_chain_sweep_config(const std::string& path) {
     c.cases.push_back(std::move(cs));
   }
   if (c.cases.empty()) root.fail("case", "is missing; expected [[case]] tables with plant and nominal");
+  read_scenarios(root, c);
   root.finish();
   const std::vector<ChainCellRef> cells = chain_cells(c);
   const double trials = static_cast<double>(cells.size()) * c.trials;

@@ -4,7 +4,7 @@
 // feedforward pipeline) on perturbed plants, with measurement noise and delay, torque noise
 // and initial errors, on the same runner as the APP's sweeps (sweep_plan.hpp): the same
 // directory, resume, shards, merge, MPI and summary. Cells: pipeline x plant x group (one
-// at a time) x level; the scenario is "none" (no step disturbances on chains yet).
+// at a time) x level x scenario (torque steps on any joint, passive ones too).
 #include <array>
 #include <cstdint>
 #include <string>
@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "perturbation_groups.hpp"
+#include "sweep_config.hpp"
 #include "sweep_plan.hpp"
 #include "swingup/control/chain_tvlqr.hpp"
 #include "swingup/io/chain_nominal_file.hpp"
@@ -46,6 +47,7 @@ struct ChainTrialDraw {
   double q_noise = 0, dq_noise = 0, torque_noise = 0;
   int delay_samples = 0;
   double sample_hz = 0;  ///< the nominal's sample rate a delay is quantised to
+  std::vector<StepDisturbance> steps;  ///< the cell's scenario, drawn (trial.hpp's draw_scenario)
   nlohmann::json sampled = nlohmann::json::object();
 };
 using ChainGroup = PerturbationGroup<ChainSpread, ChainTrialDraw>;
@@ -87,6 +89,7 @@ struct ChainSweepConfig {
   ChainFlightOptions flight;  ///< balance seconds and the success tolerances (seed and steps unused)
   ChainLqrWeights weights;    ///< the TVLQR's
   std::vector<ChainSweepCase> cases;
+  std::vector<Scenario> scenarios;  ///< [[scenario]]: torque steps on any joint; "none" when there is none
 };
 
 /// True when `path` is a TOML file with [[case]] tables (a chain sweep); false also when

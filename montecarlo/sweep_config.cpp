@@ -126,25 +126,6 @@ std::pair<double, double> draw_range(TableReader& d, const char* key, Range r) {
   return {v[0], v[1]};
 }
 
-Scenario parse_scenario(TableReader& t) {
-  Scenario s;
-  s.name = t.string_or("name", "");
-  if (s.name.empty()) t.fail("name", "missing; expected a scenario name");
-  if (s.name.find('/') != std::string::npos)
-    t.fail("name", "= \"" + s.name + "\" contains '/'; allowed: a name without '/' (cell ids are separated by '/')");
-  for (TableReader& d : t.array_of_tables("step")) {
-    DisturbanceDraw dd;
-    dd.joint = static_cast<int>(d.integer("joint", 1, 3)) - 1;
-    std::tie(dd.amplitude_lo, dd.amplitude_hi) = draw_range(d, "amplitude", Range::any());
-    std::tie(dd.onset_lo, dd.onset_hi) = draw_range(d, "onset", Range::non_negative());
-    std::tie(dd.duration_lo, dd.duration_hi) = draw_range(d, "duration", Range::positive());
-    s.steps.push_back(dd);
-    d.finish();
-  }
-  t.finish();
-  return s;
-}
-
 // What the simulator refuses must be refused now, before any trial runs.
 void check_cases_can_run(const std::string& path, const SweepConfig& c) {
   const bool digital_only = needs_digital(app_groups(), c.spread);
@@ -183,6 +164,25 @@ void check_cells_and_work(const std::string& path, const SweepConfig& c) {
 }
 }  // namespace
 
+Scenario parse_scenario(TableReader& t, int joints) {
+  Scenario s;
+  s.name = t.string_or("name", "");
+  if (s.name.empty()) t.fail("name", "missing; expected a scenario name");
+  if (s.name.find('/') != std::string::npos)
+    t.fail("name", "= \"" + s.name + "\" contains '/'; allowed: a name without '/' (cell ids are separated by '/')");
+  for (TableReader& d : t.array_of_tables("step")) {
+    DisturbanceDraw dd;
+    dd.joint = static_cast<int>(d.integer("joint", 1, joints)) - 1;
+    std::tie(dd.amplitude_lo, dd.amplitude_hi) = draw_range(d, "amplitude", Range::any());
+    std::tie(dd.onset_lo, dd.onset_hi) = draw_range(d, "onset", Range::non_negative());
+    std::tie(dd.duration_lo, dd.duration_hi) = draw_range(d, "duration", Range::positive());
+    s.steps.push_back(dd);
+    d.finish();
+  }
+  t.finish();
+  return s;
+}
+
 SweepConfig load_sweep_config(const std::string& path, bool design) {
   refuse_plant_file(path, "a sweep config (a plant is swept by a chain sweep config whose [[case]] names it, docs/plants.md 'Sweeps')");
   if (is_chain_sweep_file(path))
@@ -220,7 +220,7 @@ SweepConfig load_sweep_config(const std::string& path, bool design) {
   expand_sensing(root, c);  // after the rate override: an entry's cutoff_hz is bounded by the rate that runs
   read_spreads(root.table("perturbations", true), app_groups(), c.levels.back(), c.distribution, c.spread);
   for (TableReader& t : root.array_of_tables("scenario")) {
-    Scenario s = parse_scenario(t);
+    Scenario s = parse_scenario(t, 3);
     for (const Scenario& o : c.scenarios)
       if (o.name == s.name) t.fail("name", "= \"" + s.name + "\" is used twice; scenario names must be unique");
     c.scenarios.push_back(std::move(s));

@@ -49,6 +49,10 @@ struct Scenario {
   std::vector<DisturbanceDraw> steps;
 };
 
+/// Reads a [[scenario]] table with its [[scenario.step]]s on joints 1 .. `joints`
+/// (ConfigError naming the key); the APP's and the chain sweeps' readers share it.
+Scenario parse_scenario(TableReader& t, int joints);
+
 struct SweepConfig {
   std::string path, name;
   std::vector<std::string> case_paths;  ///< as written (the manifest records these)

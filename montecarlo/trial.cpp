@@ -13,9 +13,8 @@ std::uint64_t cell_key(const std::string& id) {
   return h;
 }
 
-namespace {
-// Step disturbances: streams from 1000, 8 per step.
-void draw_steps(const Scenario& sc, const CounterRng& rng, int trial, TrialDraw& d) {
+std::vector<StepDisturbance> draw_scenario(const Scenario& sc, const CounterRng& rng, int trial, nlohmann::json& sampled) {
+  std::vector<StepDisturbance> out;
   for (size_t k = 0; k < sc.steps.size(); ++k) {
     const DisturbanceDraw& dd = sc.steps[k];
     auto u = [&](int i) { return rng.uniform(trial, 1000 + 8 * k + i); };
@@ -24,15 +23,31 @@ void draw_steps(const Scenario& sc, const CounterRng& rng, int trial, TrialDraw&
     st.amplitude = dd.amplitude_lo + u(0) * (dd.amplitude_hi - dd.amplitude_lo);
     st.t_on = dd.onset_lo + u(1) * (dd.onset_hi - dd.onset_lo);
     st.t_off = st.t_on + dd.duration_lo + u(2) * (dd.duration_hi - dd.duration_lo);
-    d.disturbances.push_back(st);
+    out.push_back(st);
     const std::string key = "step" + std::to_string(k + 1) + "_";
-    d.sampled[key + "joint"] = st.joint + 1;
-    d.sampled[key + "amplitude"] = st.amplitude;
-    d.sampled[key + "onset"] = st.t_on;
-    d.sampled[key + "duration"] = st.t_off - st.t_on;
+    sampled[key + "joint"] = st.joint + 1;
+    sampled[key + "amplitude"] = st.amplitude;
+    sampled[key + "onset"] = st.t_on;
+    sampled[key + "duration"] = st.t_off - st.t_on;
   }
+  return out;
 }
 
+nlohmann::json scenarios_json(const std::vector<Scenario>& scenarios) {
+  nlohmann::json sc = nlohmann::json::array();
+  for (const Scenario& x : scenarios) {
+    nlohmann::json steps = nlohmann::json::array();
+    for (const DisturbanceDraw& d : x.steps)
+      steps.push_back({{"joint", d.joint + 1},
+                       {"amplitude", {d.amplitude_lo, d.amplitude_hi}},
+                       {"onset", {d.onset_lo, d.onset_hi}},
+                       {"duration", {d.duration_lo, d.duration_hi}}});
+    sc.push_back({{"name", x.name}, {"steps", steps}});
+  }
+  return sc;
+}
+
+namespace {
 void record(TrialDraw& d, const std::string& name, int i, double v) { d.sampled[name + std::to_string(i + 1)] = v; }
 }  // namespace
 
@@ -80,7 +95,7 @@ TrialDraw draw_trial(const SweepConfig& s, const Cell& cell, int trial, std::uin
   draw_groups(app_groups(), s.spread, s.levels[cell.level_index], cell.parameter, s.distribution, rng, trial, 3, d);
   // Measurement and torque noise: a key per trial, counters = sample index.
   d.imperfections.noise = CounterRng{seed ^ 0xA5A5A5A5A5A5A5A5ULL, cell_key(cell.id) + 0x9E3779B97F4A7C15ULL * (trial + 1)};
-  draw_steps(s.scenarios[cell.scenario_index], rng, trial, d);
+  d.disturbances = draw_scenario(s.scenarios[cell.scenario_index], rng, trial, d.sampled);
   if (d.sampled.is_null()) d.sampled = nlohmann::json::object();
   return d;
 }
@@ -127,17 +142,7 @@ nlohmann::json sweep_config_json(const SweepConfig& s) {
                      {"sensing", sensing_json(s.cases[i].sensing)}});
   j["cases"] = cases;
   j["perturbations"] = spreads_json(app_groups(), s.spread);
-  nlohmann::json sc = nlohmann::json::array();
-  for (const Scenario& x : s.scenarios) {
-    nlohmann::json steps = nlohmann::json::array();
-    for (const DisturbanceDraw& d : x.steps)
-      steps.push_back({{"joint", d.joint + 1},
-                       {"amplitude", {d.amplitude_lo, d.amplitude_hi}},
-                       {"onset", {d.onset_lo, d.onset_hi}},
-                       {"duration", {d.duration_lo, d.duration_hi}}});
-    sc.push_back({{"name", x.name}, {"steps", steps}});
-  }
-  j["scenarios"] = sc;
+  j["scenarios"] = scenarios_json(s.scenarios);
   return j;
 }
 

@@ -27,6 +27,12 @@ TrialDraw draw_trial(const SweepConfig& s, const Cell& cell, int trial, std::uin
 /// throws for numerical trouble: a failed trial is a row with its reason.
 nlohmann::json run_trial(const SweepConfig& s, const Cell& cell, int trial, std::uint64_t seed);
 
+/// A scenario's steps drawn for one trial (streams from 1000, 8 per step, of `rng`),
+/// each drawn value recorded in `sampled` (step1_joint, step1_amplitude, ...).
+std::vector<StepDisturbance> draw_scenario(const Scenario& sc, const CounterRng& rng, int trial, nlohmann::json& sampled);
+/// The scenarios as the manifest records them.
+nlohmann::json scenarios_json(const std::vector<Scenario>& scenarios);
+
 /// The resolved config as JSON (what manifest.json and summary.json call "config").
 nlohmann::json sweep_config_json(const SweepConfig& s);
 /// The APP sweep as the runner sees it; `s` must outlive the plan (its trials read it; a

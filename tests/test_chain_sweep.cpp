@@ -253,3 +253,52 @@ TEST_CASE("Chain region of attraction: mirror-symmetric, non-empty ideally, empt
   INFO(f.dump());
   CHECK(f["radii"][0]["recovered"].get<long>() < 40);
 }
+
+TEST_CASE("Chain sweep: a torque step on a passive joint acts from its onset, and its scenario is swept", "[chain][chain_sweep]") {
+  const ChainSweepConfig& s = test_sweep();
+  const auto& d = std::get<ChainDesign<2>>(s.cases[0].design);  // the acrobot: joint 1 passive
+  ChainFlightOptions fo = s.flight;
+  fo.steps = d.nominal.steps;
+  const ChainTrialInputs<2> calm = ChainTrialInputs<2>::nominal(s.cases[0].plant.chain_case, d.nominal.samples);
+  ChainTrialInputs<2> pushed = calm;
+  pushed.n_steps = 1;
+  pushed.steps[0] = {0, 0.5, 1.0, 1.2};  // 0.5 N m on the passive joint over 0.2 s
+  std::vector<ChainTraceRow> a, b;
+  fly_chain<2>(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, calm, d.goal, &a);
+  fly_chain<2>(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, pushed, d.goal, &b);
+  REQUIRE(a.size() == b.size());
+  const double h = d.nominal.samples.T / d.nominal.samples.samples();
+  bool same_before = true, moved_after = false;
+  for (size_t k = 0; k < a.size(); ++k) {
+    const bool differs = a[k].x != b[k].x;
+    if (a[k].t <= 1.0 + 1e-12) same_before = same_before && !differs;  // the state at the start of the first pushed sample
+    if (a[k].t >= 1.0 + h) moved_after = moved_after || differs;
+  }
+  CHECK(same_before);
+  CHECK(moved_after);
+  // As a sweep's scenario: its draws are recorded, a step on a joint a plant lacks is refused.
+  const std::string text = "[sweep]\ntrials = 3\nlevels = [0]\n" + entry("pendubot-ideal", "pendubot-ideal") +
+                           "[[scenario]]\nname = \"push\"\n[[scenario.step]]\njoint = 2\namplitude = [0.2, 0.4]\n"
+                           "onset = [1.0, 2.0]\nduration = [0.1, 0.1]\n";
+  const std::string path = write_sweep(text);
+  const ChainSweepConfig sc = load_chain_sweep_config(path);
+  const SweepPlan p = sweep_plan(sc);
+  REQUIRE(p.cells.size() == 1);
+  CHECK(p.cells[0].id == "tvlqr/pendubot-ideal/all/0/push");
+  const nlohmann::json row = p.run(0, 0, 1);
+  INFO(row.dump());
+  CHECK(row["sampled"]["step1_joint"].get<int>() == 2);
+  CHECK(row["sampled"]["step1_amplitude"].get<double>() >= 0.2);
+  CHECK(row["sampled"]["step1_amplitude"].get<double>() <= 0.4);
+  swingup::test::remove_temp(path);
+  const std::string bad = write_sweep("[sweep]\ntrials = 3\nlevels = [0]\n" + entry("pendubot-ideal", "pendubot-ideal") +
+                                      "[[scenario]]\nname = \"push\"\n[[scenario.step]]\njoint = 3\namplitude = [0.2, 0.4]\n"
+                                      "onset = [1.0, 2.0]\nduration = [0.1, 0.1]\n");
+  try {
+    load_chain_sweep_config(bad);
+    FAIL("accepted a step on joint 3 of a 2-link plant");
+  } catch (const ConfigError& e) {
+    CHECK(std::string(e.what()).find("scenario[0].step[0].joint") != std::string::npos);
+  }
+  swingup::test::remove_temp(bad);
+}

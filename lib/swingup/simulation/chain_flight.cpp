@@ -66,6 +66,22 @@ ChainFlightResult fly_chain_nominal(const ChainModel<N>& plant, int joint, const
 }
 
 namespace {
+// The plant under the actuated joint's torque u and an external torque d on every joint
+// (forward_dynamics' d: the actuation's selection does not mask it on passive joints).
+template <int N>
+struct Disturbed {
+  const ChainModel<N>* c;
+  int joint;
+  Eigen::Matrix<double, N, 1> d;
+  Eigen::Matrix<double, 2 * N, 1> derivative(const Eigen::Matrix<double, 2 * N, 1>& x, double u) const {
+    Eigen::Matrix<double, 2 * N, 1> dx;
+    dx.template head<N>() = x.template tail<N>();
+    dx.template tail<N>() =
+        forward_dynamics<N>(*c, x.template head<N>(), x.template tail<N>(), Eigen::Matrix<double, N, 1>::Unit(joint) * u, d);
+    return dx;
+  }
+};
+
 // The error from the goal, its angles wrapped.
 template <int N>
 Eigen::Matrix<double, 2 * N, 1> goal_error(const Eigen::Matrix<double, 2 * N, 1>& x, const Eigen::Matrix<double, 2 * N, 1>& goal) {
@@ -106,8 +122,13 @@ ChainFlightResult fly_chain(const ChainModel<N>& plant, int joint, const Samples
   if (in.delay_samples < 0 || in.delay_samples > kMaxChainDelay)
     throw std::invalid_argument("ChainTrialInputs.delay_samples = " + std::to_string(in.delay_samples) + ": allowed [0, " +
                                 std::to_string(kMaxChainDelay) + "]");
+  require_option(in.n_steps >= 0 && in.n_steps <= kMaxChainSteps, "ChainTrialInputs", "n_steps", in.n_steps,
+                 "[0, " + std::to_string(kMaxChainSteps) + "]");
+  for (int i = 0; i < in.n_steps; ++i)
+    require_option(in.steps[i].joint >= 0 && in.steps[i].joint < N, "ChainTrialInputs", "steps.joint", in.steps[i].joint,
+                   "[0, " + std::to_string(N - 1) + "] (0-based)");
   using VecX = Eigen::Matrix<double, 2 * N, 1>;
-  const ChainInputModel<N> m{&plant, joint};
+  Disturbed<N> m{&plant, joint, Eigen::Matrix<double, N, 1>::Zero()};
   const long n = nominal.samples();
   const double h = nominal.T / n, lim = in.torque_limit > 0 ? in.torque_limit : INFINITY;
   const long balance = std::lround(o.balance / h);
@@ -137,6 +158,11 @@ ChainFlightResult fly_chain(const ChainModel<N>& plant, int joint, const Samples
     if (k == n) r.switch_error_l1 = goal_error<N>(x, goal).template lpNorm<1>();
     if (k >= n && !within<N>(goal_error<N>(x, goal), o)) last_outside = k;
     if (trace) row(command, u);
+    m.d.setZero();
+    for (int i = 0; i < in.n_steps; ++i) {
+      const double mid = (k + 0.5) * h;
+      if (mid >= in.steps[i].t_on && mid < in.steps[i].t_off) m.d(in.steps[i].joint) += in.steps[i].amplitude;
+    }
     rk4::integrate<2 * N>(m, x, u, h / o.steps, o.steps);
   }
   if (trace) row(0, 0);

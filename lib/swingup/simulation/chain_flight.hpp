@@ -64,6 +64,14 @@ ChainParams<N> perturbed_chain(const ChainParams<N>& p, const ChainFlightOptions
 /// The longest measurement delay a flight holds (its ring of past states is fixed-size).
 inline constexpr int kMaxChainDelay = 32;
 
+/// A torque step on one joint (a passive one too), added to what the joint receives over
+/// every sample whose middle lies in [t_on, t_off) (the torque is held per sample).
+struct ChainStep {
+  int joint = 0;  ///< 0-based
+  double amplitude = 0, t_on = 0, t_off = 0;
+};
+inline constexpr int kMaxChainSteps = 8;
+
 /// What one trial changes beyond the plant.
 template <int N>
 struct ChainTrialInputs {
@@ -74,6 +82,8 @@ struct ChainTrialInputs {
   int delay_samples = 0;               ///< the controller sees the state of this many samples ago, 0..kMaxChainDelay
   CounterRng noise{1, 0};              ///< counters: (sample, channel)
   bool feedback = true;                ///< false: the nominal's torques alone until the goal's LQR (feedforward)
+  std::array<ChainStep, kMaxChainSteps> steps{};  ///< the first n_steps act
+  int n_steps = 0;
   /// The nominal's start, the case's limit, nothing else.
   static ChainTrialInputs nominal(const ChainCase& cs, const Samples<2 * N>& nominal);
 };
