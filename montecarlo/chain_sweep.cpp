@@ -46,6 +46,7 @@ const std::vector<ChainGroup>& chain_groups() {
        [](T& d, int i, double v) { record(d, "q0_offset", i, d.q0_offset[i] = v); }},
       {"torque_limit", &S::torque_limit, D::Relative, once, 0, false,
        [](T& d, int, double f) { d.sampled["torque_limit"] = d.nominal.torque_limit * (d.torque_limit_factor = f); }},
+      {"lag", &S::lag, D::Uniform, once, 10.0, true, [](T& d, int, double v) { d.sampled["lag"] = d.lag = v; }},
   };
   return table;
 }
@@ -211,6 +212,7 @@ nlohmann::json run_chain_trial(const ChainSweepConfig& s, const ChainCellRef& re
           in.torque_limit *= d.torque_limit_factor;
           in.q_noise = d.q_noise, in.dq_noise = d.dq_noise, in.torque_noise = d.torque_noise;
           in.delay_samples = d.delay_samples;
+          in.lag = d.lag;
           in.noise = CounterRng{seed ^ 0xA5A5A5A5A5A5A5A5ULL, cell_key(ref.cell.id) + 0x9E3779B97F4A7C15ULL * (trial + 1)};
           in.feedback = ref.feedback;
           in.n_steps = static_cast<int>(d.steps.size());  // the reader bounds it by kMaxChainSteps

@@ -30,6 +30,7 @@ struct ChainSpread {
   double delay = 0;                                                // [s], whole samples
   double initial_error = 0;                                        // [rad] on each angle, +-
   double torque_limit = 0;                                         // relative
+  double lag = 0;                                                  // [s] actuator time constant, in [0, spread]
 };
 
 /// A case's nominal values, which relative draws multiply (inertia: the link's own).
@@ -46,6 +47,7 @@ struct ChainTrialDraw {
   double torque_limit_factor = 1;
   double q_noise = 0, dq_noise = 0, torque_noise = 0;
   int delay_samples = 0;
+  double lag = 0;
   double sample_hz = 0;  ///< the nominal's sample rate a delay is quantised to
   std::vector<StepDisturbance> steps;  ///< the cell's scenario, drawn (trial.hpp's draw_scenario)
   nlohmann::json sampled = nlohmann::json::object();

@@ -198,3 +198,24 @@ TEST_CASE("A sweep's torque_limit overrides every case's, 0 turns it off", "[act
   const mc::SweepConfig off = mc::load_sweep_config(src("tests/data/tvlqr_sweep.toml"));
   CHECK(off.torque_limit == 0.0);
 }
+
+TEST_CASE("The actuator's mean output over a span is the integral of its output", "[actuator]") {
+  // Lag only, lag into the limit, and a rate limit with a lag (slew, then exponential):
+  // the closed-form mean against the midpoint rule on 200,000 points.
+  struct Case {
+    double u0, command, lag, limit, rate;
+  };
+  for (const Case& c : {Case{0.0, 5.0, 0.01, 0.0, 0.0}, Case{-2.0, 50.0, 0.02, 6.0, 0.0}, Case{1.0, -30.0, 0.005, 10.0, 2000.0}}) {
+    ActuatorParams a;
+    a.torque_limit = c.limit, a.rate_limit = c.rate;
+    ActuatorSegment s;
+    s.start(0.0, c.u0, c.command, c.lag, a);
+    for (const auto& [t0, t1] : {std::pair<double, double>{0.0, 1e-3}, {0.0, 0.05}, {0.003, 0.04}}) {
+      const int n = 200000;
+      double sum = 0;
+      for (int i = 0; i < n; ++i) sum += s.at(t0 + (i + 0.5) * (t1 - t0) / n);
+      INFO("u0 " << c.u0 << ", command " << c.command << ", lag " << c.lag << ", span [" << t0 << ", " << t1 << "]");
+      CHECK(s.mean(t0, t1) == Approx(sum / n).epsilon(1e-7).margin(1e-9));
+    }
+  }
+}

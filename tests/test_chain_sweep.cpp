@@ -167,7 +167,7 @@ TEST_CASE("Chain sweep: inconsistent sweeps are refused naming file, key and ran
   const std::vector<Bad> bad = {
       {"com beyond link 1 (r1 = L1)", head + kCase + "[perturbations]\ncom = 0.5\n", "perturbations.com"},
       {"a delay longer than the flight holds", head + kCase + "[perturbations]\ndelay = 1.0\n", "perturbations.delay"},
-      {"an APP-only group", head + kCase + "[perturbations]\nlag = 0.1\n", "perturbations.lag"},
+      {"an unknown group", head + kCase + "[perturbations]\ncoulomb_width = 0.1\n", "perturbations.coulomb_width"},
       {"a relative spread that can zero a mass", head + kCase + "[perturbations]\nmass = 10\n", "perturbations.mass"},
       {"an unknown pipeline", "[sweep]\ntrials = 2\nlevels = [0]\npipelines = [\"nftsmc\"]\n" + kCase, "sweep.pipelines"},
       {"no nominal", head + "[[case]]\nplant = \"" + src("configs/plants/pendubot-ideal.toml") + "\"\n", "case[0].nominal"},
@@ -301,4 +301,33 @@ TEST_CASE("Chain sweep: a torque step on a passive joint acts from its onset, an
     CHECK(std::string(e.what()).find("scenario[0].step[0].joint") != std::string::npos);
   }
   swingup::test::remove_temp(bad);
+}
+
+TEST_CASE("Chain flight: the actuator's lag delays the torque, saturates at the limit and vanishes as it shrinks", "[chain][chain_sweep]") {
+  const ChainSweepConfig& s = test_sweep();
+  const auto& d = std::get<ChainDesign<2>>(s.cases[1].design);  // the pendubot
+  ChainFlightOptions fo = s.flight;
+  fo.steps = d.nominal.steps;
+  const ChainTrialInputs<2> plain = ChainTrialInputs<2>::nominal(s.cases[1].plant.chain_case, d.nominal.samples);
+  std::vector<ChainTraceRow> ref, lagged, tiny;
+  fly_chain<2>(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, plain, d.goal, &ref);
+  ChainTrialInputs<2> slow = plain, fast = plain;
+  slow.lag = 0.02;
+  fast.lag = 1e-9;
+  const ChainFlightResult r = fly_chain<2>(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, slow, d.goal, &lagged);
+  fly_chain<2>(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, fast, d.goal, &tiny);
+  // The output is the command's first-order response: it differs from the command where
+  // the command changes, and never exceeds the limit.
+  double gap = 0, worst = 0, drift = 0;
+  for (size_t k = 0; k + 1 < lagged.size(); ++k) {
+    gap = std::max(gap, std::abs(lagged[k].applied - std::clamp(lagged[k].command, -6.0, 6.0)));
+    worst = std::max(worst, std::abs(lagged[k].applied));
+  }
+  for (size_t k = 0; k < ref.size(); ++k)
+    for (int j = 0; j < 4; ++j) drift = std::max(drift, std::abs(tiny[k].x[j] - ref[k].x[j]));
+  INFO("lag 20 ms: largest command - output " << gap << " N m; lag 1 ns: worst state difference " << drift);
+  CHECK(gap > 0.01);
+  CHECK(worst <= 6.0 + 1e-12);
+  CHECK(r.max_torque <= 6.0 + 1e-12);
+  CHECK(drift < 1e-6);  // a lag of 1 ns is the held command, to the RK4's rounding
 }

@@ -78,6 +78,22 @@ class ActuatorSegment {
     return std::clamp(u, -U_, U_);  // rounding at a piece end only
   }
 
+  /// The mean of u(t) over [t0, t1] (t0 < t1, inside the interval), piece by piece in
+  /// closed form: a fixed-step integrator holds it over its step, which stays exact as
+  /// the lag shrinks below the step (u(t) at the step's stages would not).
+  double mean(double t0, double t1) const {
+    double sum = 0;
+    for (int i = 0; i < n_; ++i) {
+      const double a = std::max(t0, p_[i].t), b = std::min(t1, i + 1 < n_ ? p_[i + 1].t : t1);
+      if (b <= a) continue;
+      const Piece& p = p_[i];
+      if (p.kind == Hold) sum += p.a * (b - a);
+      else if (p.kind == Ramp) sum += (p.a + slope_ * (0.5 * (a + b) - p.t)) * (b - a);
+      else sum += h_ * (b - a) + (p.a - h_) * lag_ * (std::exp(-(a - p.t) / lag_) - std::exp(-(b - p.t) / lag_));
+    }
+    return std::clamp(sum / (t1 - t0), -U_, U_);
+  }
+
   /// Times after the start where u(t) changes its analytic form (integrator restarts).
   int kinks() const { return n_ - 1; }
   double kink(int i) const { return p_[i + 1].t; }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "swingup/invalid_option.hpp"
+#include "swingup/model/actuator.hpp"
 #include "swingup/numerics/counter_rng.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
 #include "swingup/numerics/parallel.hpp"
@@ -82,6 +83,36 @@ struct Disturbed {
   }
 };
 
+template <int N>
+void check_inputs(const ChainTrialInputs<N>& in) {
+  const char* S = "ChainTrialInputs";
+  require_option(in.delay_samples >= 0 && in.delay_samples <= kMaxChainDelay, S, "delay_samples", in.delay_samples,
+                 "[0, " + std::to_string(kMaxChainDelay) + "]");
+  require_option(in.n_steps >= 0 && in.n_steps <= kMaxChainSteps, S, "n_steps", in.n_steps, "[0, " + std::to_string(kMaxChainSteps) + "]");
+  for (int i = 0; i < in.n_steps; ++i)
+    require_option(in.steps[i].joint >= 0 && in.steps[i].joint < N, S, "steps.joint", in.steps[i].joint,
+                   "[0, " + std::to_string(N - 1) + "] (0-based)");
+  require_option(in.lag >= 0 && in.lag <= 10, S, "lag", in.lag, "[0, 10] s");
+}
+
+// The steps' torques on each joint over the sample whose middle is at `mid`.
+template <int N>
+Eigen::Matrix<double, N, 1> step_torques(const ChainTrialInputs<N>& in, double mid) {
+  Eigen::Matrix<double, N, 1> d = Eigen::Matrix<double, N, 1>::Zero();
+  for (int i = 0; i < in.n_steps; ++i)
+    if (mid >= in.steps[i].t_on && mid < in.steps[i].t_off) d(in.steps[i].joint) += in.steps[i].amplitude;
+  return d;
+}
+
+// n RK4 steps of length hs from t0, each under the actuator's mean output over the step
+// (ActuatorSegment::mean, closed form), held: exact for any lag the step does not resolve,
+// second order in the step where it does.
+template <int N>
+void lagged_rk4(const Disturbed<N>& m, const ActuatorSegment& act, Eigen::Matrix<double, 2 * N, 1>& x, double t0, double hs,
+                int n) {
+  for (int i = 0; i < n; ++i) rk4::integrate<2 * N>(m, x, act.mean(t0 + i * hs, t0 + (i + 1) * hs), hs, 1);
+}
+
 // The error from the goal, its angles wrapped.
 template <int N>
 Eigen::Matrix<double, 2 * N, 1> goal_error(const Eigen::Matrix<double, 2 * N, 1>& x, const Eigen::Matrix<double, 2 * N, 1>& goal) {
@@ -119,16 +150,12 @@ ChainFlightResult fly_chain(const ChainModel<N>& plant, int joint, const Samples
                             const ChainFlightOptions& o, const ChainTrialInputs<N>& in,
                             const Eigen::Matrix<double, 2 * N, 1>& goal, std::vector<ChainTraceRow>* trace) {
   o.validate();
-  if (in.delay_samples < 0 || in.delay_samples > kMaxChainDelay)
-    throw std::invalid_argument("ChainTrialInputs.delay_samples = " + std::to_string(in.delay_samples) + ": allowed [0, " +
-                                std::to_string(kMaxChainDelay) + "]");
-  require_option(in.n_steps >= 0 && in.n_steps <= kMaxChainSteps, "ChainTrialInputs", "n_steps", in.n_steps,
-                 "[0, " + std::to_string(kMaxChainSteps) + "]");
-  for (int i = 0; i < in.n_steps; ++i)
-    require_option(in.steps[i].joint >= 0 && in.steps[i].joint < N, "ChainTrialInputs", "steps.joint", in.steps[i].joint,
-                   "[0, " + std::to_string(N - 1) + "] (0-based)");
+  check_inputs<N>(in);
   using VecX = Eigen::Matrix<double, 2 * N, 1>;
   Disturbed<N> m{&plant, joint, Eigen::Matrix<double, N, 1>::Zero()};
+  ActuatorSegment act;
+  ActuatorParams drive;
+  drive.torque_limit = in.torque_limit;
   const long n = nominal.samples();
   const double h = nominal.T / n, lim = in.torque_limit > 0 ? in.torque_limit : INFINITY;
   const long balance = std::lround(o.balance / h);
@@ -154,16 +181,19 @@ ChainFlightResult fly_chain(const ChainModel<N>& plant, int joint, const Samples
     r.max_commanded_torque = std::max(r.max_commanded_torque, std::abs(u));
     saturated += std::abs(u) >= lim;
     u = std::clamp(u, -lim, lim);
+    if (in.lag > 0) {  // the output leaves where it was toward the clipped command
+      act.start(k * h, k == 0 ? 0.0 : act.at(k * h), u, in.lag, drive);
+      u = act.at(k * h);
+    }
     r.max_torque = std::max(r.max_torque, std::abs(u));
     if (k == n) r.switch_error_l1 = goal_error<N>(x, goal).template lpNorm<1>();
     if (k >= n && !within<N>(goal_error<N>(x, goal), o)) last_outside = k;
     if (trace) row(command, u);
-    m.d.setZero();
-    for (int i = 0; i < in.n_steps; ++i) {
-      const double mid = (k + 0.5) * h;
-      if (mid >= in.steps[i].t_on && mid < in.steps[i].t_off) m.d(in.steps[i].joint) += in.steps[i].amplitude;
-    }
-    rk4::integrate<2 * N>(m, x, u, h / o.steps, o.steps);
+    m.d = step_torques<N>(in, (k + 0.5) * h);
+    if (in.lag > 0)
+      lagged_rk4<N>(m, act, x, k * h, h / o.steps, o.steps);
+    else
+      rk4::integrate<2 * N>(m, x, u, h / o.steps, o.steps);
   }
   if (trace) row(0, 0);
   finish<N>(r, x, goal, o, k, saturated, n, last_outside, h);

@@ -36,7 +36,7 @@ struct ChainFlightResult {
   bool finite = true;             ///< false: the state left the finite numbers
   double final_angle_error = 0;   ///< max over joints of |q - q*| (wrapped) at the end
   double final_velocity = 0;      ///< max |dq - dq*| at the end (the cases' targets are at rest: |dq|)
-  double max_torque = 0;          ///< max |u| applied (after the clip)
+  double max_torque = 0;          ///< max |u| applied (after the clip; with a lag, at the samples)
   double max_commanded_torque = 0;  ///< max |u| the controller asked for (torque noise included)
   double saturated_fraction = 0;  ///< samples with the command at or beyond the limit
   double switch_error_l1 = NAN;   ///< |x - x*|_1 (angles wrapped) at the nominal's end, where the goal's LQR takes over
@@ -80,6 +80,9 @@ struct ChainTrialInputs {
   double q_noise = 0, dq_noise = 0;    ///< measurement noise sigmas, drawn each sample [rad], [rad/s]
   double torque_noise = 0;             ///< [N m] sigma, added to the command before the clip
   int delay_samples = 0;               ///< the controller sees the state of this many samples ago, 0..kMaxChainDelay
+  /// [s] the actuator's first-order lag (model/actuator.hpp's ActuatorSegment, saturating
+  /// at the limit); 0: none, the clipped command held over the sample.
+  double lag = 0;
   CounterRng noise{1, 0};              ///< counters: (sample, channel)
   bool feedback = true;                ///< false: the nominal's torques alone until the goal's LQR (feedforward)
   std::array<ChainStep, kMaxChainSteps> steps{};  ///< the first n_steps act
