@@ -219,3 +219,14 @@ TEST_CASE("The actuator's mean output over a span is the integral of its output"
     }
   }
 }
+
+TEST_CASE("The actuator's mean reaches back before its first piece as its output does", "[actuator]") {
+  ActuatorParams a;
+  ActuatorSegment s;
+  s.start(1.0, 0.0, 2.0, 0.1, a);  // from 0 toward 2 N m with a 0.1 s lag, starting at t = 1 s
+  // Before t = 1 the output is the first piece continued backwards (at()); the mean agrees.
+  const int n = 100000;
+  double sum = 0;
+  for (int i = 0; i < n; ++i) sum += s.at(0.9 + (i + 0.5) * 0.2 / n);
+  CHECK(s.mean(0.9, 1.1) == Approx(sum / n).epsilon(1e-7));
+}

@@ -3,9 +3,10 @@
 // the struct, the field, its value and the allowed range. The TOML readers turn it into a
 // ConfigError naming the file and the key; the command line exits 2 on it; a library
 // caller gets it from the entry point it called.
-#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace swingup {
 

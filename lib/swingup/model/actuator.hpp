@@ -84,7 +84,8 @@ class ActuatorSegment {
   double mean(double t0, double t1) const {
     double sum = 0;
     for (int i = 0; i < n_; ++i) {
-      const double a = std::max(t0, p_[i].t), b = std::min(t1, i + 1 < n_ ? p_[i + 1].t : t1);
+      // The first piece reaches back before its start, as at() has it.
+      const double a = i == 0 ? t0 : std::max(t0, p_[i].t), b = std::min(t1, i + 1 < n_ ? p_[i + 1].t : t1);
       if (b <= a) continue;
       const Piece& p = p_[i];
       if (p.kind == Hold) sum += p.a * (b - a);

@@ -105,7 +105,7 @@ bool is_chain_plant_file(const std::string& path) {
 void refuse_plant_file(const std::string& path, const std::string& command_kind) {
   if (is_chain_plant_file(path))
     throw ConfigError(path, "", "is a plant file (docs/plants.md), not " + command_kind +
-                                    "; plant files go to `swingup plant` and `swingup collocate`");
+                                    "; plant files go to `swingup plant`, `swingup collocate` and `swingup roa`, and into a chain sweep's [[case]] tables");
 }
 
 ChainPlantConfig load_chain_config(const std::string& path) {
