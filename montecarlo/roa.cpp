@@ -5,6 +5,7 @@
 #include <string>
 
 #include "statistics.hpp"
+#include "swingup/invalid_option.hpp"
 #include "swingup/simulation/closed_loop.hpp"
 #include "swingup/numerics/counter_rng.hpp"
 #include "swingup/numerics/parallel.hpp"
@@ -29,9 +30,20 @@ bool recovers(const Config& cfg, const Pipeline& p, const Vec6& offset) {
 }
 }  // namespace
 
+void RoaOptions::validate() const {
+  const char* S = "RoaOptions";
+  require_option(!radii.empty() && radii.size() <= 1000, S, "radii", static_cast<double>(radii.size()), "1 to 1000 radii");
+  for (double r : radii) require_option(r > 0 && r < 1e6, S, "radii", r, "each in (0, 1e6)");
+  require_option(samples >= 1 && samples <= 1000000, S, "samples", samples, "[1, 1e6]");
+  require_option(max_offset > 0 && max_offset < 1e6, S, "max_offset", max_offset, "(0, 1e6)");
+  require_option(bisections >= 0 && bisections <= 60, S, "bisections", bisections, "[0, 60]");
+  require_option(threads >= 0 && threads <= 1024, S, "threads", threads, "[0, 1024]");
+}
+
 nlohmann::json region_of_attraction(const std::vector<std::string>& names,
                                     const std::function<bool(const std::vector<double>& offset)>& recovers,
                                     const RoaOptions& o) {
+  o.validate();
   const int n = static_cast<int>(names.size());
   nlohmann::json out;
   std::vector<double> pos(n), neg(n);

@@ -24,6 +24,8 @@ struct RoaOptions {
   int bisections = 12;
   std::uint64_t seed = 1;
   int threads = 1;
+  /// Throws InvalidOption naming the field, its value and range; region_of_attraction calls it.
+  void validate() const;
 };
 
 /// JSON: {"per_direction": [{"state": "q1", "positive": a, "negative": b}, ...],

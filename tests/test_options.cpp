@@ -10,7 +10,9 @@
 #include <functional>
 #include <string>
 
+#include "roa.hpp"
 #include "swingup/control/chain_lqr.hpp"
+#include "swingup/control/robust_nominal.hpp"
 #include "swingup/io/config.hpp"
 #include "swingup/optimisation/chain_collocation.hpp"
 #include "swingup/optimisation/collocation.hpp"
@@ -153,4 +155,17 @@ TEST_CASE("Options: the optimiser's and the integrators' checks, from the librar
     }
     swingup::test::remove_temp(path);
   }
+}
+
+TEST_CASE("Options: the robust nominal's and the region of attraction's checks", "[options]") {
+  CHECK_NOTHROW(RobustNominalOptions{}.validate());
+  CHECK_NOTHROW(mc::RoaOptions{}.validate());
+  refused<RobustNominalOptions>(RobustNominalOptions{}, "members", [](RobustNominalOptions& o) { o.members = 0; });
+  refused<RobustNominalOptions>(RobustNominalOptions{}, "level", [](RobustNominalOptions& o) { o.level = NAN; });
+  refused<mc::RoaOptions>(mc::RoaOptions{}, "radii", [](mc::RoaOptions& o) { o.radii.clear(); });
+  refused<mc::RoaOptions>(mc::RoaOptions{}, "bisections", [](mc::RoaOptions& o) { o.bisections = 100; });
+  // The entry point refuses before flying anything.
+  mc::RoaOptions bad;
+  bad.samples = 0;
+  CHECK_THROWS_AS(mc::region_of_attraction({"q1"}, [](const std::vector<double>&) { return true; }, bad), InvalidOption);
 }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "swingup/invalid_option.hpp"
 #include "swingup/optimisation/ensemble_shooting.hpp"
 #include "swingup/optimisation/objective.hpp"
 
@@ -52,8 +53,23 @@ double validation_median(const SwingUpProblem& p, const Samples6& s, const std::
 
 }  // namespace
 
+void RobustNominalOptions::validate() const {
+  const char* S = "RobustNominalOptions";
+  require_option(members >= 1 && members <= 64, S, "members", members, "[1, 64]");
+  require_option(validation >= 0 && validation <= 100000, S, "validation", validation, "[0, 100000]");
+  require_option(level >= 0 && level <= 0.5, S, "level", level, "[0, 0.5] (relative)");
+  require_option(rounds >= 1 && rounds <= 20, S, "rounds", rounds, "[1, 20]");
+  require_option(weight >= 0 && weight <= 1e6, S, "weight", weight, "[0, 1e6]");
+  require_option(terminal_weight >= 0 && terminal_weight <= 1e6, S, "terminal_weight", terminal_weight, "[0, 1e6]");
+  for (int i = 0; i < 6; ++i)
+    require_option(deviation_weights(i) >= 0 && deviation_weights(i) < 1e12, S, "deviation_weights", deviation_weights(i), "[0, 1e12)");
+  require_option(tolerance >= 1e-12 && tolerance <= 1e-2, S, "tolerance", tolerance, "[1e-12, 1e-2]");
+}
+
 RobustNominalResult robust_nominal(const SwingUpProblem& p, const Samples6& start, const CollocationOptions& co,
                                    const RobustNominalOptions& ro) {
+  co.validate();
+  ro.validate();
   const auto t0 = std::chrono::steady_clock::now();
   const PlantCoefficients c = coefficients(p.plant);
   const std::vector<PlantParams> draws = perturbed_plants(p.plant, ro.members, ro.level, ro.level, ro.seed);

@@ -27,6 +27,9 @@ struct RobustNominalOptions {
   Vec6 deviation_weights = (Vec6() << 1, 1, 1, 0.01, 0.01, 0.01).finished();  ///< [1/rad^2], [s^2/rad^2]
   double tolerance = 1e-6;    ///< Ipopt's tol for the ensemble solves (the defects keep the plain solve's)
   TvlqrParams tvlqr;          ///< the feedback the members fly (the case's [tvlqr])
+  /// Throws InvalidOption naming the field, its value and range; robust_nominal calls it
+  /// (the ranges of `swingup collocate --robust-*`).
+  void validate() const;
 };
 
 struct RobustRound {
