@@ -355,15 +355,11 @@ ChainExample chain_example(const ChainSweepConfig& s, size_t c, const std::strin
 }
 
 SweepPlan sweep_plan(const ChainSweepConfig& s) {
-  SweepPlan p;
-  p.path = s.path;
-  p.name = s.name;
-  p.trials = s.trials;
   const std::vector<ChainCellRef> cells = chain_cells(s);
-  for (const ChainCellRef& c : cells) p.cells.push_back(c.cell);
-  p.config = chain_sweep_json(s);
-  p.run = [&s, cells](int cell, int trial, std::uint64_t seed) { return run_chain_trial(s, cells[cell], trial, seed); };
-  return p;
+  std::vector<PlanCell> plan;
+  for (const ChainCellRef& c : cells) plan.push_back(c.cell);
+  return {s.path, s.name, s.trials, std::move(plan), chain_sweep_json(s),
+          [&s, cells](int cell, int trial, std::uint64_t seed) { return run_chain_trial(s, cells[cell], trial, seed); }};
 }
 
 }  // namespace swingup::mc

@@ -147,17 +147,13 @@ nlohmann::json sweep_config_json(const SweepConfig& s) {
 }
 
 SweepPlan sweep_plan(const SweepConfig& s) {
-  SweepPlan p;
-  p.path = s.path;
-  p.name = s.name;
-  p.trials = s.trials;
   const std::vector<Cell> cells = enumerate_cells(s);
+  std::vector<PlanCell> plan;
   for (const Cell& c : cells)
-    p.cells.push_back({c.id, s.pipelines[c.pipeline], s.cases[c.case_index].name, c.parameter, s.scenarios[c.scenario_index].name,
-                       s.levels[c.level_index]});
-  p.config = sweep_config_json(s);
-  p.run = [&s, cells](int cell, int trial, std::uint64_t seed) { return run_trial(s, cells[cell], trial, seed); };
-  return p;
+    plan.push_back({c.id, s.pipelines[c.pipeline], s.cases[c.case_index].name, c.parameter, s.scenarios[c.scenario_index].name,
+                    s.levels[c.level_index]});
+  return {s.path, s.name, s.trials, std::move(plan), sweep_config_json(s),
+          [&s, cells](int cell, int trial, std::uint64_t seed) { return run_trial(s, cells[cell], trial, seed); }};
 }
 
 }  // namespace swingup::mc

@@ -168,7 +168,7 @@ void distributions_section(Html& h, const SweepInput& in, const TorqueLimits& li
     };
   };
   // A chain's torque is its actuated joint's; it has no fluctuation deltas (eq. 37 is the APP's).
-  const std::string tau = in.chain ? "tau (actuated joint)" : "tau1";
+  const std::string tau = in.chain ? "tau" : "tau1";  // a chain's: its actuated joint's (the axis has no room to say so)
   std::vector<Metric> metrics;
   if (!in.chain) {
     metrics.push_back({"Fluctuation delta of q2 after the switch", "delta q2 [rad]", true, true, false, fluct(1)});

@@ -222,10 +222,11 @@ std::vector<double> log_axis_ticks(double lo, double hi) {
   std::vector<double> t = ticks({1.0, 2.0, 5.0});
   if (const std::vector<double> decades = ticks({1.0}); t.size() > 4 && decades.size() >= 2) t = decades;
   if (t.size() < 2) t = ticks({1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0});
-  if (t.size() > 6) {
-    std::vector<double> every_other;
-    for (size_t i = 0; i < t.size(); i += 2) every_other.push_back(t[i]);
-    t = every_other;
+  if (t.size() > 6) {  // every other one, or every third ... : at most six labels (a chain's 1e-13 to 100)
+    const size_t stride = (t.size() + 5) / 6;
+    std::vector<double> thinned;
+    for (size_t i = 0; i < t.size(); i += stride) thinned.push_back(t[i]);
+    t = thinned;
   }
   if (t.size() < 2) {  // within one step of the 1..9 ladder: the ends, rounded inwards
     const double p = std::pow(10.0, std::floor(std::log10(lo)) - 1);

@@ -21,8 +21,9 @@ std::string gnuplot_svg(const std::string& setup, const std::string& plot, const
 std::string compact_svg(const std::string& svg);
 
 /// Ticks for a log axis over [lo, hi]: 1, 2, 5 x 10^n; the decades alone when those are
-/// more than four and two or more decades are in range; every m x 10^n (m = 1..9, every
-/// other one past six) when fewer than two of 1, 2, 5 are; else the range's ends to two
+/// more than four and two or more decades are in range (every other one past six, every
+/// third past twelve ...: at most six); every m x 10^n (m = 1..9, thinned alike) when fewer
+/// than two of 1, 2, 5 are; else the range's ends to two
 /// digits. Empty when not even two fit. A range shorter than a decade or two would
 /// otherwise get one tick or none (gnuplot's own log ticks are the decades).
 std::vector<double> log_axis_ticks(double lo, double hi);

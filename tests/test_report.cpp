@@ -23,6 +23,7 @@ TEST_CASE("A log axis gets at least two ticks inside its range, however short", 
   check_ticks(0.15, 3.0, {0.2, 0.5, 1, 2});                              // up to four of 1, 2, 5: those
   check_ticks(0.03, 3.0, {0.1, 1});                                      // more, and two decades: the decades
   check_ticks(1e-4, 10.0, {1e-4, 1e-3, 1e-2, 0.1, 1, 10});
+  check_ticks(1e-13, 100.0, {1e-13, 1e-10, 1e-7, 1e-4, 0.1, 100});         // sixteen decades: every third
   check_ticks(0.016, 0.8, {0.02, 0.05, 0.1, 0.2, 0.5});                  // the delta-q2 panels' range
   check_ticks(0.065, 0.19, {0.07, 0.08, 0.09, 0.1});                     // one of 1, 2, 5: the 1..9 ladder
   check_ticks(0.11, 0.19, {0.11, 0.19});                                 // none of the ladder: the ends

@@ -378,8 +378,14 @@ struct ChainInputModel {
   static constexpr bool kSecondOrder = true;
   const ChainModel<N>* c;
   int joint;
+  /// External torques on every joint (a flight's disturbance steps; passive joints too);
+  /// the linearisation, for the solvers, leaves them out.
+  Eigen::Matrix<double, N, 1> d = Eigen::Matrix<double, N, 1>::Zero();
   Eigen::Matrix<double, 2 * N, 1> derivative(const Eigen::Matrix<double, 2 * N, 1>& x, double u) const {
-    return state_derivative<N>(*c, x, Eigen::Matrix<double, N, 1>::Unit(joint) * u);
+    Eigen::Matrix<double, 2 * N, 1> dx;
+    dx.template head<N>() = x.template tail<N>();
+    dx.template tail<N>() = forward_dynamics<N>(*c, x.template head<N>(), x.template tail<N>(), Eigen::Matrix<double, N, 1>::Unit(joint) * u, d);
+    return dx;
   }
   void linearise(const Eigen::Matrix<double, 2 * N, 1>& x, double u, Eigen::Matrix<double, 2 * N, 1>& dx,
                  Eigen::Matrix<double, 2 * N, 2 * N>& A, Eigen::Matrix<double, 2 * N, 1>& B) const {

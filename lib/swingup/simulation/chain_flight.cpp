@@ -67,22 +67,6 @@ ChainFlightResult fly_chain_nominal(const ChainModel<N>& plant, int joint, const
 }
 
 namespace {
-// The plant under the actuated joint's torque u and an external torque d on every joint
-// (forward_dynamics' d: the actuation's selection does not mask it on passive joints).
-template <int N>
-struct Disturbed {
-  const ChainModel<N>* c;
-  int joint;
-  Eigen::Matrix<double, N, 1> d;
-  Eigen::Matrix<double, 2 * N, 1> derivative(const Eigen::Matrix<double, 2 * N, 1>& x, double u) const {
-    Eigen::Matrix<double, 2 * N, 1> dx;
-    dx.template head<N>() = x.template tail<N>();
-    dx.template tail<N>() =
-        forward_dynamics<N>(*c, x.template head<N>(), x.template tail<N>(), Eigen::Matrix<double, N, 1>::Unit(joint) * u, d);
-    return dx;
-  }
-};
-
 template <int N>
 void check_inputs(const ChainTrialInputs<N>& in) {
   const char* S = "ChainTrialInputs";
@@ -108,7 +92,7 @@ Eigen::Matrix<double, N, 1> step_torques(const ChainTrialInputs<N>& in, double m
 // (ActuatorSegment::mean, closed form), held: exact for any lag the step does not resolve,
 // second order in the step where it does.
 template <int N>
-void lagged_rk4(const Disturbed<N>& m, const ActuatorSegment& act, Eigen::Matrix<double, 2 * N, 1>& x, double t0, double hs,
+void lagged_rk4(const ChainInputModel<N>& m, const ActuatorSegment& act, Eigen::Matrix<double, 2 * N, 1>& x, double t0, double hs,
                 int n) {
   for (int i = 0; i < n; ++i) rk4::integrate<2 * N>(m, x, act.mean(t0 + i * hs, t0 + (i + 1) * hs), hs, 1);
 }
@@ -152,7 +136,7 @@ ChainFlightResult fly_chain(const ChainModel<N>& plant, int joint, const Samples
   o.validate();
   check_inputs<N>(in);
   using VecX = Eigen::Matrix<double, 2 * N, 1>;
-  Disturbed<N> m{&plant, joint, Eigen::Matrix<double, N, 1>::Zero()};
+  ChainInputModel<N> m{&plant, joint};  // its d: the steps' torques, per sample
   ActuatorSegment act;
   ActuatorParams drive;
   drive.torque_limit = in.torque_limit;
