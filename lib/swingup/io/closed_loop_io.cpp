@@ -70,21 +70,4 @@ nlohmann::json plant_integrator_json(const ClosedLoopOptions& o) {
           {"atol", o.integrator.atol}};
 }
 
-nlohmann::json sensing_json(const SensingParams& p) {
-  if (!p.active()) return {{"estimator", "none"}};
-  nlohmann::json cov_p = nlohmann::json::array(), cov_b = nlohmann::json::array(), cov_m = nlohmann::json::array();
-  for (int i = 0; i < 36; ++i) cov_p.push_back(p.process_covariance(i / 6, i % 6));
-  for (int i = 0; i < 36; ++i) cov_b.push_back(p.balance_process_covariance(i / 6, i % 6));
-  for (int i = 0; i < 9; ++i) cov_m.push_back(p.measurement_covariance(i / 3, i % 3));
-  return {{"estimator", to_string(p.estimator)},
-          {"counts_per_rev", json_array(p.sensor.counts_per_rev.data(), 3)},
-          {"delay", p.sensor.delay_samples},
-          {"cutoff_hz", p.cutoff_hz},
-          {"process_covariance", cov_p},
-          {"balance_process_covariance", cov_b},
-          {"measurement_covariance", cov_m},
-          {"initial_std", json_array(p.initial_std.data(), 6)},
-          {"observer_start_dq_std", p.observer_start_dq_std}};
-}
-
 }  // namespace swingup

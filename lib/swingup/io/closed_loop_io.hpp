@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "swingup/io/sensing_config.hpp"  // sensing_json, for the manifest and simulate's output
 #include "swingup/simulation/closed_loop.hpp"
 
 namespace swingup {
@@ -19,7 +20,5 @@ std::string trace_csv(const std::vector<TraceRow>& trace);
 /// "balance_steps_per_sample"} or {"kind": "reference", "method", "rtol", "atol"} (a
 /// continuous controller always runs on the reference).
 nlohmann::json plant_integrator_json(const ClosedLoopOptions& o);
-/// The [sensing] a case runs with, for the manifest and simulate's output ({"estimator": "none"} when off).
-nlohmann::json sensing_json(const SensingParams& p);
 
 }  // namespace swingup

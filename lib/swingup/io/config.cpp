@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "swingup/io/nominal_file.hpp"
+#include "swingup/io/sensing_config.hpp"
 
 namespace swingup {
 
@@ -269,61 +270,9 @@ void check_trial_length(const std::string& file, const std::string& key, double 
                                      " control samples per trial; allowed: rate_hz x (t_s + t_after) <= 1e6");
 }
 
-namespace {
-// A covariance as its diagonal (n numbers) or in full (n x n, row by row): symmetric and
-// positive definite.
-template <int N>
-Eigen::Matrix<double, N, N> parse_covariance(TableReader& t, const std::string& key,
-                                              const Eigen::Matrix<double, N, N>& def) {
-  if (!t.has(key)) return def;
-  const std::vector<double> v = t.number_list(key, Range::any());
-  Eigen::Matrix<double, N, N> m = Eigen::Matrix<double, N, N>::Zero();
-  if (v.size() == N) {
-    for (int i = 0; i < N; ++i) m(i, i) = v[static_cast<size_t>(i)];
-  } else if (v.size() == N * N) {
-    for (int i = 0; i < N * N; ++i) m(i / N, i % N) = v[static_cast<size_t>(i)];
-  } else {
-    t.fail(key, "has " + std::to_string(v.size()) + " numbers; expected " + std::to_string(N) + " (the diagonal) or " +
-                    std::to_string(N * N) + " (the matrix, row by row)");
-  }
-  if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-12 * m.cwiseAbs().maxCoeff())
-    t.fail(key, "is not symmetric; a covariance must be symmetric positive definite");
-  if (m.llt().info() != Eigen::Success || m.diagonal().minCoeff() <= 0)
-    t.fail(key, "is not positive definite; a covariance must be symmetric positive definite");
-  return m;
-}
-
-}  // namespace
-
 // [sensing] (docs/sensing.md): optional; absent, the controllers read the true state.
 SensingParams parse_sensing(TableReader& t, const ClosedLoopOptions& cl) {
-  SensingParams p;
-  p.estimator = t.enum_or("estimator", EstimatorKind::None, kEstimatorNames);
-  if (t.has("counts_per_rev")) {
-    const std::vector<double> c = t.numbers("counts_per_rev", 3, Range::closed(0.0, 1e9));
-    for (int j = 0; j < 3; ++j) {
-      if ((c[j] != 0 && c[j] < kMinCountsPerRev) || c[j] != std::floor(c[j]))
-        t.fail("counts_per_rev[" + std::to_string(j) + "]",
-               "= " + std::to_string(c[j]) + "; allowed: 0 (an ideal angle sensor) or a whole number from 16 to 1e9");
-      p.sensor.counts_per_rev(j) = c[j];
-    }
-  }
-  p.sensor.delay_samples = static_cast<int>(t.integer_or("delay", 0, 0, kMaxSensorDelay));
-  const double nyquist = cl.rate_hz > 0 ? cl.rate_hz / 2 : 1e300;
-  p.cutoff_hz = t.number_or("cutoff_hz", std::min(p.cutoff_hz, nyquist), Range::open_closed(0.0, nyquist));
-  p.process_covariance = parse_covariance<6>(t, "process_covariance", p.process_covariance);
-  p.balance_process_covariance = parse_covariance<6>(t, "balance_process_covariance", p.balance_process_covariance);
-  p.measurement_covariance = parse_covariance<3>(t, "measurement_covariance", p.measurement_covariance);
-  if (t.has("initial_std")) {
-    const std::vector<double> v = t.numbers("initial_std", 6, Range::open_closed(0.0, 1e3));
-    for (int i = 0; i < 6; ++i) p.initial_std(i) = v[i];
-  }
-  p.observer_start_dq_std = t.number_or("observer_start_dq_std", p.observer_start_dq_std, Range::closed(0.0, 1e3));
-  if (p.active() && cl.rate_hz <= 0)
-    t.fail(t.has("estimator") ? "estimator" : "counts_per_rev",
-           "needs a digital controller ([simulation] rate_hz > 0); allowed with rate_hz = 0: no [sensing] table");
-  t.finish();
-  return p;
+  return read_sensing<3>(t, cl.rate_hz, "[simulation] rate_hz");
 }
 
 Config load_config(const std::string& path) {

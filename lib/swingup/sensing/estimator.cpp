@@ -6,38 +6,75 @@
 
 #include <Eigen/Cholesky>
 
-#include "swingup/numerics/riccati.hpp"
+#include "swingup/invalid_option.hpp"
 #include "swingup/model/actuator.hpp"
+#include "swingup/numerics/riccati.hpp"
 #include "swingup/numerics/rk4.hpp"
 
 namespace swingup {
 
-namespace {
-using Mat63 = Eigen::Matrix<double, 6, 3>;
+template <int N>
+void BasicSensingParams<N>::validate(double rate_hz) const {
+  const char* S = "SensingParams";
+  for (int j = 0; j < N; ++j) {
+    const double c = sensor.counts_per_rev(j);
+    require_option(c == 0 || (c >= kMinCountsPerRev && c <= 1e9 && c == std::floor(c)), S, "sensor.counts_per_rev", c,
+                   "0 (an ideal angle sensor) or a whole number in [16, 1e9]");
+  }
+  require_option(sensor.delay_samples >= 0 && sensor.delay_samples <= kMaxSensorDelay, S, "sensor.delay_samples",
+                 sensor.delay_samples, "[0, " + std::to_string(kMaxSensorDelay) + "]");
+  require_option(!active() || rate_hz > 0, S, "estimator", static_cast<double>(estimator),
+                 "none with ideal sensors for a continuous controller (rate_hz = 0)");
+  require_option(cutoff_hz > 0 && (rate_hz <= 0 || cutoff_hz <= rate_hz / 2), S, "cutoff_hz", cutoff_hz,
+                 rate_hz > 0 ? "(0, " + std::to_string(rate_hz / 2) + "] Hz (half the control rate)" : std::string("> 0 Hz"));
+  const auto spd = [&](const auto& m, const char* field) {
+    const bool symmetric = (m - m.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * m.cwiseAbs().maxCoeff();
+    require_option(m.allFinite() && symmetric && m.llt().info() == Eigen::Success && m.diagonal().minCoeff() > 0, S, field,
+                   m.diagonal().minCoeff(), "a symmetric positive definite matrix (the value: its smallest diagonal entry)");
+  };
+  spd(process_covariance, "process_covariance");
+  spd(balance_process_covariance, "balance_process_covariance");
+  if (!measurement_covariance.isZero()) spd(measurement_covariance, "measurement_covariance");
+  for (int i = 0; i < 2 * N; ++i)
+    require_option(initial_std(i) > 0 && initial_std(i) <= 1e3, S, "initial_std", initial_std(i), "(0, 1e3]");
+  require_option(observer_start_dq_std >= 0 && observer_start_dq_std <= 1e3, S, "observer_start_dq_std",
+                 observer_start_dq_std, "[0, 1e3]");
+}
 
-// The discrete map of the upright's linearisation over one period h under a held input:
+namespace {
+template <int N>
+using Gain = Eigen::Matrix<double, 2 * N, N>;
+template <int N>
+using StateMat = Eigen::Matrix<double, 2 * N, 2 * N>;
+template <int N>
+using JointMat = Eigen::Matrix<double, N, N>;
+
+// The discrete map of the target's linearisation over one period h under a held input:
 // the RK4 map's exact Jacobian in x and u at the equilibrium, 4 steps (the nonlinear
 // flow's Jacobian to O(h^5) per step).
-void discretise_at(const PlantCoefficients& c, const Vec6& x_star, double h, Mat6& Ad, Vec6& Bd) {
-  const PlantModel f{&c};
-  Eigen::Matrix<double, 6, 7> S = Eigen::Matrix<double, 6, 7>::Zero();
-  S.leftCols<6>().setIdentity();
-  Eigen::Matrix<double, 1, 7> du = Eigen::Matrix<double, 1, 7>::Zero(), dh = du;
-  du(6) = 1.0;
-  Vec6 x = x_star;
-  for (int i = 0; i < 4; ++i) rk4::step_with_sensitivity<6, 7>(f, x, 0.0, h / 4, du, dh, S);
-  Ad = S.leftCols<6>();
-  Bd = S.col(6);
+template <class Plant, int N = Plant::kJoints>
+void discretise_at(const Plant& plant, const Eigen::Matrix<double, 2 * N, 1>& x_star, double h, StateMat<N>& Ad,
+                   Eigen::Matrix<double, 2 * N, 1>& Bd) {
+  constexpr int NX = 2 * N;
+  Eigen::Matrix<double, NX, NX + 1> S = Eigen::Matrix<double, NX, NX + 1>::Zero();
+  S.template leftCols<NX>().setIdentity();
+  Eigen::Matrix<double, 1, NX + 1> du = Eigen::Matrix<double, 1, NX + 1>::Zero(), dh = du;
+  du(NX) = 1.0;
+  Eigen::Matrix<double, NX, 1> x = x_star;
+  for (int i = 0; i < 4; ++i) rk4::step_with_sensitivity<NX, NX + 1>(plant.dynamics(), x, 0.0, h / 4, du, dh, S);
+  Ad = S.template leftCols<NX>();
+  Bd = S.col(NX);
 }
 
 // The filter's discrete Riccati equation by its own recursion from P = Q: for (A, H)
 // detectable and Q > 0 it converges to the stabilising solution.
-Mat6 solve_filter_dare(const Mat6& A, const Mat6& Q, const Mat3& R, int& iterations) {
-  Mat6 P = Q;
+template <int N>
+StateMat<N> solve_filter_dare(const StateMat<N>& A, const StateMat<N>& Q, const JointMat<N>& R, int& iterations) {
+  StateMat<N> P = Q;
   for (iterations = 1; iterations <= 200000; ++iterations) {
-    const Mat63 APH = A * P.leftCols<3>();
-    const Mat3 S = P.topLeftCorner<3, 3>() + R;
-    Mat6 next = A * P * A.transpose() + Q - APH * S.llt().solve(APH.transpose());
+    const Gain<N> APH = A * P.template leftCols<N>();
+    const JointMat<N> S = P.template topLeftCorner<N, N>() + R;
+    StateMat<N> next = A * P * A.transpose() + Q - APH * S.llt().solve(APH.transpose());
     next = 0.5 * (next + next.transpose());
     const double change = (next - P).cwiseAbs().maxCoeff();
     P = next;
@@ -48,59 +85,72 @@ Mat6 solve_filter_dare(const Mat6& A, const Mat6& Q, const Mat3& R, int& iterati
 }
 // The Kalman gain for the angles (H = [I 0]) from the a-priori P, and P's Joseph-form
 // update to the a-posteriori covariance in place (symmetrised, so it stays SPD).
-Mat63 angle_update(Mat6& P, const Mat3& R) {
-  const Mat3 S = P.topLeftCorner<3, 3>() + R;
-  const Mat63 K = S.llt().solve(P.leftCols<3>().transpose()).transpose();
-  Mat6 IKH = Mat6::Identity();
-  IKH.leftCols<3>() -= K;
+template <int N>
+Gain<N> angle_update(StateMat<N>& P, const JointMat<N>& R) {
+  const JointMat<N> S = P.template topLeftCorner<N, N>() + R;
+  const Gain<N> K = S.llt().solve(P.template leftCols<N>().transpose()).transpose();
+  StateMat<N> IKH = StateMat<N>::Identity();
+  IKH.template leftCols<N>() -= K;
   P = IKH * P * IKH.transpose() + K * R * K.transpose();
   P = 0.5 * (P + P.transpose());
   return K;
 }
 }  // namespace
 
-double dare_relative_residual(const Mat6& A, const Mat6& Q, const Mat3& R, const Mat6& P) {
-  const Mat63 APH = A * P.leftCols<3>();
-  const Mat3 S = P.topLeftCorner<3, 3>() + R;
-  const Mat6 res = A * P * A.transpose() + Q - APH * S.llt().solve(APH.transpose()) - P;
+template <int N>
+double dare_relative_residual(const Eigen::Matrix<double, 2 * N, 2 * N>& A, const Eigen::Matrix<double, 2 * N, 2 * N>& Q,
+                              const Eigen::Matrix<double, N, N>& R, const Eigen::Matrix<double, 2 * N, 2 * N>& P) {
+  const Gain<N> APH = A * P.template leftCols<N>();
+  const JointMat<N> S = P.template topLeftCorner<N, N>() + R;
+  const StateMat<N> res = A * P * A.transpose() + Q - APH * S.llt().solve(APH.transpose()) - P;
   return res.norm() / P.norm();
 }
 
-EstimatorDesign design_estimator(const SensingParams& p, const PlantCoefficients& nominal, const Vec6& x_star,
-                                 double rate_hz, double torque_limit) {
-  EstimatorDesign d;
+template <class Plant>
+BasicEstimatorDesign<Plant> design_estimator(const BasicSensingParams<Plant::kJoints>& p, const Plant& plant,
+                                             const typename BasicEstimatorDesign<Plant>::StateVec& x_star, double rate_hz,
+                                             double torque_limit) {
+  constexpr int N = Plant::kJoints;
+  BasicEstimatorDesign<Plant> d;
   d.p = p;
-  d.model = nominal;
+  d.plant = plant;
   d.x_star = x_star;
   d.torque_limit = torque_limit;
   if (!p.active()) return d;
-  if (!(rate_hz > 0)) throw std::invalid_argument("[sensing] needs a digital controller ([simulation] rate_hz > 0)");
+  p.validate(rate_hz);
   d.h = 1.0 / rate_hz;
   d.alpha = std::exp(-2.0 * 3.14159265358979323846 * p.cutoff_hz * d.h);
   if (p.measurement_covariance.isZero()) {
     d.R.setZero();
-    for (int j = 0; j < 3; ++j) d.R(j, j) = quantisation_variance(p.sensor.counts_per_rev(j)) + 1e-12;
+    for (int j = 0; j < N; ++j) d.R(j, j) = quantisation_variance(p.sensor.counts_per_rev(j)) + 1e-12;
   } else {
     d.R = p.measurement_covariance;
   }
   if (p.estimator == EstimatorKind::Observer) {
-    discretise_at(nominal, x_star, d.h, d.Ad, d.Bd);
-    d.P_prior = solve_filter_dare(d.Ad, p.balance_process_covariance, d.R, d.riccati_iterations);
+    discretise_at(d.plant, x_star, d.h, d.Ad, d.Bd);
+    d.P_prior = solve_filter_dare<N>(d.Ad, p.balance_process_covariance, d.R, d.riccati_iterations);
     d.P_posterior = d.P_prior;
-    d.L = angle_update(d.P_posterior, d.R);  // P- H' (H P- H' + R)^-1, and P- updated by it
+    d.L = angle_update<N>(d.P_posterior, d.R);  // P- H' (H P- H' + R)^-1, and P- updated by it
   }
   return d;
 }
 
-double Estimator::tau_at(long k) const { return k < 0 ? 0.0 : tau_[static_cast<size_t>(k % kSize)]; }
+template <class Plant>
+double BasicEstimator<Plant>::tau_at(long k) const {
+  return k < 0 ? 0.0 : tau_[static_cast<size_t>(k % kSize)];
+}
 
-double Estimator::held(double tau) const { return saturate(tau, d_->torque_limit); }
+template <class Plant>
+double BasicEstimator<Plant>::held(double tau) const {
+  return saturate(tau, d_->torque_limit);
+}
 
 // q as measured; dq from backward differences, low-pass filtered (first order, cutoff_hz).
-Vec6 Estimator::differences(long sample, const Vec3& y) {
+template <class Plant>
+auto BasicEstimator<Plant>::differences(long sample, const Angles& y) -> StateVec {
   if (sample > 0) dq_ = d_->alpha * dq_ + (1.0 - d_->alpha) * (y - y_prev_) / d_->h;
   y_prev_ = y;
-  return (Vec6() << y, dq_).finished();
+  return (StateVec() << y, dq_).finished();
 }
 
 // The steady-state Kalman filter on e = x - x*: predict with the held command, correct
@@ -108,61 +158,66 @@ Vec6 Estimator::differences(long sample, const Vec3& y) {
 // start's covariance decays (transient_), the same filter with the time-varying gain. The
 // Riccati map is monotone, so from above the steady state P stays above it and converges
 // to it; there the fixed gain L takes over (docs/sensing.md, 'The observer's start').
-Vec6 Estimator::observer(const Vec3& y) {
-  const EstimatorDesign& d = *d_;
+template <class Plant>
+auto BasicEstimator<Plant>::observer(const Angles& y) -> StateVec {
+  const Design& d = *d_;
   const int delay = d.p.sensor.delay_samples;
-  const Vec6 prior = d.Ad * xf_ + d.Bd * tau_at(sample_ - delay - 1);
-  const Vec3 innovation = y - d.x_star.head<3>() - prior.head<3>();
+  const StateVec prior = d.Ad * xf_ + d.Bd * tau_at(sample_ - delay - 1);
+  const Angles innovation = y - d.x_star.template head<N>() - prior.template head<N>();
   if (!transient_) {
     xf_ = prior + d.L * innovation;
     return d.x_star + forward(xf_, true);
   }
   P_ = d.Ad * P_ * d.Ad.transpose() + d.p.balance_process_covariance;
-  xf_ = prior + angle_update(P_, d.R) * innovation;
+  xf_ = prior + angle_update<N>(P_, d.R) * innovation;
   transient_ = (P_ - d.P_posterior).cwiseAbs().maxCoeff() > 1e-9 * d.P_posterior.cwiseAbs().maxCoeff();
   return d.x_star + forward(xf_, true);
 }
 
 // The EKF at the measurement's time: one RK4 step of the nominal model under the held
 // command and its exact Jacobian F, P = F P F' + Q (the phase's); then the Joseph-form update.
-Vec6 Estimator::ekf(long sample, const Vec3& y, int phase) {
-  const EstimatorDesign& d = *d_;
+template <class Plant>
+auto BasicEstimator<Plant>::ekf(long sample, const Angles& y, int phase) -> StateVec {
+  constexpr int NX = 2 * N;
+  const Design& d = *d_;
   const int delay = d.p.sensor.delay_samples;
   if (sample - delay > 0) {  // before that the measurement is the one of time 0
-    Mat6 F = Mat6::Identity();
-    const Eigen::Matrix<double, 1, 6> zero = Eigen::Matrix<double, 1, 6>::Zero();
-    rk4::step_with_sensitivity<6, 6>(PlantModel{&d.model}, xf_, tau_at(sample - delay - 1), d.h, zero, zero, F);
+    StateMat F = StateMat::Identity();
+    const Eigen::Matrix<double, 1, NX> zero = Eigen::Matrix<double, 1, NX>::Zero();
+    rk4::step_with_sensitivity<NX, NX>(d.plant.dynamics(), xf_, tau_at(sample - delay - 1), d.h, zero, zero, F);
     P_ = F * P_ * F.transpose() + (phase == 0 ? d.p.process_covariance : d.p.balance_process_covariance);
   }
   // Until d samples have passed the reading is the time-0 one again: correcting with it
   // once more would count its rounding error as new information.
   if (sample > 0 && sample - delay <= 0) return forward(xf_, false);
-  xf_ += angle_update(P_, d.R) * (y - xf_.head<3>());
+  xf_ += angle_update<N>(P_, d.R) * (y - xf_.template head<N>());
   return forward(xf_, false);
 }
 
 // From the measurement's time (sample - d) to now, under the commands held since.
-Vec6 Estimator::forward(const Vec6& x, bool linear) const {
+template <class Plant>
+auto BasicEstimator<Plant>::forward(const StateVec& x, bool linear) const -> StateVec {
   const int delay = d_->p.sensor.delay_samples;
-  Vec6 z = x;
+  StateVec z = x;
   for (int i = delay; i >= 1; --i) {
     const double u = tau_at(sample_ - i);
     if (linear) z = d_->Ad * z + d_->Bd * u;
-    else rk4::integrate<6>(PlantModel{&d_->model}, z, u, d_->h, 1);
+    else rk4::integrate<2 * N>(d_->plant.dynamics(), z, u, d_->h, 1);
   }
   return z;
 }
 
-Vec6 Estimator::update(long sample, const Vec3& y, double tau_prev, int phase) {
+template <class Plant>
+auto BasicEstimator<Plant>::update(long sample, const Angles& y, double tau_prev, int phase) -> StateVec {
   sample_ = sample;
   if (sample > 0) tau_[static_cast<size_t>((sample - 1) % kSize)] = held(tau_prev);
   switch (d_->p.estimator) {
     case EstimatorKind::None:
-      return Vec6::Constant(NAN);  // the caller reads the true velocities
+      return StateVec::Constant(NAN);  // the caller reads the true velocities
     case EstimatorKind::Differences:
       return differences(sample, y);
     case EstimatorKind::Observer: {
-      const Vec6 diff = differences(sample, y);
+      const StateVec diff = differences(sample, y);
       if (phase == 0) return diff;
       if (!observing_) {  // start from the differences' estimate, which is of the measurement's time
         observing_ = true;
@@ -171,7 +226,7 @@ Vec6 Estimator::update(long sample, const Vec3& y, double tau_prev, int phase) {
         const double v = d_->p.observer_start_dq_std;
         transient_ = v > 0;
         P_ = d_->P_posterior;
-        P_.diagonal().tail<3>().array() += v * v;
+        P_.diagonal().template tail<N>().array() += v * v;
         return d_->x_star + forward(xf_, true);
       }
       return observer(y);
@@ -179,12 +234,28 @@ Vec6 Estimator::update(long sample, const Vec3& y, double tau_prev, int phase) {
     case EstimatorKind::Ekf:
       if (!started_) {
         started_ = true;
-        xf_ << y, Vec3::Zero();  // the arm starts at rest
+        xf_ << y, Angles::Zero();  // the arm starts at rest
         P_ = d_->p.initial_std.array().square().matrix().asDiagonal();
       }
       return ekf(sample, y, phase);
   }
-  return Vec6::Constant(NAN);
+  return StateVec::Constant(NAN);
 }
+
+#define SWINGUP_ESTIMATOR(PLANT)                                                                                          \
+  template class BasicEstimator<PLANT>;                                                                                    \
+  template BasicEstimatorDesign<PLANT> design_estimator<PLANT>(const BasicSensingParams<PLANT::kJoints>&, const PLANT&, \
+                                                               const BasicEstimatorDesign<PLANT>::StateVec&, double, double);
+SWINGUP_ESTIMATOR(AppEstimatorPlant)
+SWINGUP_ESTIMATOR(ChainEstimatorPlant<2>)
+SWINGUP_ESTIMATOR(ChainEstimatorPlant<3>)
+SWINGUP_ESTIMATOR(ChainEstimatorPlant<4>)
+#undef SWINGUP_ESTIMATOR
+template struct BasicSensingParams<2>;
+template struct BasicSensingParams<3>;
+template struct BasicSensingParams<4>;
+template double dare_relative_residual<2>(const StateMat<2>&, const StateMat<2>&, const JointMat<2>&, const StateMat<2>&);
+template double dare_relative_residual<3>(const StateMat<3>&, const StateMat<3>&, const JointMat<3>&, const StateMat<3>&);
+template double dare_relative_residual<4>(const StateMat<4>&, const StateMat<4>&, const JointMat<4>&, const StateMat<4>&);
 
 }  // namespace swingup

@@ -17,10 +17,15 @@
 //
 // The design (gains, covariances) is made once per case on the nominal model and shared
 // read-only; an Estimator is one trial's state: fixed-size, no allocation per sample.
+// Generic over the plant (the APP, a chain of 2 to 4 links with one actuated joint:
+// docs/plants.md, 'Sensing'): the estimators need its RK4 right-hand side and its
+// linearisation, nothing else.
 #include <array>
 #include <string>
 
 #include "swingup/enum_names.hpp"
+#include "swingup/model/chain.hpp"
+#include "swingup/model/model.hpp"
 #include "swingup/sensing/sensor.hpp"
 
 namespace swingup {
@@ -32,9 +37,13 @@ inline constexpr Named<EstimatorKind> kEstimatorNames[] = {{EstimatorKind::None,
                                                            {EstimatorKind::Ekf, "ekf"}};
 inline const char* to_string(EstimatorKind k) { return name_of(kEstimatorNames, k); }
 
-/// [sensing]: the sensors and the estimator the controllers read.
-struct SensingParams {
-  SensorParams sensor;
+/// [sensing]: the sensors and the estimator the controllers read, for a plant of N joints.
+template <int N>
+struct BasicSensingParams {
+  using StateVec = Eigen::Matrix<double, 2 * N, 1>;
+  using StateMat = Eigen::Matrix<double, 2 * N, 2 * N>;
+  using JointMat = Eigen::Matrix<double, N, N>;
+  BasicSensorParams<N> sensor;
   EstimatorKind estimator = EstimatorKind::None;  ///< None: the true state (plus any drawn noise)
   double cutoff_hz = 50.0;                        ///< differences: the velocity filter's cutoff
   /// Per control sample. Process: the state's unmodelled change over one sample (model
@@ -43,10 +52,10 @@ struct SensingParams {
   /// rad/s^2, the balance's hardly, and there a coarse encoder's quantisation must not be
   /// followed (docs/sensing.md, 'The process covariance'). Measurement: the angles'
   /// error, by default the encoder's quantisation variance plus a 1e-12 floor.
-  Mat6 process_covariance = (Vec6() << 1e-10, 1e-10, 1e-10, 1e-4, 1e-4, 1e-4).finished().asDiagonal();
-  Mat6 balance_process_covariance = (Vec6() << 1e-10, 1e-10, 1e-10, 1e-6, 1e-6, 1e-6).finished().asDiagonal();
-  Mat3 measurement_covariance = Mat3::Zero();  ///< zero: the default above
-  Vec6 initial_std = (Vec6() << 1e-2, 1e-2, 1e-2, 1e-2, 1e-2, 1e-2).finished();  ///< EKF's P0 = diag(std^2)
+  StateMat process_covariance = diagonal(1e-10, 1e-4);
+  StateMat balance_process_covariance = diagonal(1e-10, 1e-6);
+  JointMat measurement_covariance = JointMat::Zero();  ///< zero: the default above
+  StateVec initial_std = StateVec::Constant(1e-2);     ///< EKF's P0 = diag(std^2)
   /// observer: the velocity error [rad/s] of the differences' estimate it starts from at
   /// the switch. It starts from the steady state's a-posteriori covariance plus std^2 on
   /// each velocity and runs the time-varying filter until P is back at that steady state,
@@ -54,63 +63,111 @@ struct SensingParams {
   /// observer's start').
   double observer_start_dq_std = 0.3;
   bool active() const { return estimator != EstimatorKind::None || sensor.any(); }
+  /// Throws InvalidOption (invalid_option.hpp) naming the field, its value and range, for
+  /// a controller sampled at rate_hz (0: continuous, which no active sensing allows).
+  void validate(double rate_hz) const;
+
+ private:
+  static StateMat diagonal(double angles, double velocities) {
+    StateVec d;
+    d << Eigen::Matrix<double, N, 1>::Constant(angles), Eigen::Matrix<double, N, 1>::Constant(velocities);
+    return d.asDiagonal();
+  }
+};
+using SensingParams = BasicSensingParams<3>;
+
+/// The model an APP estimator predicts with (owned: a design is copied).
+struct AppEstimatorPlant {
+  static constexpr int kJoints = 3;
+  PlantCoefficients model;
+  PlantModel dynamics() const { return {&model}; }
+};
+/// The model a chain's estimator predicts with: the chain and its actuated joint.
+template <int N>
+struct ChainEstimatorPlant {
+  static constexpr int kJoints = N;
+  ChainModel<N> model;
+  int joint = 0;
+  ChainInputModel<N> dynamics() const { return {&model, joint}; }
 };
 
 /// What the estimators assume, designed once per case (Pipeline::estimator).
-struct EstimatorDesign {
-  SensingParams p;
-  PlantCoefficients model;  ///< the nominal model
+template <class Plant>
+struct BasicEstimatorDesign {
+  static constexpr int N = Plant::kJoints;
+  using StateVec = Eigen::Matrix<double, 2 * N, 1>;
+  using StateMat = Eigen::Matrix<double, 2 * N, 2 * N>;
+  using JointMat = Eigen::Matrix<double, N, N>;
+  BasicSensingParams<N> p;
+  Plant plant;              ///< the nominal model
   double h = 1e-3;          ///< control period [s]
   double torque_limit = 0;  ///< the controller's known limit: the torque it believes was held
   double alpha = 0;         ///< differences: dq_k = alpha dq_(k-1) + (1 - alpha) (y_k - y_(k-1)) / h
-  Mat3 R = Mat3::Identity();  ///< measurement covariance
-  Vec6 x_star = Vec6::Zero();
-  Mat6 Ad = Mat6::Identity();  ///< observer: the upright's discrete linearisation, x* + e
-  Vec6 Bd = Vec6::Zero();
-  Eigen::Matrix<double, 6, 3> L = Eigen::Matrix<double, 6, 3>::Zero();  ///< steady-state Kalman gain
-  Mat6 P_prior = Mat6::Zero();  ///< its a-priori covariance (the discrete Riccati solution)
-  Mat6 P_posterior = Mat6::Zero();  ///< its a-posteriori covariance, (I - L H) P_prior (I - L H)' + L R L'
+  JointMat R = JointMat::Identity();  ///< measurement covariance
+  StateVec x_star = StateVec::Zero();
+  StateMat Ad = StateMat::Identity();  ///< observer: the target's discrete linearisation, x* + e
+  StateVec Bd = StateVec::Zero();
+  Eigen::Matrix<double, 2 * N, N> L = Eigen::Matrix<double, 2 * N, N>::Zero();  ///< steady-state Kalman gain
+  StateMat P_prior = StateMat::Zero();      ///< its a-priori covariance (the discrete Riccati solution)
+  StateMat P_posterior = StateMat::Zero();  ///< its a-posteriori covariance, (I - L H) P_prior (I - L H)' + L R L'
   int riccati_iterations = 0;
 };
+using EstimatorDesign = BasicEstimatorDesign<AppEstimatorPlant>;
 
-/// Designs the estimator for a digital controller at rate_hz. Throws std::invalid_argument
-/// for a continuous controller with sensing on, RiccatiError if the observer's discrete
-/// Riccati equation does not converge.
-EstimatorDesign design_estimator(const SensingParams& p, const PlantCoefficients& nominal, const Vec6& x_star,
-                                 double rate_hz, double torque_limit);
+/// Designs the estimator for a digital controller at rate_hz, balancing at x_star. Throws
+/// InvalidOption for parameters out of range (a continuous controller with sensing on
+/// among them), RiccatiError if the observer's discrete Riccati equation does not converge.
+template <class Plant>
+BasicEstimatorDesign<Plant> design_estimator(const BasicSensingParams<Plant::kJoints>& p, const Plant& plant,
+                                             const typename BasicEstimatorDesign<Plant>::StateVec& x_star, double rate_hz,
+                                             double torque_limit);
+/// The APP's (its nominal model's coefficients).
+inline EstimatorDesign design_estimator(const SensingParams& p, const PlantCoefficients& nominal, const Vec6& x_star,
+                                        double rate_hz, double torque_limit) {
+  return design_estimator(p, AppEstimatorPlant{nominal}, x_star, rate_hz, torque_limit);
+}
 
 /// Relative residual of the filter's discrete Riccati equation at P (tests):
 /// |A P A' + Q - A P H' (H P H' + R)^-1 H P A' - P| / |P|, Frobenius, H = [I 0].
-double dare_relative_residual(const Mat6& A, const Mat6& Q, const Mat3& R, const Mat6& P);
+template <int N>
+double dare_relative_residual(const Eigen::Matrix<double, 2 * N, 2 * N>& A, const Eigen::Matrix<double, 2 * N, 2 * N>& Q,
+                              const Eigen::Matrix<double, N, N>& R, const Eigen::Matrix<double, 2 * N, 2 * N>& P);
 
 /// One trial's estimator state.
-class Estimator {
+template <class Plant>
+class BasicEstimator {
  public:
-  explicit Estimator(const EstimatorDesign* d = nullptr) : d_(d) {}
+  static constexpr int N = Plant::kJoints;
+  using Design = BasicEstimatorDesign<Plant>;
+  using StateVec = typename Design::StateVec;
+  using StateMat = typename Design::StateMat;
+  using Angles = Eigen::Matrix<double, N, 1>;
+  explicit BasicEstimator(const Design* d = nullptr) : d_(d) {}
   /// The estimate at `sample` from y, the angles measured d samples earlier (sensor.hpp),
   /// given the torque commanded at the previous sample and the pipeline's phase (0 swing-up,
   /// 1 balance).
-  Vec6 update(long sample, const Vec3& y, double tau_prev, int phase);
-  const Mat6& covariance() const { return P_; }
+  StateVec update(long sample, const Angles& y, double tau_prev, int phase);
+  const StateMat& covariance() const { return P_; }
 
  private:
   double held(double tau) const;
   double tau_at(long sample) const;  // the command held from `sample` on (0 before the start)
-  Vec6 differences(long sample, const Vec3& y);
-  Vec6 observer(const Vec3& y);
-  Vec6 ekf(long sample, const Vec3& y, int phase);
+  StateVec differences(long sample, const Angles& y);
+  StateVec observer(const Angles& y);
+  StateVec ekf(long sample, const Angles& y, int phase);
   // The filter state (at the measurement's time) predicted d samples forward.
-  Vec6 forward(const Vec6& x, bool linear) const;
+  StateVec forward(const StateVec& x, bool linear) const;
 
   static constexpr long kSize = kMaxSensorDelay + 1;
-  const EstimatorDesign* d_;
-  Vec3 y_prev_ = Vec3::Zero();
-  Vec3 dq_ = Vec3::Zero();
-  Vec6 xf_ = Vec6::Zero();  // the filter's state at the measurement's time
-  Mat6 P_ = Mat6::Zero();
+  const Design* d_;
+  Angles y_prev_ = Angles::Zero();
+  Angles dq_ = Angles::Zero();
+  StateVec xf_ = StateVec::Zero();  // the filter's state at the measurement's time
+  StateMat P_ = StateMat::Zero();
   bool started_ = false, observing_ = false, transient_ = false;
   std::array<double, kSize> tau_{};  // commands held over the last samples (ring, by sample)
   long sample_ = 0;
 };
+using Estimator = BasicEstimator<AppEstimatorPlant>;
 
 }  // namespace swingup

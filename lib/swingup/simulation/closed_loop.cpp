@@ -227,7 +227,7 @@ struct Run {
   ClosedLoopResult r;
   std::optional<MetricsAccumulator> metrics;  // made once the run's end is known
   // [sensing]: the sensors' delay lines, the estimator, the last command, the error sums.
-  DelayLine q_line, dq_line;
+  DelayLine q_line, dq_line;  // (the APP: 3 joints)
   Estimator estimator;
   double last_command = 0.0;
   long readings = 0;         // sensor readings so far
