@@ -1,5 +1,8 @@
 #include "chain_sweep.hpp"
 
+#include "swingup/io/sensing_config.hpp"
+#include "swingup/numerics/riccati.hpp"
+
 #include <algorithm>
 #include <map>
 #include <cmath>
@@ -168,12 +171,22 @@ ChainTrialDraw draw_chain_trial(const ChainSweepConfig& s, const PlanCell& cell,
   return d;
 }
 
-nlohmann::json metrics_json(const ChainFlightResult& r) {
+nlohmann::json metrics_json(const ChainFlightResult& r, int links) {
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  return {{"max_torque", num(r.max_commanded_torque)},    {"max_applied_torque", num(r.max_torque)},
+  auto per_state = [&](const std::array<double, 8>& a) {
+    nlohmann::json j = nlohmann::json::array();
+    for (int i = 0; i < 2 * links; ++i) j.push_back(num(a[i]));
+    return j;
+  };
+  nlohmann::json m = {{"max_torque", num(r.max_commanded_torque)},    {"max_applied_torque", num(r.max_torque)},
           {"saturated_fraction", num(r.saturated_fraction)}, {"state_error_at_switch_l1", num(r.switch_error_l1)},
           {"final_error_l1", num(r.final_error_l1)},       {"settle_time", num(r.settle_time)},
           {"final_angle_error", num(r.final_angle_error)}, {"final_velocity", num(r.final_velocity)}};
+  if (r.sensed) {  // sensing on, as the APP's rows: per state [q, dq]
+    m["estimation_error_max"] = per_state(r.estimation_error_max);
+    m["estimation_error_rms"] = per_state(r.estimation_error_rms);
+  }
+  return m;
 }
 
 struct ChainCellRef {
@@ -190,7 +203,7 @@ std::vector<ChainCellRef> chain_cells(const ChainSweepConfig& s) {
       for (const std::string& par : params)
         for (double level : s.levels)
           for (size_t sc = 0; sc < s.scenarios.size(); ++sc) {
-            const std::string& plant = s.cases[c].plant.name, &scenario = s.scenarios[sc].name;
+            const std::string& plant = s.cases[c].name, &scenario = s.scenarios[sc].name;
             out.push_back({{pipeline + "/" + plant + "/" + par + "/" + level_id(level) + "/" + scenario, pipeline, plant, par,
                             scenario, level},
                            static_cast<int>(c), static_cast<int>(sc), pipeline == "tvlqr"});
@@ -213,6 +226,8 @@ nlohmann::json run_chain_trial(const ChainSweepConfig& s, const ChainCellRef& re
           in.q_noise = d.q_noise, in.dq_noise = d.dq_noise, in.torque_noise = d.torque_noise;
           in.delay_samples = d.delay_samples;
           in.lag = d.lag;
+          in.rate_limit = s.rate_limit;
+          in.sensing = &design.estimator;
           in.noise = CounterRng{seed ^ 0xA5A5A5A5A5A5A5A5ULL, cell_key(ref.cell.id) + 0x9E3779B97F4A7C15ULL * (trial + 1)};
           in.feedback = ref.feedback;
           in.n_steps = static_cast<int>(d.steps.size());  // the reader bounds it by kMaxChainSteps
@@ -224,7 +239,7 @@ nlohmann::json run_chain_trial(const ChainSweepConfig& s, const ChainCellRef& re
           row["success"] = r.success;
           row["failure"] = r.success ? "" : !r.finite ? "diverged (the state left the finite numbers)"
                                                       : "not within the tolerances at the end";
-          row["metrics"] = metrics_json(r);
+          row["metrics"] = metrics_json(r, N);
         },
         cs.design);
   } catch (const std::exception& e) {  // a drawn plant that is not one (InvalidParameter)
@@ -240,7 +255,8 @@ nlohmann::json chain_sweep_json(const ChainSweepConfig& s) {
   for (const ChainSweepCase& c : s.cases)
     std::visit(
         [&](const auto& d) {
-          cases.push_back({{"file", c.plant_path}, {"nominal", c.nominal_path}, {"name", c.plant.name},
+          cases.push_back({{"file", c.plant_path}, {"nominal", c.nominal_path}, {"name", c.name}, {"plant", c.plant.name},
+                           {"sensing", sensing_json(d.estimator.p)},
                            {"links", std::decay_t<decltype(d.model)>::kLinks}, {"actuated_joint", d.joint + 1},
                            {"torque_limit", c.plant.chain_case.torque_limit}, {"samples", d.nominal.samples.samples()},
                            {"duration", d.nominal.samples.T}, {"steps_per_sample", d.nominal.steps}});
@@ -257,9 +273,51 @@ nlohmann::json chain_sweep_json(const ChainSweepConfig& s) {
           {"cases", cases},
           {"perturbations", spreads_json(chain_groups(), s.spread)},
           {"scenarios", scenarios_json(s.scenarios)},
+          {"actuator", {{"rate_limit", s.rate_limit}}},
           {"flight", {{"balance", s.flight.balance}, {"angle_tolerance", s.flight.angle_tolerance},
                       {"velocity_tolerance", s.flight.velocity_tolerance}}},
           {"tvlqr", {{"q_angle", s.weights.angle}, {"q_velocity", s.weights.velocity}, {"r", s.weights.input}}}};
+}
+
+// [[sensing]] entries: each case runs once per entry, as the case "<plant>@<entry>", the
+// controller acting on the entry's estimate (designed here, once per case and entry).
+void expand_sensing(TableReader& root, ChainSweepConfig& c) {
+  std::vector<TableReader> entries = root.array_of_tables("sensing");
+  if (entries.empty()) return;
+  std::vector<std::string> names;
+  for (TableReader& e : entries) {
+    const std::string name = e.string_or("name", "");
+    if (name.empty() || name.find_first_of("/@") != std::string::npos ||
+        std::find(names.begin(), names.end(), name) != names.end())
+      e.fail("name", "= \"" + name + "\"; allowed: a non-empty name without '/' or '@', each entry its own");
+    names.push_back(name);
+  }
+  std::vector<ChainSweepCase> expanded;
+  for (const ChainSweepCase& base : c.cases)
+    for (size_t k = 0; k < entries.size(); ++k) {
+      ChainSweepCase cs = base;
+      cs.name = base.plant.name + "@" + names[k];
+      std::visit(
+          [&](auto& d) {
+            constexpr int N = std::decay_t<decltype(d.model)>::kLinks;
+            const double hz = d.nominal.samples.samples() / d.nominal.samples.T;
+            const BasicSensingParams<N> p = read_sensing<N>(entries[k], hz, "the nominal's sample rate");
+            try {
+              d.estimator = design_estimator(p, ChainEstimatorPlant<N>{d.model, d.joint}, d.goal, hz, cs.plant.chain_case.torque_limit);
+            } catch (const RiccatiError& err) {
+              entries[k].fail("estimator", std::string("= \"observer\" cannot be designed for ") + base.plant.name + ": " + err.what());
+            }
+          },
+          cs.design);
+      expanded.push_back(std::move(cs));
+    }
+  c.cases = std::move(expanded);
+}
+
+// [actuator]: what the actuated joint's drive adds to the plant file's torque limit.
+void read_actuator_table(TableReader t, ChainSweepConfig& c) {
+  c.rate_limit = t.number_or("rate_limit", 0.0, Range::closed(0.0, 1e9));
+  t.finish();
 }
 
 // [[scenario]]: named sets of torque steps, each step on a joint every case has, at most
@@ -297,6 +355,7 @@ ChainSweepConfig load_chain_sweep_config(const std::string& path) {
     if (cs.nominal_path.empty()) e.fail("nominal", "missing; expected its chain nominal (swingup collocate on the plant file)");
     e.finish();
     cs.plant = load_chain_config(plant_file);
+    cs.name = cs.plant.name;
     if (cs.plant.name.find('/') != std::string::npos || !names.insert(cs.plant.name).second)
       e.fail("plant", "names " + plant_file + ", whose plant.name \"" + cs.plant.name +
                           "\" is used twice or contains '/'; allowed: each plant once, names without '/'");
@@ -311,6 +370,8 @@ ChainSweepConfig load_chain_sweep_config(const std::string& path) {
     c.cases.push_back(std::move(cs));
   }
   if (c.cases.empty()) root.fail("case", "is missing; expected [[case]] tables with plant and nominal");
+  expand_sensing(root, c);
+  read_actuator_table(root.table("actuator", true), c);
   read_scenarios(root, c);
   root.finish();
   const std::vector<ChainCellRef> cells = chain_cells(c);
@@ -331,13 +392,15 @@ ChainSweepConfig load_chain_sweep_config(const std::string& path) {
 ChainExample chain_example(const ChainSweepConfig& s, size_t c, const std::string& pipeline) {
   const ChainSweepCase& cs = s.cases.at(c);
   ChainExample ex;
-  ex.plant = cs.plant.name, ex.pipeline = pipeline, ex.torque_limit = cs.plant.chain_case.torque_limit;
+  ex.plant = cs.name, ex.pipeline = pipeline, ex.torque_limit = cs.plant.chain_case.torque_limit;
   std::visit(
       [&](const auto& d) {
         constexpr int N = std::decay_t<decltype(d.model)>::kLinks;
         ex.links = N, ex.actuated_joint = d.joint, ex.switch_time = d.nominal.samples.T;
         ChainTrialInputs<N> in = ChainTrialInputs<N>::nominal(cs.plant.chain_case, d.nominal.samples);
         in.feedback = pipeline != "feedforward";
+        in.rate_limit = s.rate_limit;
+        in.sensing = &d.estimator;
         ChainFlightOptions fo = s.flight;
         fo.steps = d.nominal.steps;
         ex.result = fly_chain<N>(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, in, d.goal, &ex.trace);

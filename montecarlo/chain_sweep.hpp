@@ -71,11 +71,15 @@ struct ChainDesign {
   ChainNominalFile<N> nominal;
   ChainTvlqr<N> tvlqr;
   Eigen::Matrix<double, 2 * N, 1> goal;
+  /// [[sensing]]: the entry's encoders and estimator on the nominal chain, at the
+  /// nominal's sample rate (inactive without an entry: the controller reads the state).
+  BasicEstimatorDesign<ChainEstimatorPlant<N>> estimator;
 };
 using AnyChainDesign = std::variant<ChainDesign<2>, ChainDesign<3>, ChainDesign<4>>;
 
 struct ChainSweepCase {
   std::string plant_path, nominal_path;  ///< as written
+  std::string name;                      ///< the plant's name, "<plant>@<entry>" for a [[sensing]] entry
   ChainPlantConfig plant;
   AnyChainDesign design;
 };
@@ -90,6 +94,7 @@ struct ChainSweepConfig {
   ChainSpread spread;
   ChainFlightOptions flight;  ///< balance seconds and the success tolerances (seed and steps unused)
   ChainLqrWeights weights;    ///< the TVLQR's
+  double rate_limit = 0;      ///< [actuator] rate_limit [N m/s] on the actuated joint; 0: none
   std::vector<ChainSweepCase> cases;
   std::vector<Scenario> scenarios;  ///< [[scenario]]: torque steps on any joint; "none" when there is none
 };

@@ -26,10 +26,11 @@ nlohmann::json delta(const nlohmann::json& m, size_t joint) {
   return f.is_array() && f.size() > joint ? field(f.at(joint), "delta") : nlohmann::json();
 }
 
+// The largest of the velocities' entries of a per-state array [q, dq] (any plant's).
 nlohmann::json worst_velocity(const nlohmann::json& a) {
-  if (!a.is_array() || a.size() != 6) return nlohmann::json();
+  if (!a.is_array() || a.empty() || a.size() % 2 != 0) return nlohmann::json();
   double w = -1;
-  for (size_t j = 3; j < 6; ++j)
+  for (size_t j = a.size() / 2; j < a.size(); ++j)
     if (a.at(j).is_number()) w = std::max(w, a.at(j).get<double>());
   return w >= 0 ? nlohmann::json(w) : nlohmann::json();
 }

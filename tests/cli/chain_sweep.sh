@@ -61,6 +61,27 @@ assert angles == 2 * 2 * 2, angles  # 2 cases x 2 pipelines x 2 joints
 assert "class='warning'" not in t, "the report warns"
 print("ok   report: sections %s; %d angle panels" % (", ".join(ids), angles))
 PY
+# [[sensing]] entries and the rate limit: thread-independent, and the EKF's estimation
+# errors reach the summary and the report.
+scfg=$data/chain_sensing.toml
+"$bin" sweep --config "$scfg" --out "$tmp/sense1" --seed 3 --threads 1 --quiet || { echo "FAIL: the sensing sweep"; fail=1; }
+"$bin" sweep --config "$scfg" --out "$tmp/sense2" --seed 3 --threads 2 --quiet || { echo "FAIL: the sensing sweep (2 threads)"; fail=1; }
+same "sensing, 1 against 2 threads" "$tmp/sense1" "$tmp/sense2"
+"$bin" report "$tmp/sense1" --out "$tmp/sense1/report.html" --quiet || { echo "FAIL: the sensing sweep's report"; fail=1; }
+python3 - "$tmp/sense1" <<'PY' || fail=1
+import json, sys
+s = json.load(open(sys.argv[1] + "/summary.json"))
+cells = {c["id"]: c for c in s["cells"]}
+for plant in ("acrobot-ideal", "pendubot-ideal"):
+    ideal, ekf = cells["tvlqr/%s@ideal/mass/0/none" % plant], cells["tvlqr/%s@ekf/mass/0/none" % plant]
+    assert ideal["metrics"]["estimation_error_max_dq"]["n"] == 0, plant  # no sensing, no estimate
+    e = ekf["metrics"]["estimation_error_max_dq"]
+    assert e["n"] == 6 and 0 < e["p50"] < 1.0, (plant, e)
+    assert ekf["success_rate"] == 1.0, plant
+r = open(sys.argv[1] + "/report.html").read()
+assert "acrobot-ideal@ekf" in r and "class='warning'" not in r
+print("ok   sensing: 4 cases; EKF velocity errors reach the summary and the report")
+PY
 # Bad input: exit 2, the file and the key named, no directory written.
 printf '[sweep]\ntrials = 2\nlevels = [0, 10]\n[[case]]\nplant = "%s"\nnominal = "%s"\n[perturbations]\ncom = 0.5\n' \
   "$data/../../configs/plants/pendubot-ideal.toml" "$data/../../configs/nominals/pendubot-ideal.json" > "$tmp/bad.toml"

@@ -77,7 +77,48 @@ void check_inputs(const ChainTrialInputs<N>& in) {
     require_option(in.steps[i].joint >= 0 && in.steps[i].joint < N, S, "steps.joint", in.steps[i].joint,
                    "[0, " + std::to_string(N - 1) + "] (0-based)");
   require_option(in.lag >= 0 && in.lag <= 10, S, "lag", in.lag, "[0, 10] s");
+  require_option(in.rate_limit >= 0 && in.rate_limit < INFINITY, S, "rate_limit", in.rate_limit, ">= 0 N m/s (0: none)");
 }
+
+// The sensors and the estimator of one flight (sensing/): the encoders read the (delayed,
+// noisy) angles, the sensor's own delay follows, and the estimator's output is what the
+// controller sees; estimator "none" passes the velocities through the same delay.
+template <int N>
+struct ChainSensing {
+  using Design = BasicEstimatorDesign<ChainEstimatorPlant<N>>;
+  using VecX = Eigen::Matrix<double, 2 * N, 1>;
+  const Design* d;
+  BasicDelayLine<N> q_line, dq_line;
+  BasicEstimator<ChainEstimatorPlant<N>> estimator;
+  VecX error_max = VecX::Zero(), error_sq = VecX::Zero();
+  long readings = 0;
+  ChainSensing(const Design* design, double h)
+      : d(design && design->p.active() ? design : nullptr), q_line(d ? d->p.sensor.delay_samples : 0),
+        dq_line(d ? d->p.sensor.delay_samples : 0), estimator(d) {
+    if (d && std::abs(d->h / h - 1.0) > 1e-9)
+      throw std::invalid_argument("the chain's estimator was designed for " + std::to_string(1 / d->h) +
+                                  " Hz, the nominal is sampled at " + std::to_string(1 / h) + " Hz");
+  }
+  VecX see(long k, const VecX& y, const VecX& x, double last_command, int phase) {
+    const Eigen::Matrix<double, N, 1> q = q_line.push(k, encoder_reading(d->p.sensor, y.template head<N>()));
+    const Eigen::Matrix<double, N, 1> dq = dq_line.push(k, y.template tail<N>());
+    const VecX est = estimator.update(k, q, last_command, phase);
+    const VecX seen = d->p.estimator == EstimatorKind::None ? (VecX() << q, dq).finished() : est;
+    const VecX e = (seen - x).cwiseAbs();
+    error_max = error_max.cwiseMax(e);
+    error_sq += e.cwiseProduct(e);
+    ++readings;
+    return seen;
+  }
+  void finish(ChainFlightResult& r) const {
+    if (!d || readings == 0) return;
+    r.sensed = true;
+    for (int i = 0; i < 2 * N; ++i) {
+      r.estimation_error_max[i] = error_max(i);
+      r.estimation_error_rms[i] = std::sqrt(error_sq(i) / static_cast<double>(readings));
+    }
+  }
+};
 
 // The steps' torques on each joint over the sample whose middle is at `mid`.
 template <int N>
@@ -140,8 +181,12 @@ ChainFlightResult fly_chain(const ChainModel<N>& plant, int joint, const Samples
   ActuatorSegment act;
   ActuatorParams drive;
   drive.torque_limit = in.torque_limit;
+  drive.rate_limit = in.rate_limit;
+  const bool dynamic_actuator = in.lag > 0 || in.rate_limit > 0;
   const long n = nominal.samples();
   const double h = nominal.T / n, lim = in.torque_limit > 0 ? in.torque_limit : INFINITY;
+  ChainSensing<N> sensing(in.sensing, h);
+  double last_command = 0;
   const long balance = std::lround(o.balance / h);
   std::array<VecX, kMaxChainDelay + 1> past;  // past[k % size]: the state at the start of sample k
   VecX x = in.x0;
@@ -159,13 +204,15 @@ ChainFlightResult fly_chain(const ChainModel<N>& plant, int joint, const Samples
     VecX y = past[std::max(0L, k - in.delay_samples) % past.size()];  // what the controller sees
     if (in.q_noise > 0 || in.dq_noise > 0)
       for (int j = 0; j < 2 * N; ++j) y(j) += (j < N ? in.q_noise : in.dq_noise) * in.noise.normal(k, 10 + j);
+    if (sensing.d) y = sensing.see(k, y, x, last_command, k < n ? 0 : 1);
     double u = k < n ? nominal.u[k] - (in.feedback ? tvlqr.K[k].dot(y - nominal.x[k]) : 0.0) : -tvlqr.K_goal.dot(goal_error<N>(y, goal));
+    last_command = u;
     if (in.torque_noise > 0) u += in.torque_noise * in.noise.normal(k, 2);
     const double command = u;
     r.max_commanded_torque = std::max(r.max_commanded_torque, std::abs(u));
     saturated += std::abs(u) >= lim;
     u = std::clamp(u, -lim, lim);
-    if (in.lag > 0) {  // the output leaves where it was toward the clipped command
+    if (dynamic_actuator) {  // the output leaves where it was toward the clipped command
       act.start(k * h, k == 0 ? 0.0 : act.at(k * h), u, in.lag, drive);
       u = act.at(k * h);
     }
@@ -174,13 +221,14 @@ ChainFlightResult fly_chain(const ChainModel<N>& plant, int joint, const Samples
     if (k >= n && !within<N>(goal_error<N>(x, goal), o)) last_outside = k;
     if (trace) row(command, u);
     m.d = step_torques<N>(in, (k + 0.5) * h);
-    if (in.lag > 0)
+    if (dynamic_actuator)
       lagged_rk4<N>(m, act, x, k * h, h / o.steps, o.steps);
     else
       rk4::integrate<2 * N>(m, x, u, h / o.steps, o.steps);
   }
   if (trace) row(0, 0);
   finish<N>(r, x, goal, o, k, saturated, n, last_outside, h);
+  sensing.finish(r);
   return r;
 }
 

@@ -8,8 +8,9 @@
 // velocity within 1 rad/s, at the end.
 //
 // fly_chain is the loop itself, with what a sweep's trial changes beyond the plant
-// (ChainTrialInputs: start, limit, measurement noise and delay, torque noise, feedback
-// off); its metrics are accumulated as it runs, no trace is kept.
+// (ChainTrialInputs: start, limit, measurement noise and delay, sensors and estimator,
+// torque noise, the actuator's lag and rate limit, feedback off); its metrics are
+// accumulated as it runs, no trace is kept.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -18,6 +19,7 @@
 
 #include "swingup/control/chain_tvlqr.hpp"
 #include "swingup/model/chain_config.hpp"
+#include "swingup/sensing/estimator.hpp"
 
 namespace swingup {
 
@@ -42,6 +44,11 @@ struct ChainFlightResult {
   double switch_error_l1 = NAN;   ///< |x - x*|_1 (angles wrapped) at the nominal's end, where the goal's LQR takes over
   double final_error_l1 = NAN;    ///< the same at the end
   double settle_time = NAN;       ///< after the hand-over, until the state stays within the tolerances (success only)
+  /// With sensing: per state ([q, dq], 2N used), the largest and the RMS |x_seen - x|
+  /// over the samples (NaN without sensing: sensed false).
+  bool sensed = false;
+  std::array<double, 8> estimation_error_max{NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN};
+  std::array<double, 8> estimation_error_rms{NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN};
 };
 
 /// A perturbed chain: relative factors on each link's mass, length (its centre of mass
@@ -83,6 +90,11 @@ struct ChainTrialInputs {
   /// [s] the actuator's first-order lag (model/actuator.hpp's ActuatorSegment, saturating
   /// at the limit); 0: none, the clipped command held over the sample.
   double lag = 0;
+  double rate_limit = 0;               ///< [N m/s] the actuator output's slew limit (ActuatorSegment); 0: none
+  /// The encoders, the sensor delay and the estimator the controller acts on, designed
+  /// once per case on the nominal chain at the nominal's sample rate (design_estimator,
+  /// the goal as its target); null or inactive: the (delayed, noisy) state itself.
+  const BasicEstimatorDesign<ChainEstimatorPlant<N>>* sensing = nullptr;
   CounterRng noise{1, 0};              ///< counters: (sample, channel)
   bool feedback = true;                ///< false: the nominal's torques alone until the goal's LQR (feedforward)
   std::array<ChainStep, kMaxChainSteps> steps{};  ///< the first n_steps act
