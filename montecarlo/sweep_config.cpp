@@ -89,6 +89,16 @@ void load_cases(const std::string& path, SweepConfig& c) {
   }
 }
 
+// A pipeline whose law keeps per-run data needs a digital loop (control/controller.hpp).
+void check_stateful_pipelines(const std::string& path, const SweepConfig& c, const Config& cc) {
+  if (cc.closed_loop.rate_hz > 0) return;
+  for (const std::string& pipeline : c.pipelines)
+    if (controller_keeps_state(pipeline))
+      throw ConfigError(path, "sweep.pipelines",
+                        "names \"" + pipeline + "\", which keeps a per-run state updated once per control sample, but the case \"" +
+                            cc.name + "\" runs a continuous controller (rate_hz = 0); allowed: a digital rate for that case");
+}
+
 // [[sensing]] entries: each case runs once per entry, as the case "<name>@<entry>" with
 // the entry's sensors and estimator in place of its own [sensing].
 void expand_sensing(TableReader& root, SweepConfig& c) {
@@ -212,6 +222,7 @@ SweepConfig load_sweep_config(const std::string& path, bool design) {
       throw ConfigError(path, "sweep", "makes the case \"" + cc.name + "\" invalid: " + e.what());
     }
     const double rate = cc.closed_loop.rate_hz;
+    check_stateful_pipelines(path, c, cc);
     if (cc.sensing.active() && (rate <= 0 || cc.sensing.cutoff_hz > rate / 2))
       throw ConfigError(path, "sweep.rate_hz",
                         "= " + std::to_string(rate) + " Hz, but the case \"" + cc.name + "\" has [sensing] (cutoff_hz " +

@@ -326,7 +326,7 @@ def check_interface(root, rep, controllers):
     want = [param(p) for p in split_params(hm[0].group(2))]
     for m in dm:
         got = [param(p) for p in split_params(m.group(1))]
-        if got != want:
+        if got != want and not (got[1:] == want and got[0][0] == "Data &"):  # the per-run data form
             rep.fail(doc, line_of(dtext, m.start()),
                      f"`command({m.group(1).strip()})` is not the interface's `command({hm[0].group(2).strip()})` ({hdr})")
     types = [t for t, _ in want]
@@ -336,9 +336,10 @@ def check_interface(root, rep, controllers):
             rep.fail(rel or "lib/swingup/control", 1, f"{t} ({name}) declares no `Command command(...) const`")
             continue
         got = [ty for ty, _ in (param(p) for p in split_params(params))]
-        if got != types:
+        # A law with per-run data takes it first (controller.hpp's second form).
+        if got != types and got != ["Data &"] + types:
             rep.fail(rel, line_of(read(root, rel), read(root, rel).find(params)),
-                     f"{t}::command takes ({', '.join(got)}), the interface ({', '.join(types)})")
+                     f"{t}::command takes ({', '.join(got)}), the interface ({', '.join(types)}), or (Data &, ...) with per-run data")
     rtext = read(root, "lib/swingup/control/registry.hpp")
     call = re.search(r"k\.command\(([^()]*)\)", rtext)
     if not call or len(split_params(call.group(1))) != len(want):

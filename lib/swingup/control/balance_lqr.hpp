@@ -24,6 +24,7 @@ inline Vec6 read_q_diag(TableReader& t, const Vec6& def) {
 
 /// The registered balance controller.
 struct BalanceLqr {
+  using Data = NoData;
   using Params = LqrParams;
   static constexpr const char* name = "lqr";
   static constexpr const char* summary = "LQR about the upright target (paper section 5)";

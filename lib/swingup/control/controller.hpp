@@ -1,19 +1,24 @@
 #pragma once
 // The controller interface (docs/controllers.md shows how to add one).
 //
-// A controller is a value type C with
+// A controller is a const design C (Pinocchio's model/data split: the design is shared,
+// what a run changes lives in its Data) with
 //   using Params = ...;                      plain struct, read from the config table [C::name]
+//   using Data = ...;                        its per-run state; NoData for a law without any
 //   static constexpr const char* name;       config, command-line, sweep and report name
 //   static constexpr const char* summary;    one line for --help and the report's legends
 //   static constexpr unsigned stages;        which pipeline stages it may fill (Stage bits)
 //   static Params read(TableReader& t);      reads and validates its table (ConfigError)
 //   static C design(const DesignContext& c, const Params& p);   once, on the nominal model
-//   Command command(double t, const Vec6& x, double hold) const;   once per control sample,
-//                                            held for `hold` seconds (0: continuous time)
+// and, once per control sample, its torque held for `hold` seconds (0: continuous time):
+//   Command command(double t, const Vec6& x, double hold) const;            (Data = NoData)
+//   Command command(Data& d, double t, const Vec6& x, double hold) const;   (with a Data;
+//     plus `Data data() const`, a fresh one, which each run creates at its start)
 // and one entry in control/registry.hpp. Designs happen once per case (a sweep shares
-// them by const reference between threads), never per trial; command() is called once
-// per sample and its torque held over the sample (zero-order hold), so no dispatch
-// reaches the integrator's right-hand side.
+// them by const reference between threads), never per trial; a Data is one run's, never
+// shared. command() is called once per sample and its torque held over the sample
+// (zero-order hold), so no dispatch reaches the integrator's right-hand side; a law with
+// a Data needs those samples (a digital controller, rate_hz > 0).
 #include "swingup/files/config_reader.hpp"
 #include "swingup/model/model.hpp"
 #include "swingup/model/problem.hpp"
@@ -39,6 +44,9 @@ inline NominalTrajectory nominal_of(const DesignContext& c, const IntegratorOpti
   if (c.reference.sampled) return *c.reference.sampled;
   return make_nominal(coefficients(c.nominal), c.problem, c.reference.eq6.p, integ, dt);
 }
+
+/// The per-run data of a controller that keeps none.
+struct NoData {};
 
 /// One sample's output.
 struct Command {

@@ -16,6 +16,7 @@ struct FeedforwardParams {
 };
 
 struct Feedforward {
+  using Data = NoData;
   using Params = FeedforwardParams;
   static constexpr const char* name = "feedforward";
   static constexpr const char* summary = "open-loop nominal torque, no feedback (beyond the paper: the baseline)";

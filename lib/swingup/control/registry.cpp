@@ -23,7 +23,7 @@ const std::vector<ControllerInfo>& registered_controllers() {
     std::vector<ControllerInfo> v;
     for_each_controller([&](auto* tag) {
       using C = std::remove_pointer_t<decltype(tag)>;
-      v.push_back({C::name, C::summary, C::stages});
+      v.push_back({C::name, C::summary, C::stages, kKeepsState<C>});
     });
     return v;
   }();
@@ -34,6 +34,19 @@ std::vector<std::string> controller_names(Stage stage) {
   std::vector<std::string> names;
   for (const ControllerInfo& c : registered_controllers())
     if (c.stages & stage) names.push_back(c.name);
+  return names;
+}
+
+bool controller_keeps_state(const std::string& name) {
+  for (const ControllerInfo& c : registered_controllers())
+    if (c.name == name) return c.keeps_state;
+  return false;
+}
+
+std::vector<std::string> stateless_controllers(Stage stage) {
+  std::vector<std::string> names;
+  for (const ControllerInfo& c : registered_controllers())
+    if ((c.stages & stage) && !c.keeps_state) names.push_back(c.name);
   return names;
 }
 

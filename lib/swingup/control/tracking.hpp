@@ -29,6 +29,7 @@ inline double sign(double v) { return (v > 0) - (v < 0); }
 /// surface(e, de) and torque(TrackingInput).
 template <class Law>
 struct ActiveJointTracking {
+  using Data = NoData;
   Law law;
   PlantCoefficients nominal;
   SwingUpReference reference;

@@ -66,6 +66,7 @@ Tvlqr design_tvlqr(const PlantParams& nominal, const SwingUpProblem& problem, No
 
 /// The registered controller: nominal, schedule, and the torque law.
 struct Tvlqr {
+  using Data = NoData;
   using Params = TvlqrParams;
   static constexpr const char* name = "tvlqr";
   static constexpr const char* summary = "time-varying LQR on the full state along the nominal (beyond the paper)";

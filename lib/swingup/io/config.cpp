@@ -202,6 +202,11 @@ void parse_simulation(TableReader t, PipelineSpec& p, ClosedLoopOptions& cl) {
                             {"recovery_threshold", &cl.recovery_threshold}, {"divergence_limit", &cl.divergence_limit}})
     *field = t.number_or(key, *field, Range::any());
   if (!(cl.rate_hz >= 0)) t.fail("rate_hz", "= " + std::to_string(cl.rate_hz) + "; allowed: [0, 1e7] Hz (0: continuous)");
+  if (cl.rate_hz == 0)
+    for (auto [key, name] : {std::pair<const char*, const std::string&>{"controller", p.swing_up}, {"balance", p.balance}})
+      if (controller_keeps_state(name))
+        t.fail(key, "= \"" + name + "\" keeps a per-run state, updated once per control sample; allowed with rate_hz = 0 "
+                    "(continuous): a controller without one (" + join_names(stateless_controllers(key == std::string("controller") ? kSwingUp : kBalance), ", ") + ")");
   parse_plant_integrator(t, cl);
   t.finish();
 }

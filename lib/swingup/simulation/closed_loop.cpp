@@ -1,6 +1,7 @@
 #include "swingup/simulation/closed_loop.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -24,11 +25,14 @@ struct Loop {
   int phase = 0;
   ActuatorSegment act;     // actuator output over the current sample interval
   Vec3 d = Vec3::Zero();
+  // This run's data of each stage's controller (NoData for most). Mutable: a continuous
+  // law is called from the const right-hand side, and only laws without data may be.
+  mutable std::array<AnyControllerData, 2> data;
 
   // The stage of phase ph: the controller's command for a hold of `hold` seconds,
   // unsaturated (the actuator saturates).
   Command control(double t, const Vec6& x, int ph, double hold) const {
-    return command(ph == 0 ? pipe->swing_up : pipe->balance, t, x, hold);
+    return command(ph == 0 ? pipe->swing_up : pipe->balance, data[ph], t, x, hold);
   }
 
   // The continuous controller's actuator: saturation only (a rate limit needs samples).
@@ -396,6 +400,11 @@ ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& 
   L.pipe = &pipeline;
   L.o = &o;
   L.continuous = o.rate_hz <= 0;
+  for (const AnyController* c : {&pipeline.swing_up, &pipeline.balance})
+    require_option(!L.continuous || !keeps_state(*c), "ClosedLoopOptions", "rate_hz", o.rate_hz,
+                   std::string("> 0 Hz: the controller \"") + controller_name(*c) +
+                       "\" keeps a per-run state, updated once per control sample");
+  L.data = {make_data(pipeline.swing_up), make_data(pipeline.balance)};  // fresh for this run
   const double t_end = pipeline.ts() + o.t_after;
   require_option(L.continuous || o.rate_hz * t_end <= kMaxSamplesPerTrial, "ClosedLoopOptions", "rate_hz", o.rate_hz,
                  "at most 1e6 control samples per trial: rate_hz x (t_s + t_after) <= 1e6 with t_s + t_after = " +
