@@ -13,6 +13,7 @@
 #include "roa.hpp"
 #include "swingup/control/chain_lqr.hpp"
 #include "swingup/control/robust_nominal.hpp"
+#include "swingup/control/registry.hpp"
 #include "swingup/io/config.hpp"
 #include "swingup/optimisation/chain_collocation.hpp"
 #include "swingup/optimisation/collocation.hpp"
@@ -168,4 +169,67 @@ TEST_CASE("Options: the robust nominal's and the region of attraction's checks",
   mc::RoaOptions bad;
   bad.samples = 0;
   CHECK_THROWS_AS(mc::region_of_attraction({"q1"}, [](const std::vector<double>&) { return true; }, bad), InvalidOption);
+}
+
+TEST_CASE("Options: sensing and every controller's Params, from the struct, the reader and design", "[options]") {
+  // Defaults pass (the APP's sensing at a 1 kHz loop, and at 0 Hz while inactive).
+  CHECK_NOTHROW(SensingParams{}.validate(1000.0));
+  CHECK_NOTHROW(SensingParams{}.validate(0.0));
+  const auto sensing = [](const std::string& field, const std::function<void(SensingParams&)>& change, double rate = 1000.0) {
+    SensingParams p;
+    change(p);
+    INFO(field);
+    try {
+      p.validate(rate);
+      FAIL("accepted");
+    } catch (const InvalidOption& e) {
+      CHECK(e.field == field);
+    }
+  };
+  sensing("sensor.counts_per_rev", [](SensingParams& p) { p.sensor.counts_per_rev(1) = 8; });
+  sensing("sensor.counts_per_rev", [](SensingParams& p) { p.sensor.counts_per_rev(0) = 1000.5; });
+  sensing("sensor.delay_samples", [](SensingParams& p) { p.sensor.delay_samples = kMaxSensorDelay + 1; });
+  sensing("cutoff_hz", [](SensingParams& p) { p.cutoff_hz = 600; });  // above half of 1 kHz
+  sensing("estimator", [](SensingParams& p) { p.estimator = EstimatorKind::Ekf; }, 0.0);  // continuous
+  sensing("process_covariance", [](SensingParams& p) { p.process_covariance(0, 0) = -1; });
+  sensing("measurement_covariance", [](SensingParams& p) { p.measurement_covariance(0, 1) = 1; });  // not symmetric
+  sensing("initial_std", [](SensingParams& p) { p.initial_std(4) = 0; });
+  CHECK_THROWS_AS(design_estimator([] { SensingParams p; p.estimator = EstimatorKind::Differences; p.cutoff_hz = 900; return p; }(),
+                                   PlantCoefficients{}, Vec6::Zero(), 1000.0, 0.0),
+                  InvalidOption);
+
+  CHECK_NOTHROW(NftsmcParams{}.validate());
+  CHECK_NOTHROW(SmcParams{}.validate());
+  CHECK_NOTHROW(SuperTwistingParams{}.validate());
+  CHECK_NOTHROW(TvlqrParams{}.validate());
+  CHECK_NOTHROW(FeedforwardParams{}.validate());
+  CHECK_NOTHROW(LqrParams{}.validate());
+  refused<NftsmcParams>({}, "r2", [](NftsmcParams& p) { p.r2 = 2.0; });
+  refused<NftsmcParams>({}, "r1", [](NftsmcParams& p) { p.r1 = 1.05; });  // below r2
+  refused<NftsmcParams>({}, "delta", [](NftsmcParams& p) { p.delta = 0; });
+  refused<SmcParams>({}, "eps3", [](SmcParams& p) { p.eps3 = -0.1; });
+  refused<SmcParams>({}, "c", [](SmcParams& p) { p.c = NAN; });
+  refused<SuperTwistingParams>({}, "k2", [](SuperTwistingParams& p) { p.k2 = -1; });
+  refused<SuperTwistingParams>({}, "c", [](SuperTwistingParams& p) { p.c = 0; });
+  refused<TvlqrParams>({}, "grid_step", [](TvlqrParams& p) { p.grid_step = 1.0; });
+  refused<TvlqrParams>({}, "Q_diag", [](TvlqrParams& p) { p.Q_diag(3) = -1; });
+  refused<FeedforwardParams>({}, "grid_step", [](FeedforwardParams& p) { p.grid_step = 0; });
+  refused<LqrParams>({}, "R", [](LqrParams& p) { p.R = 0; });
+
+  // design_controller checks what a library user built (no reader in between) ...
+  const Config cfg = load_config(src("configs/unlimited/case2.toml"));
+  ControllerSettings bad = cfg.controllers;
+  bad.of<SmcController>().c = -1;
+  const SwingUpReference ref = reference_of(cfg, cfg.trajectory);
+  const DesignContext ctx{cfg.problem.plant, cfg.problem, ref};
+  CHECK_THROWS_AS(design_controller(SmcController::name, kSwingUp, ctx, bad), InvalidOption);
+  // ... and the reader names the key that set the field.
+  const std::string path = temp_config("include = \"" + src("configs/case2.toml") + "\"\n[nftsmc]\nr1 = 1.05\n");
+  try {
+    load_config(path);
+    FAIL("accepted");
+  } catch (const ConfigError& e) {
+    CHECK(std::string(e.what()).find("nftsmc.r1") != std::string::npos);
+  }
+  swingup::test::remove_temp(path);
 }

@@ -6,6 +6,7 @@
 #include "swingup/control/controller.hpp"
 #include "swingup/numerics/riccati.hpp"
 #include "swingup/files/config_reader.hpp"
+#include "swingup/invalid_option.hpp"
 #include "swingup/model/model.hpp"
 
 namespace swingup {
@@ -13,6 +14,11 @@ namespace swingup {
 struct LqrParams {
   Vec6 Q_diag = (Vec6() << 100, 100, 100, 1, 1, 1).finished();  ///< docs/paper-deviations.md, 'LQR weights'
   double R = 1.0;
+  /// Throws InvalidOption naming the field, its value and range (the table's keys).
+  void validate() const {
+    for (int i = 0; i < 6; ++i) require_option(Q_diag(i) >= 0 && Q_diag(i) < INFINITY, "LqrParams", "Q_diag", Q_diag(i), ">= 0, each");
+    require_option(R > 0 && R < INFINITY, "LqrParams", "R", R, "> 0");
+  }
 };
 
 /// Diagonal state weights of an LQR table ("Q_diag", six numbers >= 0); `def` if absent.
@@ -47,6 +53,7 @@ struct BalanceLqr {
 
   /// Throws RiccatiError if the linearisation is not stabilisable/detectable.
   static BalanceLqr design(const PlantCoefficients& nominal, const Vec3& q_target, const LqrParams& p) {
+    p.validate();
     const Linearisation lin = linearise_at_equilibrium(nominal, q_target);
     BalanceLqr c;
     c.care = solve_care(lin.A, lin.B, p.Q_diag.asDiagonal().toDenseMatrix(), Eigen::MatrixXd::Constant(1, 1, p.R));

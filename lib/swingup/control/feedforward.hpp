@@ -7,12 +7,18 @@
 #include "swingup/control/controller.hpp"
 #include "swingup/control/tvlqr.hpp"
 #include "swingup/files/config_reader.hpp"
+#include "swingup/invalid_option.hpp"
 
 namespace swingup {
 
 struct FeedforwardParams {
   double grid_step = 1e-3;  ///< [s] nominal samples (cubic Hermite states, linear torque)
   IntegratorOptions integrator{1e-8, 1e-8, ErkMethod::DormandPrince45, 2000000};
+  /// Throws InvalidOption naming the field, its value and range (the table's keys).
+  void validate() const {
+    require_option(grid_step >= 1e-5 && grid_step <= 0.1, "FeedforwardParams", "grid_step", grid_step, "[1e-5, 0.1] s");
+    integrator.validate();
+  }
 };
 
 struct Feedforward {

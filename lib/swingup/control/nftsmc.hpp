@@ -18,6 +18,7 @@
 #include <cmath>
 
 #include "swingup/files/config_reader.hpp"
+#include "swingup/invalid_option.hpp"
 
 #include "swingup/control/tracking.hpp"
 
@@ -31,6 +32,17 @@ struct NftsmcParams {  // eq. (35)
   double r1 = 1.6;
   double r2 = 1.1;
   double delta = 0.01;  ///< boundary layer, 0.001 < delta < 0.05 in the paper
+  /// Throws InvalidOption naming the field, its value and range (the table's keys).
+  void validate() const {
+    const char* S = "NftsmcParams";
+    require_option(k >= 0 && k < INFINITY, S, "k", k, ">= 0");
+    require_option(epsilon >= 0 && epsilon < INFINITY, S, "epsilon", epsilon, ">= 0");
+    require_option(alpha > 0 && alpha < INFINITY, S, "alpha", alpha, "> 0");
+    require_option(beta > 0 && beta < INFINITY, S, "beta", beta, "> 0");
+    require_option(r2 > 1 && r2 < 2, S, "r2", r2, "(1, 2) (eq. 17)");
+    require_option(r1 > r2 && r1 < INFINITY, S, "r1", r1, "> r2 = " + std::to_string(r2) + " (eq. 17)");
+    require_option(delta > 0 && delta < INFINITY, S, "delta", delta, "> 0");
+  }
 };
 
 struct Nftsmc {

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "swingup/invalid_option.hpp"
+
 namespace swingup {
 
 namespace {
@@ -63,6 +65,11 @@ ControllerSettings read_controller_tables(TableReader& root) {
     using C = std::remove_pointer_t<decltype(tag)>;
     TableReader t = root.table(C::name, true);
     s.of<C>() = C::read(t);
+    try {  // the struct's own ranges, as the key that set the field (the fields are the keys)
+      s.of<C>().validate();
+    } catch (const InvalidOption& e) {
+      t.fail(e.field, e.problem());
+    }
     t.finish();
   });
   return s;
@@ -73,7 +80,10 @@ AnyController design_controller(const std::string& name, Stage stage, const Desi
   std::optional<AnyController> out;
   for_each_controller([&](auto* tag) {
     using C = std::remove_pointer_t<decltype(tag)>;
-    if (!out && (C::stages & stage) && name == C::name) out.emplace(std::in_place_type<C>, C::design(c, s.of<C>()));
+    if (!out && (C::stages & stage) && name == C::name) {
+      s.of<C>().validate();  // InvalidOption: the library's callers get the check the reader makes
+      out.emplace(std::in_place_type<C>, C::design(c, s.of<C>()));
+    }
   });
   if (!out)
     throw std::invalid_argument("no " + std::string(stage == kSwingUp ? "swing-up" : "balance") + " controller \"" +

@@ -4,6 +4,10 @@
 //   tau = -(1/B) (F - ddq_ref + eps1 de + eps2 s_r + eps3 sign(s_r)).
 #include "swingup/control/tracking.hpp"
 #include "swingup/files/config_reader.hpp"
+#include "swingup/invalid_option.hpp"
+
+#include <cmath>
+#include <utility>
 
 namespace swingup {
 
@@ -12,6 +16,13 @@ struct SmcParams {  // eq. (36); c is this project's choice
   double eps2 = 1.0;
   double eps3 = 0.1;
   double c = 1.0;
+  /// Throws InvalidOption naming the field, its value and range (the table's keys).
+  void validate() const {
+    const char* S = "SmcParams";
+    for (auto [f, v] : {std::pair<const char*, double>{"eps1", eps1}, {"eps2", eps2}, {"eps3", eps3}})
+      require_option(v >= 0 && v < INFINITY, S, f, v, ">= 0");
+    require_option(c > 0 && c < INFINITY, S, "c", c, "> 0");
+  }
 };
 
 struct Smc {

@@ -16,9 +16,11 @@
 // held, and an unbounded v would keep growing). The law therefore needs a digital loop.
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "swingup/control/tracking.hpp"
 #include "swingup/files/config_reader.hpp"
+#include "swingup/invalid_option.hpp"
 
 namespace swingup {
 
@@ -27,6 +29,13 @@ struct SuperTwistingParams {
   double k1 = 15.0;      ///< [rad^(1/2)/s^(3/2)] 1.5 sqrt(Lp) for Lp = 100 rad/s^3
   double k2 = 110.0;     ///< [rad/s^3] 1.1 Lp
   double v_max = 100.0;  ///< [rad/s^2] the integral's bound
+  /// Throws InvalidOption naming the field, its value and range (the table's keys).
+  void validate() const {
+    const char* S = "SuperTwistingParams";
+    require_option(c > 0 && c < INFINITY, S, "c", c, "> 0");
+    for (auto [f, v] : {std::pair<const char*, double>{"k1", k1}, {"k2", k2}, {"v_max", v_max}})
+      require_option(v >= 0 && v < INFINITY, S, f, v, ">= 0");
+  }
 };
 
 /// One run's state: the integral v.

@@ -91,11 +91,13 @@ GainSchedule solve_riccati_backward(const std::function<void(double, Mat6&, Vec6
 
 Tvlqr design_tvlqr(const PlantParams& nominal, const SwingUpProblem& problem, const TrajectoryParams& traj,
                    const TvlqrParams& p) {
+  p.validate();
   return design_tvlqr(nominal, problem, make_nominal(coefficients(nominal), problem, traj, p.integrator, p.grid_step), p);
 }
 
 Tvlqr design_tvlqr(const PlantParams& nominal, const SwingUpProblem& problem, NominalTrajectory n,
                    const TvlqrParams& p) {
+  p.validate();
   const PlantCoefficients c = coefficients(nominal);
   Tvlqr t;
   t.nominal = std::move(n);

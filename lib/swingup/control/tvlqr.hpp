@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "swingup/control/controller.hpp"
+#include "swingup/invalid_option.hpp"
 #include "swingup/numerics/integrator.hpp"
 #include "swingup/model/model.hpp"
 #include "swingup/model/problem.hpp"
@@ -30,6 +31,13 @@ struct TvlqrParams {
   /// the nominal file has them; false: design the gains on it (docs/collocation.md).
   bool nominal_feedback = true;
   IntegratorOptions integrator{1e-8, 1e-8, ErkMethod::DormandPrince45, 2000000};
+  /// Throws InvalidOption naming the field, its value and range (the table's keys).
+  void validate() const {
+    for (int i = 0; i < 6; ++i) require_option(Q_diag(i) >= 0 && Q_diag(i) < INFINITY, "TvlqrParams", "Q_diag", Q_diag(i), ">= 0, each");
+    require_option(R > 0 && R < INFINITY, "TvlqrParams", "R", R, "> 0");
+    require_option(grid_step >= 1e-5 && grid_step <= 0.1, "TvlqrParams", "grid_step", grid_step, "[1e-5, 0.1] s");
+    integrator.validate();
+  }
 };
 
 using Row6 = Eigen::Matrix<double, 1, 6>;
