@@ -31,6 +31,7 @@ struct CollocateOptions {
   int free_steps = CollocationOptions{}.free_steps;  ///< the free-time solve's; 0: steps (docs/collocation.md, 'Solve time')
   std::string free_step_computation = CollocationOptions{}.free_fast_directions ? "fast" : "refined";
   int segment = CollocationOptions{}.segment;
+  int coarse = -1;  ///< a plant file's free solve on a grid this many times coarser; -1: the library's (ChainCollocationOptions)
   std::string objective = "effort";
   std::string hessian = "limited-memory", snap_hessian = "exact";
   double smoothness = 0;
@@ -240,13 +241,14 @@ int run_plant_file(const CollocateOptions& o) {
   } app_only[] = {{!o.from.empty(), "--from"}, {!o.params.empty(), "--params"}, {o.refine_only, "--refine-only"},
                   {o.robust.members > 0, "--robust-members"}, {o.hessian != "limited-memory", "--hessian"},
                   {o.snap_hessian != "exact", "--snap-hessian"}};
+  // (and --coarse is a plant file's: run_collocate refuses it for a case config)
   for (const auto& f : app_only)
     if (f.set)
       throw ConfigError(o.common.config, f.flag, "is for the APP's case configs; a plant file's swing-up (docs/plants.md) does not take it");
   ChainCollocateRequest q;
   q.config = o.common.config, q.out = o.out, q.summary = o.summary;
   q.torque_limit = o.torque_limit, q.rate_hz = o.rate_hz;
-  q.steps = o.steps, q.free_steps = o.free_steps > 0 ? o.free_steps : o.steps, q.segment = o.segment;
+  q.steps = o.steps, q.free_steps = o.free_steps > 0 ? o.free_steps : o.steps, q.segment = o.segment, q.coarse = o.coarse;
   q.print_level = o.print_level, q.objective = o.objective, q.smoothness = o.smoothness;
   q.guess_noise = o.guess_noise_set ? o.guess_noise : -1, q.max_defect = o.max_defect, q.max_seconds = o.max_seconds;
   q.objective_scaling = o.objective_scaling, q.fast_free_directions = o.free_step_computation == "fast";
@@ -255,6 +257,8 @@ int run_plant_file(const CollocateOptions& o) {
 }
 
 int run_collocate(const CollocateOptions& o) {
+  if (o.coarse >= 0)
+    throw ConfigError(o.common.config, "--coarse", "is for a plant file's swing-up (docs/plants.md, 'Swing-up'); a case config's does not take it");
   if (o.common.threads > 0) omp_set_num_threads(o.common.threads);  // the ensemble's own OpenMP regions
   const Config cfg = load_config(o.common.config);
   const TrajectoryParams start = o.params.empty() ? cfg.trajectory : load_params_file(o.params);
@@ -355,6 +359,10 @@ void add_options(CLI::App& sub, CollocateOptions& o) {
                  "the free-time solve's search directions: fast (one KKT solve, no iterative refinement; Ipopt's "
                  "fast_step_computation) | refined (Ipopt's default); the snapped re-solve refines its own")
       ->check(CLI::IsMember({"fast", "refined"}))->capture_default_str();
+  sub.add_option("--coarse", o.coarse,
+                 "plant files: the free-time solve on a grid this many times coarser, the snapped re-solve at --rate "
+                 "from it (default 4; 1: one grid)")
+      ->check(CLI::Range(1, 16));
   sub.add_option("--segment", o.segment, "samples per shooting segment (the torque is linear between segment ends)")
       ->check(CLI::Range(1, 1000))->capture_default_str();
   sub.add_option("--objective", o.objective, "effort (integral of tau1^2) | peak (max |tau1|)")

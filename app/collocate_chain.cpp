@@ -19,6 +19,7 @@ ChainCollocationOptions options_of(const ChainCollocateRequest& q) {
   ChainCollocationOptions o;
   o.rate_hz = q.rate_hz > 0 ? q.rate_hz : o.rate_hz;
   o.steps = q.steps, o.free_steps = q.free_steps, o.segment = q.segment;
+  if (q.coarse >= 0) o.coarse = q.coarse;
   o.torque_limit = q.torque_limit;
   o.seed = q.seed, o.max_defect = q.max_defect;
   if (q.guess_noise >= 0) o.guess_noise = q.guess_noise;
@@ -59,7 +60,7 @@ nlohmann::json nominal_json(const ChainPlantConfig& cfg, const ChainCollocateReq
       {"T", r.samples.T},
       {"seed", o.seed},
       {"guess_noise", o.guess_noise},
-      {"integration", {{"method", "rk4"}, {"steps_per_sample", o.steps}, {"free_solve_steps_per_sample", o.free_steps}}},
+      {"integration", {{"method", "rk4"}, {"steps_per_sample", o.steps}, {"free_solve_steps_per_sample", o.free_steps}, {"free_solve_coarse", o.coarse}}},
       {"solver", {{"status", r.solve.status}, {"iterations", r.solve.iterations}, {"seconds", r.solve.seconds},
                   {"effort", r.solve.effort}, {"T_free", r.T_free}, {"objective", q.objective},
                   {"objective_scaling", collocation::with_objective_scaling(o.solver, o.objective.kind).objective_scaling}, {"attempts", r.attempts}}},

@@ -9,6 +9,7 @@ struct ChainCollocateRequest {
   std::string config, out, summary;
   double torque_limit = -1, rate_hz = -1;  ///< < 0: the case's limit; 500 Hz
   int steps = 4, free_steps = 1, segment = 10, print_level = 0;
+  int coarse = -1;  ///< < 0: ChainCollocationOptions' default
   std::string objective = "effort";
   double smoothness = 0, guess_noise = -1,  ///< guess_noise < 0: ChainCollocationOptions' default
        max_defect = 1e-6, max_seconds = 600, objective_scaling = -1;

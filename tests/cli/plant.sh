@@ -70,6 +70,11 @@ set +e
 "$bin" collocate --config "$plants/pendubot-ideal.toml" --out "$tmp/n3.json" --rate 100000 --quiet 2>"$tmp/err"; rc=$?
 set -e
 [ $rc = 2 ] && grep -q "rate_hz" "$tmp/err" && [ ! -e "$tmp/n3.json" ] || { echo "collocate --rate 100000: exit $rc"; cat "$tmp/err"; exit 1; }
+# --coarse is a plant file's: a case config's collocate refuses it.
+set +e
+"$bin" collocate --config "$plants/../case2.toml" --out "$tmp/n4.json" --coarse 2 --quiet 2>"$tmp/err"; rc=$?
+set -e
+[ $rc = 2 ] && grep -q -- "--coarse" "$tmp/err" && [ ! -e "$tmp/n4.json" ] || { echo "collocate --coarse on a case config: exit $rc"; cat "$tmp/err"; exit 1; }
 echo "ok: collocate on a plant file, and its refusals"
 # The TVLQR flies that nominal: on the nominal plant it ends at the goal; with no spread
 # every trial is the nominal plant; the trials do not depend on the thread count.

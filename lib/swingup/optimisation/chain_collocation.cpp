@@ -16,6 +16,7 @@ void ChainCollocationOptions::validate() const {
   if (!(rate_hz >= 10 && rate_hz <= 10000)) bad("rate_hz", rate_hz, "[10, 10000] Hz");
   if (!(steps >= 1 && steps <= 64)) bad("steps", steps, "[1, 64]");
   if (!(free_steps >= 1 && free_steps <= 64)) bad("free_steps", free_steps, "[1, 64]");
+  if (!(coarse >= 1 && coarse <= 16)) bad("coarse", coarse, "[1, 16]");
   if (!(segment >= 1 && segment <= 1000)) bad("segment", segment, "[1, 1000]");
   if (!(torque_limit < 0 || (torque_limit >= 0 && torque_limit < 1e6))) bad("torque_limit", torque_limit, "[0, 1e6) N m, or < 0 for the case's");
   if (!(guess_noise >= 0 && guess_noise < 1e6)) bad("guess_noise", guess_noise, "[0, 1e6) N m");
@@ -101,15 +102,18 @@ ChainCollocationResult<N> collocate_chain(const ChainModel<N>& c, const ChainCas
   collocation::ShootingSetup setup;
   setup.bounds = {limit, cs.T_min, cs.T_max};
   setup.objective = o.objective;
-  setup.steps = o.free_steps;
+  setup.steps = o.free_steps * o.coarse;  // the fine grid's RK4 step length on the coarse grid
   setup.segment = o.segment;
   setup.input_scale = limit > 0 ? limit : 1.0;
   const ChainInputModel<N> model{&c, joint};
-  const double T0 = 0.5 * (cs.T_min + cs.T_max);
+  const double T0 = 0.5 * (cs.T_min + cs.T_max), free_rate = o.rate_hz / o.coarse;
   const int n_lo = collocation::snapped_samples(cs.T_min, o.rate_hz, cs.T_min, cs.T_max);
   if (n_lo < 1 || n_lo / o.rate_hz > cs.T_max + 1e-12)
     throw std::invalid_argument("case.swing_up_window = [" + std::to_string(cs.T_min) + ", " + std::to_string(cs.T_max) +
                                 "] s holds no whole number of samples of 1 / rate_hz = " + std::to_string(1 / o.rate_hz) + " s");
+  if (collocation::snapped_samples(T0, free_rate, cs.T_min, cs.T_max) < 2 * o.segment)
+    throw InvalidOption("ChainCollocationOptions", "coarse", o.coarse,
+                        "at most rate_hz x T / (2 segment): the coarse grid needs two shooting segments");
   const collocation::SolveOptions solver = collocation::with_objective_scaling(o.solver, o.objective.kind);
   ChainCollocationResult<N> r;
   int iterations = 0;
@@ -118,7 +122,7 @@ ChainCollocationResult<N> collocate_chain(const ChainModel<N>& c, const ChainCas
     ChainCollocationOptions attempt = o;
     if (r.attempts > 1) attempt.seed = o.seed + r.attempts - 1, attempt.guess_noise = std::max(o.guess_noise, o.restart_noise);
     const Samples<2 * N> guess =
-        straight_guess<N>(x0, xf, T0, collocation::snapped_samples(T0, o.rate_hz, cs.T_min, cs.T_max), attempt);
+        straight_guess<N>(x0, xf, T0, collocation::snapped_samples(T0, free_rate, cs.T_min, cs.T_max), attempt);
     r.solve = collocation::solve_shooting<2 * N>(model, x0, xf, setup, guess, solver, r.samples);
     iterations += r.solve.iterations, seconds += r.solve.seconds;
     if (r.solve.success) break;
@@ -135,7 +139,10 @@ ChainCollocationResult<N> collocate_chain(const ChainModel<N>& c, const ChainCas
     const collocation::SolveReport free = r.solve;
     collocation::SolveOptions snapped = solver;
     snapped.warm_start = true;
-    r.solve = collocation::solve_shooting<2 * N>(model, x0, xf, setup, first, snapped, r.samples, free.warm);
+    // The free solve's multipliers are of its own grid: a coarse one starts the snap cold.
+    snapped.warm_start = o.coarse == 1;
+    r.solve = collocation::solve_shooting<2 * N>(model, x0, xf, setup, first, snapped, r.samples,
+                                                 o.coarse == 1 ? free.warm : collocation::WarmStart{});
     r.solve.iterations += free.iterations;
     r.solve.seconds += free.seconds;
   }

@@ -14,7 +14,11 @@ namespace swingup {
 struct ChainCollocationOptions {
   double rate_hz = 500.0;    ///< the control grid (2 ms, DFKI's); the nominal holds each torque one sample
   int steps = 4;             ///< RK4 steps per sample (the snapped re-solve's: the nominal's)
-  int free_steps = 1;        ///< the free-time solve's (docs/collocation.md, 'Solve time')
+  int free_steps = 1;        ///< the free-time solve's, per fine sample (docs/collocation.md, 'Solve time')
+  /// The free-time solve's grid is this many times coarser (its samples hold the torque
+  /// coarse x 1 / rate_hz, its RK4 steps stay free_steps per fine sample); the snapped
+  /// solve at rate_hz starts from it regridded (docs/plants.md, 'Swing-up'). 1: one grid.
+  int coarse = 4;
   int segment = 10;          ///< samples per shooting segment and torque knot interval
   double torque_limit = -1;  ///< [N m] on the actuated joint; < 0: the case's
   unsigned long long seed = 0;
