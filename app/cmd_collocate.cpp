@@ -239,7 +239,7 @@ int run_plant_file(const CollocateOptions& o) {
     bool set;
     const char* flag;
   } app_only[] = {{!o.from.empty(), "--from"}, {!o.params.empty(), "--params"}, {o.refine_only, "--refine-only"},
-                  {o.robust.members > 0, "--robust-members"}, {o.hessian != "limited-memory", "--hessian"},
+                  {o.hessian != "limited-memory", "--hessian"},
                   {o.snap_hessian != "exact", "--snap-hessian"}};
   // (and --coarse is a plant file's: run_collocate refuses it for a case config)
   for (const auto& f : app_only)
@@ -253,12 +253,15 @@ int run_plant_file(const CollocateOptions& o) {
   q.guess_noise = o.guess_noise_set ? o.guess_noise : -1, q.max_defect = o.max_defect, q.max_seconds = o.max_seconds;
   q.objective_scaling = o.objective_scaling, q.fast_free_directions = o.free_step_computation == "fast";
   q.keep_failed = o.keep_failed, q.quiet = o.common.quiet, q.seed = o.common.seed;
+  // The ensemble: the APP's --robust-* flags, --robust-level as the spread on every mass,
+  // length and inertia (docs/plants.md, 'Robust nominals').
+  q.robust.members = o.robust.members, q.robust.validation = o.robust.validation, q.robust.spread = o.robust.level;
+  q.robust.rounds = o.robust.rounds, q.robust.weight = o.robust.weight, q.robust.terminal_weight = o.robust.terminal_weight;
+  q.robust.tolerance = o.robust.tolerance, q.robust.seed = o.common.seed;
   return run_collocate_chain(q);
 }
 
 int run_collocate(const CollocateOptions& o) {
-  if (o.coarse >= 0)
-    throw ConfigError(o.common.config, "--coarse", "is for a plant file's swing-up (docs/plants.md, 'Swing-up'); a case config's does not take it");
   if (o.common.threads > 0) omp_set_num_threads(o.common.threads);  // the ensemble's own OpenMP regions
   const Config cfg = load_config(o.common.config);
   const TrajectoryParams start = o.params.empty() ? cfg.trajectory : load_params_file(o.params);
@@ -408,7 +411,12 @@ Runner register_collocate(CLI::App& app) {
   sub->footer("Starts from the config's [trajectory] (eq. 6 with its correction), t_s free in [case] ts_interval,\n"
               "then t_s snapped to whole control samples and re-solved. Exit 1 with Ipopt's status when the\n"
               "problem is infeasible or the re-integration check fails; no file then. docs/collocation.md.");
-  return [o] { return is_chain_plant_file(o->common.config) ? run_plant_file(*o) : run_collocate(*o); };
+  return [o] {
+    if (is_chain_plant_file(o->common.config)) return run_plant_file(*o);
+    if (o->coarse >= 0)
+      throw ConfigError(o->common.config, "--coarse", "is for a plant file's swing-up (docs/plants.md, 'Swing-up'); a case config's does not take it");
+    return run_collocate(*o);
+  };
 }
 
 }  // namespace swingup::cli

@@ -1,5 +1,6 @@
 #include "collocate_chain.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -72,7 +73,7 @@ nlohmann::json nominal_json(const ChainPlantConfig& cfg, const ChainCollocateReq
 
 template <int N>
 int finish(const ChainPlantConfig& cfg, const ChainCollocateRequest& q, const ChainCollocationOptions& o,
-           const ChainCollocationResult<N>& r) {
+           const ChainCollocationResult<N>& r, const nlohmann::json& robust) {
   if (!q.quiet && stderr_is_terminal()) std::fprintf(stderr, "\r\033[K");
   const bool verified = r.solve.success && r.max_defect <= o.max_defect;
   if (!q.quiet)
@@ -81,14 +82,53 @@ int finish(const ChainPlantConfig& cfg, const ChainCollocateRequest& q, const Ch
                 cfg.name.c_str(), r.solve.status.c_str(), r.solve.iterations, r.attempts, r.attempts > 1 ? "s" : "", r.seconds,
                 r.samples.T, r.T_free,
                 r.samples.samples(), r.peak_torque, r.max_defect, r.worst_sample);
-  if (!q.summary.empty()) write_file_atomically(q.summary, nominal_json<N>(cfg, q, o, r, false).dump(2) + "\n");
-  if (verified || q.keep_failed) write_file_atomically(q.out, nominal_json<N>(cfg, q, o, r, true).dump(1) + "\n");
+  const auto json = [&](bool samples) {
+    nlohmann::json j = nominal_json<N>(cfg, q, o, r, samples);
+    if (!robust.is_null()) j["robust"] = robust;
+    return j;
+  };
+  if (!q.summary.empty()) write_file_atomically(q.summary, json(false).dump(2) + "\n");
+  if (verified || q.keep_failed) write_file_atomically(q.out, json(true).dump(1) + "\n");
   const std::string kept = q.keep_failed ? "" : "; no nominal written";
   if (!r.solve.success) throw std::runtime_error("collocation failed: Ipopt " + r.solve.status + kept);
   if (!verified)
     throw std::runtime_error("the nominal's re-integrated sample defect " + std::to_string(r.max_defect) +
                              " exceeds --max-defect" + kept);
   return 0;
+}
+
+template <int N>
+struct RobustOutcome {
+  ChainCollocationResult<N> result;
+  nlohmann::json summary;  ///< the nominal's "robust" entry
+};
+
+// The ensemble rounds from the verified plain nominal r (docs/plants.md, 'Robust nominals'):
+// the kept round's nominal (the plain one if none solved) and the rounds' figures.
+template <int N>
+RobustOutcome<N> robust(const ChainModel<N>& c, const ChainPlantConfig& cfg, const ChainCollocateRequest& q,
+                                 const ChainCollocationOptions& o, const ChainCollocationResult<N>& r) {
+  ChainCollocationOptions eo = o;
+  eo.solver.progress = nullptr;
+  if (!q.quiet) std::printf("%s: plain nominal verified (%.1f s); ensemble of %d chains, %d rounds ...\n", cfg.name.c_str(), r.seconds,
+                            q.robust.members, q.robust.rounds);
+  const ChainRobustResult<N> rr = robust_chain_nominal<N>(c, cfg.chain_case, r.samples, eo, q.robust);
+  nlohmann::json summary = {{"members", q.robust.members}, {"validation", q.robust.validation}, {"spread", q.robust.spread},
+                         {"seed", q.robust.seed}, {"margin", q.robust.margin}, {"weight", q.robust.weight}, {"terminal_weight", q.robust.terminal_weight},
+                         {"plain_seconds", r.seconds}, {"plain_effort", r.solve.effort},
+                         {"start_validation_median", rr.start_validation}, {"kept_round", rr.kept_round}};
+  nlohmann::json rounds = nlohmann::json::array();
+  for (const RobustRound& x : rr.rounds)
+    rounds.push_back({{"status", x.solve.status}, {"iterations", x.solve.iterations}, {"seconds", x.seconds},
+                      {"member_error_before", x.member_error_before}, {"member_error_after", x.member_error_after},
+                      {"validation_median", std::isfinite(x.validation_median) ? nlohmann::json(x.validation_median) : nlohmann::json()}});
+  summary["rounds"] = rounds;
+  if (!q.quiet)
+    std::printf("  held-out median |x(T) - x*|_1: %.3g on the plain nominal, round %d kept\n", rr.start_validation, rr.kept_round);
+  RobustOutcome<N> out{rr.result, summary};
+  out.result.seconds += r.seconds;
+  if (rr.kept_round == 0) out.result.solve = r.solve;  // no round solved: the plain nominal stands, as solved
+  return out;
 }
 
 }  // namespace
@@ -106,7 +146,9 @@ int run_collocate_chain(const ChainCollocateRequest& q) {
         } catch (const std::invalid_argument& e) {  // a plant the transcription cannot take, or too many samples
           throw ConfigError(q.config, "", e.what());
         }
-        return finish<N>(cfg, q, o, r);
+        if (q.robust.members == 0 || !r.solve.success || !(r.max_defect <= o.max_defect)) return finish<N>(cfg, q, o, r, nullptr);
+        const RobustOutcome<N> e = robust<N>(c, cfg, q, o, r);
+        return finish<N>(cfg, q, o, e.result, e.summary);
       },
       model);
 }

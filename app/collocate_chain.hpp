@@ -3,6 +3,8 @@
 // verified, written as a chain nominal file.
 #include <string>
 
+#include "swingup/control/chain_robust_nominal.hpp"
+
 namespace swingup::cli {
 
 struct ChainCollocateRequest {
@@ -15,6 +17,11 @@ struct ChainCollocateRequest {
        max_defect = 1e-6, max_seconds = 600, objective_scaling = -1;
   bool fast_free_directions = true, keep_failed = false, quiet = false;
   unsigned long long seed = 0;
+  ChainRobustOptions robust = [] {  // members 0: no ensemble (docs/plants.md, 'Robust nominals')
+    ChainRobustOptions r;
+    r.members = 0;
+    return r;
+  }();
 };
 
 int run_collocate_chain(const ChainCollocateRequest& q);

@@ -63,5 +63,6 @@ if(SWINGUP_LIBMVEC AND SWINGUP_HAVE_LIBMVEC)
 endif()
 
 # Direct collocation (Ipopt) on its own, so only what plans trajectories links Ipopt.
-add_library(swingup_collocation swingup/optimisation/collocation.cpp swingup/optimisation/chain_collocation.cpp swingup/control/robust_nominal.cpp)
+add_library(swingup_collocation swingup/optimisation/collocation.cpp swingup/optimisation/chain_collocation.cpp swingup/control/robust_nominal.cpp
+  swingup/control/chain_robust_nominal.cpp)
 target_link_libraries(swingup_collocation PUBLIC swingup_core PkgConfig::IPOPT PRIVATE SUNDIALS::arkode_shared)

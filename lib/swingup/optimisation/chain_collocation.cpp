@@ -66,6 +66,17 @@ Samples<2 * N> straight_guess(const Eigen::Matrix<double, 2 * N, 1>& x0, const E
   return s;
 }
 
+// The case's window must hold whole samples, and the coarse grid two shooting segments.
+void check_grids(const ChainCase& cs, const ChainCollocationOptions& o, double T0) {
+  const int n_lo = collocation::snapped_samples(cs.T_min, o.rate_hz, cs.T_min, cs.T_max);
+  if (n_lo < 1 || n_lo / o.rate_hz > cs.T_max + 1e-12)
+    throw std::invalid_argument("case.swing_up_window = [" + std::to_string(cs.T_min) + ", " + std::to_string(cs.T_max) +
+                                "] s holds no whole number of samples of 1 / rate_hz = " + std::to_string(1 / o.rate_hz) + " s");
+  if (collocation::snapped_samples(T0, o.rate_hz / o.coarse, cs.T_min, cs.T_max) < 2 * o.segment)
+    throw InvalidOption("ChainCollocationOptions", "coarse", o.coarse,
+                        "at most rate_hz x T / (2 segment): the coarse grid needs two shooting segments");
+}
+
 }  // namespace
 
 template <int N>
@@ -107,13 +118,7 @@ ChainCollocationResult<N> collocate_chain(const ChainModel<N>& c, const ChainCas
   setup.input_scale = limit > 0 ? limit : 1.0;
   const ChainInputModel<N> model{&c, joint};
   const double T0 = 0.5 * (cs.T_min + cs.T_max), free_rate = o.rate_hz / o.coarse;
-  const int n_lo = collocation::snapped_samples(cs.T_min, o.rate_hz, cs.T_min, cs.T_max);
-  if (n_lo < 1 || n_lo / o.rate_hz > cs.T_max + 1e-12)
-    throw std::invalid_argument("case.swing_up_window = [" + std::to_string(cs.T_min) + ", " + std::to_string(cs.T_max) +
-                                "] s holds no whole number of samples of 1 / rate_hz = " + std::to_string(1 / o.rate_hz) + " s");
-  if (collocation::snapped_samples(T0, free_rate, cs.T_min, cs.T_max) < 2 * o.segment)
-    throw InvalidOption("ChainCollocationOptions", "coarse", o.coarse,
-                        "at most rate_hz x T / (2 segment): the coarse grid needs two shooting segments");
+  check_grids(cs, o, T0);
   const collocation::SolveOptions solver = collocation::with_objective_scaling(o.solver, o.objective.kind);
   ChainCollocationResult<N> r;
   int iterations = 0;

@@ -24,33 +24,6 @@ void ChainFlightOptions::validate() const {
 }
 
 template <int N>
-ChainParams<N> varied_chain(const ChainParams<N>& p, const ChainVariation& v) {
-  ChainParams<N> q = p;
-  for (int i = 0; i < N; ++i) {
-    q.m(i) *= v.mass[i], q.L(i) *= v.length[i], q.r(i) *= v.length[i] * v.com[i];
-    if (q.inertia_about == InertiaAbout::Pivot)  // the link's own inertia moves; its m r^2 with m and r
-      q.I(i) = v.inertia[i] * (p.I(i) - p.m(i) * p.r(i) * p.r(i)) + q.m(i) * q.r(i) * q.r(i);
-    else
-      q.I(i) *= v.inertia[i];
-    q.viscous(i) += v.viscous[i], q.coulomb(i) += v.coulomb[i];
-  }
-  q.g *= v.gravity;
-  validate(q);
-  return q;
-}
-
-template <int N>
-ChainParams<N> perturbed_chain(const ChainParams<N>& p, const ChainFlightOptions& o, std::uint64_t trial) {
-  const CounterRng rng{o.seed, 0x666c6967ULL};  // "flig"
-  ChainVariation v;
-  for (int i = 0; i < N; ++i) {  // streams 3 i + {0, 1, 2}: mass, length, inertia of link i
-    v.mass[i] = 1 + o.spread * rng.symmetric(trial, 3 * i), v.length[i] = 1 + o.spread * rng.symmetric(trial, 3 * i + 1);
-    v.inertia[i] = 1 + o.spread * rng.symmetric(trial, 3 * i + 2);
-  }
-  return varied_chain(p, v);
-}
-
-template <int N>
 ChainTrialInputs<N> ChainTrialInputs<N>::nominal(const ChainCase& cs, const Samples<2 * N>& nominal) {
   ChainTrialInputs in;
   in.x0 = nominal.x.front();
@@ -246,12 +219,10 @@ std::vector<ChainFlightResult> fly_chain_trials(const ChainParams<N>& p, int joi
 }
 
 #define SWINGUP_CHAIN_FLIGHT(N)                                                                                  \
-  template ChainParams<N> varied_chain<N>(const ChainParams<N>&, const ChainVariation&);                         \
   template struct ChainTrialInputs<N>;                                                                          \
   template ChainFlightResult fly_chain<N>(const ChainModel<N>&, int, const Samples<2 * N>&, const ChainTvlqr<N>&,  \
                                           const ChainFlightOptions&, const ChainTrialInputs<N>&,                 \
                                           const Eigen::Matrix<double, 2 * N, 1>&, std::vector<ChainTraceRow>*);  \
-  template ChainParams<N> perturbed_chain<N>(const ChainParams<N>&, const ChainFlightOptions&, std::uint64_t);  \
   template ChainFlightResult fly_chain_nominal<N>(const ChainModel<N>&, int, const ChainCase&, const Samples<2 * N>&, \
                                                   const ChainTvlqr<N>&, const ChainFlightOptions&); \
   template std::vector<ChainFlightResult> fly_chain_trials<N>(const ChainParams<N>&, int, const ChainCase&,              \

@@ -19,6 +19,7 @@
 
 #include "swingup/control/chain_tvlqr.hpp"
 #include "swingup/model/chain_config.hpp"
+#include "swingup/model/chain_variation.hpp"
 #include "swingup/sensing/estimator.hpp"
 
 namespace swingup {
@@ -51,22 +52,12 @@ struct ChainFlightResult {
   std::array<double, 8> estimation_error_rms{NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN};
 };
 
-/// A perturbed chain: relative factors on each link's mass, length (its centre of mass
-/// moves with it), centre-of-mass distance and own inertia (about its centre of mass:
-/// with a pivot inertia, the m r^2 part follows m and r), friction added on each joint,
-/// gravity scaled. The identity leaves the plant as it is.
-struct ChainVariation {
-  std::array<double, 4> mass{1, 1, 1, 1}, length{1, 1, 1, 1}, com{1, 1, 1, 1}, inertia{1, 1, 1, 1};
-  std::array<double, 4> viscous{}, coulomb{};  ///< added [N m s/rad], [N m]
-  double gravity = 1;
-};
-/// Throws InvalidParameter (model/chain.hpp) when the varied plant is not a valid one.
+/// The plant of trial `trial` (trial 0 of spread 0 is the nominal one); validated
+/// (model/chain_variation.hpp draws it).
 template <int N>
-ChainParams<N> varied_chain(const ChainParams<N>& p, const ChainVariation& v);
-
-/// The plant of trial `trial` (trial 0 of spread 0 is the nominal one); validated.
-template <int N>
-ChainParams<N> perturbed_chain(const ChainParams<N>& p, const ChainFlightOptions& o, std::uint64_t trial);
+ChainParams<N> perturbed_chain(const ChainParams<N>& p, const ChainFlightOptions& o, std::uint64_t trial) {
+  return perturbed_chain<N>(p, o.spread, o.seed, trial);
+}
 
 /// The longest measurement delay a flight holds (its ring of past states is fixed-size).
 inline constexpr int kMaxChainDelay = 32;

@@ -1,0 +1,145 @@
+#include "swingup/control/chain_robust_nominal.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "swingup/invalid_option.hpp"
+#include "swingup/optimisation/ensemble_shooting.hpp"
+#include "swingup/model/chain_variation.hpp"
+#include "swingup/numerics/rk4.hpp"
+#include "swingup/optimisation/switching_cost.hpp"
+
+namespace swingup {
+
+void ChainRobustOptions::validate() const {
+  const char* S = "ChainRobustOptions";
+  require_option(members >= 1 && members <= 64, S, "members", members, "[1, 64]");
+  require_option(validation >= 0 && validation <= 100000, S, "validation", validation, "[0, 100000]");
+  require_option(spread >= 0 && spread <= 0.5, S, "spread", spread, "[0, 0.5] (relative)");
+  require_option(rounds >= 1 && rounds <= 20, S, "rounds", rounds, "[1, 20]");
+  require_option(weight >= 0 && weight <= 1e6, S, "weight", weight, "[0, 1e6]");
+  require_option(terminal_weight >= 0 && terminal_weight <= 1e6, S, "terminal_weight", terminal_weight, "[0, 1e6]");
+  require_option(angle_weight >= 0 && angle_weight < 1e12, S, "angle_weight", angle_weight, "[0, 1e12)");
+  require_option(velocity_weight >= 0 && velocity_weight < 1e12, S, "velocity_weight", velocity_weight, "[0, 1e12)");
+  require_option(tolerance >= 1e-12 && tolerance <= 1e-2, S, "tolerance", tolerance, "[1e-12, 1e-2]");
+  require_option(margin >= 0 && margin < 1, S, "margin", margin, "[0, 1)");
+  tvlqr.validate();
+}
+
+template <int N>
+std::vector<double> chain_flight_errors(const std::vector<ChainModel<N>>& plants, int joint, const Samples<2 * N>& s,
+                                        const std::vector<Eigen::Matrix<double, 1, 2 * N>>& K, int steps, double limit) {
+  const double h = s.T / (s.samples() * steps), lim = limit > 0 ? limit : INFINITY;
+  std::vector<double> out;
+  for (const ChainModel<N>& plant : plants) {
+    const ChainInputModel<N> m{&plant, joint};
+    Eigen::Matrix<double, 2 * N, 1> y = s.x.front();
+    for (int j = 0; j < s.samples() && y.allFinite(); ++j)
+      rk4::integrate<2 * N>(m, y, std::clamp(s.u[j] - K[j].dot(y - s.x[j]), -lim, lim), h, steps);
+    Eigen::Matrix<double, 2 * N, 1> e = y - s.x.back();
+    for (int i = 0; i < N; ++i) e(i) = wrap_to_upright(e(i));
+    out.push_back(y.allFinite() ? e.template lpNorm<1>() : INFINITY);
+  }
+  return out;
+}
+
+namespace {
+template <int N>
+std::vector<ChainModel<N>> draws(const ChainParams<N>& p, const ChainRobustOptions& ro, int n, std::uint64_t first) {
+  std::vector<ChainModel<N>> out;
+  for (int i = 0; i < n; ++i) out.push_back(make_chain_model(perturbed_chain<N>(p, ro.spread, ro.seed, first + static_cast<std::uint64_t>(i))));
+  return out;
+}
+
+template <int N>
+double median_error(const std::vector<ChainModel<N>>& plants, int joint, const Samples<2 * N>& s,
+                    const std::vector<Eigen::Matrix<double, 1, 2 * N>>& K, int steps, double limit) {
+  if (plants.empty()) return NAN;
+  std::vector<double> e = chain_flight_errors<N>(plants, joint, s, K, steps, limit);
+  std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+  return e[e.size() / 2];
+}
+// T fixed at the start's; the nominal's bound leaves the margin to the feedback (the
+// members clip at the full limit in the flights that judge them).
+collocation::ShootingSetup ensemble_setup(const ChainCollocationOptions& co, const ChainRobustOptions& ro, double limit, double T) {
+  collocation::ShootingSetup setup;
+  setup.bounds = {limit > 0 ? (1 - ro.margin) * limit : 0.0, T, T};
+  setup.objective = co.objective;
+  setup.steps = co.steps, setup.segment = co.segment;
+  setup.input_scale = limit > 0 ? limit : 1.0;
+  return setup;
+}
+}  // namespace
+
+template <int N>
+ChainRobustResult<N> robust_chain_nominal(const ChainModel<N>& c, const ChainCase& cs, const Samples<2 * N>& start,
+                                          const ChainCollocationOptions& co, const ChainRobustOptions& ro) {
+  co.validate();
+  ro.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  const int joint = single_actuated_joint(c);
+  const double limit = co.torque_limit >= 0 ? co.torque_limit : cs.torque_limit;
+  // Members: draws 1 .. M; held out: another range of the same stream, never members.
+  const std::vector<ChainModel<N>> members = draws<N>(c.params, ro, ro.members, 1), held_out = draws<N>(c.params, ro, ro.validation, 1u << 20);
+  std::vector<ChainInputModel<N>> models;
+  for (const ChainModel<N>& m : members) models.push_back({&m, joint});
+  const collocation::ShootingSetup setup = ensemble_setup(co, ro, limit, start.T);
+  collocation::SolveOptions solver = co.solver;
+  solver.tolerance = ro.tolerance;
+  solver.objective_scaling = 1.0;  // its objective carries the members' deviations; measured unscaled
+  solver.fast_step_computation = false;
+  Eigen::Matrix<double, 2 * N, 1> W;
+  W << Eigen::Matrix<double, N, 1>::Constant(ro.angle_weight), Eigen::Matrix<double, N, 1>::Constant(ro.velocity_weight);
+  const auto gains_on = [&](const Samples<2 * N>& s) { return design_chain_tvlqr<N>(c, joint, s, co.steps, ro.tvlqr).K; };
+  ChainRobustResult<N> out;
+  out.result.samples = start;
+  Samples<2 * N> current = start;
+  auto gains = gains_on(current);
+  out.start_validation = median_error<N>(held_out, joint, current, gains, co.steps, limit);
+  double best = out.start_validation;  // a round must beat the start to replace it
+  int iterations = 0;
+  for (int round = 0; round < ro.rounds; ++round) {
+    const auto r0 = std::chrono::steady_clock::now();
+    if (round > 0) gains = gains_on(current);
+    RobustRound rr;
+    for (double v : chain_flight_errors<N>(members, joint, current, gains, co.steps, limit)) rr.member_error_before += v / ro.members;
+    Samples<2 * N> next;
+    std::vector<Eigen::Matrix<double, 2 * N, 1>> terminal;
+    rr.solve = collocation::solve_ensemble_shooting<2 * N>(ChainInputModel<N>{&c, joint}, models, start.x.front(), start.x.back(),
+                                                           setup, {gains, W, ro.weight, ro.terminal_weight}, current, solver, next,
+                                                           terminal);
+    for (const auto& d : terminal) rr.member_error_after += d.template lpNorm<1>() / terminal.size();
+    iterations += rr.solve.iterations;
+    const bool solved = rr.solve.success && !next.x.empty();
+    if (solved) rr.validation_median = median_error<N>(held_out, joint, next, gains, co.steps, limit);
+    rr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+    out.rounds.push_back(rr);
+    if (!solved) break;  // the rounds end; the kept round (or the start) stands
+    if (!(rr.validation_median >= best)) {
+      best = rr.validation_median;
+      out.kept_round = round + 1;
+      out.result.samples = next;
+      out.result.solve = rr.solve;
+    }
+    current = next;
+  }
+  out.result.solve.iterations = iterations;
+  out.result.T_free = out.result.samples.T;
+  out.result.attempts = 1;
+  check_chain_samples<N>(c, joint, co.verify, out.result);
+  out.result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+#define SWINGUP_CHAIN_ROBUST(N)                                                                                            \
+  template std::vector<double> chain_flight_errors<N>(const std::vector<ChainModel<N>>&, int, const Samples<2 * N>&,          \
+                                                      const std::vector<Eigen::Matrix<double, 1, 2 * N>>&, int, double);     \
+  template ChainRobustResult<N> robust_chain_nominal<N>(const ChainModel<N>&, const ChainCase&, const Samples<2 * N>&,       \
+                                                        const ChainCollocationOptions&, const ChainRobustOptions&);
+SWINGUP_CHAIN_ROBUST(2)
+SWINGUP_CHAIN_ROBUST(3)
+SWINGUP_CHAIN_ROBUST(4)
+#undef SWINGUP_CHAIN_ROBUST
+
+}  // namespace swingup
