@@ -38,6 +38,9 @@ set(SWINGUP_CHAIN_MPIEXEC "")
 if(SWINGUP_MPI_ENABLED)
   set(SWINGUP_CHAIN_MPIEXEC ${MPIEXEC_EXECUTABLE})
 endif()
+# RealAIGym's published per-run results (scripts/realaigym_fixtures.py): intact, and their
+# scores recomputed from their runs.
+add_test(NAME data.realaigym_fixtures COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/realaigym_fixtures.py ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.chain_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/chain_sweep.sh $<TARGET_FILE:swingup>
          ${CMAKE_CURRENT_SOURCE_DIR}/data ${SWINGUP_CHAIN_MPIEXEC})
 # The APP's golden outputs: a refactor keeps every number within 1e-12 relative
