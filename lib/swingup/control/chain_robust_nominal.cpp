@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 #include "swingup/invalid_option.hpp"
 #include "swingup/optimisation/ensemble_shooting.hpp"
@@ -101,7 +102,6 @@ ChainRobustResult<N> robust_chain_nominal(const ChainModel<N>& c, const ChainCas
   int iterations = 0;
   for (int round = 0; round < ro.rounds; ++round) {
     const auto r0 = std::chrono::steady_clock::now();
-    if (round > 0) gains = gains_on(current);
     RobustRound rr;
     for (double v : chain_flight_errors<N>(members, joint, current, gains, co.steps, limit)) rr.member_error_before += v / ro.members;
     Samples<2 * N> next;
@@ -112,7 +112,13 @@ ChainRobustResult<N> robust_chain_nominal(const ChainModel<N>& c, const ChainCas
     for (const auto& d : terminal) rr.member_error_after += d.template lpNorm<1>() / terminal.size();
     iterations += rr.solve.iterations;
     const bool solved = rr.solve.success && !next.x.empty();
-    if (solved) rr.validation_median = median_error<N>(held_out, joint, next, gains, co.steps, limit);
+    // Judged under the TVLQR designed on it, as every flight of a chain nominal redesigns
+    // it (the file carries no gains); that design is the next round's feedback.
+    std::vector<Eigen::Matrix<double, 1, 2 * N>> next_gains;
+    if (solved) {
+      next_gains = gains_on(next);
+      rr.validation_median = median_error<N>(held_out, joint, next, next_gains, co.steps, limit);
+    }
     rr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
     out.rounds.push_back(rr);
     if (!solved) break;  // the rounds end; the kept round (or the start) stands
@@ -123,6 +129,12 @@ ChainRobustResult<N> robust_chain_nominal(const ChainModel<N>& c, const ChainCas
       out.result.solve = rr.solve;
     }
     current = next;
+    gains = std::move(next_gains);
+  }
+  if (out.kept_round == 0) {  // the start stands: verified by the caller, its own report
+    out.result.solve = collocation::SolveReport{};
+    out.result.solve.success = true;
+    out.result.solve.status = "start kept";
   }
   out.result.solve.iterations = iterations;
   out.result.T_free = out.result.samples.T;

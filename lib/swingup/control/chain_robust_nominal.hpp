@@ -38,7 +38,9 @@ struct ChainRobustResult {
   ChainCollocationResult<N> result;  ///< the kept round's (solve.iterations: all rounds'), re-integrated
   std::vector<RobustRound> rounds;
   double start_validation = NAN;     ///< the held-out chains' median error at T on the start
-  int kept_round = 0;                ///< 1-based; 0: the start (no round solved, or none the held-out chains fly better)
+  /// 1-based; 0: the start (no round solved, or none the held-out chains fly better), with
+  /// result.solve's status "start kept". Without held-out chains the last solved round.
+  int kept_round = 0;
 };
 
 /// |x(T) - x_goal|_1 (angles wrapped) of each chain flying `s` under the gains K (one per
@@ -47,7 +49,8 @@ template <int N>
 std::vector<double> chain_flight_errors(const std::vector<ChainModel<N>>& plants, int joint, const Samples<2 * N>& s,
                                         const std::vector<Eigen::Matrix<double, 1, 2 * N>>& K, int steps, double limit);
 
-/// Rounds of the ensemble solve from a verified chain nominal `start` of case `cs` on `c`.
+/// Rounds of the ensemble solve from a verified chain nominal `start` of case `cs` on `c`;
+/// each solved round is judged on the held-out chains under the TVLQR designed on it.
 template <int N>
 ChainRobustResult<N> robust_chain_nominal(const ChainModel<N>& c, const ChainCase& cs, const Samples<2 * N>& start,
                                           const ChainCollocationOptions& co, const ChainRobustOptions& ro);

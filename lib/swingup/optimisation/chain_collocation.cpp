@@ -72,7 +72,7 @@ void check_grids(const ChainCase& cs, const ChainCollocationOptions& o, double T
   if (n_lo < 1 || n_lo / o.rate_hz > cs.T_max + 1e-12)
     throw std::invalid_argument("case.swing_up_window = [" + std::to_string(cs.T_min) + ", " + std::to_string(cs.T_max) +
                                 "] s holds no whole number of samples of 1 / rate_hz = " + std::to_string(1 / o.rate_hz) + " s");
-  if (collocation::snapped_samples(T0, o.rate_hz / o.coarse, cs.T_min, cs.T_max) < 2 * o.segment)
+  if (o.coarse > 1 && collocation::snapped_samples(T0, o.rate_hz / o.coarse, cs.T_min, cs.T_max) < 2 * o.segment)
     throw InvalidOption("ChainCollocationOptions", "coarse", o.coarse,
                         "at most rate_hz x T / (2 segment): the coarse grid needs two shooting segments");
 }
@@ -143,7 +143,6 @@ ChainCollocationResult<N> collocate_chain(const ChainModel<N>& c, const ChainCas
     const Samples<2 * N> first = collocation::regrid<2 * N>(model, r.samples, n, n / o.rate_hz, o.steps);
     const collocation::SolveReport free = r.solve;
     collocation::SolveOptions snapped = solver;
-    snapped.warm_start = true;
     // The free solve's multipliers are of its own grid: a coarse one starts the snap cold.
     snapped.warm_start = o.coarse == 1;
     r.solve = collocation::solve_shooting<2 * N>(model, x0, xf, setup, first, snapped, r.samples,
