@@ -73,62 +73,87 @@ collocation::ShootingSetup ensemble_setup(const ChainCollocationOptions& co, con
 }
 }  // namespace
 
+namespace {
+// What every round of one robust solve shares: the nominal chain, its members and
+// held-out chains, the transcription's setup and the solver's options.
+template <int N>
+struct Ensemble {
+  using Gains = std::vector<Eigen::Matrix<double, 1, 2 * N>>;
+  const ChainModel<N>& c;
+  const ChainCollocationOptions& co;
+  const ChainRobustOptions& ro;
+  int joint;
+  double limit;
+  std::vector<ChainModel<N>> members, held_out;
+  std::vector<ChainInputModel<N>> models;
+  collocation::ShootingSetup setup;
+  collocation::SolveOptions solver;
+  Eigen::Matrix<double, 2 * N, 1> W;
+
+  Ensemble(const ChainModel<N>& c_, const ChainCase& cs, double T, const ChainCollocationOptions& co_, const ChainRobustOptions& ro_)
+      : c(c_), co(co_), ro(ro_), joint(single_actuated_joint(c_)), limit(co_.torque_limit >= 0 ? co_.torque_limit : cs.torque_limit),
+        // Members: draws 1 .. M; held out: another range of the same stream, never members.
+        members(draws<N>(c_.params, ro_, ro_.members, 1)), held_out(draws<N>(c_.params, ro_, ro_.validation, 1u << 20)),
+        setup(ensemble_setup(co_, ro_, limit, T)), solver(co_.solver) {
+    for (const ChainModel<N>& m : members) models.push_back({&m, joint});
+    solver.tolerance = ro.tolerance;
+    solver.objective_scaling = 1.0;  // its objective carries the members' deviations; measured unscaled
+    solver.fast_step_computation = false;
+    W << Eigen::Matrix<double, N, 1>::Constant(ro.angle_weight), Eigen::Matrix<double, N, 1>::Constant(ro.velocity_weight);
+  }
+  Gains gains_on(const Samples<2 * N>& s) const { return design_chain_tvlqr<N>(c, joint, s, co.steps, ro.tvlqr).K; }
+  double judged(const Samples<2 * N>& s, const Gains& K) const { return median_error<N>(held_out, joint, s, K, co.steps, limit); }
+
+  // One solve from `current` under its gains; a solved `next` is judged on the held-out
+  // chains under the TVLQR designed on it (every flight of a chain nominal redesigns it:
+  // the file carries no gains), which is the next round's feedback.
+  RobustRound round(const Samples<2 * N>& current, const Gains& gains, Samples<2 * N>& next, Gains& next_gains) const {
+    const auto r0 = std::chrono::steady_clock::now();
+    RobustRound rr;
+    for (double v : chain_flight_errors<N>(members, joint, current, gains, co.steps, limit)) rr.member_error_before += v / ro.members;
+    std::vector<Eigen::Matrix<double, 2 * N, 1>> terminal;
+    rr.solve = collocation::solve_ensemble_shooting<2 * N>(ChainInputModel<N>{&c, joint}, models, current.x.front(), current.x.back(),
+                                                           setup, {gains, W, ro.weight, ro.terminal_weight}, current, solver, next,
+                                                           terminal);
+    for (const auto& d : terminal) rr.member_error_after += d.template lpNorm<1>() / terminal.size();
+    if (rr.solve.success && !next.x.empty()) {
+      next_gains = gains_on(next);
+      rr.validation_median = judged(next, next_gains);
+    }
+    rr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+    return rr;
+  }
+};
+}  // namespace
+
 template <int N>
 ChainRobustResult<N> robust_chain_nominal(const ChainModel<N>& c, const ChainCase& cs, const Samples<2 * N>& start,
                                           const ChainCollocationOptions& co, const ChainRobustOptions& ro) {
   co.validate();
   ro.validate();
   const auto t0 = std::chrono::steady_clock::now();
-  const int joint = single_actuated_joint(c);
-  const double limit = co.torque_limit >= 0 ? co.torque_limit : cs.torque_limit;
-  // Members: draws 1 .. M; held out: another range of the same stream, never members.
-  const std::vector<ChainModel<N>> members = draws<N>(c.params, ro, ro.members, 1), held_out = draws<N>(c.params, ro, ro.validation, 1u << 20);
-  std::vector<ChainInputModel<N>> models;
-  for (const ChainModel<N>& m : members) models.push_back({&m, joint});
-  const collocation::ShootingSetup setup = ensemble_setup(co, ro, limit, start.T);
-  collocation::SolveOptions solver = co.solver;
-  solver.tolerance = ro.tolerance;
-  solver.objective_scaling = 1.0;  // its objective carries the members' deviations; measured unscaled
-  solver.fast_step_computation = false;
-  Eigen::Matrix<double, 2 * N, 1> W;
-  W << Eigen::Matrix<double, N, 1>::Constant(ro.angle_weight), Eigen::Matrix<double, N, 1>::Constant(ro.velocity_weight);
-  const auto gains_on = [&](const Samples<2 * N>& s) { return design_chain_tvlqr<N>(c, joint, s, co.steps, ro.tvlqr).K; };
+  const Ensemble<N> e(c, cs, start.T, co, ro);
   ChainRobustResult<N> out;
   out.result.samples = start;
   Samples<2 * N> current = start;
-  auto gains = gains_on(current);
-  out.start_validation = median_error<N>(held_out, joint, current, gains, co.steps, limit);
+  typename Ensemble<N>::Gains gains = e.gains_on(current);
+  out.start_validation = e.judged(current, gains);
   double best = out.start_validation;  // a round must beat the start to replace it
   int iterations = 0;
   for (int round = 0; round < ro.rounds; ++round) {
-    const auto r0 = std::chrono::steady_clock::now();
-    RobustRound rr;
-    for (double v : chain_flight_errors<N>(members, joint, current, gains, co.steps, limit)) rr.member_error_before += v / ro.members;
     Samples<2 * N> next;
-    std::vector<Eigen::Matrix<double, 2 * N, 1>> terminal;
-    rr.solve = collocation::solve_ensemble_shooting<2 * N>(ChainInputModel<N>{&c, joint}, models, start.x.front(), start.x.back(),
-                                                           setup, {gains, W, ro.weight, ro.terminal_weight}, current, solver, next,
-                                                           terminal);
-    for (const auto& d : terminal) rr.member_error_after += d.template lpNorm<1>() / terminal.size();
-    iterations += rr.solve.iterations;
-    const bool solved = rr.solve.success && !next.x.empty();
-    // Judged under the TVLQR designed on it, as every flight of a chain nominal redesigns
-    // it (the file carries no gains); that design is the next round's feedback.
-    std::vector<Eigen::Matrix<double, 1, 2 * N>> next_gains;
-    if (solved) {
-      next_gains = gains_on(next);
-      rr.validation_median = median_error<N>(held_out, joint, next, next_gains, co.steps, limit);
-    }
-    rr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+    typename Ensemble<N>::Gains next_gains;
+    const RobustRound rr = e.round(current, gains, next, next_gains);
     out.rounds.push_back(rr);
-    if (!solved) break;  // the rounds end; the kept round (or the start) stands
+    iterations += rr.solve.iterations;
+    if (next_gains.empty()) break;  // not solved: the rounds end; the kept round (or the start) stands
     if (!(rr.validation_median >= best)) {
       best = rr.validation_median;
       out.kept_round = round + 1;
       out.result.samples = next;
       out.result.solve = rr.solve;
     }
-    current = next;
+    current = std::move(next);
     gains = std::move(next_gains);
   }
   if (out.kept_round == 0) {  // the start stands: verified by the caller, its own report
@@ -139,7 +164,7 @@ ChainRobustResult<N> robust_chain_nominal(const ChainModel<N>& c, const ChainCas
   out.result.solve.iterations = iterations;
   out.result.T_free = out.result.samples.T;
   out.result.attempts = 1;
-  check_chain_samples<N>(c, joint, co.verify, out.result);
+  check_chain_samples<N>(c, e.joint, co.verify, out.result);
   out.result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
