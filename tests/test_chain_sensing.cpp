@@ -168,3 +168,35 @@ TEST_CASE("Chain sweep: [[sensing]] entries run each case once per entry, and ba
   refused("[[sensing]]\nname = \"a\"\ncutoff_hz = 1e6\n", "sensing[0].cutoff_hz");
   refused("[actuator]\nrate_limit = -1\n", "actuator.rate_limit");
 }
+
+TEST_CASE("Chain sensing: the observer filters within a turn of the goal and answers on the measurement's turn", "[chain][sensing]") {
+  ChainParams<2> p;
+  p.m << 0.5, 0.6;
+  p.L << 0.2, 0.3;
+  p.r << 0.2, 0.25;
+  p.I << 0.03, 0.05;
+  p.zero = AngleZero::Hanging, p.actuated = {false, true};
+  const ChainModel<2> model = make_chain_model(p);
+  const Eigen::Vector4d goal(M_PI, 0, 0, 0);
+  BasicSensingParams<2> s;
+  s.estimator = EstimatorKind::Observer;
+  s.sensor.counts_per_rev.setConstant(4096);
+  const auto d = design_estimator(s, ChainEstimatorPlant<2>{model, 1}, goal, 500.0, 6.0);
+  // The same small motion about the goal, read once as it is and once a whole turn (and
+  // two turns back on the second joint) away: a chain's goal LQR wraps, so both are the
+  // goal; the estimates agree up to those turns, to rounding.
+  BasicEstimator<ChainEstimatorPlant<2>> a(&d), b(&d);
+  const Eigen::Vector2d turns(2 * M_PI, -4 * M_PI);
+  double worst = 0, velocity = 0;
+  for (long k = 0; k < 400; ++k) {
+    const Eigen::Vector2d y(M_PI + 0.01 * std::sin(0.02 * k), 0.005 * std::cos(0.03 * k));
+    const int phase = k < 5 ? 0 : 1;  // differences first, then the observer, as after a hand-over
+    const Eigen::Vector4d ea = a.update(k, y, 0.1, phase), eb = b.update(k, y + turns, 0.1, phase);
+    worst = std::max(worst, (eb.head<2>() - ea.head<2>() - turns).cwiseAbs().maxCoeff());
+    velocity = std::max(velocity, (eb.tail<2>() - ea.tail<2>()).cwiseAbs().maxCoeff());
+    REQUIRE(ea.allFinite());
+  }
+  INFO("angles off the turns by " << worst << " rad, velocities by " << velocity << " rad/s");
+  CHECK(worst < 1e-9);
+  CHECK(velocity < 1e-6);
+}

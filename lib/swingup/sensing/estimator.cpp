@@ -42,6 +42,7 @@ void BasicSensingParams<N>::validate(double rate_hz) const {
 }
 
 namespace {
+constexpr double kTwoPi = 6.28318530717958647692;
 template <int N>
 using Gain = Eigen::Matrix<double, 2 * N, N>;
 template <int N>
@@ -163,15 +164,30 @@ auto BasicEstimator<Plant>::observer(const Angles& y) -> StateVec {
   const Design& d = *d_;
   const int delay = d.p.sensor.delay_samples;
   const StateVec prior = d.Ad * xf_ + d.Bd * tau_at(sample_ - delay - 1);
-  const Angles innovation = y - d.x_star.template head<N>() - prior.template head<N>();
+  const StateVec turn = turns(y);
+  const Angles innovation = y - turn.template head<N>() - d.x_star.template head<N>() - prior.template head<N>();
   if (!transient_) {
     xf_ = prior + d.L * innovation;
-    return d.x_star + forward(xf_, true);
+    return on_turn(d.x_star + forward(xf_, true), turn);
   }
   P_ = d.Ad * P_ * d.Ad.transpose() + d.p.balance_process_covariance;
   xf_ = prior + angle_update<N>(P_, d.R) * innovation;
   transient_ = (P_ - d.P_posterior).cwiseAbs().maxCoeff() > 1e-9 * d.P_posterior.cwiseAbs().maxCoeff();
-  return d.x_star + forward(xf_, true);
+  return on_turn(d.x_star + forward(xf_, true), turn);
+}
+
+template <class Plant>
+auto BasicEstimator<Plant>::on_turn(const StateVec& x, const StateVec& turn) -> StateVec {
+  if constexpr (Plant::kWrapsAngles) return x + turn;
+  else return x;  // the APP's estimate exactly as before (no + 0, which would turn a -0 into +0)
+}
+
+template <class Plant>
+auto BasicEstimator<Plant>::turns(const Angles& y) const -> StateVec {
+  StateVec t = StateVec::Zero();
+  if constexpr (Plant::kWrapsAngles)
+    for (int j = 0; j < N; ++j) t(j) = kTwoPi * std::nearbyint((y(j) - d_->x_star(j)) / kTwoPi);
+  return t;
 }
 
 // The EKF at the measurement's time: one RK4 step of the nominal model under the held
@@ -221,13 +237,14 @@ auto BasicEstimator<Plant>::update(long sample, const Angles& y, double tau_prev
       if (phase == 0) return diff;
       if (!observing_) {  // start from the differences' estimate, which is of the measurement's time
         observing_ = true;
-        xf_ = diff - d_->x_star;
+        const StateVec turn = turns(diff.template head<N>());
+        xf_ = diff - turn - d_->x_star;
         // The steady state's a-posteriori covariance plus the start's velocity error.
         const double v = d_->p.observer_start_dq_std;
         transient_ = v > 0;
         P_ = d_->P_posterior;
         P_.diagonal().template tail<N>().array() += v * v;
-        return d_->x_star + forward(xf_, true);
+        return on_turn(d_->x_star + forward(xf_, true), turn);
       }
       return observer(y);
     }

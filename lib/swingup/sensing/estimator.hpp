@@ -79,6 +79,8 @@ using SensingParams = BasicSensingParams<3>;
 /// The model an APP estimator predicts with (owned: a design is copied).
 struct AppEstimatorPlant {
   static constexpr int kJoints = 3;
+  /// false: the APP's LQR acts on x - x* unwrapped, and so does its observer.
+  static constexpr bool kWrapsAngles = false;
   PlantCoefficients model;
   PlantModel dynamics() const { return {&model}; }
 };
@@ -86,6 +88,10 @@ struct AppEstimatorPlant {
 template <int N>
 struct ChainEstimatorPlant {
   static constexpr int kJoints = N;
+  /// true: a chain's goal LQR acts on the wrapped error, so its observer filters the
+  /// measurement's offset from the goal within a turn and puts the estimate back on the
+  /// measurement's turn.
+  static constexpr bool kWrapsAngles = true;
   ChainModel<N> model;
   int joint = 0;
   ChainInputModel<N> dynamics() const { return {&model, joint}; }
@@ -157,6 +163,10 @@ class BasicEstimator {
   StateVec ekf(long sample, const Angles& y, int phase);
   // The filter state (at the measurement's time) predicted d samples forward.
   StateVec forward(const StateVec& x, bool linear) const;
+  // The whole turns of y from the target's angles, as a state ([turns, 0]); zero for a
+  // plant whose observer does not wrap.
+  StateVec turns(const Angles& y) const;
+  static StateVec on_turn(const StateVec& x, const StateVec& turn);
 
   static constexpr long kSize = kMaxSensorDelay + 1;
   const Design* d_;
