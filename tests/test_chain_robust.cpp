@@ -13,6 +13,7 @@
 #include "swingup/control/chain_robust_nominal.hpp"
 #include "swingup/invalid_option.hpp"
 #include "swingup/model/chain_config.hpp"
+#include "test_util.hpp"
 
 using namespace swingup;
 
@@ -71,19 +72,9 @@ TEST_CASE("Chain robust nominal: the ensemble lowers its members' deviations, an
 
 TEST_CASE("Chain robust nominal: bad options are refused naming the field", "[chain][robust][options]") {
   CHECK_NOTHROW(ChainRobustOptions{}.validate());
-  for (auto [field, change] : std::vector<std::pair<std::string, std::function<void(ChainRobustOptions&)>>>{
-           {"members", [](ChainRobustOptions& o) { o.members = 0; }},
-           {"margin", [](ChainRobustOptions& o) { o.margin = 1.0; }},
-           {"spread", [](ChainRobustOptions& o) { o.spread = 0.6; }},
-           {"rounds", [](ChainRobustOptions& o) { o.rounds = 0; }}}) {
-    ChainRobustOptions o;
-    change(o);
-    INFO(field);
-    try {
-      o.validate();
-      FAIL("accepted");
-    } catch (const InvalidOption& e) {
-      CHECK(e.field == field);
-    }
-  }
+  using swingup::test::refused;
+  refused<ChainRobustOptions>({}, "members", [](ChainRobustOptions& o) { o.members = 0; });
+  refused<ChainRobustOptions>({}, "margin", [](ChainRobustOptions& o) { o.margin = 1.0; });
+  refused<ChainRobustOptions>({}, "spread", [](ChainRobustOptions& o) { o.spread = 0.6; });
+  refused<ChainRobustOptions>({}, "rounds", [](ChainRobustOptions& o) { o.rounds = 0; });
 }

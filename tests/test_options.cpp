@@ -28,19 +28,7 @@ using namespace swingup;
 namespace {
 std::string src(const std::string& rel) { return std::string(SWINGUP_SOURCE_DIR) + "/" + rel; }
 
-template <class Options>
-void refused(const Options& base, const std::string& field, const std::function<void(Options&)>& change) {
-  Options o = base;
-  change(o);
-  INFO(field);
-  try {
-    o.validate();
-    FAIL("accepted");
-  } catch (const InvalidOption& e) {
-    CHECK(e.field == field);
-    CHECK(std::string(e.what()).find(e.structure + "." + field + " = ") == 0);
-  }
-}
+using swingup::test::refused;
 
 std::string temp_config(const std::string& text) { return swingup::test::write_temp("case.toml", text); }
 }  // namespace

@@ -1,4 +1,7 @@
 #pragma once
+#include <catch2/catch.hpp>
+
+#include <functional>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -10,6 +13,7 @@
 
 #include <Eigen/LU>
 
+#include "swingup/invalid_option.hpp"
 #include "swingup/io/config.hpp"
 #include "swingup/simulation/closed_loop.hpp"
 #include "swingup/model/model.hpp"
@@ -108,6 +112,22 @@ inline void remove_temp(const std::string& path) {
 }
 
 /// `o` with the trace kept (ClosedLoopOptions::record_trace), for tests that read it.
+/// Checks that `change` applied to `base` makes its validate() throw InvalidOption naming
+/// `field` (the message starting "Struct.field = ").
+template <class Options>
+void refused(const Options& base, const std::string& field, const std::function<void(Options&)>& change) {
+  Options o = base;
+  change(o);
+  INFO(field);
+  try {
+    o.validate();
+    FAIL("accepted");
+  } catch (const InvalidOption& e) {
+    CHECK(e.field == field);
+    CHECK(std::string(e.what()).find(e.structure + "." + field + " = ") == 0);
+  }
+}
+
 inline ClosedLoopOptions traced(ClosedLoopOptions o) {
   o.record_trace = true;
   return o;
