@@ -32,8 +32,8 @@ struct PlantCmd {
 
 // The nominal of --nominal flown under its TVLQR: on the nominal plant, then on `trials`
 // perturbed plants (docs/plants.md, 'TVLQR').
-template <int N>
-nlohmann::json fly_nominal(const PlantCmd& o, const ChainPlantConfig& cfg, const ChainModel<N>& c) {
+template <class Plant, int N = Plant::kDof>
+nlohmann::json fly_nominal(const PlantCmd& o, const ChainPlantConfig& cfg, const Plant& c) {
   const ChainNominalFile<N> nom = read_chain_nominal_file<N>(o.nominal, cfg.name, cfg.chain_case);
   int joint = 0;
   try {
@@ -43,13 +43,13 @@ nlohmann::json fly_nominal(const PlantCmd& o, const ChainPlantConfig& cfg, const
   }
   ChainFlightOptions fo = o.tvlqr;
   fo.seed = o.common.seed, fo.steps = nom.steps;
-  const ChainTvlqr<N> K = design_chain_tvlqr<N>(c, joint, nom.samples, nom.steps, o.weights);
+  const ChainTvlqr<N> K = design_chain_tvlqr(c, joint, nom.samples, nom.steps, o.weights);
   ChainFlightOptions nominal_plant = fo;
   nominal_plant.spread = 0;
-  const ChainFlightResult f0 = fly_chain_nominal<N>(c, joint, cfg.chain_case, nom.samples, K, nominal_plant);
+  const ChainFlightResult f0 = fly_chain_nominal(c, joint, cfg.chain_case, nom.samples, K, nominal_plant);
   const int threads = o.common.threads > 0 ? o.common.threads : omp_get_max_threads();
   const std::vector<ChainFlightResult> rs =
-      fly_chain_trials<N>(c.params, joint, cfg.chain_case, nom.samples, K, fo, o.trials, threads);
+      fly_chain_trials<Plant>(c.params, joint, cfg.chain_case, nom.samples, K, fo, o.trials, threads);
   long ok = 0;
   for (const ChainFlightResult& r : rs) ok += r.success ? 1 : 0;
   const auto ci = mc::wilson95(ok, o.trials);
@@ -66,8 +66,8 @@ nlohmann::json complex_list(const Eigen::VectorXcd& v) {
   return a;
 }
 
-template <int N>
-nlohmann::json describe(const ChainPlantConfig& cfg, const ChainModel<N>& c, const ChainLqr& lqr) {
+template <class Plant, int N = Plant::kDof>
+nlohmann::json describe(const ChainPlantConfig& cfg, const Plant& c, const ChainLqr& lqr) {
   Eigen::Matrix<double, 2 * N, 1> start, goal;
   for (int i = 0; i < 2 * N; ++i) start(i) = cfg.chain_case.start[i], goal(i) = cfg.chain_case.target[i];
   nlohmann::json actuated = nlohmann::json::array();
@@ -80,10 +80,11 @@ nlohmann::json describe(const ChainPlantConfig& cfg, const ChainModel<N>& c, con
     K.push_back(row);
   }
   return {{"plant", cfg.name},
+          {"kind", Plant::kKind},
           {"links", N},
           {"actuated", actuated},
-          {"energy_start", total_energy<N>(c, start.template head<N>(), start.template tail<N>())},
-          {"energy_goal", total_energy<N>(c, goal.template head<N>(), goal.template tail<N>())},
+          {"energy_start", total_energy(c, start.template head<N>(), start.template tail<N>())},
+          {"energy_goal", total_energy(c, goal.template head<N>(), goal.template tail<N>())},
           {"lqr", {{"K", K},
                    {"open_loop_eigenvalues", complex_list(lqr.open_loop_eigenvalues)},
                    {"closed_loop_eigenvalues", complex_list(lqr.closed_loop_eigenvalues)},
@@ -109,17 +110,17 @@ int run(const PlantCmd& o) {
   const ChainPlantConfig cfg = load_chain_config(o.common.config);
   ChainBalanceOptions flight = o.flight;
   flight.seed = o.common.seed;
-  const AnyChainModel model = make_any_chain_model(cfg.params);
+  const AnyPlantModel model = make_any_plant_model(cfg.params);
   nlohmann::json r;
   ChainLqr lqr;
   std::visit(
       [&](const auto& c) {
-        constexpr int N = std::decay_t<decltype(c)>::kLinks;
+        constexpr int N = std::decay_t<decltype(c)>::kDof;
         Eigen::Matrix<double, 2 * N, 1> goal;
         for (int i = 0; i < 2 * N; ++i) goal(i) = cfg.chain_case.target[i];
-        lqr = design_chain_lqr<N>(c, goal, o.weights);
-        r = describe<N>(cfg, c, lqr);
-        if (!o.nominal.empty()) r["tvlqr"] = fly_nominal<N>(o, cfg, c);
+        lqr = design_chain_lqr(c, goal, o.weights);
+        r = describe(cfg, c, lqr);
+        if (!o.nominal.empty()) r["tvlqr"] = fly_nominal(o, cfg, c);
       },
       model);
   const ChainBalanceResult b = fly_chain_balance(model, cfg.chain_case, lqr, flight);
@@ -129,7 +130,8 @@ int run(const PlantCmd& o) {
                   {"torque_limit", cfg.chain_case.torque_limit}, {"steps", b.steps},
                   {"step", flight.step},        {"offset", flight.offset}, {"seed", flight.seed}};
   if (!o.common.quiet) {
-    std::printf("%s: %d links, actuated %s; E(start) = %.6g J, E(goal) = %.6g J\n", cfg.name.c_str(), r["links"].get<int>(),
+    std::printf("%s (%s): %d coordinates, actuated %s; E(start) = %.6g J, E(goal) = %.6g J\n", cfg.name.c_str(),
+                r["kind"].get<std::string>().c_str(), r["links"].get<int>(),
                 r["actuated"].dump().c_str(), r["energy_start"].get<double>(), r["energy_goal"].get<double>());
     std::printf("LQR at the goal: K = %s, Riccati residual %.2g\n", r["lqr"]["K"].dump().c_str(), lqr.riccati_relative_residual);
     std::printf("balance from an offset of up to %g rad, %g s at %g ms: %s (final angle error %.3g rad, |dq| %.3g rad/s, max |tau| %.3g N m)\n",

@@ -105,14 +105,14 @@ struct RobustOutcome {
 
 // The ensemble rounds from the verified plain nominal r (docs/plants.md, 'Robust nominals'):
 // the kept round's nominal (the plain one if none solved) and the rounds' figures.
-template <int N>
-RobustOutcome<N> robust(const ChainModel<N>& c, const ChainPlantConfig& cfg, const ChainCollocateRequest& q,
-                                 const ChainCollocationOptions& o, const ChainCollocationResult<N>& r) {
+template <class Plant, int N = Plant::kDof>
+RobustOutcome<N> robust(const Plant& c, const ChainPlantConfig& cfg, const ChainCollocateRequest& q,
+                        const ChainCollocationOptions& o, const ChainCollocationResult<N>& r) {
   ChainCollocationOptions eo = o;
   eo.solver.progress = nullptr;
   if (!q.quiet) std::printf("%s: plain nominal verified (%.1f s); ensemble of %d chains, %d rounds ...\n", cfg.name.c_str(), r.seconds,
                             q.robust.members, q.robust.rounds);
-  const ChainRobustResult<N> rr = robust_chain_nominal<N>(c, cfg.chain_case, r.samples, eo, q.robust);
+  const ChainRobustResult<N> rr = robust_chain_nominal(c, cfg.chain_case, r.samples, eo, q.robust);
   nlohmann::json summary = {{"members", q.robust.members}, {"validation", q.robust.validation}, {"spread", q.robust.spread},
                          {"seed", q.robust.seed}, {"margin", q.robust.margin}, {"weight", q.robust.weight}, {"terminal_weight", q.robust.terminal_weight},
                          {"plain_seconds", r.seconds}, {"plain_effort", r.solve.effort},
@@ -136,18 +136,18 @@ RobustOutcome<N> robust(const ChainModel<N>& c, const ChainPlantConfig& cfg, con
 int run_collocate_chain(const ChainCollocateRequest& q) {
   const ChainPlantConfig cfg = load_chain_config(q.config);
   const ChainCollocationOptions o = options_of(q);
-  const AnyChainModel model = make_any_chain_model(cfg.params);
+  const AnyPlantModel model = make_any_plant_model(cfg.params);
   return std::visit(
       [&](const auto& c) {
-        constexpr int N = std::decay_t<decltype(c)>::kLinks;
+        constexpr int N = std::decay_t<decltype(c)>::kDof;
         ChainCollocationResult<N> r;
         try {
-          r = collocate_chain<N>(c, cfg.chain_case, o);
+          r = collocate_chain(c, cfg.chain_case, o);
         } catch (const std::invalid_argument& e) {  // a plant the transcription cannot take, or too many samples
           throw ConfigError(q.config, "", e.what());
         }
         if (q.robust.members == 0 || !r.solve.success || !(r.max_defect <= o.max_defect)) return finish<N>(cfg, q, o, r, nullptr);
-        const RobustOutcome<N> e = robust<N>(c, cfg, q, o, r);
+        const RobustOutcome<N> e = robust(c, cfg, q, o, r);
         return finish<N>(cfg, q, o, e.result, e.summary);
       },
       model);

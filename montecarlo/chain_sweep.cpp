@@ -64,32 +64,33 @@ bool is_chain_sweep_file(const std::string& path) {
 }
 
 namespace {
-template <int N>
-ChainDesign<N> design_case(const ChainSweepConfig& s, const ChainPlantConfig& plant, const ChainParams<N>& p,
-                           const std::string& nominal_file) {
-  ChainDesign<N> d;
-  d.model = make_chain_model(p);
+template <class Params>
+auto design_case(const ChainSweepConfig& s, const ChainPlantConfig& plant, const Params& p, const std::string& nominal_file) {
+  using Plant = decltype(make_model(p));
+  constexpr int N = Plant::kDof;
+  ChainDesign<Plant> d;
+  d.model = make_model(p);
   try {
     d.joint = single_actuated_joint(d.model);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(plant.file, "plant.actuated", std::string(e.what()) + " (a chain sweep flies one actuated joint)");
   }
   d.nominal = read_chain_nominal_file<N>(nominal_file, plant.name, plant.chain_case);
-  d.tvlqr = design_chain_tvlqr<N>(d.model, d.joint, d.nominal.samples, d.nominal.steps, s.weights);
+  d.tvlqr = design_chain_tvlqr(d.model, d.joint, d.nominal.samples, d.nominal.steps, s.weights);
   for (int i = 0; i < 2 * N; ++i) d.goal(i) = plant.chain_case.target[i];
   return d;
 }
 
 // What a trial's draws cannot be allowed to break, checked at the highest level: a centre
 // of mass beyond its (stretched) link, a delay longer than a flight holds.
-template <int N>
-void check_case(const TableReader& t, const ChainSweepConfig& s, const ChainPlantConfig& plant, const ChainDesign<N>& d) {
+template <class Plant>
+void check_case(const TableReader& t, const ChainSweepConfig& s, const ChainPlantConfig& plant, const ChainDesign<Plant>& d) {
   const double worst = s.levels.back() / 100.0 * (s.distribution == Distribution::Uniform ? 1.0 : kNormalLimit);
-  const ChainParams<N>& p = d.model.params;
-  for (int i = 0; i < N; ++i)
-    if (p.r(i) * (1.0 + s.spread.com * worst) > p.L(i))
-      t.fail("perturbations.com", "= " + std::to_string(s.spread.com) + " can move link " + std::to_string(i + 1) + "'s centre of mass (r = " +
-                                      std::to_string(p.r(i)) + " m) beyond its length (" + std::to_string(p.L(i)) + " m) in " + plant.file +
+  const PlantNominalValues p = nominal_values(d.model.params);
+  for (int i = 0; i < Plant::kDof; ++i)
+    if (p.length[i] > 0 && p.com[i] * (1.0 + s.spread.com * worst) > p.length[i])
+      t.fail("perturbations.com", "= " + std::to_string(s.spread.com) + " can move body " + std::to_string(i + 1) + "'s centre of mass (r = " +
+                                      std::to_string(p.com[i]) + " m) beyond its length (" + std::to_string(p.length[i]) + " m) in " + plant.file +
                                       " at level " + std::to_string(s.levels.back()) + " %; allowed: r (1 + spread x level / 100) <= L");
   if (s.spread.torque_limit > 0 && plant.chain_case.torque_limit <= 0)
     t.fail("perturbations.torque_limit", "= " + std::to_string(s.spread.torque_limit) + ", but " + plant.file +
@@ -153,14 +154,8 @@ ChainTrialDraw draw_chain_trial(const ChainSweepConfig& s, const PlanCell& cell,
   int links = 0;
   std::visit(
       [&](const auto& design) {
-        constexpr int N = std::decay_t<decltype(design.model)>::kLinks;
-        links = N;
-        const ChainParams<N>& p = design.model.params;
-        for (int i = 0; i < N; ++i) {
-          d.nominal.mass[i] = p.m(i), d.nominal.length[i] = p.L(i), d.nominal.com[i] = p.r(i);
-          d.nominal.inertia[i] = p.inertia_about == InertiaAbout::Pivot ? p.I(i) - p.m(i) * p.r(i) * p.r(i) : p.I(i);
-        }
-        d.nominal.gravity = p.g;
+        links = std::decay_t<decltype(design.model)>::kDof;
+        static_cast<PlantNominalValues&>(d.nominal) = nominal_values(design.model.params);
         d.sample_hz = design.nominal.samples.samples() / design.nominal.samples.T;
       },
       cs.design);
@@ -218,9 +213,10 @@ nlohmann::json run_chain_trial(const ChainSweepConfig& s, const ChainCellRef& re
   try {
     std::visit(
         [&](const auto& design) {
-          constexpr int N = std::decay_t<decltype(design.model)>::kLinks;
-          const ChainModel<N> plant = make_chain_model(varied_chain<N>(design.model.params, d.variation));
-          ChainTrialInputs<N> in = ChainTrialInputs<N>::nominal(cs.plant.chain_case, design.nominal.samples);
+          using Plant = std::decay_t<decltype(design.model)>;
+          constexpr int N = Plant::kDof;
+          const Plant plant = make_model(varied(design.model.params, d.variation));
+          ChainTrialInputs<Plant> in = ChainTrialInputs<Plant>::nominal(cs.plant.chain_case, design.nominal.samples);
           for (int i = 0; i < N; ++i) in.x0(i) += d.q0_offset[i];
           in.torque_limit *= d.torque_limit_factor;
           in.q_noise = d.q_noise, in.dq_noise = d.dq_noise, in.torque_noise = d.torque_noise;
@@ -235,7 +231,7 @@ nlohmann::json run_chain_trial(const ChainSweepConfig& s, const ChainCellRef& re
             in.steps[i] = {d.steps[i].joint, d.steps[i].amplitude, d.steps[i].t_on, d.steps[i].t_off};
           ChainFlightOptions fo = s.flight;
           fo.steps = design.nominal.steps;
-          const ChainFlightResult r = fly_chain<N>(plant, design.joint, design.nominal.samples, design.tvlqr, fo, in, design.goal);
+          const ChainFlightResult r = fly_chain(plant, design.joint, design.nominal.samples, design.tvlqr, fo, in, design.goal);
           row["success"] = r.success;
           row["failure"] = r.success ? "" : !r.finite ? "diverged (the state left the finite numbers)"
                                                       : "not within the tolerances at the end";
@@ -257,7 +253,7 @@ nlohmann::json chain_sweep_json(const ChainSweepConfig& s) {
         [&](const auto& d) {
           cases.push_back({{"file", c.plant_path}, {"nominal", c.nominal_path}, {"name", c.name}, {"plant", c.plant.name},
                            {"sensing", sensing_json(d.estimator.p)},
-                           {"links", std::decay_t<decltype(d.model)>::kLinks}, {"actuated_joint", d.joint + 1},
+                           {"links", std::decay_t<decltype(d.model)>::kDof}, {"kind", kind_of(d.model)}, {"actuated_joint", d.joint + 1},
                            {"torque_limit", c.plant.chain_case.torque_limit}, {"samples", d.nominal.samples.samples()},
                            {"duration", d.nominal.samples.T}, {"steps_per_sample", d.nominal.steps}});
         },
@@ -299,11 +295,12 @@ void expand_sensing(TableReader& root, ChainSweepConfig& c) {
       cs.name = base.plant.name + "@" + names[k];
       std::visit(
           [&](auto& d) {
-            constexpr int N = std::decay_t<decltype(d.model)>::kLinks;
+            using Plant = std::decay_t<decltype(d.model)>;
+            constexpr int N = Plant::kDof;
             const double hz = d.nominal.samples.samples() / d.nominal.samples.T;
             const BasicSensingParams<N> p = read_sensing<N>(entries[k], hz, "the nominal's sample rate");
             try {
-              d.estimator = design_estimator(p, ChainEstimatorPlant<N>{d.model, d.joint}, d.goal, hz, cs.plant.chain_case.torque_limit);
+              d.estimator = design_estimator(p, PlantEstimatorModel<Plant>{d.model, d.joint}, d.goal, hz, cs.plant.chain_case.torque_limit);
             } catch (const RiccatiError& err) {
               entries[k].fail("estimator", std::string("= \"observer\" cannot be designed for ") + base.plant.name + ": " + err.what());
             }
@@ -324,7 +321,7 @@ void read_actuator_table(TableReader t, ChainSweepConfig& c) {
 // kMaxChainSteps a scenario; "none" when the sweep names none.
 void read_scenarios(TableReader& root, ChainSweepConfig& c) {
   int joints = 4;
-  for (const ChainSweepCase& cs : c.cases) joints = std::min(joints, links_of(cs.plant.params));
+  for (const ChainSweepCase& cs : c.cases) joints = std::min(joints, dof_of(cs.plant.params));
   for (TableReader& t : root.array_of_tables("scenario")) {
     Scenario sc = parse_scenario(t, joints);
     if (sc.steps.size() > static_cast<size_t>(kMaxChainSteps))
@@ -361,9 +358,8 @@ ChainSweepConfig load_chain_sweep_config(const std::string& path) {
                           "\" is used twice or contains '/'; allowed: each plant once, names without '/'");
     std::visit(
         [&](const auto& p) {
-          constexpr int N = std::decay_t<decltype(p)>::kLinks;
-          ChainDesign<N> d = design_case<N>(c, cs.plant, p, nominal_file);
-          check_case<N>(root, c, cs.plant, d);
+          auto d = design_case(c, cs.plant, p, nominal_file);
+          check_case(root, c, cs.plant, d);
           cs.design = std::move(d);
         },
         cs.plant.params);
@@ -395,15 +391,17 @@ ChainExample chain_example(const ChainSweepConfig& s, size_t c, const std::strin
   ex.plant = cs.name, ex.pipeline = pipeline, ex.torque_limit = cs.plant.chain_case.torque_limit;
   std::visit(
       [&](const auto& d) {
-        constexpr int N = std::decay_t<decltype(d.model)>::kLinks;
+        using Plant = std::decay_t<decltype(d.model)>;
+        constexpr int N = Plant::kDof;
         ex.links = N, ex.actuated_joint = d.joint, ex.switch_time = d.nominal.samples.T;
-        ChainTrialInputs<N> in = ChainTrialInputs<N>::nominal(cs.plant.chain_case, d.nominal.samples);
+        for (int i = 0; i < N; ++i) ex.angle[i] = Plant::is_angle(i);
+        ChainTrialInputs<Plant> in = ChainTrialInputs<Plant>::nominal(cs.plant.chain_case, d.nominal.samples);
         in.feedback = pipeline != "feedforward";
         in.rate_limit = s.rate_limit;
         in.sensing = &d.estimator;
         ChainFlightOptions fo = s.flight;
         fo.steps = d.nominal.steps;
-        ex.result = fly_chain<N>(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, in, d.goal, &ex.trace);
+        ex.result = fly_chain(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, in, d.goal, &ex.trace);
         const int n = d.nominal.samples.samples();
         for (int k = 0; k <= n; ++k) {
           ChainTraceRow r;

@@ -33,16 +33,15 @@ struct ChainSpread {
   double lag = 0;                                                  // [s] actuator time constant, in [0, spread]
 };
 
-/// A case's nominal values, which relative draws multiply (inertia: the link's own).
-struct ChainNominalValues {
-  std::array<double, 4> mass{}, length{}, com{}, inertia{};
-  double gravity = 0, torque_limit = 0;
+/// A case's nominal values, which relative draws multiply (inertia: the body's own).
+struct ChainNominalValues : PlantNominalValues {
+  double torque_limit = 0;
 };
 
 /// One trial's draws, before they meet a plant of N links.
 struct ChainTrialDraw {
   ChainNominalValues nominal;
-  ChainVariation variation;
+  PlantVariation variation;
   std::array<double, 4> q0_offset{};
   double torque_limit_factor = 1;
   double q_noise = 0, dq_noise = 0, torque_noise = 0;
@@ -64,18 +63,19 @@ inline const char* chain_pipeline_summary(const std::string& name) {
 }
 
 /// What a case designs once and every trial shares.
-template <int N>
+template <class Plant>
 struct ChainDesign {
-  ChainModel<N> model;
+  static constexpr int N = Plant::kDof;
+  Plant model;
   int joint = 0;
   ChainNominalFile<N> nominal;
   ChainTvlqr<N> tvlqr;
   Eigen::Matrix<double, 2 * N, 1> goal;
   /// [[sensing]]: the entry's encoders and estimator on the nominal chain, at the
   /// nominal's sample rate (inactive without an entry: the controller reads the state).
-  BasicEstimatorDesign<ChainEstimatorPlant<N>> estimator;
+  BasicEstimatorDesign<PlantEstimatorModel<Plant>> estimator;
 };
-using AnyChainDesign = std::variant<ChainDesign<2>, ChainDesign<3>, ChainDesign<4>>;
+using AnyChainDesign = OverPlants<ChainDesign>;
 
 struct ChainSweepCase {
   std::string plant_path, nominal_path;  ///< as written
@@ -110,7 +110,8 @@ ChainSweepConfig load_chain_sweep_config(const std::string& path);
 /// report's example runs. `reference` holds the nominal's own samples.
 struct ChainExample {
   std::string plant, pipeline;
-  int links = 0, actuated_joint = 0;  ///< 0-based
+  int links = 0, actuated_joint = 0;  ///< coordinates; 0-based
+  std::array<bool, 4> angle{true, true, true, true};  ///< coordinate i an angle [rad] or a position [m]
   double switch_time = 0, torque_limit = 0;
   ChainFlightResult result;
   std::vector<ChainTraceRow> trace, reference;

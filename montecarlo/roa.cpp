@@ -107,15 +107,15 @@ nlohmann::json region_of_attraction(const Config& cfg, const RoaOptions& o) {
 
 nlohmann::json region_of_attraction(const ChainPlantConfig& plant, const ChainLqrWeights& w, const ChainBalanceOptions& b,
                                     const RoaOptions& o) {
-  const AnyChainModel model = make_any_chain_model(plant.params);
-  const int n = links_of(plant.params);
+  const AnyPlantModel model = make_any_plant_model(plant.params);
+  const int n = dof_of(plant.params);
   ChainLqr lqr;
   std::visit(
       [&](const auto& c) {
-        constexpr int N = std::decay_t<decltype(c)>::kLinks;
+        constexpr int N = std::decay_t<decltype(c)>::kDof;
         Eigen::Matrix<double, 2 * N, 1> goal;
         for (int i = 0; i < 2 * N; ++i) goal(i) = plant.chain_case.target[i];
-        lqr = design_chain_lqr<N>(c, goal, w);
+        lqr = design_chain_lqr(c, goal, w);
       },
       model);
   std::vector<std::string> names;

@@ -29,13 +29,19 @@ std::string hand_over(double t) {
          ", graph 0.95 offset 0.5,0\n";
 }
 
+// A coordinate's unit: an angle's, or a position's (a cart-pole's cart).
+std::string unit(const mc::ChainExample& ex, int j, const char* angle, const char* position) {
+  return ex.angle[j] ? angle : position;
+}
+
 void joint_figure(Html& h, const mc::ChainExample& ex, int j) {
   const std::string q = "q" + std::to_string(j + 1);
   const auto at = [j](const ChainTraceRow& r) { return r.x[j]; };
-  h.figure(gnuplot_svg(kKey + hand_over(ex.switch_time) + "set xlabel 't [s]'\nset ylabel '" + q + " [rad]'",
+  h.figure(gnuplot_svg(kKey + hand_over(ex.switch_time) + "set xlabel 't [s]'\nset ylabel '" + q + " [" + unit(ex, j, "rad", "m") + "]'",
                        "plot $0 u 1:2 w l lw 2 lc rgb '" + colour(j) + "' t '" + q + "', $1 u 1:2 w l lw 1.5 dt 3 lc rgb 'black' t 'nominal'",
                        {curve(ex.trace, at), curve(ex.reference, at)}, kW, kH),
-           "joint " + std::to_string(j + 1) + (j == ex.actuated_joint ? " (actuated)" : " (passive)") + ": angle and the nominal's",
+           "joint " + std::to_string(j + 1) + (j == ex.actuated_joint ? " (actuated)" : " (passive)") + ": " +
+               unit(ex, j, "angle", "position") + " and the nominal's",
            "data-y='angle'");
 }
 
@@ -47,23 +53,27 @@ void velocity_figure(Html& h, const mc::ChainExample& ex) {
     plot += std::string(j ? ", " : "") + "$" + std::to_string(j) + " u 1:2 w l lw 2 lc rgb '" + colour(j) + "' t 'dq" +
             std::to_string(j + 1) + "'";
   }
-  h.figure(gnuplot_svg(kKey + hand_over(ex.switch_time) + "set xlabel 't [s]'\nset ylabel 'velocity [rad/s]'", plot, s, kW, kH),
+  std::string units;
+  for (int j = 0; j < ex.links; ++j)
+    if (units.find(unit(ex, j, "rad/s", "m/s")) == std::string::npos) units += (units.empty() ? "" : ", ") + unit(ex, j, "rad/s", "m/s");
+  h.figure(gnuplot_svg(kKey + hand_over(ex.switch_time) + "set xlabel 't [s]'\nset ylabel 'velocity [" + units + "]'", plot, s, kW, kH),
            "velocities", "data-y='velocity'");
 }
 
 void torque_figure(Html& h, const mc::ChainExample& ex) {
   std::vector<ChainTraceRow> flown(ex.trace.begin(), ex.trace.end() - (ex.trace.empty() ? 0 : 1));  // the last row holds no torque
   const std::string tau = "tau" + std::to_string(ex.actuated_joint + 1);
+  const std::string u = unit(ex, ex.actuated_joint, "N m", "N");
   std::string plot = "plot $0 u 1:2 w l lw 1 lc rgb '" + colour(1) + "' t 'command', $1 u 1:2 w l lw 2 lc rgb '" + colour(0) +
                      "' t 'applied'";
-  std::string setup = kKey + hand_over(ex.switch_time) + "set xlabel 't [s]'\nset ylabel '" + tau + " [N m]'\n";
-  std::string what = "torque on joint " + std::to_string(ex.actuated_joint + 1);
+  std::string setup = kKey + hand_over(ex.switch_time) + "set xlabel 't [s]'\nset ylabel '" + tau + " [" + u + "]'\n";
+  std::string what = unit(ex, ex.actuated_joint, "torque on joint ", "force on coordinate ") + std::to_string(ex.actuated_joint + 1);
   std::string attrs = "data-y='torque'";
   if (ex.torque_limit > 0) {
     const std::string l = std::to_string(ex.torque_limit);
     plot += ", " + l + " w l lw 1.5 dt 2 lc rgb 'black' t 'limit', -" + l + " w l lw 1.5 dt 2 lc rgb 'black' notitle";
     setup += "set yrange [" + std::to_string(-1.2 * ex.torque_limit) + ":" + std::to_string(1.2 * ex.torque_limit) + "]\n";
-    what += "; dashed: the limit &plusmn;" + fmt(ex.torque_limit) + " N m";
+    what += "; dashed: the limit &plusmn;" + fmt(ex.torque_limit) + " " + u;
     attrs += " data-limit='" + l + "'";
   }
   h.figure(gnuplot_svg(setup, plot,

@@ -25,7 +25,7 @@ TEST_CASE("Chain collocation: acrobot and pendubot swing up within 6 N m", "[cha
     const ChainModel<2> c = make_chain_model(std::get<ChainParams<2>>(cfg.params));
     ChainCollocationOptions o;
     o.seed = 1;  // the seeded guess `swingup collocate --seed 1` starts from
-    const ChainCollocationResult<2> r = collocate_chain<2>(c, cfg.chain_case, o);
+    const ChainCollocationResult<2> r = collocate_chain(c, cfg.chain_case, o);
     INFO(r.solve.status << ", " << r.solve.iterations << " iterations, " << r.seconds << " s, T " << r.samples.T);
     CHECK(r.solve.success);
     CHECK(r.max_defect <= 1e-6);
@@ -37,7 +37,7 @@ TEST_CASE("Chain collocation: acrobot and pendubot swing up within 6 N m", "[cha
     // The check can fail: a torque moved on one sample shows as that sample's defect.
     ChainCollocationResult<2> moved = r;
     moved.samples.u[100] += 0.01;
-    check_chain_samples<2>(c, name == std::string("acrobot-ideal") ? 1 : 0, o.verify, moved);
+    check_chain_samples(c, name == std::string("acrobot-ideal") ? 1 : 0, o.verify, moved);
     CHECK(moved.max_defect > 1e-7);
     CHECK(moved.worst_sample == 100);
   }
@@ -48,9 +48,9 @@ TEST_CASE("Chain TVLQR: the goal's discrete LQR is stable and the nominal plant 
   const ChainModel<2> c = make_chain_model(std::get<ChainParams<2>>(cfg.params));
   ChainCollocationOptions o;
   o.seed = 2;
-  const ChainCollocationResult<2> r = collocate_chain<2>(c, cfg.chain_case, o);
+  const ChainCollocationResult<2> r = collocate_chain(c, cfg.chain_case, o);
   REQUIRE(r.solve.success);
-  const ChainTvlqr<2> K = design_chain_tvlqr<2>(c, 0, r.samples, o.steps, ChainLqrWeights{});
+  const ChainTvlqr<2> K = design_chain_tvlqr(c, 0, r.samples, o.steps, ChainLqrWeights{});
   REQUIRE(static_cast<int>(K.K.size()) == r.samples.samples());
   // The sample map at the goal, closed by K_goal: every eigenvalue inside the unit circle.
   const ChainInputModel<2> m{&c, 0};
@@ -73,11 +73,11 @@ TEST_CASE("Chain TVLQR: the goal's discrete LQR is stable and the nominal plant 
   // open-loop nominal diverges at the unstable upright), so the test sees the feedback.
   ChainFlightOptions fo;
   fo.spread = 0;
-  const ChainFlightResult f = fly_chain_nominal<2>(c, 0, cfg.chain_case, r.samples, K, fo);
+  const ChainFlightResult f = fly_chain_nominal(c, 0, cfg.chain_case, r.samples, K, fo);
   CHECK(f.success);
   CHECK(f.final_angle_error < 1e-6);
   ChainTvlqr<2> none = K;
   for (auto& k : none.K) k.setZero();
   none.K_goal.setZero();
-  CHECK_FALSE(fly_chain_nominal<2>(c, 0, cfg.chain_case, r.samples, none, fo).success);
+  CHECK_FALSE(fly_chain_nominal(c, 0, cfg.chain_case, r.samples, none, fo).success);
 }

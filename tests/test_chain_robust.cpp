@@ -32,7 +32,7 @@ const Solved& pendubot() {
     Solved x{load_chain_config(src("configs/plants/pendubot-ideal.toml")), {}, {}, {}};
     x.model = make_chain_model(std::get<ChainParams<2>>(x.cfg.params));
     x.o.rate_hz = 100, x.o.coarse = 1, x.o.steps = 8, x.o.free_steps = 2, x.o.seed = 1;
-    x.plain = collocate_chain<2>(x.model, x.cfg.chain_case, x.o);
+    x.plain = collocate_chain(x.model, x.cfg.chain_case, x.o);
     return x;
   }();
   return s;
@@ -43,9 +43,9 @@ TEST_CASE("Chain robust nominal: the judging flight is the nominal on the nomina
   const Solved& s = pendubot();
   REQUIRE(s.plain.solve.success);
   REQUIRE(s.plain.max_defect <= 1e-6);
-  const ChainTvlqr<2> K = design_chain_tvlqr<2>(s.model, 0, s.plain.samples, s.o.steps, ChainLqrWeights{});
+  const ChainTvlqr<2> K = design_chain_tvlqr(s.model, 0, s.plain.samples, s.o.steps, ChainLqrWeights{});
   // The same RK4 map as the transcription's: the flight ends where the samples do.
-  const std::vector<double> e = chain_flight_errors<2>({s.model}, 0, s.plain.samples, K.K, s.o.steps, 6.0);
+  const std::vector<double> e = chain_flight_errors(std::vector<ChainModel<2>>{s.model}, 0, s.plain.samples, K.K, s.o.steps, 6.0);
   CHECK(e[0] < 1e-8);
 }
 
@@ -54,7 +54,7 @@ TEST_CASE("Chain robust nominal: the ensemble lowers its members' deviations, an
   REQUIRE(s.plain.solve.success);
   ChainRobustOptions ro;
   ro.members = 3, ro.validation = 30, ro.rounds = 1;
-  const ChainRobustResult<2> r = robust_chain_nominal<2>(s.model, s.cfg.chain_case, s.plain.samples, s.o, ro);
+  const ChainRobustResult<2> r = robust_chain_nominal(s.model, s.cfg.chain_case, s.plain.samples, s.o, ro);
   REQUIRE(r.rounds.size() == 1);
   INFO(r.rounds[0].solve.status << ": members " << r.rounds[0].member_error_before << " -> " << r.rounds[0].member_error_after
                                 << "; held out " << r.start_validation << " -> " << r.rounds[0].validation_median << ", kept "

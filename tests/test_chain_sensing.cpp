@@ -42,16 +42,16 @@ struct Flown {
 // Case c's nominal flown on the nominal plant under the TVLQR, with the given sensing.
 Flown fly(size_t c, const BasicSensingParams<2>& p, double rate_limit = 0) {
   const ChainSweepCase& cs = plain_sweep().cases.at(c);
-  const auto& d = std::get<ChainDesign<2>>(cs.design);
+  const auto& d = std::get<ChainDesign<ChainModel<2>>>(cs.design);
   const double hz = d.nominal.samples.samples() / d.nominal.samples.T;
   const auto est = design_estimator(p, ChainEstimatorPlant<2>{d.model, d.joint}, d.goal, hz, cs.plant.chain_case.torque_limit);
-  ChainTrialInputs<2> in = ChainTrialInputs<2>::nominal(cs.plant.chain_case, d.nominal.samples);
+  ChainTrialInputs<ChainModel<2>> in = ChainTrialInputs<ChainModel<2>>::nominal(cs.plant.chain_case, d.nominal.samples);
   in.sensing = &est;
   in.rate_limit = rate_limit;
   ChainFlightOptions fo = plain_sweep().flight;
   fo.steps = d.nominal.steps;
   Flown f;
-  f.r = fly_chain<2>(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, in, d.goal, &f.trace);
+  f.r = fly_chain(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, in, d.goal, &f.trace);
   return f;
 }
 double worst_velocity_error(const ChainFlightResult& r) { return std::max(r.estimation_error_max[2], r.estimation_error_max[3]); }
@@ -144,8 +144,8 @@ TEST_CASE("Chain sweep: [[sensing]] entries run each case once per entry, and ba
   CHECK(s.cases[0].name == "acrobot-ideal@ideal");
   CHECK(s.cases[1].name == "acrobot-ideal@ekf");
   CHECK(s.cases[3].name == "pendubot-ideal@ekf");
-  CHECK_FALSE(std::get<ChainDesign<2>>(s.cases[0].design).estimator.p.active());
-  CHECK(std::get<ChainDesign<2>>(s.cases[1].design).estimator.p.estimator == EstimatorKind::Ekf);
+  CHECK_FALSE(std::get<ChainDesign<ChainModel<2>>>(s.cases[0].design).estimator.p.active());
+  CHECK(std::get<ChainDesign<ChainModel<2>>>(s.cases[1].design).estimator.p.estimator == EstimatorKind::Ekf);
   const std::string head = "[sweep]\ntrials = 1\nlevels = [0]\n[[case]]\nplant = \"" + src("configs/plants/pendubot-ideal.toml") +
                            "\"\nnominal = \"" + src("configs/nominals/pendubot-ideal.json") + "\"\n";
   const auto refused = [&](const std::string& entry, const std::string& key) {

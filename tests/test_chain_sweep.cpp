@@ -53,10 +53,10 @@ TEST_CASE("Chain sweep: a cell at level 0 flies the nominal plant, as swingup pl
   for (size_t c = 0; c < s.cases.size(); ++c) {
     const std::string plant = s.cases[c].plant.name;
     INFO(plant);
-    const auto& d = std::get<ChainDesign<2>>(s.cases[c].design);
+    const auto& d = std::get<ChainDesign<ChainModel<2>>>(s.cases[c].design);
     ChainFlightOptions fo = s.flight;
     fo.steps = d.nominal.steps;
-    const ChainFlightResult ref = fly_chain_nominal<2>(d.model, d.joint, s.cases[c].plant.chain_case, d.nominal.samples, d.tvlqr, fo);
+    const ChainFlightResult ref = fly_chain_nominal(d.model, d.joint, s.cases[c].plant.chain_case, d.nominal.samples, d.tvlqr, fo);
     REQUIRE(ref.success);
     for (int t = 0; t < 3; ++t) {
       const nlohmann::json row = p.run(cell_of(p, "tvlqr/" + plant + "/mass/0/none"), t, 7);
@@ -73,7 +73,7 @@ TEST_CASE("Chain sweep: a cell at level 0 flies the nominal plant, as swingup pl
 TEST_CASE("Chain sweep: on the nominal plant the TVLQR holds the nominal, its torques alone drift", "[chain][chain_sweep]") {
   const ChainSweepConfig& s = test_sweep();
   for (size_t c = 0; c < s.cases.size(); ++c) {
-    const auto& d = std::get<ChainDesign<2>>(s.cases[c].design);
+    const auto& d = std::get<ChainDesign<ChainModel<2>>>(s.cases[c].design);
     const int n = d.nominal.samples.samples();
     auto drift = [&](const ChainExample& ex, int upto) {
       REQUIRE(ex.trace.size() > static_cast<size_t>(n));
@@ -96,7 +96,7 @@ TEST_CASE("Chain sweep: on the nominal plant the TVLQR holds the nominal, its to
 TEST_CASE("Chain sweep: each group draws within its spread and touches only its own parameters", "[chain][chain_sweep]") {
   const ChainSweepConfig& s = test_sweep();
   const SweepPlan p = sweep_plan(s);
-  const auto& d = std::get<ChainDesign<2>>(s.cases[1].design);  // pendubot
+  const auto& d = std::get<ChainDesign<ChainModel<2>>>(s.cases[1].design);  // pendubot
   const ChainParams<2>& q = d.model.params;
   std::set<double> masses;
   for (int t = 0; t < 6; ++t) {
@@ -256,16 +256,16 @@ TEST_CASE("Chain region of attraction: mirror-symmetric, non-empty ideally, empt
 
 TEST_CASE("Chain sweep: a torque step on a passive joint acts from its onset, and its scenario is swept", "[chain][chain_sweep]") {
   const ChainSweepConfig& s = test_sweep();
-  const auto& d = std::get<ChainDesign<2>>(s.cases[0].design);  // the acrobot: joint 1 passive
+  const auto& d = std::get<ChainDesign<ChainModel<2>>>(s.cases[0].design);  // the acrobot: joint 1 passive
   ChainFlightOptions fo = s.flight;
   fo.steps = d.nominal.steps;
-  const ChainTrialInputs<2> calm = ChainTrialInputs<2>::nominal(s.cases[0].plant.chain_case, d.nominal.samples);
-  ChainTrialInputs<2> pushed = calm;
+  const ChainTrialInputs<ChainModel<2>> calm = ChainTrialInputs<ChainModel<2>>::nominal(s.cases[0].plant.chain_case, d.nominal.samples);
+  ChainTrialInputs<ChainModel<2>> pushed = calm;
   pushed.n_steps = 1;
   pushed.steps[0] = {0, 0.5, 1.0, 1.2};  // 0.5 N m on the passive joint over 0.2 s
   std::vector<ChainTraceRow> a, b;
-  fly_chain<2>(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, calm, d.goal, &a);
-  fly_chain<2>(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, pushed, d.goal, &b);
+  fly_chain(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, calm, d.goal, &a);
+  fly_chain(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, pushed, d.goal, &b);
   REQUIRE(a.size() == b.size());
   const double h = d.nominal.samples.T / d.nominal.samples.samples();
   bool same_before = true, moved_after = false;
@@ -305,17 +305,17 @@ TEST_CASE("Chain sweep: a torque step on a passive joint acts from its onset, an
 
 TEST_CASE("Chain flight: the actuator's lag delays the torque, saturates at the limit and vanishes as it shrinks", "[chain][chain_sweep]") {
   const ChainSweepConfig& s = test_sweep();
-  const auto& d = std::get<ChainDesign<2>>(s.cases[1].design);  // the pendubot
+  const auto& d = std::get<ChainDesign<ChainModel<2>>>(s.cases[1].design);  // the pendubot
   ChainFlightOptions fo = s.flight;
   fo.steps = d.nominal.steps;
-  const ChainTrialInputs<2> plain = ChainTrialInputs<2>::nominal(s.cases[1].plant.chain_case, d.nominal.samples);
+  const ChainTrialInputs<ChainModel<2>> plain = ChainTrialInputs<ChainModel<2>>::nominal(s.cases[1].plant.chain_case, d.nominal.samples);
   std::vector<ChainTraceRow> ref, lagged, tiny;
-  fly_chain<2>(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, plain, d.goal, &ref);
-  ChainTrialInputs<2> slow = plain, fast = plain;
+  fly_chain(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, plain, d.goal, &ref);
+  ChainTrialInputs<ChainModel<2>> slow = plain, fast = plain;
   slow.lag = 0.02;
   fast.lag = 1e-9;
-  const ChainFlightResult r = fly_chain<2>(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, slow, d.goal, &lagged);
-  fly_chain<2>(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, fast, d.goal, &tiny);
+  const ChainFlightResult r = fly_chain(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, slow, d.goal, &lagged);
+  fly_chain(d.model, d.joint, d.nominal.samples, d.tvlqr, fo, fast, d.goal, &tiny);
   // The output is the command's first-order response: it differs from the command where
   // the command changes, and never exceeds the limit.
   double gap = 0, worst = 0, drift = 0;

@@ -19,11 +19,12 @@ void ChainLqrWeights::validate() const {
       throw InvalidOption("ChainLqrWeights", x.name, x.v, "(0, 1e12)");
 }
 
-template <int N>
-ChainLqr design_chain_lqr(const ChainModel<N>& model, const Eigen::Matrix<double, 2 * N, 1>& goal, const ChainLqrWeights& w) {
+template <class Plant>
+ChainLqr design_chain_lqr(const Plant& model, const Eigen::Matrix<double, 2 * Plant::kDof, 1>& goal, const ChainLqrWeights& w) {
+  constexpr int N = Plant::kDof;
   w.validate();
-  const ChainModel<N> m = design_model(model);
-  const ChainLinearisation<N> lin = linearise<N>(m, goal, Eigen::Matrix<double, N, 1>::Zero());
+  const Plant m = design_model(model);
+  const PlantLinearisation<N> lin = linearise(m, goal, Eigen::Matrix<double, N, 1>::Zero());
   int inputs = 0;
   for (int j = 0; j < N; ++j) inputs += m.select(j) != 0;
   Eigen::MatrixXd B(2 * N, inputs);
@@ -40,8 +41,8 @@ ChainLqr design_chain_lqr(const ChainModel<N>& model, const Eigen::Matrix<double
   return out;
 }
 
-template ChainLqr design_chain_lqr<2>(const ChainModel<2>&, const Eigen::Matrix<double, 4, 1>&, const ChainLqrWeights&);
-template ChainLqr design_chain_lqr<3>(const ChainModel<3>&, const Eigen::Matrix<double, 6, 1>&, const ChainLqrWeights&);
-template ChainLqr design_chain_lqr<4>(const ChainModel<4>&, const Eigen::Matrix<double, 8, 1>&, const ChainLqrWeights&);
+#define SWINGUP_CHAIN_LQR(P) template ChainLqr design_chain_lqr<P>(const P&, const Eigen::Matrix<double, 2 * P::kDof, 1>&, const ChainLqrWeights&);
+SWINGUP_FOR_EACH_PLANT(SWINGUP_CHAIN_LQR)
+#undef SWINGUP_CHAIN_LQR
 
 }  // namespace swingup

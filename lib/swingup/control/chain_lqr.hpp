@@ -4,7 +4,7 @@
 // not a damping the plant has), and the continuous Riccati equation (numerics/riccati.hpp).
 #include <Eigen/Core>
 
-#include "swingup/model/chain.hpp"
+#include "swingup/model/plant_kinds.hpp"
 
 namespace swingup {
 
@@ -24,7 +24,7 @@ struct ChainLqr {
 };
 
 /// Throws RiccatiError when the goal is not stabilisable from the actuated joints.
-template <int N>
-ChainLqr design_chain_lqr(const ChainModel<N>& model, const Eigen::Matrix<double, 2 * N, 1>& goal, const ChainLqrWeights& w);
+template <class Plant>
+ChainLqr design_chain_lqr(const Plant& model, const Eigen::Matrix<double, 2 * Plant::kDof, 1>& goal, const ChainLqrWeights& w);
 
 }  // namespace swingup

@@ -7,7 +7,6 @@
 
 #include "swingup/invalid_option.hpp"
 #include "swingup/optimisation/ensemble_shooting.hpp"
-#include "swingup/model/chain_variation.hpp"
 #include "swingup/numerics/rk4.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
 
@@ -28,36 +27,38 @@ void ChainRobustOptions::validate() const {
   tvlqr.validate();
 }
 
-template <int N>
-std::vector<double> chain_flight_errors(const std::vector<ChainModel<N>>& plants, int joint, const Samples<2 * N>& s,
-                                        const std::vector<Eigen::Matrix<double, 1, 2 * N>>& K, int steps, double limit) {
+template <class Plant>
+std::vector<double> chain_flight_errors(const std::vector<Plant>& plants, int joint, const Samples<2 * Plant::kDof>& s,
+                                        const std::vector<Eigen::Matrix<double, 1, 2 * Plant::kDof>>& K, int steps, double limit) {
+  constexpr int N = Plant::kDof;
   const double h = s.T / (s.samples() * steps), lim = limit > 0 ? limit : INFINITY;
   std::vector<double> out;
-  for (const ChainModel<N>& plant : plants) {
-    const ChainInputModel<N> m{&plant, joint};
+  for (const Plant& plant : plants) {
+    const PlantInputModel<Plant> m{&plant, joint};
     Eigen::Matrix<double, 2 * N, 1> y = s.x.front();
     for (int j = 0; j < s.samples() && y.allFinite(); ++j)
       rk4::integrate<2 * N>(m, y, std::clamp(s.u[j] - K[j].dot(y - s.x[j]), -lim, lim), h, steps);
     Eigen::Matrix<double, 2 * N, 1> e = y - s.x.back();
-    for (int i = 0; i < N; ++i) e(i) = wrap_to_upright(e(i));
+    for (int i = 0; i < N; ++i)
+      if (Plant::is_angle(i)) e(i) = wrap_to_upright(e(i));
     out.push_back(y.allFinite() ? e.template lpNorm<1>() : INFINITY);
   }
   return out;
 }
 
 namespace {
-template <int N>
-std::vector<ChainModel<N>> draws(const ChainParams<N>& p, const ChainRobustOptions& ro, int n, std::uint64_t first) {
-  std::vector<ChainModel<N>> out;
-  for (int i = 0; i < n; ++i) out.push_back(make_chain_model(perturbed_chain<N>(p, ro.spread, ro.seed, first + static_cast<std::uint64_t>(i))));
+template <class Plant>
+std::vector<Plant> draws(const typename Plant::Params& p, const ChainRobustOptions& ro, int n, std::uint64_t first) {
+  std::vector<Plant> out;
+  for (int i = 0; i < n; ++i) out.push_back(make_model(perturbed_plant(p, ro.spread, ro.seed, first + static_cast<std::uint64_t>(i))));
   return out;
 }
 
-template <int N>
-double median_error(const std::vector<ChainModel<N>>& plants, int joint, const Samples<2 * N>& s,
+template <class Plant, int N = Plant::kDof>
+double median_error(const std::vector<Plant>& plants, int joint, const Samples<2 * N>& s,
                     const std::vector<Eigen::Matrix<double, 1, 2 * N>>& K, int steps, double limit) {
   if (plants.empty()) return NAN;
-  std::vector<double> e = chain_flight_errors<N>(plants, joint, s, K, steps, limit);
+  std::vector<double> e = chain_flight_errors(plants, joint, s, K, steps, limit);
   std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
   return e[e.size() / 2];
 }
@@ -76,33 +77,33 @@ collocation::ShootingSetup ensemble_setup(const ChainCollocationOptions& co, con
 namespace {
 // What every round of one robust solve shares: the nominal chain, its members and
 // held-out chains, the transcription's setup and the solver's options.
-template <int N>
+template <class Plant, int N = Plant::kDof>
 struct Ensemble {
   using Gains = std::vector<Eigen::Matrix<double, 1, 2 * N>>;
-  const ChainModel<N>& c;
+  const Plant& c;
   const ChainCollocationOptions& co;
   const ChainRobustOptions& ro;
   int joint;
   double limit;
-  std::vector<ChainModel<N>> members, held_out;
-  std::vector<ChainInputModel<N>> models;
+  std::vector<Plant> members, held_out;
+  std::vector<PlantInputModel<Plant>> models;
   collocation::ShootingSetup setup;
   collocation::SolveOptions solver;
   Eigen::Matrix<double, 2 * N, 1> W;
 
-  Ensemble(const ChainModel<N>& c_, const ChainCase& cs, double T, const ChainCollocationOptions& co_, const ChainRobustOptions& ro_)
+  Ensemble(const Plant& c_, const ChainCase& cs, double T, const ChainCollocationOptions& co_, const ChainRobustOptions& ro_)
       : c(c_), co(co_), ro(ro_), joint(single_actuated_joint(c_)), limit(co_.torque_limit >= 0 ? co_.torque_limit : cs.torque_limit),
         // Members: draws 1 .. M; held out: another range of the same stream, never members.
-        members(draws<N>(c_.params, ro_, ro_.members, 1)), held_out(draws<N>(c_.params, ro_, ro_.validation, 1u << 20)),
+        members(draws<Plant>(c_.params, ro_, ro_.members, 1)), held_out(draws<Plant>(c_.params, ro_, ro_.validation, 1u << 20)),
         setup(ensemble_setup(co_, ro_, limit, T)), solver(co_.solver) {
-    for (const ChainModel<N>& m : members) models.push_back({&m, joint});
+    for (const Plant& m : members) models.push_back({&m, joint});
     solver.tolerance = ro.tolerance;
     solver.objective_scaling = 1.0;  // its objective carries the members' deviations; measured unscaled
     solver.fast_step_computation = false;
     W << Eigen::Matrix<double, N, 1>::Constant(ro.angle_weight), Eigen::Matrix<double, N, 1>::Constant(ro.velocity_weight);
   }
-  Gains gains_on(const Samples<2 * N>& s) const { return design_chain_tvlqr<N>(c, joint, s, co.steps, ro.tvlqr).K; }
-  double judged(const Samples<2 * N>& s, const Gains& K) const { return median_error<N>(held_out, joint, s, K, co.steps, limit); }
+  Gains gains_on(const Samples<2 * N>& s) const { return design_chain_tvlqr(c, joint, s, co.steps, ro.tvlqr).K; }
+  double judged(const Samples<2 * N>& s, const Gains& K) const { return median_error(held_out, joint, s, K, co.steps, limit); }
 
   // One solve from `current` under its gains; a solved `next` is judged on the held-out
   // chains under the TVLQR designed on it (every flight of a chain nominal redesigns it:
@@ -110,9 +111,9 @@ struct Ensemble {
   RobustRound round(const Samples<2 * N>& current, const Gains& gains, Samples<2 * N>& next, Gains& next_gains) const {
     const auto r0 = std::chrono::steady_clock::now();
     RobustRound rr;
-    for (double v : chain_flight_errors<N>(members, joint, current, gains, co.steps, limit)) rr.member_error_before += v / ro.members;
+    for (double v : chain_flight_errors(members, joint, current, gains, co.steps, limit)) rr.member_error_before += v / ro.members;
     std::vector<Eigen::Matrix<double, 2 * N, 1>> terminal;
-    rr.solve = collocation::solve_ensemble_shooting<2 * N>(ChainInputModel<N>{&c, joint}, models, current.x.front(), current.x.back(),
+    rr.solve = collocation::solve_ensemble_shooting<2 * N>(PlantInputModel<Plant>{&c, joint}, models, current.x.front(), current.x.back(),
                                                            setup, {gains, W, ro.weight, ro.terminal_weight}, current, solver, next,
                                                            terminal);
     for (const auto& d : terminal) rr.member_error_after += d.template lpNorm<1>() / terminal.size();
@@ -126,23 +127,24 @@ struct Ensemble {
 };
 }  // namespace
 
-template <int N>
-ChainRobustResult<N> robust_chain_nominal(const ChainModel<N>& c, const ChainCase& cs, const Samples<2 * N>& start,
-                                          const ChainCollocationOptions& co, const ChainRobustOptions& ro) {
+template <class Plant>
+ChainRobustResult<Plant::kDof> robust_chain_nominal(const Plant& c, const ChainCase& cs, const Samples<2 * Plant::kDof>& start,
+                                                    const ChainCollocationOptions& co, const ChainRobustOptions& ro) {
+  constexpr int N = Plant::kDof;
   co.validate();
   ro.validate();
   const auto t0 = std::chrono::steady_clock::now();
-  const Ensemble<N> e(c, cs, start.T, co, ro);
+  const Ensemble<Plant> e(c, cs, start.T, co, ro);
   ChainRobustResult<N> out;
   out.result.samples = start;
   Samples<2 * N> current = start;
-  typename Ensemble<N>::Gains gains = e.gains_on(current);
+  typename Ensemble<Plant>::Gains gains = e.gains_on(current);
   out.start_validation = e.judged(current, gains);
   double best = out.start_validation;  // a round must beat the start to replace it
   int iterations = 0;
   for (int round = 0; round < ro.rounds; ++round) {
     Samples<2 * N> next;
-    typename Ensemble<N>::Gains next_gains;
+    typename Ensemble<Plant>::Gains next_gains;
     const RobustRound rr = e.round(current, gains, next, next_gains);
     out.rounds.push_back(rr);
     iterations += rr.solve.iterations;
@@ -164,19 +166,17 @@ ChainRobustResult<N> robust_chain_nominal(const ChainModel<N>& c, const ChainCas
   out.result.solve.iterations = iterations;
   out.result.T_free = out.result.samples.T;
   out.result.attempts = 1;
-  check_chain_samples<N>(c, e.joint, co.verify, out.result);
+  check_chain_samples(c, e.joint, co.verify, out.result);
   out.result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
 
-#define SWINGUP_CHAIN_ROBUST(N)                                                                                            \
-  template std::vector<double> chain_flight_errors<N>(const std::vector<ChainModel<N>>&, int, const Samples<2 * N>&,          \
-                                                      const std::vector<Eigen::Matrix<double, 1, 2 * N>>&, int, double);     \
-  template ChainRobustResult<N> robust_chain_nominal<N>(const ChainModel<N>&, const ChainCase&, const Samples<2 * N>&,       \
-                                                        const ChainCollocationOptions&, const ChainRobustOptions&);
-SWINGUP_CHAIN_ROBUST(2)
-SWINGUP_CHAIN_ROBUST(3)
-SWINGUP_CHAIN_ROBUST(4)
+#define SWINGUP_CHAIN_ROBUST(P)                                                                                            \
+  template std::vector<double> chain_flight_errors<P>(const std::vector<P>&, int, const Samples<2 * P::kDof>&,              \
+                                                      const std::vector<Eigen::Matrix<double, 1, 2 * P::kDof>>&, int, double); \
+  template ChainRobustResult<P::kDof> robust_chain_nominal<P>(const P&, const ChainCase&, const Samples<2 * P::kDof>&,        \
+                                                              const ChainCollocationOptions&, const ChainRobustOptions&);
+SWINGUP_FOR_EACH_PLANT(SWINGUP_CHAIN_ROBUST)
 #undef SWINGUP_CHAIN_ROBUST
 
 }  // namespace swingup

@@ -17,7 +17,7 @@ namespace swingup {
 struct ChainRobustOptions {
   int members = 6;          ///< perturbed chains in the ensemble, the same every round
   int validation = 100;     ///< held-out chains from the same distribution
-  double spread = 0.10;     ///< relative, uniform, on every mass, length and inertia (perturbed_chain's)
+  double spread = 0.10;     ///< relative, uniform, on every mass, length and inertia (perturbed_plant's)
   std::uint64_t seed = 1;   ///< of the draws
   int rounds = 2;
   double weight = 10.0;     ///< of the members' mean weighted squared deviation
@@ -45,14 +45,14 @@ struct ChainRobustResult {
 
 /// |x(T) - x_goal|_1 (angles wrapped) of each chain flying `s` under the gains K (one per
 /// sample, held), |u| clipped to `limit` if > 0, RK4 at `steps` per sample; +inf if it blows up.
-template <int N>
-std::vector<double> chain_flight_errors(const std::vector<ChainModel<N>>& plants, int joint, const Samples<2 * N>& s,
-                                        const std::vector<Eigen::Matrix<double, 1, 2 * N>>& K, int steps, double limit);
+template <class Plant>
+std::vector<double> chain_flight_errors(const std::vector<Plant>& plants, int joint, const Samples<2 * Plant::kDof>& s,
+                                        const std::vector<Eigen::Matrix<double, 1, 2 * Plant::kDof>>& K, int steps, double limit);
 
 /// Rounds of the ensemble solve from a verified chain nominal `start` of case `cs` on `c`;
 /// each solved round is judged on the held-out chains under the TVLQR designed on it.
-template <int N>
-ChainRobustResult<N> robust_chain_nominal(const ChainModel<N>& c, const ChainCase& cs, const Samples<2 * N>& start,
-                                          const ChainCollocationOptions& co, const ChainRobustOptions& ro);
+template <class Plant>
+ChainRobustResult<Plant::kDof> robust_chain_nominal(const Plant& c, const ChainCase& cs, const Samples<2 * Plant::kDof>& start,
+                                                    const ChainCollocationOptions& co, const ChainRobustOptions& ro);
 
 }  // namespace swingup

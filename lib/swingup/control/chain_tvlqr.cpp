@@ -8,8 +8,8 @@ namespace swingup {
 namespace {
 
 // The Jacobians [A B] of one sample's map x_k+1 = Phi(x_k, u_k) (`steps` RK4 steps).
-template <int N>
-void sample_map(const ChainInputModel<N>& m, const Eigen::Matrix<double, 2 * N, 1>& x0, double u, double h, int steps,
+template <class Plant, int N = Plant::kDof>
+void sample_map(const PlantInputModel<Plant>& m, const Eigen::Matrix<double, 2 * N, 1>& x0, double u, double h, int steps,
                 Eigen::Matrix<double, 2 * N, 2 * N>& A, Eigen::Matrix<double, 2 * N, 1>& B) {
   constexpr int NX = 2 * N, P = NX + 1;
   Eigen::Matrix<double, NX, 1> x = x0;
@@ -41,12 +41,13 @@ struct Riccati {
 
 }  // namespace
 
-template <int N>
-ChainTvlqr<N> design_chain_tvlqr(const ChainModel<N>& model, int joint, const Samples<2 * N>& nominal, int steps,
-                                 const ChainLqrWeights& w) {
+template <class Plant>
+ChainTvlqr<Plant::kDof> design_chain_tvlqr(const Plant& model, int joint, const Samples<2 * Plant::kDof>& nominal, int steps,
+                                           const ChainLqrWeights& w) {
+  constexpr int N = Plant::kDof;
   w.validate();
-  const ChainModel<N> design = design_model(model);
-  const ChainInputModel<N> m{&design, joint};
+  const Plant design = design_model(model);
+  const PlantInputModel<Plant> m{&design, joint};
   const int n = nominal.samples();
   const double h = nominal.T / n;
   Riccati<N> ric;
@@ -57,7 +58,7 @@ ChainTvlqr<N> design_chain_tvlqr(const ChainModel<N>& model, int joint, const Sa
   Eigen::Matrix<double, 2 * N, 2 * N> A, P = ric.Q;
   Eigen::Matrix<double, 2 * N, 1> B;
   ChainTvlqr<N> out;
-  sample_map<N>(m, nominal.x.back(), 0.0, h, steps, A, B);
+  sample_map(m, nominal.x.back(), 0.0, h, steps, A, B);
   int it = 0;
   for (; it < 200000; ++it) {  // the goal's discrete algebraic Riccati equation, by iteration
     const Eigen::Matrix<double, 2 * N, 2 * N> before = P;
@@ -68,14 +69,15 @@ ChainTvlqr<N> design_chain_tvlqr(const ChainModel<N>& model, int joint, const Sa
     throw RiccatiError("TVLQR: the goal's discrete Riccati iteration did not converge (not stabilisable?)");
   out.K.resize(n);
   for (int k = n - 1; k >= 0; --k) {
-    sample_map<N>(m, nominal.x[k], nominal.u[k], h, steps, A, B);
+    sample_map(m, nominal.x[k], nominal.u[k], h, steps, A, B);
     out.K[k] = ric.step(A, B, P);
   }
   return out;
 }
 
-template ChainTvlqr<2> design_chain_tvlqr<2>(const ChainModel<2>&, int, const Samples<4>&, int, const ChainLqrWeights&);
-template ChainTvlqr<3> design_chain_tvlqr<3>(const ChainModel<3>&, int, const Samples<6>&, int, const ChainLqrWeights&);
-template ChainTvlqr<4> design_chain_tvlqr<4>(const ChainModel<4>&, int, const Samples<8>&, int, const ChainLqrWeights&);
+#define SWINGUP_CHAIN_TVLQR(P) \
+  template ChainTvlqr<P::kDof> design_chain_tvlqr<P>(const P&, int, const Samples<2 * P::kDof>&, int, const ChainLqrWeights&);
+SWINGUP_FOR_EACH_PLANT(SWINGUP_CHAIN_TVLQR)
+#undef SWINGUP_CHAIN_TVLQR
 
 }  // namespace swingup

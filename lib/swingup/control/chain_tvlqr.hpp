@@ -20,8 +20,8 @@ struct ChainTvlqr {
 /// Q = diag(angle, velocity) h and R = input h per sample of length h (the continuous
 /// cost's weights). Throws RiccatiError if the goal's discrete Riccati iteration does not
 /// converge (not stabilisable from the actuated joint).
-template <int N>
-ChainTvlqr<N> design_chain_tvlqr(const ChainModel<N>& model, int joint, const Samples<2 * N>& nominal, int steps,
-                                 const ChainLqrWeights& w);
+template <class Plant>
+ChainTvlqr<Plant::kDof> design_chain_tvlqr(const Plant& model, int joint, const Samples<2 * Plant::kDof>& nominal, int steps,
+                                           const ChainLqrWeights& w);
 
 }  // namespace swingup

@@ -25,6 +25,7 @@
 #include <string>
 
 #include "swingup/enum_names.hpp"
+#include "swingup/model/plant.hpp"
 
 namespace swingup {
 
@@ -42,7 +43,7 @@ inline constexpr Named<AngleZero> kAngleZeroNames[] = {{AngleZero::Upright, "upr
 template <int N>
 struct ChainParams {
   static_assert(N >= 2 && N <= 4, "chains of 2 to 4 links");
-  static constexpr int kLinks = N;
+  static constexpr int kLinks = N, kDof = N;
   using VecN = Eigen::Matrix<double, N, 1>;
   VecN m = VecN::Ones();                 ///< link masses [kg]
   VecN L = VecN::Ones();                 ///< link lengths, joint i to joint i + 1 [m]
@@ -60,17 +61,6 @@ struct ChainParams {
   std::array<bool, N> actuated{};        ///< which joints a motor drives
 };
 
-/// A parameter outside its range: names the struct, the field, the value and the range.
-class InvalidParameter : public std::invalid_argument {
- public:
-  InvalidParameter(std::string field_, double value_, std::string range_)
-      : std::invalid_argument("ChainParams." + field_ + " = " + std::to_string(value_) + ": allowed " + range_),
-        field(std::move(field_)), value(value_), range(std::move(range_)) {}
-  std::string field;  ///< e.g. "m[2]" (0-based, as the struct holds it)
-  double value;
-  std::string range;
-};
-
 /// Throws InvalidParameter on the first field outside its range: masses, lengths and
 /// inertias positive (an inertia about the pivot at least m r^2), 0 <= r_i <= L_i, rotor
 /// inertias, friction and gravity non-negative, gear ratios positive, at least one
@@ -80,27 +70,27 @@ void validate(const ChainParams<N>& p) {
   auto field = [](const char* name, int i) { return std::string(name) + "[" + std::to_string(i) + "]"; };
   int actuated = 0;
   for (int i = 0; i < N; ++i) {
-    if (!(p.m(i) > 0 && std::isfinite(p.m(i)))) throw InvalidParameter(field("m", i), p.m(i), "(0, inf)");
-    if (!(p.L(i) > 0 && std::isfinite(p.L(i)))) throw InvalidParameter(field("L", i), p.L(i), "(0, inf)");
+    if (!(p.m(i) > 0 && std::isfinite(p.m(i)))) throw InvalidParameter("ChainParams", field("m", i), p.m(i), "(0, inf)");
+    if (!(p.L(i) > 0 && std::isfinite(p.L(i)))) throw InvalidParameter("ChainParams", field("L", i), p.L(i), "(0, inf)");
     if (!(p.r(i) >= 0 && p.r(i) <= p.L(i)))
-      throw InvalidParameter(field("r", i), p.r(i), "[0, L[" + std::to_string(i) + "] = " + std::to_string(p.L(i)) + "]");
+      throw InvalidParameter("ChainParams", field("r", i), p.r(i), "[0, L[" + std::to_string(i) + "] = " + std::to_string(p.L(i)) + "]");
     const double lo = p.inertia_about == InertiaAbout::Pivot ? p.m(i) * p.r(i) * p.r(i) : 0.0;
     if (!(p.I(i) > lo && std::isfinite(p.I(i))))
-      throw InvalidParameter(field("I", i), p.I(i), lo > 0 ? "(m r^2 = " + std::to_string(lo) + ", inf)" : "(0, inf)");
+      throw InvalidParameter("ChainParams", field("I", i), p.I(i), lo > 0 ? "(m r^2 = " + std::to_string(lo) + ", inf)" : "(0, inf)");
     if (!(p.rotor_inertia(i) >= 0 && std::isfinite(p.rotor_inertia(i))))
-      throw InvalidParameter(field("rotor_inertia", i), p.rotor_inertia(i), "[0, inf)");
+      throw InvalidParameter("ChainParams", field("rotor_inertia", i), p.rotor_inertia(i), "[0, inf)");
     if (!(p.gear_ratio(i) > 0 && std::isfinite(p.gear_ratio(i))))
-      throw InvalidParameter(field("gear_ratio", i), p.gear_ratio(i), "(0, inf)");
+      throw InvalidParameter("ChainParams", field("gear_ratio", i), p.gear_ratio(i), "(0, inf)");
     if (!(p.viscous(i) >= 0 && std::isfinite(p.viscous(i))))
-      throw InvalidParameter(field("viscous", i), p.viscous(i), "[0, inf)");
+      throw InvalidParameter("ChainParams", field("viscous", i), p.viscous(i), "[0, inf)");
     if (!(p.coulomb(i) >= 0 && std::isfinite(p.coulomb(i))))
-      throw InvalidParameter(field("coulomb", i), p.coulomb(i), "[0, inf)");
+      throw InvalidParameter("ChainParams", field("coulomb", i), p.coulomb(i), "[0, inf)");
     actuated += p.actuated[i] ? 1 : 0;
   }
   if (!(p.coulomb_scale > 0 && std::isfinite(p.coulomb_scale)))
-    throw InvalidParameter("coulomb_scale", p.coulomb_scale, "(0, inf)");
-  if (!(p.g >= 0 && std::isfinite(p.g))) throw InvalidParameter("g", p.g, "[0, inf)");
-  if (actuated == 0) throw InvalidParameter("actuated", 0, "at least one of joints 1.." + std::to_string(N));
+    throw InvalidParameter("ChainParams", "coulomb_scale", p.coulomb_scale, "(0, inf)");
+  if (!(p.g >= 0 && std::isfinite(p.g))) throw InvalidParameter("ChainParams", "g", p.g, "[0, inf)");
+  if (actuated == 0) throw InvalidParameter("ChainParams", "actuated", 0, "at least one of joints 1.." + std::to_string(N));
 }
 
 /// The parameter combinations the equations use, derived once (the model of the
@@ -111,7 +101,13 @@ template <int N>
 struct ChainModel {
   using VecN = Eigen::Matrix<double, N, 1>;
   using MatN = Eigen::Matrix<double, N, N>;
-  static constexpr int kLinks = N;
+  static constexpr int kLinks = N, kDof = N;
+  static constexpr const char* kKind = "chain";
+  using Params = ChainParams<N>;
+  static constexpr bool is_angle(int) { return true; }
+  /// A [plant] of kind "chain" whose plant.mass has N entries (model/chain_config.cpp).
+  static bool fits(TableReader& plant);
+  static Params read(TableReader& plant);
   ChainParams<N> params;
   VecN d, a;
   MatN b;          ///< symmetric, zero diagonal
@@ -149,6 +145,11 @@ ChainModel<N> make_chain_model(const ChainParams<N>& p) {
   }
   c.offset = p.zero == AngleZero::Hanging ? M_PI : 0.0;
   return c;
+}
+
+template <int N>
+ChainModel<N> make_model(const ChainParams<N>& p) {
+  return make_chain_model(p);
 }
 
 namespace chain_detail {
@@ -301,11 +302,7 @@ S total_energy(const ChainModel<N>& c, const chain_detail::NonDeduced<Eigen::Mat
 ///   d ddq/dq = -M^-1 T^T (dE/dtheta) T,  d ddq/d dq = -M^-1 (T^T (dE/dw) T + dF/d dq),
 ///   d ddq/dtau = M^-1 S.
 template <int N>
-struct ChainLinearisation {
-  Eigen::Matrix<double, 2 * N, 2 * N> A;
-  Eigen::Matrix<double, 2 * N, N> B;
-  Eigen::Matrix<double, 2 * N, 1> dx;
-};
+using ChainLinearisation = PlantLinearisation<N>;
 
 template <int N>
 ChainLinearisation<N> linearise(const ChainModel<N>& c, const chain_detail::NonDeduced<Eigen::Matrix<double, 2 * N, 1>>& x,
@@ -350,19 +347,6 @@ ChainLinearisation<N> linearise(const ChainModel<N>& c, const chain_detail::NonD
   return lin;
 }
 
-/// The one actuated joint (0-based); throws std::invalid_argument unless exactly one is
-/// (the swing-up transcription and the TVLQR take a scalar input).
-template <int N>
-int single_actuated_joint(const ChainModel<N>& c) {
-  int joint = -1, count = 0;
-  for (int j = 0; j < N; ++j)
-    if (c.select(j) != 0) joint = j, ++count;
-  if (count != 1)
-    throw std::invalid_argument("the plant has " + std::to_string(count) +
-                                " actuated joints; the swing-up and its TVLQR take exactly one");
-  return joint;
-}
-
 /// The model an LQR is designed on: the plant without Coulomb friction, whose smoothed
 /// slope at rest is no damping the plant has (docs/plants.md, 'Measured').
 template <int N>
@@ -372,26 +356,37 @@ ChainModel<N> design_model(const ChainModel<N>& c) {
   return make_chain_model(p);
 }
 
-/// The chain as rk4.hpp's model type: x = [q, dq], the input the torque of `joint`.
 template <int N>
-struct ChainInputModel {
-  static constexpr bool kSecondOrder = true;
-  const ChainModel<N>* c;
-  int joint;
-  /// External torques on every joint (a flight's disturbance steps; passive joints too);
-  /// the linearisation, for the solvers, leaves them out.
-  Eigen::Matrix<double, N, 1> d = Eigen::Matrix<double, N, 1>::Zero();
-  Eigen::Matrix<double, 2 * N, 1> derivative(const Eigen::Matrix<double, 2 * N, 1>& x, double u) const {
-    Eigen::Matrix<double, 2 * N, 1> dx;
-    dx.template head<N>() = x.template tail<N>();
-    dx.template tail<N>() = forward_dynamics<N>(*c, x.template head<N>(), x.template tail<N>(), Eigen::Matrix<double, N, 1>::Unit(joint) * u, d);
-    return dx;
+using ChainInputModel = PlantInputModel<ChainModel<N>>;
+
+/// The chain varied by `v` (model/plant.hpp): with a pivot inertia, the link's own
+/// inertia scales and its m r^2 part follows m and r. Throws InvalidParameter when the
+/// varied plant is not a valid one.
+template <int N>
+ChainParams<N> varied(const ChainParams<N>& p, const PlantVariation& v) {
+  ChainParams<N> q = p;
+  for (int i = 0; i < N; ++i) {
+    q.m(i) *= v.mass[i], q.L(i) *= v.length[i], q.r(i) *= v.length[i] * v.com[i];
+    if (q.inertia_about == InertiaAbout::Pivot)  // the link's own inertia moves; its m r^2 with m and r
+      q.I(i) = v.inertia[i] * (p.I(i) - p.m(i) * p.r(i) * p.r(i)) + q.m(i) * q.r(i) * q.r(i);
+    else
+      q.I(i) *= v.inertia[i];
+    q.viscous(i) += v.viscous[i], q.coulomb(i) += v.coulomb[i];
   }
-  void linearise(const Eigen::Matrix<double, 2 * N, 1>& x, double u, Eigen::Matrix<double, 2 * N, 1>& dx,
-                 Eigen::Matrix<double, 2 * N, 2 * N>& A, Eigen::Matrix<double, 2 * N, 1>& B) const {
-    const ChainLinearisation<N> lin = swingup::linearise<N>(*c, x, Eigen::Matrix<double, N, 1>::Unit(joint) * u);
-    dx = lin.dx, A = lin.A, B = lin.B.col(joint);
+  q.g *= v.gravity;
+  validate(q);
+  return q;
+}
+
+template <int N>
+PlantNominalValues nominal_values(const ChainParams<N>& p) {
+  PlantNominalValues v;
+  for (int i = 0; i < N; ++i) {
+    v.mass[i] = p.m(i), v.length[i] = p.L(i), v.com[i] = p.r(i);
+    v.inertia[i] = p.inertia_about == InertiaAbout::Pivot ? p.I(i) - p.m(i) * p.r(i) * p.r(i) : p.I(i);
   }
-};
+  v.gravity = p.g;
+  return v;
+}
 
 }  // namespace swingup

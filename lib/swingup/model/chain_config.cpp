@@ -1,6 +1,9 @@
 #include "swingup/model/chain_config.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
+#include <vector>
 
 #include "swingup/files/config_reader.hpp"
 
@@ -38,8 +41,20 @@ Eigen::Matrix<double, N, 1> per_link(TableReader& t, const std::string& key, Ran
   return v;
 }
 
+}  // namespace
+
 template <int N>
-ChainParams<N> read_params(TableReader& t) {
+bool ChainModel<N>::fits(TableReader& t) {
+  return t.has("mass") && static_cast<int>(t.number_list("mass", Range::any()).size()) == N;
+}
+
+// Called for ChainModel<2> also when plant.mass fits no chain: its count is then the error.
+template <int N>
+ChainParams<N> ChainModel<N>::read(TableReader& t) {
+  if (t.has("mass")) {
+    const int n = static_cast<int>(t.number_list("mass", Range::positive()).size());
+    if (n != N) t.fail("mass", "has " + std::to_string(n) + " entries; expected 2 to 4 (one per link)");
+  }
   ChainParams<N> p;
   p.m = per_link<N>(t, "mass", Range::positive(), 0, true);
   p.L = per_link<N>(t, "length", Range::positive(), 0, true);
@@ -67,6 +82,34 @@ ChainParams<N> read_params(TableReader& t) {
   }
   return p;
 }
+template struct ChainModel<2>;
+template struct ChainModel<3>;
+template struct ChainModel<4>;
+
+namespace {
+
+// The [plant] table read by the first registered model of its kind that fits it (by the
+// first of the kind when none does: its reader says why).
+AnyPlantParams read_any_params(TableReader& plant) {
+  const std::string kind = plant.string_or("kind", "chain");
+  std::vector<std::string> kinds;
+  std::optional<AnyPlantParams> out;
+  for_each_plant_model([&](auto tag) {
+    using M = typename decltype(tag)::type;
+    if (std::find(kinds.begin(), kinds.end(), M::kKind) == kinds.end()) kinds.push_back(M::kKind);
+    if (!out && kind == M::kKind && M::fits(plant)) out = M::read(plant);
+  });
+  if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) {
+    std::string allowed;
+    for (const std::string& k : kinds) allowed += (allowed.empty() ? "\"" : ", \"") + k + "\"";
+    plant.fail("kind", "= \"" + kind + "\" is not a plant kind; allowed: " + allowed);
+  }
+  for_each_plant_model([&](auto tag) {
+    using M = typename decltype(tag)::type;
+    if (!out && kind == M::kKind) out = M::read(plant);
+  });
+  return *out;
+}
 
 ChainCase read_case(TableReader& t, int n) {
   ChainCase c;
@@ -84,19 +127,13 @@ ChainCase read_case(TableReader& t, int n) {
 
 }  // namespace
 
-int links_of(const AnyChainParams& p) { return static_cast<int>(p.index()) + 2; }
-
-AnyChainModel make_any_chain_model(const AnyChainParams& p) {
-  return std::visit([](const auto& q) -> AnyChainModel { return make_chain_model(q); }, p);
-}
-
 bool is_chain_plant_file(const std::string& path) {
   try {
     const TomlDocument doc(path);
     TableReader root = doc.root();
     if (!root.has("plant")) return false;
     const TableReader plant = root.table("plant");
-    return plant.has("mass") && plant.has("actuated");  // both required here, neither an APP key
+    return plant.has("actuated") && (plant.has("kind") || plant.has("mass"));  // none of them an APP key
   } catch (const ConfigError&) {
     return false;
   }
@@ -116,14 +153,10 @@ ChainPlantConfig load_chain_config(const std::string& path) {
   out.file = path;
   out.name = plant.string_or("name", "");
   if (out.name.empty()) plant.fail("name", "missing; expected the plant's name");
-  const int n = static_cast<int>(plant.number_list("mass", Range::positive()).size());
-  if (n < 2 || n > 4) plant.fail("mass", "has " + std::to_string(n) + " entries; expected 2 to 4 (one per link)");
-  if (n == 2) out.params = read_params<2>(plant);
-  if (n == 3) out.params = read_params<3>(plant);
-  if (n == 4) out.params = read_params<4>(plant);
+  out.params = read_any_params(plant);
   plant.finish();
   TableReader cs = root.table("case");
-  out.chain_case = read_case(cs, n);
+  out.chain_case = read_case(cs, dof_of(out.params));
   root.finish();
   return out;
 }

@@ -1,17 +1,15 @@
 #pragma once
-// A plant file (docs/plants.md, 'Plant files'): a [plant] table that gives a ChainParams
-// of 2 to 4 links, and the [case] it is flown in (start, target, torque limit). The
-// number of links is the length of plant.mass; every other per-link array must match.
+// A plant file (docs/plants.md, 'Plant files'): a [plant] table of one registered kind
+// (plant.kind, "chain" when absent: model/plant_kinds.hpp) and the [case] it is flown in
+// (start, target, torque limit). A chain's number of links is the length of plant.mass;
+// every other per-link array must match.
 #include <string>
 #include <variant>
 #include <vector>
 
-#include "swingup/model/chain.hpp"
+#include "swingup/model/plant_kinds.hpp"
 
 namespace swingup {
-
-using AnyChainParams = std::variant<ChainParams<2>, ChainParams<3>, ChainParams<4>>;
-using AnyChainModel = std::variant<ChainModel<2>, ChainModel<3>, ChainModel<4>>;
 
 /// Hanging at rest to upright at rest, with a torque limit on each actuated joint.
 struct ChainCase {
@@ -23,7 +21,7 @@ struct ChainCase {
 struct ChainPlantConfig {
   std::string file;   ///< as given
   std::string name;   ///< plant.name
-  AnyChainParams params;
+  AnyPlantParams params;
   ChainCase chain_case;
 };
 
@@ -31,15 +29,13 @@ struct ChainPlantConfig {
 /// the allowed range, also for a parameter that validate() refuses.
 ChainPlantConfig load_chain_config(const std::string& path);
 
-AnyChainModel make_any_chain_model(const AnyChainParams& p);
-/// True when `path` is a TOML file whose [plant] table has `mass` and `actuated` (a plant
-/// file, not a case config of the APP, whose [plant] has neither; a case config with a
-/// mistyped `mass` stays a case config and is refused for that key); false also when it
-/// cannot be parsed (its reader then reports why).
+/// True when `path` is a TOML file whose [plant] table has `actuated` and `kind` or
+/// `mass` (a plant file, not a case config of the APP, whose [plant] has none of them; a
+/// case config with a mistyped `mass` stays a case config and is refused for that key);
+/// false also when it cannot be parsed (its reader then reports why).
 bool is_chain_plant_file(const std::string& path);
 /// ConfigError (exit 2) if `path` is a plant file: for the readers of the APP's case and
 /// sweep configs, whose stages (eq. 6, eq. 10, NFTSMC, SMC, the sweeps) fly the APP only.
 void refuse_plant_file(const std::string& path, const std::string& command_kind);
-int links_of(const AnyChainParams& p);
 
 }  // namespace swingup

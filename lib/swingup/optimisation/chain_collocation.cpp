@@ -39,9 +39,9 @@ struct HeldChainRhs {
   }
 };
 
-template <int N>
+template <class Plant, int N = Plant::kDof>
 int chain_rhs(const void* model, double u, const double* y, double* dy) {
-  const auto* m = static_cast<const ChainInputModel<N>*>(model);
+  const auto* m = static_cast<const PlantInputModel<Plant>*>(model);
   const Eigen::Map<const Eigen::Matrix<double, 2 * N, 1>> x(y);
   Eigen::Map<Eigen::Matrix<double, 2 * N, 1>> d(dy);
   d = m->derivative(x, u);
@@ -79,10 +79,11 @@ void check_grids(const ChainCase& cs, const ChainCollocationOptions& o, double T
 
 }  // namespace
 
-template <int N>
-void check_chain_samples(const ChainModel<N>& c, int joint, const IntegratorOptions& verify, ChainCollocationResult<N>& r) {
-  const ChainInputModel<N> model{&c, joint};
-  HeldChainRhs rhs{&model, &chain_rhs<N>, 0.0};
+template <class Plant>
+void check_chain_samples(const Plant& c, int joint, const IntegratorOptions& verify, ChainCollocationResult<Plant::kDof>& r) {
+  constexpr int N = Plant::kDof;
+  const PlantInputModel<Plant> model{&c, joint};
+  HeldChainRhs rhs{&model, &chain_rhs<Plant>, 0.0};
   ErkSolver solver(2 * N, verify, &HeldChainRhs::rhs, &rhs);
   const int n = r.samples.samples();
   const double h = r.samples.T / n;
@@ -98,8 +99,9 @@ void check_chain_samples(const ChainModel<N>& c, int joint, const IntegratorOpti
   }
 }
 
-template <int N>
-ChainCollocationResult<N> collocate_chain(const ChainModel<N>& c, const ChainCase& cs, const ChainCollocationOptions& o) {
+template <class Plant>
+ChainCollocationResult<Plant::kDof> collocate_chain(const Plant& c, const ChainCase& cs, const ChainCollocationOptions& o) {
+  constexpr int N = Plant::kDof;
   o.validate();
   if (!(cs.T_max * o.rate_hz <= 200000))
     throw std::invalid_argument("ChainCollocationOptions.rate_hz = " + std::to_string(o.rate_hz) +
@@ -116,7 +118,7 @@ ChainCollocationResult<N> collocate_chain(const ChainModel<N>& c, const ChainCas
   setup.steps = o.free_steps * o.coarse;  // the fine grid's RK4 step length on the coarse grid
   setup.segment = o.segment;
   setup.input_scale = limit > 0 ? limit : 1.0;
-  const ChainInputModel<N> model{&c, joint};
+  const PlantInputModel<Plant> model{&c, joint};
   const double T0 = 0.5 * (cs.T_min + cs.T_max), free_rate = o.rate_hz / o.coarse;
   check_grids(cs, o, T0);
   const collocation::SolveOptions solver = collocation::with_objective_scaling(o.solver, o.objective.kind);
@@ -150,13 +152,15 @@ ChainCollocationResult<N> collocate_chain(const ChainModel<N>& c, const ChainCas
     r.solve.iterations += free.iterations;
     r.solve.seconds += free.seconds;
   }
-  if (!r.samples.x.empty()) check_chain_samples<N>(c, joint, o.verify, r);
+  if (!r.samples.x.empty()) check_chain_samples(c, joint, o.verify, r);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
 
-template ChainCollocationResult<2> collocate_chain<2>(const ChainModel<2>&, const ChainCase&, const ChainCollocationOptions&);
-template ChainCollocationResult<3> collocate_chain<3>(const ChainModel<3>&, const ChainCase&, const ChainCollocationOptions&);
-template ChainCollocationResult<4> collocate_chain<4>(const ChainModel<4>&, const ChainCase&, const ChainCollocationOptions&);
+#define SWINGUP_CHAIN_COLLOCATION(P)                                                                        \
+  template ChainCollocationResult<P::kDof> collocate_chain<P>(const P&, const ChainCase&, const ChainCollocationOptions&); \
+  template void check_chain_samples<P>(const P&, int, const IntegratorOptions&, ChainCollocationResult<P::kDof>&);
+SWINGUP_FOR_EACH_PLANT(SWINGUP_CHAIN_COLLOCATION)
+#undef SWINGUP_CHAIN_COLLOCATION
 
 }  // namespace swingup

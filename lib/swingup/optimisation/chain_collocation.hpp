@@ -51,11 +51,11 @@ struct ChainCollocationResult {
 
 /// Throws std::invalid_argument if the plant does not have exactly one actuated joint
 /// (the transcription's input is a scalar).
-template <int N>
-ChainCollocationResult<N> collocate_chain(const ChainModel<N>& c, const ChainCase& cs, const ChainCollocationOptions& o);
+template <class Plant>
+ChainCollocationResult<Plant::kDof> collocate_chain(const Plant& c, const ChainCase& cs, const ChainCollocationOptions& o);
 
 /// The re-integration check alone.
-template <int N>
-void check_chain_samples(const ChainModel<N>& c, int joint, const IntegratorOptions& verify, ChainCollocationResult<N>& r);
+template <class Plant>
+void check_chain_samples(const Plant& c, int joint, const IntegratorOptions& verify, ChainCollocationResult<Plant::kDof>& r);
 
 }  // namespace swingup

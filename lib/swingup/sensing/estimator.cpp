@@ -186,7 +186,8 @@ template <class Plant>
 auto BasicEstimator<Plant>::turns(const Angles& y) const -> StateVec {
   StateVec t = StateVec::Zero();
   if constexpr (Plant::kWrapsAngles)
-    for (int j = 0; j < N; ++j) t(j) = kTwoPi * std::nearbyint((y(j) - d_->x_star(j)) / kTwoPi);
+    for (int j = 0; j < N; ++j)
+      if (Plant::wraps(j)) t(j) = kTwoPi * std::nearbyint((y(j) - d_->x_star(j)) / kTwoPi);
   return t;
 }
 
@@ -264,9 +265,9 @@ auto BasicEstimator<Plant>::update(long sample, const Angles& y, double tau_prev
   template BasicEstimatorDesign<PLANT> design_estimator<PLANT>(const BasicSensingParams<PLANT::kJoints>&, const PLANT&, \
                                                                const BasicEstimatorDesign<PLANT>::StateVec&, double, double);
 SWINGUP_ESTIMATOR(AppEstimatorPlant)
-SWINGUP_ESTIMATOR(ChainEstimatorPlant<2>)
-SWINGUP_ESTIMATOR(ChainEstimatorPlant<3>)
-SWINGUP_ESTIMATOR(ChainEstimatorPlant<4>)
+#define SWINGUP_PLANT_ESTIMATOR(P) SWINGUP_ESTIMATOR(PlantEstimatorModel<P>)
+SWINGUP_FOR_EACH_PLANT(SWINGUP_PLANT_ESTIMATOR)
+#undef SWINGUP_PLANT_ESTIMATOR
 #undef SWINGUP_ESTIMATOR
 template struct BasicSensingParams<2>;
 template struct BasicSensingParams<3>;

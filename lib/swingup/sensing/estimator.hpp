@@ -17,14 +17,14 @@
 //
 // The design (gains, covariances) is made once per case on the nominal model and shared
 // read-only; an Estimator is one trial's state: fixed-size, no allocation per sample.
-// Generic over the plant (the APP, a chain of 2 to 4 links with one actuated joint:
-// docs/plants.md, 'Sensing'): the estimators need its RK4 right-hand side and its
-// linearisation, nothing else.
+// Generic over the plant (the APP, every registered plant kind with one actuated
+// coordinate: docs/plants.md, 'Sensing'): the estimators need its RK4 right-hand side and
+// its linearisation, nothing else.
 #include <array>
 #include <string>
 
 #include "swingup/enum_names.hpp"
-#include "swingup/model/chain.hpp"
+#include "swingup/model/plant_kinds.hpp"
 #include "swingup/model/model.hpp"
 #include "swingup/sensing/sensor.hpp"
 
@@ -81,21 +81,26 @@ struct AppEstimatorPlant {
   static constexpr int kJoints = 3;
   /// false: the APP's LQR acts on x - x* unwrapped, and so does its observer.
   static constexpr bool kWrapsAngles = false;
+  static constexpr bool wraps(int) { return false; }
   PlantCoefficients model;
   PlantModel dynamics() const { return {&model}; }
 };
-/// The model a chain's estimator predicts with: the chain and its actuated joint.
-template <int N>
-struct ChainEstimatorPlant {
-  static constexpr int kJoints = N;
-  /// true: a chain's goal LQR acts on the wrapped error, so its observer filters the
-  /// measurement's offset from the goal within a turn and puts the estimate back on the
-  /// measurement's turn.
+/// The model a registered plant's estimator predicts with (model/plant_kinds.hpp): the
+/// plant and its actuated coordinate.
+template <class Model>
+struct PlantEstimatorModel {
+  static constexpr int kJoints = Model::kDof;
+  /// true: a plant's goal LQR acts on the error with its angles wrapped, so its observer
+  /// filters each angle's offset from the goal within a turn and puts the estimate back
+  /// on the measurement's turn (only where Model::is_angle).
   static constexpr bool kWrapsAngles = true;
-  ChainModel<N> model;
+  static constexpr bool wraps(int i) { return Model::is_angle(i); }
+  Model model;
   int joint = 0;
-  ChainInputModel<N> dynamics() const { return {&model, joint}; }
+  PlantInputModel<Model> dynamics() const { return {&model, joint}; }
 };
+template <int N>
+using ChainEstimatorPlant = PlantEstimatorModel<ChainModel<N>>;
 
 /// What the estimators assume, designed once per case (Pipeline::estimator).
 template <class Plant>

@@ -24,9 +24,10 @@ void ChainBalanceOptions::validate() const {
 namespace {
 
 
-template <int N>
-ChainBalanceResult fly(const ChainModel<N>& c, const ChainCase& cs, const ChainLqr& lqr, const ChainBalanceOptions& o,
+template <class Plant>
+ChainBalanceResult fly(const Plant& c, const ChainCase& cs, const ChainLqr& lqr, const ChainBalanceOptions& o,
                        const std::vector<double>* start) {
+  constexpr int N = Plant::kDof;
   using VecX = Eigen::Matrix<double, 2 * N, 1>;
   using VecN = Eigen::Matrix<double, N, 1>;
   VecX goal, x;
@@ -43,7 +44,8 @@ ChainBalanceResult fly(const ChainModel<N>& c, const ChainCase& cs, const ChainL
   const double h = o.step;
   for (long k = 0; k < steps; ++k) {
     VecX e = x - goal;
-    for (int i = 0; i < N; ++i) e(i) = wrap_to_upright(e(i));
+    for (int i = 0; i < N; ++i)
+      if (Plant::is_angle(i)) e(i) = wrap_to_upright(e(i));
     VecN tau = VecN::Zero();
     for (int j = 0, a = 0; j < N; ++j) {  // u = -K e row by row: no allocation in the loop
       if (c.select(j) == 0) continue;
@@ -54,15 +56,20 @@ ChainBalanceResult fly(const ChainModel<N>& c, const ChainCase& cs, const ChainL
       tau(j) = std::clamp(u, -lim, lim);
       r.max_torque = std::max(r.max_torque, std::abs(tau(j)));
     }
-    const VecX k1 = state_derivative<N>(c, x, tau), k2 = state_derivative<N>(c, x + h / 2 * k1, tau);
-    const VecX k3 = state_derivative<N>(c, x + h / 2 * k2, tau), k4 = state_derivative<N>(c, x + h * k3, tau);
+    const auto f = [&](const VecX& y) {
+      VecX d;
+      d << y.template tail<N>(), forward_dynamics(c, y.template head<N>(), y.template tail<N>(), tau);
+      return d;
+    };
+    const VecX k1 = f(x), k2 = f(x + h / 2 * k1), k3 = f(x + h / 2 * k2), k4 = f(x + h * k3);
     x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
     if (!x.allFinite()) break;
     r.steps = k + 1;
   }
   r.final_state.assign(x.data(), x.data() + 2 * N);
   for (int i = 0; i < N; ++i) {
-    r.final_angle_error = std::max(r.final_angle_error, std::abs(wrap_to_upright(x(i) - goal(i))));
+    const double e = Plant::is_angle(i) ? wrap_to_upright(x(i) - goal(i)) : x(i) - goal(i);
+    r.final_angle_error = std::max(r.final_angle_error, std::abs(e));
     r.final_velocity = std::max(r.final_velocity, std::abs(x(N + i)));
   }
   r.success = x.allFinite() && r.final_angle_error < o.angle_tolerance && r.final_velocity < o.velocity_tolerance;
@@ -71,13 +78,13 @@ ChainBalanceResult fly(const ChainModel<N>& c, const ChainCase& cs, const ChainL
 
 }  // namespace
 
-ChainBalanceResult fly_chain_balance(const AnyChainModel& model, const ChainCase& cs, const ChainLqr& lqr,
+ChainBalanceResult fly_chain_balance(const AnyPlantModel& model, const ChainCase& cs, const ChainLqr& lqr,
                                      const ChainBalanceOptions& o) {
   o.validate();
   return std::visit([&](const auto& c) { return fly(c, cs, lqr, o, nullptr); }, model);
 }
 
-ChainBalanceResult fly_chain_balance_from(const AnyChainModel& model, const ChainCase& cs, const ChainLqr& lqr,
+ChainBalanceResult fly_chain_balance_from(const AnyPlantModel& model, const ChainCase& cs, const ChainLqr& lqr,
                                           const ChainBalanceOptions& o, const std::vector<double>& start) {
   o.validate();
   if (start.size() != cs.target.size())

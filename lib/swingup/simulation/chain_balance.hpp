@@ -31,11 +31,11 @@ struct ChainBalanceResult {
   long steps = 0;
 };
 
-ChainBalanceResult fly_chain_balance(const AnyChainModel& model, const ChainCase& cs, const ChainLqr& lqr,
+ChainBalanceResult fly_chain_balance(const AnyPlantModel& model, const ChainCase& cs, const ChainLqr& lqr,
                                      const ChainBalanceOptions& o);
 /// The same from a given start state [q, dq] (2N values; `o.offset` and `o.seed` unused):
 /// the region of attraction's flights (montecarlo/roa.hpp).
-ChainBalanceResult fly_chain_balance_from(const AnyChainModel& model, const ChainCase& cs, const ChainLqr& lqr,
+ChainBalanceResult fly_chain_balance_from(const AnyPlantModel& model, const ChainCase& cs, const ChainLqr& lqr,
                                           const ChainBalanceOptions& o, const std::vector<double>& start);
 
 }  // namespace swingup

@@ -23,25 +23,26 @@ void ChainFlightOptions::validate() const {
   if (!(velocity_tolerance > 0 && velocity_tolerance < 1e6)) bad("velocity_tolerance", velocity_tolerance, "(0, 1e6) rad/s");
 }
 
-template <int N>
-ChainTrialInputs<N> ChainTrialInputs<N>::nominal(const ChainCase& cs, const Samples<2 * N>& nominal) {
+template <class Plant>
+ChainTrialInputs<Plant> ChainTrialInputs<Plant>::nominal(const ChainCase& cs, const Samples<2 * N>& nominal) {
   ChainTrialInputs in;
   in.x0 = nominal.x.front();
   in.torque_limit = cs.torque_limit;
   return in;
 }
 
-template <int N>
-ChainFlightResult fly_chain_nominal(const ChainModel<N>& plant, int joint, const ChainCase& cs, const Samples<2 * N>& nominal,
-                                    const ChainTvlqr<N>& tvlqr, const ChainFlightOptions& o) {
+template <class Plant>
+ChainFlightResult fly_chain_nominal(const Plant& plant, int joint, const ChainCase& cs, const Samples<2 * Plant::kDof>& nominal,
+                                    const ChainTvlqr<Plant::kDof>& tvlqr, const ChainFlightOptions& o) {
+  constexpr int N = Plant::kDof;
   Eigen::Matrix<double, 2 * N, 1> goal;
   for (int i = 0; i < 2 * N; ++i) goal(i) = cs.target[i];
-  return fly_chain<N>(plant, joint, nominal, tvlqr, o, ChainTrialInputs<N>::nominal(cs, nominal), goal);
+  return fly_chain(plant, joint, nominal, tvlqr, o, ChainTrialInputs<Plant>::nominal(cs, nominal), goal);
 }
 
 namespace {
-template <int N>
-void check_inputs(const ChainTrialInputs<N>& in) {
+template <class Plant, int N = Plant::kDof>
+void check_inputs(const ChainTrialInputs<Plant>& in) {
   const char* S = "ChainTrialInputs";
   require_option(in.delay_samples >= 0 && in.delay_samples <= kMaxChainDelay, S, "delay_samples", in.delay_samples,
                  "[0, " + std::to_string(kMaxChainDelay) + "]");
@@ -56,13 +57,13 @@ void check_inputs(const ChainTrialInputs<N>& in) {
 // The sensors and the estimator of one flight (sensing/): the encoders read the (delayed,
 // noisy) angles, the sensor's own delay follows, and the estimator's output is what the
 // controller sees; estimator "none" passes the velocities through the same delay.
-template <int N>
+template <class Plant, int N = Plant::kDof>
 struct ChainSensing {
-  using Design = BasicEstimatorDesign<ChainEstimatorPlant<N>>;
+  using Design = BasicEstimatorDesign<PlantEstimatorModel<Plant>>;
   using VecX = Eigen::Matrix<double, 2 * N, 1>;
   const Design* d;
   BasicDelayLine<N> q_line, dq_line;
-  BasicEstimator<ChainEstimatorPlant<N>> estimator;
+  BasicEstimator<PlantEstimatorModel<Plant>> estimator;
   VecX error_max = VecX::Zero(), error_sq = VecX::Zero();
   long readings = 0;
   ChainSensing(const Design* design, double h)
@@ -94,8 +95,8 @@ struct ChainSensing {
 };
 
 // The steps' torques on each joint over the sample whose middle is at `mid`.
-template <int N>
-Eigen::Matrix<double, N, 1> step_torques(const ChainTrialInputs<N>& in, double mid) {
+template <class Plant, int N = Plant::kDof>
+Eigen::Matrix<double, N, 1> step_torques(const ChainTrialInputs<Plant>& in, double mid) {
   Eigen::Matrix<double, N, 1> d = Eigen::Matrix<double, N, 1>::Zero();
   for (int i = 0; i < in.n_steps; ++i)
     if (mid >= in.steps[i].t_on && mid < in.steps[i].t_off) d(in.steps[i].joint) += in.steps[i].amplitude;
@@ -105,17 +106,18 @@ Eigen::Matrix<double, N, 1> step_torques(const ChainTrialInputs<N>& in, double m
 // n RK4 steps of length hs from t0, each under the actuator's mean output over the step
 // (ActuatorSegment::mean, closed form), held: exact for any lag the step does not resolve,
 // second order in the step where it does.
-template <int N>
-void lagged_rk4(const ChainInputModel<N>& m, const ActuatorSegment& act, Eigen::Matrix<double, 2 * N, 1>& x, double t0, double hs,
+template <class Plant, int N = Plant::kDof>
+void lagged_rk4(const PlantInputModel<Plant>& m, const ActuatorSegment& act, Eigen::Matrix<double, 2 * N, 1>& x, double t0, double hs,
                 int n) {
   for (int i = 0; i < n; ++i) rk4::integrate<2 * N>(m, x, act.mean(t0 + i * hs, t0 + (i + 1) * hs), hs, 1);
 }
 
 // The error from the goal, its angles wrapped.
-template <int N>
+template <class Plant, int N = Plant::kDof>
 Eigen::Matrix<double, 2 * N, 1> goal_error(const Eigen::Matrix<double, 2 * N, 1>& x, const Eigen::Matrix<double, 2 * N, 1>& goal) {
   Eigen::Matrix<double, 2 * N, 1> e = x - goal;
-  for (int i = 0; i < N; ++i) e(i) = wrap_to_upright(e(i));
+  for (int i = 0; i < N; ++i)
+    if (Plant::is_angle(i)) e(i) = wrap_to_upright(e(i));
   return e;
 }
 template <int N>
@@ -124,17 +126,17 @@ bool within(const Eigen::Matrix<double, 2 * N, 1>& e, const ChainFlightOptions& 
 }
 // The end-of-flight metrics of the final state x after `flown` samples of length h, the
 // nominal's n among them; `last_outside`: the last sample after the hand-over outside the tolerances.
-template <int N>
+template <class Plant, int N = Plant::kDof>
 void finish(ChainFlightResult& r, const Eigen::Matrix<double, 2 * N, 1>& x, const Eigen::Matrix<double, 2 * N, 1>& goal,
             const ChainFlightOptions& o, long flown, long saturated, long n, long last_outside, double h) {
   r.saturated_fraction = flown > 0 ? static_cast<double>(saturated) / flown : 0.0;
-  if (flown == n && x.allFinite()) r.switch_error_l1 = goal_error<N>(x, goal).template lpNorm<1>();  // no balance after it
+  if (flown == n && x.allFinite()) r.switch_error_l1 = goal_error<Plant>(x, goal).template lpNorm<1>();  // no balance after it
   r.finite = x.allFinite();
   if (!r.finite) {
     r.final_angle_error = r.final_velocity = INFINITY;
     return;
   }
-  const Eigen::Matrix<double, 2 * N, 1> e = goal_error<N>(x, goal);
+  const Eigen::Matrix<double, 2 * N, 1> e = goal_error<Plant>(x, goal);
   r.final_angle_error = e.template head<N>().cwiseAbs().maxCoeff();
   r.final_velocity = e.template tail<N>().cwiseAbs().maxCoeff();
   r.final_error_l1 = e.template lpNorm<1>();
@@ -143,14 +145,15 @@ void finish(ChainFlightResult& r, const Eigen::Matrix<double, 2 * N, 1>& x, cons
 }
 }  // namespace
 
-template <int N>
-ChainFlightResult fly_chain(const ChainModel<N>& plant, int joint, const Samples<2 * N>& nominal, const ChainTvlqr<N>& tvlqr,
-                            const ChainFlightOptions& o, const ChainTrialInputs<N>& in,
-                            const Eigen::Matrix<double, 2 * N, 1>& goal, std::vector<ChainTraceRow>* trace) {
+template <class Plant>
+ChainFlightResult fly_chain(const Plant& plant, int joint, const Samples<2 * Plant::kDof>& nominal, const ChainTvlqr<Plant::kDof>& tvlqr,
+                            const ChainFlightOptions& o, const ChainTrialInputs<Plant>& in,
+                            const Eigen::Matrix<double, 2 * Plant::kDof, 1>& goal, std::vector<ChainTraceRow>* trace) {
+  constexpr int N = Plant::kDof;
   o.validate();
-  check_inputs<N>(in);
+  check_inputs(in);
   using VecX = Eigen::Matrix<double, 2 * N, 1>;
-  ChainInputModel<N> m{&plant, joint};  // its d: the steps' torques, per sample
+  PlantInputModel<Plant> m{&plant, joint};  // its d: the steps' torques, per sample
   ActuatorSegment act;
   ActuatorParams drive;
   drive.torque_limit = in.torque_limit;
@@ -158,7 +161,7 @@ ChainFlightResult fly_chain(const ChainModel<N>& plant, int joint, const Samples
   const bool dynamic_actuator = in.lag > 0 || in.rate_limit > 0;
   const long n = nominal.samples();
   const double h = nominal.T / n, lim = in.torque_limit > 0 ? in.torque_limit : INFINITY;
-  ChainSensing<N> sensing(in.sensing, h);
+  ChainSensing<Plant> sensing(in.sensing, h);
   double last_command = 0;
   const long balance = std::lround(o.balance / h);
   std::array<VecX, kMaxChainDelay + 1> past;  // past[k % size]: the state at the start of sample k
@@ -178,7 +181,7 @@ ChainFlightResult fly_chain(const ChainModel<N>& plant, int joint, const Samples
     if (in.q_noise > 0 || in.dq_noise > 0)
       for (int j = 0; j < 2 * N; ++j) y(j) += (j < N ? in.q_noise : in.dq_noise) * in.noise.normal(k, 10 + j);
     if (sensing.d) y = sensing.see(k, y, x, last_command, k < n ? 0 : 1);
-    double u = k < n ? nominal.u[k] - (in.feedback ? tvlqr.K[k].dot(y - nominal.x[k]) : 0.0) : -tvlqr.K_goal.dot(goal_error<N>(y, goal));
+    double u = k < n ? nominal.u[k] - (in.feedback ? tvlqr.K[k].dot(y - nominal.x[k]) : 0.0) : -tvlqr.K_goal.dot(goal_error<Plant>(y, goal));
     last_command = u;
     if (in.torque_noise > 0) u += in.torque_noise * in.noise.normal(k, 2);
     const double command = u;
@@ -190,47 +193,45 @@ ChainFlightResult fly_chain(const ChainModel<N>& plant, int joint, const Samples
       u = act.at(k * h);
     }
     r.max_torque = std::max(r.max_torque, std::abs(u));
-    if (k == n) r.switch_error_l1 = goal_error<N>(x, goal).template lpNorm<1>();
-    if (k >= n && !within<N>(goal_error<N>(x, goal), o)) last_outside = k;
+    if (k == n) r.switch_error_l1 = goal_error<Plant>(x, goal).template lpNorm<1>();
+    if (k >= n && !within<N>(goal_error<Plant>(x, goal), o)) last_outside = k;
     if (trace) row(command, u);
-    m.d = step_torques<N>(in, (k + 0.5) * h);
+    m.d = step_torques(in, (k + 0.5) * h);
     if (dynamic_actuator)
-      lagged_rk4<N>(m, act, x, k * h, h / o.steps, o.steps);
+      lagged_rk4(m, act, x, k * h, h / o.steps, o.steps);
     else
       rk4::integrate<2 * N>(m, x, u, h / o.steps, o.steps);
   }
   if (trace) row(0, 0);
-  finish<N>(r, x, goal, o, k, saturated, n, last_outside, h);
+  finish<Plant>(r, x, goal, o, k, saturated, n, last_outside, h);
   sensing.finish(r);
   return r;
 }
 
-template <int N>
-std::vector<ChainFlightResult> fly_chain_trials(const ChainParams<N>& p, int joint, const ChainCase& cs,
-                                                const Samples<2 * N>& nominal, const ChainTvlqr<N>& tvlqr,
+template <class Plant>
+std::vector<ChainFlightResult> fly_chain_trials(const typename Plant::Params& p, int joint, const ChainCase& cs,
+                                                const Samples<2 * Plant::kDof>& nominal, const ChainTvlqr<Plant::kDof>& tvlqr,
                                                 const ChainFlightOptions& o, long n, int threads) {
   o.validate();
   std::vector<ChainFlightResult> out(n);
   parallel_for(n, threads, [&](long i) {
-    const ChainModel<N> plant = make_chain_model(perturbed_chain<N>(p, o, static_cast<std::uint64_t>(i)));
-    out[i] = fly_chain_nominal<N>(plant, joint, cs, nominal, tvlqr, o);
+    const Plant plant = make_model(perturbed_plant(p, o, static_cast<std::uint64_t>(i)));
+    out[i] = fly_chain_nominal(plant, joint, cs, nominal, tvlqr, o);
   });
   return out;
 }
 
-#define SWINGUP_CHAIN_FLIGHT(N)                                                                                  \
-  template struct ChainTrialInputs<N>;                                                                          \
-  template ChainFlightResult fly_chain<N>(const ChainModel<N>&, int, const Samples<2 * N>&, const ChainTvlqr<N>&,  \
-                                          const ChainFlightOptions&, const ChainTrialInputs<N>&,                 \
-                                          const Eigen::Matrix<double, 2 * N, 1>&, std::vector<ChainTraceRow>*);  \
-  template ChainFlightResult fly_chain_nominal<N>(const ChainModel<N>&, int, const ChainCase&, const Samples<2 * N>&, \
-                                                  const ChainTvlqr<N>&, const ChainFlightOptions&); \
-  template std::vector<ChainFlightResult> fly_chain_trials<N>(const ChainParams<N>&, int, const ChainCase&,              \
-                                                              const Samples<2 * N>&, const ChainTvlqr<N>&,               \
+#define SWINGUP_CHAIN_FLIGHT(P)                                                                                   \
+  template struct ChainTrialInputs<P>;                                                                             \
+  template ChainFlightResult fly_chain<P>(const P&, int, const Samples<2 * P::kDof>&, const ChainTvlqr<P::kDof>&,   \
+                                          const ChainFlightOptions&, const ChainTrialInputs<P>&,                    \
+                                          const Eigen::Matrix<double, 2 * P::kDof, 1>&, std::vector<ChainTraceRow>*); \
+  template ChainFlightResult fly_chain_nominal<P>(const P&, int, const ChainCase&, const Samples<2 * P::kDof>&,    \
+                                                  const ChainTvlqr<P::kDof>&, const ChainFlightOptions&);           \
+  template std::vector<ChainFlightResult> fly_chain_trials<P>(const P::Params&, int, const ChainCase&,             \
+                                                              const Samples<2 * P::kDof>&, const ChainTvlqr<P::kDof>&, \
                                                               const ChainFlightOptions&, long, int);
-SWINGUP_CHAIN_FLIGHT(2)
-SWINGUP_CHAIN_FLIGHT(3)
-SWINGUP_CHAIN_FLIGHT(4)
+SWINGUP_FOR_EACH_PLANT(SWINGUP_CHAIN_FLIGHT)
 #undef SWINGUP_CHAIN_FLIGHT
 
 }  // namespace swingup

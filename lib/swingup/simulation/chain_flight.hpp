@@ -19,7 +19,6 @@
 
 #include "swingup/control/chain_tvlqr.hpp"
 #include "swingup/model/chain_config.hpp"
-#include "swingup/model/chain_variation.hpp"
 #include "swingup/sensing/estimator.hpp"
 
 namespace swingup {
@@ -53,10 +52,10 @@ struct ChainFlightResult {
 };
 
 /// The plant of trial `trial` (trial 0 of spread 0 is the nominal one); validated
-/// (model/chain_variation.hpp draws it).
-template <int N>
-ChainParams<N> perturbed_chain(const ChainParams<N>& p, const ChainFlightOptions& o, std::uint64_t trial) {
-  return perturbed_chain<N>(p, o.spread, o.seed, trial);
+/// (model/plant.hpp's perturbed_plant draws it).
+template <class Params>
+Params perturbed_plant(const Params& p, const ChainFlightOptions& o, std::uint64_t trial) {
+  return perturbed_plant(p, o.spread, o.seed, trial);
 }
 
 /// The longest measurement delay a flight holds (its ring of past states is fixed-size).
@@ -71,8 +70,9 @@ struct ChainStep {
 inline constexpr int kMaxChainSteps = 8;
 
 /// What one trial changes beyond the plant.
-template <int N>
+template <class Plant>
 struct ChainTrialInputs {
+  static constexpr int N = Plant::kDof;
   Eigen::Matrix<double, 2 * N, 1> x0;  ///< the start
   double torque_limit = 0;             ///< [N m] on the actuated joint; 0: none
   double q_noise = 0, dq_noise = 0;    ///< measurement noise sigmas, drawn each sample [rad], [rad/s]
@@ -85,7 +85,7 @@ struct ChainTrialInputs {
   /// The encoders, the sensor delay and the estimator the controller acts on, designed
   /// once per case on the nominal chain at the nominal's sample rate (design_estimator,
   /// the goal as its target); null or inactive: the (delayed, noisy) state itself.
-  const BasicEstimatorDesign<ChainEstimatorPlant<N>>* sensing = nullptr;
+  const BasicEstimatorDesign<PlantEstimatorModel<Plant>>* sensing = nullptr;
   CounterRng noise{1, 0};              ///< counters: (sample, channel)
   bool feedback = true;                ///< false: the nominal's torques alone until the goal's LQR (feedforward)
   std::array<ChainStep, kMaxChainSteps> steps{};  ///< the first n_steps act
@@ -104,20 +104,20 @@ struct ChainTraceRow {
 
 /// Flies `nominal` from in.x0 and returns the metrics; with `trace`, also every sample
 /// (reserved before the loop, which then does not allocate).
-template <int N>
-ChainFlightResult fly_chain(const ChainModel<N>& plant, int joint, const Samples<2 * N>& nominal,
-                            const ChainTvlqr<N>& tvlqr, const ChainFlightOptions& o, const ChainTrialInputs<N>& in,
-                            const Eigen::Matrix<double, 2 * N, 1>& goal, std::vector<ChainTraceRow>* trace = nullptr);
+template <class Plant>
+ChainFlightResult fly_chain(const Plant& plant, int joint, const Samples<2 * Plant::kDof>& nominal,
+                            const ChainTvlqr<Plant::kDof>& tvlqr, const ChainFlightOptions& o, const ChainTrialInputs<Plant>& in,
+                            const Eigen::Matrix<double, 2 * Plant::kDof, 1>& goal, std::vector<ChainTraceRow>* trace = nullptr);
 
-template <int N>
-ChainFlightResult fly_chain_nominal(const ChainModel<N>& plant, int joint, const ChainCase& cs, const Samples<2 * N>& nominal,
-                                    const ChainTvlqr<N>& tvlqr, const ChainFlightOptions& o);
+template <class Plant>
+ChainFlightResult fly_chain_nominal(const Plant& plant, int joint, const ChainCase& cs, const Samples<2 * Plant::kDof>& nominal,
+                                    const ChainTvlqr<Plant::kDof>& tvlqr, const ChainFlightOptions& o);
 
-/// Trials 0 .. n - 1, each on perturbed_chain(p, o, trial), in parallel over `threads`
+/// Trials 0 .. n - 1, each on perturbed_plant(p, o, trial), in parallel over `threads`
 /// (the results do not depend on it: each trial's draws are keyed by its number).
-template <int N>
-std::vector<ChainFlightResult> fly_chain_trials(const ChainParams<N>& p, int joint, const ChainCase& cs,
-                                                const Samples<2 * N>& nominal, const ChainTvlqr<N>& tvlqr,
+template <class Plant>
+std::vector<ChainFlightResult> fly_chain_trials(const typename Plant::Params& p, int joint, const ChainCase& cs,
+                                                const Samples<2 * Plant::kDof>& nominal, const ChainTvlqr<Plant::kDof>& tvlqr,
                                                 const ChainFlightOptions& o, long n, int threads);
 
 }  // namespace swingup
