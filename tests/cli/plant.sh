@@ -6,7 +6,7 @@ set -eu
 bin=$1 plants=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-for p in app acrobot-ideal pendubot-ideal; do
+for p in app acrobot-ideal pendubot-ideal cart-pole; do
   "$bin" plant --config "$plants/$p.toml" --out "$tmp/$p.json" --quiet
   "$bin" plant --config "$plants/$p.toml" --out "$tmp/$p.again.json" --quiet
   cmp "$tmp/$p.json" "$tmp/$p.again.json"
@@ -47,6 +47,13 @@ sed 's/^actuated = \[2\]/actuated = [3]/' "$plants/acrobot.toml" > "$tmp/three.t
 expect2 "plant.actuated" --config "$tmp/three.toml"
 sed 's/^com = .*/com = [0.2, 0.31]/' "$plants/acrobot.toml" > "$tmp/com.toml"
 expect2 "plant.com\[1\]" --config "$tmp/com.toml"
+# Another kind's keys and ranges (model/cart_pole.hpp), and a kind that is not one.
+sed 's/^pole_com = .*/pole_com = 0.7/' "$plants/cart-pole.toml" > "$tmp/pole.toml"
+expect2 "plant.pole_com" --config "$tmp/pole.toml"
+sed 's/^kind = .*/kind = "cartpole"/' "$plants/cart-pole.toml" > "$tmp/kind.toml"
+expect2 "plant.kind" --config "$tmp/kind.toml"
+sed 's/^actuated = .*/actuated = [3]/' "$plants/cart-pole.toml" > "$tmp/act.toml"
+expect2 "plant.actuated" --config "$tmp/act.toml"
 echo "ok: bad flags and plant files are exit 2"
 # collocate on a plant file: a verified 6 N m swing-up of the pendubot, as JSON.
 "$bin" collocate --config "$plants/pendubot-ideal.toml" --out "$tmp/nominal.json" --seed 2 --quiet

@@ -7,10 +7,11 @@
 #include <utility>
 #include <variant>
 
+#include "swingup/model/cart_pole.hpp"
 #include "swingup/model/chain.hpp"
 
 // X(model type) for every registered model; the stages' explicit instantiations expand it.
-#define SWINGUP_FOR_EACH_PLANT(X) X(ChainModel<2>) X(ChainModel<3>) X(ChainModel<4>)
+#define SWINGUP_FOR_EACH_PLANT(X) X(ChainModel<2>) X(ChainModel<3>) X(ChainModel<4>) X(CartPoleModel)
 
 namespace swingup {
 
