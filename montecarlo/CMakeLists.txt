@@ -1,6 +1,6 @@
 # The Monte Carlo sweep driver: sweep configs, per-trial draws, the resumable runner.
 add_library(swingup_montecarlo sweep_config.cpp trial.cpp sweep_runner.cpp sweep_summary.cpp sweep_merge.cpp
-            sweep_files.cpp roa.cpp chain_sweep.cpp)
+            sweep_files.cpp roa.cpp realaigym.cpp chain_sweep.cpp)
 target_include_directories(swingup_montecarlo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swingup_montecarlo PUBLIC swingup_core)
 # The code revision that manifests record, refreshed at every build (a commit without a

@@ -578,6 +578,22 @@ def blocks(text):
     return out
 
 
+def sees_groups(root, rel, seen=None):
+    """True when montecarlo file `rel` includes perturbation_groups.hpp, directly or
+    through the other headers of montecarlo/."""
+    seen = set() if seen is None else seen
+    if rel in seen:
+        return False
+    seen.add(rel)
+    if rel.endswith("perturbation_groups.hpp"):
+        return True
+    for inc in re.findall(r'^#include "([^"/]+)"', read(root, rel), re.M):
+        sub = os.path.join("montecarlo", inc)
+        if os.path.exists(os.path.join(root, sub)) and sees_groups(root, sub, seen):
+            return True
+    return False
+
+
 def check_perturbation_groups(root, rep):
     """Every function or struct of montecarlo/ that lists two or more perturbation groups
     (by name or by PerturbationSpread field) is named in docs/architecture.md's recipe."""
@@ -598,6 +614,8 @@ def check_perturbation_groups(root, rep):
     places = []
     for path in sorted(glob.glob(os.path.join(root, "montecarlo", "*.[ch]pp"))):
         rel = os.path.relpath(path, root)
+        if not sees_groups(root, rel):  # a file that cannot see the groups' table lists none of them
+            continue
         for name, kind, first, body in blocks(read(root, rel)):
             inner = [x for x in blocks(body)[:-1]] if kind == "struct" else []
             if inner:  # a struct's members are counted on their own

@@ -125,3 +125,21 @@ set +e
 set -e
 [ $rc = 2 ] && grep -q "is a plant file" "$tmp/err" || { echo "evaluate on a plant file: exit $rc"; cat "$tmp/err"; exit 1; }
 echo "ok: evaluate refuses a plant file"
+# The RealAIGym protocol (docs/realaigym.md): the whole v2 run writes its scores; a grid
+# outside its range is exit 2 naming the key, with nothing written.
+cfgs=$(dirname "$plants")/realaigym
+"$bin" realaigym --config "$cfgs/pendubot-v2.toml" --out "$tmp/rg.json" --threads 2 --quiet
+python3 - "$tmp/rg.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["runs"] == 722, r["runs"]
+s = r["scores"]
+assert set(s) == {"model", "velocity_noise", "torque_noise", "response", "delay", "perturbation", "overall"}, s
+assert abs(s["overall"] - sum(v for k, v in s.items() if k != "overall") / 6) < 1e-12
+assert len(r["successes"]["velocity_noise"]) == 21 and all(len(l) == 10 for l in r["successes"]["velocity_noise"])
+print(f"ok realaigym pendubot: overall {s['overall']:.3f}")
+PY
+sed "s/^response = .*/response = [0.0, 2.0, 21]/; s|\"\.\./|\"$cfgs/../|" "$cfgs/pendubot-v2.toml" > "$tmp/bad-rg.toml"
+set +e; "$bin" realaigym --config "$tmp/bad-rg.toml" --out "$tmp/bad-rg.json" --quiet 2>"$tmp/err"; rc=$?; set -e
+[ $rc = 2 ] && grep -q "actuator.response" "$tmp/err" && [ ! -e "$tmp/bad-rg.json" ] || { echo "bad realaigym grid: exit $rc: $(cat "$tmp/err")"; exit 1; }
+echo "ok realaigym: a bad grid is refused"

@@ -59,6 +59,10 @@ struct ChainParams {
   double g = 9.81;                       ///< [m/s^2]
   AngleZero zero = AngleZero::Upright;
   std::array<bool, N> actuated{};        ///< which joints a motor drives
+  /// The RealAIGym protocol's one-at-a-time variations (docs/realaigym.md): a centre of
+  /// mass beyond its link, a pivot inertia below m r^2 and negative friction (their
+  /// anti-damping) are allowed; M stays positive definite through the pivot inertias.
+  bool relaxed = false;
 };
 
 /// Throws InvalidParameter on the first field outside its range: masses, lengths and
@@ -72,18 +76,18 @@ void validate(const ChainParams<N>& p) {
   for (int i = 0; i < N; ++i) {
     if (!(p.m(i) > 0 && std::isfinite(p.m(i)))) throw InvalidParameter("ChainParams", field("m", i), p.m(i), "(0, inf)");
     if (!(p.L(i) > 0 && std::isfinite(p.L(i)))) throw InvalidParameter("ChainParams", field("L", i), p.L(i), "(0, inf)");
-    if (!(p.r(i) >= 0 && p.r(i) <= p.L(i)))
+    if (!(p.r(i) >= 0 && (p.r(i) <= p.L(i) || (p.relaxed && std::isfinite(p.r(i))))))
       throw InvalidParameter("ChainParams", field("r", i), p.r(i), "[0, L[" + std::to_string(i) + "] = " + std::to_string(p.L(i)) + "]");
-    const double lo = p.inertia_about == InertiaAbout::Pivot ? p.m(i) * p.r(i) * p.r(i) : 0.0;
+    const double lo = p.inertia_about == InertiaAbout::Pivot && !p.relaxed ? p.m(i) * p.r(i) * p.r(i) : 0.0;
     if (!(p.I(i) > lo && std::isfinite(p.I(i))))
       throw InvalidParameter("ChainParams", field("I", i), p.I(i), lo > 0 ? "(m r^2 = " + std::to_string(lo) + ", inf)" : "(0, inf)");
     if (!(p.rotor_inertia(i) >= 0 && std::isfinite(p.rotor_inertia(i))))
       throw InvalidParameter("ChainParams", field("rotor_inertia", i), p.rotor_inertia(i), "[0, inf)");
     if (!(p.gear_ratio(i) > 0 && std::isfinite(p.gear_ratio(i))))
       throw InvalidParameter("ChainParams", field("gear_ratio", i), p.gear_ratio(i), "(0, inf)");
-    if (!(p.viscous(i) >= 0 && std::isfinite(p.viscous(i))))
+    if (!((p.viscous(i) >= 0 || p.relaxed) && std::isfinite(p.viscous(i))))
       throw InvalidParameter("ChainParams", field("viscous", i), p.viscous(i), "[0, inf)");
-    if (!(p.coulomb(i) >= 0 && std::isfinite(p.coulomb(i))))
+    if (!((p.coulomb(i) >= 0 || p.relaxed) && std::isfinite(p.coulomb(i))))
       throw InvalidParameter("ChainParams", field("coulomb", i), p.coulomb(i), "[0, inf)");
     actuated += p.actuated[i] ? 1 : 0;
   }

@@ -1,0 +1,56 @@
+#pragma once
+// DFKI's RealAIGym robustness protocol as a swingup benchmark (docs/realaigym.md): the
+// categories of a config (configs/realaigym/*.toml), each a grid of runs of one
+// condition at a time, flown by simulation/realaigym_flight.hpp, scored by their rules.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "swingup/control/chain_tvlqr.hpp"
+#include "swingup/io/chain_nominal_file.hpp"
+#include "swingup/model/chain_config.hpp"
+#include "swingup/simulation/realaigym_flight.hpp"
+
+namespace swingup::mc {
+
+/// One of their model parameters, varied one at a time: a factor on the nominal value or
+/// an absolute value (docs/realaigym.md, 'Categories').
+struct RealAiGymParameter {
+  std::string name;  ///< Ir, m1r1, I1, I2, b1, b2, cf1, cf2, m2r2, m2
+  std::vector<double> values;
+};
+
+struct RealAiGymConfig {
+  std::string path, name;
+  ChainPlantConfig plant;   ///< a double pendulum with one actuated joint
+  ChainNominalFile<2> nominal;
+  ChainLqrWeights weights;  ///< swingup's TVLQR on the nominal, then the goal's LQR
+  RealAiGymOptions run;
+  int repetitions = 10;     ///< per noise level
+  std::vector<RealAiGymParameter> model;
+  std::vector<double> velocity_sigmas, torque_sigmas, responses, delays;  ///< [rad/s], [N m], k, [s]
+  int perturbation_runs = 50, pulses_per_joint = 3;
+  double pulse_min_distance = 1.0;        ///< [s] between pulse centres
+  double pulse_sigma[2] = {0.05, 0.1};    ///< [s], uniform
+  double pulse_amplitude[2] = {0.5, 5.0}; ///< |a| [N m], uniform, random sign
+};
+
+/// Reads and validates a RealAIGym config: ConfigError naming file, key and range.
+RealAiGymConfig load_realaigym_config(const std::string& path);
+/// True when `path` is a TOML file with a [realaigym] table.
+bool is_realaigym_file(const std::string& path);
+
+/// The parameters of `p` with `name` at `value` (their semantics: m1r1 and m2r2 move r at
+/// fixed m and pivot inertia, m2 keeps r2 and I2, Ir is both motors' rotor inertia).
+ChainParams<2> realaigym_varied(const ChainParams<2>& p, const std::string& name, double value);
+
+/// Their scores from the runs' successes: the fraction of successful runs, a level with
+/// repetitions passing when more than half of its runs succeed.
+double realaigym_score(const std::vector<std::vector<bool>>& levels);
+
+/// Every category's runs on `threads` threads (the results do not depend on it): the
+/// scores, the overall mean and each run's success, as JSON.
+nlohmann::json run_realaigym(const RealAiGymConfig& c, std::uint64_t seed, int threads);
+
+}  // namespace swingup::mc

@@ -1,0 +1,107 @@
+// The RealAIGym protocol (montecarlo/realaigym.hpp, simulation/realaigym_flight.hpp,
+// docs/realaigym.md): their scoring rule recomputes their published scores from their
+// published runs; a delay shows the controller the state of d steps ago; noise touches
+// the velocities alone and is keyed by the seed; the model variations have their
+// semantics; the whole protocol gives the same runs on 1 and 2 threads.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "realaigym.hpp"
+
+using namespace swingup;
+using namespace swingup::mc;
+
+namespace {
+std::string src(const std::string& rel) { return std::string(SWINGUP_SOURCE_DIR) + "/" + rel; }
+std::vector<std::vector<bool>> singles(const nlohmann::json& successes) {
+  std::vector<std::vector<bool>> out;
+  for (const auto& s : successes) out.push_back({s.get<bool>()});
+  return out;
+}
+}  // namespace
+
+TEST_CASE("RealAIGym: their scoring rule gives their published scores from their runs", "[realaigym]") {
+  for (const char* f : {"acrobot-tvlqr-v2", "pendubot-tvlqr-v2"}) {
+    INFO(f);
+    std::ifstream in(src(std::string("tests/data/realaigym/") + f + ".json"));
+    const nlohmann::json d = nlohmann::json::parse(in);
+    const nlohmann::json& r = d["results"];
+    std::vector<std::vector<bool>> model;
+    for (const auto& [name, p] : r["model_robustness"].items())
+      for (const auto& s : p["successes"]) model.push_back({s.get<bool>()});
+    CHECK(realaigym_score(model) == Approx(d["scores"]["model"].get<double>()).epsilon(1e-12));
+    std::vector<std::vector<bool>> noise;
+    for (const auto& level : r["meas_noise_robustness"]["None"]["successes"]) noise.push_back(level.get<std::vector<bool>>());
+    CHECK(noise.size() == 21);
+    CHECK(realaigym_score(noise) == Approx(d["scores"]["measurement_noise"].get<double>()).epsilon(1e-12));
+    CHECK(realaigym_score(singles(r["delay_robustness"]["successes"])) == Approx(d["scores"]["delay"].get<double>()).epsilon(1e-12));
+    CHECK(realaigym_score(singles(r["perturbation_robustness"]["successes"])) ==
+          Approx(d["scores"]["perturbation"].get<double>()).epsilon(1e-12));
+  }
+  CHECK(realaigym_score({{true, true, true, true, true, true, false, false, false, false}}) == 1.0);  // 6 of 10
+  CHECK(realaigym_score({{true, true, true, true, true, false, false, false, false, false}}) == 0.0);  // 5 of 10: not more than half
+}
+
+TEST_CASE("RealAIGym flight: a delay shows the state of d steps ago; noise only on velocities, keyed by its seed", "[realaigym]") {
+  const RealAiGymConfig c = load_realaigym_config(src("configs/realaigym/pendubot-v2.toml"));
+  const ChainModel<2> plant = make_chain_model(std::get<ChainParams<2>>(c.plant.params));
+  RealAiGymOptions o = c.run;
+  o.t_final = 0.5;
+  const auto fly = [&](const RealAiGymConditions& cond, std::vector<Eigen::Vector4d>& seen) {
+    seen.clear();
+    const auto ctrl = [&](long, double t, const Eigen::Vector4d& y) {
+      seen.push_back(y);
+      return 3.0 * std::sin(10 * t);
+    };
+    return fly_realaigym(plant, 0, Eigen::Vector4d::Zero().eval(), ctrl, cond, o);
+  };
+  std::vector<Eigen::Vector4d> now, late, noisy, again, other;
+  RealAiGymConditions base, delayed, n1, n2;
+  delayed.delay_steps = 7;
+  const Eigen::Vector4d x0 = fly(base, now), x7 = fly(delayed, late);
+  REQUIRE(now.size() == 250);
+  CHECK(x0 == x7);  // the command is a function of time here: the delay changes what is seen, not the flight
+  for (size_t k = 0; k < now.size(); ++k) CHECK(late[k] == now[k < 7 ? 0 : k - 7]);
+  n1.velocity_sigma = n2.velocity_sigma = 0.3;
+  n2.noise = CounterRng{2, 0};
+  fly(n1, noisy), fly(n1, again), fly(n2, other);
+  CHECK(noisy == again);
+  CHECK(noisy != other);
+  for (size_t k = 0; k < now.size(); ++k) {
+    CHECK(noisy[k].head<2>() == now[k].head<2>());
+    CHECK(noisy[k].tail<2>() != now[k].tail<2>());
+  }
+}
+
+TEST_CASE("RealAIGym: the model variations keep their semantics", "[realaigym]") {
+  const ChainParams<2> p = std::get<ChainParams<2>>(load_chain_config(src("configs/plants/acrobot-ideal.toml")).params);
+  const ChainModel<2> c = make_chain_model(p);
+  const Eigen::Vector2d q(0.7, -0.4);
+  // m1r1 moves r1 at fixed m1 and pivot inertia: the mass matrix stays, link 1's gravity scales.
+  const ChainModel<2> m1r1 = make_chain_model(realaigym_varied(p, "m1r1", 1.25));
+  CHECK((mass_matrix<2>(m1r1, q) - mass_matrix<2>(c, q)).norm() < 1e-15);
+  CHECK(m1r1.a(0) == Approx(c.a(0) + 0.25 * p.m(0) * p.r(0)).epsilon(1e-14));
+  // Ir on both motors at gear ratio gr: M11 += (gr^2 + 1) Ir, M12 -= gr Ir, M22 += gr^2 Ir (theirs).
+  const double Ir = 1e-4, gr = p.gear_ratio(0);
+  const Eigen::Matrix2d dM = mass_matrix<2>(make_chain_model(realaigym_varied(p, "Ir", Ir)), q) - mass_matrix<2>(c, q);
+  CHECK(dM(0, 0) == Approx((gr * gr + 1) * Ir).epsilon(1e-9));
+  CHECK(dM(0, 1) == Approx(-gr * Ir).epsilon(1e-9));
+  CHECK(dM(1, 1) == Approx(gr * gr * Ir).epsilon(1e-9));
+  // Anti-damping is a plant here (their b in [-0.1, 0.1]), and a plant file still refuses it.
+  CHECK(realaigym_varied(p, "b1", -0.1).viscous(0) == -0.1);
+  ChainParams<2> bad = p;
+  bad.viscous(0) = -0.1;
+  CHECK_THROWS_AS(validate(bad), InvalidParameter);
+}
+
+TEST_CASE("RealAIGym: the whole protocol gives the same runs on 1 and 2 threads", "[realaigym]") {
+  const RealAiGymConfig c = load_realaigym_config(src("configs/realaigym/acrobot-v2.toml"));
+  const nlohmann::json a = run_realaigym(c, 1, 1), b = run_realaigym(c, 1, 2), d = run_realaigym(c, 2, 2);
+  CHECK(a == b);
+  CHECK(a["runs"] == 722);
+  CHECK(a["successes"]["model"] == d["successes"]["model"]);  // deterministic categories ignore the seed
+  CHECK(a["successes"]["velocity_noise"] != d["successes"]["velocity_noise"]);
+}
