@@ -26,6 +26,7 @@ add_library(swingup_core
   swingup/control/tvlqr.cpp
   swingup/control/chain_lqr.cpp
   swingup/control/chain_tvlqr.cpp
+  swingup/control/dfki_tvlqr.cpp
   swingup/control/registry.cpp
   swingup/control/pipeline.cpp
   swingup/simulation/closed_loop.cpp
@@ -36,6 +37,7 @@ add_library(swingup_core
   swingup/io/closed_loop_io.cpp
   swingup/io/nominal_file.cpp
   swingup/io/chain_nominal_file.cpp
+  swingup/io/dfki_trajectory_file.cpp
 )
 target_include_directories(swingup_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swingup_core

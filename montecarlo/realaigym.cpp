@@ -6,6 +6,8 @@
 #include <utility>
 
 #include "swingup/files/config_reader.hpp"
+#include "swingup/files/json_file.hpp"
+#include "swingup/io/dfki_trajectory_file.hpp"
 #include "swingup/numerics/parallel.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
 
@@ -30,6 +32,34 @@ std::vector<double> grid(TableReader& t, const std::string& key, Range r) {
   return v;
 }
 
+// A pulse file (configs/realaigym/pulses/, scripts/realaigym_pulses.py): per run mu,
+// sigma and amplitude, each [joint 1's, joint 2's].
+std::vector<std::array<std::vector<TorquePulse>, 2>> read_pulses(const std::string& path) {
+  const nlohmann::json j = read_json_file(path);
+  if (need_as<std::string>(j, "kind", path) != "realaigym-pulses") throw ConfigError(path, "kind", "is not \"realaigym-pulses\"");
+  const nlohmann::json& runs = need(j, "runs", path);
+  if (!runs.is_array() || runs.size() > 100000) throw ConfigError(path, "runs", "is not an array of at most 100000 runs");
+  std::vector<std::array<std::vector<TorquePulse>, 2>> out;
+  for (size_t r = 0; r < runs.size(); ++r) {
+    const std::string where = "runs[" + std::to_string(r) + "].";
+    using Rows = std::vector<std::vector<double>>;
+    const Rows mu = need_as<Rows>(runs[r], "mu", path, where), s = need_as<Rows>(runs[r], "sigma", path, where),
+               a = need_as<Rows>(runs[r], "amplitude", path, where);
+    std::array<std::vector<TorquePulse>, 2> run;
+    for (int j = 0; j < 2; ++j) {
+      if (mu.size() != 2 || s.size() != 2 || a.size() != 2 || mu[j].size() != s[j].size() || mu[j].size() != a[j].size() || mu[j].size() > 64)
+        throw ConfigError(path, where + "mu", "expected two rows (the joints) of equally many pulses, at most 64");
+      for (size_t i = 0; i < mu[j].size(); ++i) {
+        if (!(s[j][i] > 0) || !std::isfinite(mu[j][i]) || !std::isfinite(a[j][i]))
+          throw ConfigError(path, where + "sigma", "holds a pulse with sigma <= 0 or a centre or amplitude that is not finite");
+        run[j].push_back({mu[j][i], s[j][i], a[j][i]});
+      }
+    }
+    out.push_back(std::move(run));
+  }
+  return out;
+}
+
 void read_categories(TableReader& root, RealAiGymConfig& c) {
   TableReader m = root.table("model");
   for (const char* name : kParameters)
@@ -51,6 +81,8 @@ void read_categories(TableReader& root, RealAiGymConfig& c) {
   const std::vector<double> s = p.numbers("sigma", 2, Range::open_closed(0, 10)), amp = p.numbers("amplitude", 2, Range::closed(0, 100));
   if (!(s[0] <= s[1]) || !(amp[0] <= amp[1])) p.fail(!(s[0] <= s[1]) ? "sigma" : "amplitude", "is not an interval [lo, hi] with lo <= hi");
   c.pulse_sigma[0] = s[0], c.pulse_sigma[1] = s[1], c.pulse_amplitude[0] = amp[0], c.pulse_amplitude[1] = amp[1];
+  const std::string replay = p.path_or("replay", "");
+  if (!replay.empty()) c.replay = read_pulses(replay), c.perturbation_runs = static_cast<int>(c.replay.size());
   p.finish();
 }
 
@@ -60,12 +92,35 @@ void check_plant(const TableReader& t, RealAiGymConfig& c, const std::string& pl
   const ChainParams<2>& p = std::get<ChainParams<2>>(c.plant.params);
   if (p.actuated[0] == p.actuated[1]) t.fail("plant", "names " + plant_file + " with both or no joints actuated; allowed: one");
   const double hz = c.nominal.samples.samples() / c.nominal.samples.T;
-  if (std::abs(hz * c.run.dt - 1) > 1e-9)
+  if (c.controller == "tvlqr" && std::abs(hz * c.run.dt - 1) > 1e-9)
     t.fail("dt", "= " + std::to_string(c.run.dt) + " s, but the nominal is sampled at " + std::to_string(hz) + " Hz; allowed: 1 / its rate");
   c.run.torque_limit = c.plant.chain_case.torque_limit;
   if (!(c.run.torque_limit > 0)) t.fail("plant", "names " + plant_file + " without a torque limit; allowed: case.torque_limit > 0");
   if (std::lround(c.delays.back() / c.run.dt) > kMaxRealAiGymDelay)
     t.fail("actuator.delay", "reaches " + std::to_string(c.delays.back()) + " s, more than " + std::to_string(kMaxRealAiGymDelay) + " steps");
+}
+
+// [dfki_tvlqr]: their TVLQR's weights and trajectory (docs/realaigym.md, 'Their TVLQR').
+void read_dfki_table(TableReader t, RealAiGymConfig& c) {
+  if (c.controller != "dfki_tvlqr") return t.finish();
+  DfkiTvlqrParams& p = c.dfki;
+  const std::string traj = t.path_or("trajectory", "");
+  if (traj.empty()) t.fail("trajectory", "missing; expected their trajectory CSV (time,pos1,pos2,vel1,vel2,tau1,tau2,...)");
+  c.trajectory = read_dfki_trajectory(traj);
+  const auto vec4 = [&](const char* key, Eigen::Vector4d& v) {
+    if (!t.has(key)) return;
+    const std::vector<double> x = t.numbers(key, 4, Range::closed(0, 1e12));
+    v << x[0], x[1], x[2], x[3];
+  };
+  vec4("Q", p.Q), vec4("lqr_Q", p.lqr_Q), vec4("switch_eps", p.switch_eps);
+  p.R = t.number_or("R", p.R, Range::open_closed(0, 1e12));
+  p.lqr_R = t.number_or("lqr_R", p.lqr_R, Range::open_closed(0, 1e12));
+  const std::string qf = t.choice_or("Qf", "scaled_Q", {"scaled_Q", "lqr_S"});
+  p.Qf_from_lqr = qf == "lqr_S";
+  p.Qf_scale = t.number_or("Qf_scale", p.Qf_scale, Range::closed(0, 1e12));
+  p.cost_cut = t.number_or("cost_cut", p.cost_cut, Range::open_closed(0, 1e300));
+  p.segments = static_cast<int>(t.integer_or("segments", p.segments, 1, 100000));
+  t.finish();
 }
 
 }  // namespace
@@ -85,9 +140,11 @@ RealAiGymConfig load_realaigym_config(const std::string& path) {
   RealAiGymConfig c;
   c.path = path;
   c.name = b.string_or("name", "realaigym");
+  c.controller = b.choice_or("controller", "tvlqr", {"tvlqr", "dfki_tvlqr"});
   const std::string plant_file = b.path_or("plant", ""), nominal_file = b.path_or("nominal", "");
   if (plant_file.empty()) b.fail("plant", "missing; expected a plant file (configs/plants/)");
-  if (nominal_file.empty()) b.fail("nominal", "missing; expected its chain nominal (swingup collocate on the plant file)");
+  if (nominal_file.empty() && c.controller == "tvlqr")
+    b.fail("nominal", "missing; expected its chain nominal (swingup collocate on the plant file) for controller \"tvlqr\"");
   c.run.dt = b.number_or("dt", c.run.dt, Range::open_closed(0, 0.1));
   c.run.t_final = b.number_or("t_final", c.run.t_final, Range::open_closed(0, 600));
   const std::vector<double> tol = b.numbers("tolerance", 4, Range::open_closed(0, 100));
@@ -99,9 +156,10 @@ RealAiGymConfig load_realaigym_config(const std::string& path) {
   c.weights.input = w.number_or("r", c.weights.input, Range::open_closed(0, 1e12));
   w.finish();
   read_categories(root, c);
+  read_dfki_table(root.table("dfki_tvlqr", c.controller != "dfki_tvlqr"), c);
   root.finish();
   c.plant = load_chain_config(plant_file);
-  c.nominal = read_chain_nominal_file<2>(nominal_file, c.plant.name, c.plant.chain_case);
+  if (!nominal_file.empty()) c.nominal = read_chain_nominal_file<2>(nominal_file, c.plant.name, c.plant.chain_case);
   check_plant(root, c, plant_file);
   return c;
 }
@@ -185,10 +243,19 @@ std::vector<Run> runs_of(const RealAiGymConfig& c, std::uint64_t seed, int joint
     add(kDelay, i, 0, [&](RealAiGymConditions& x) { x.delay_steps = static_cast<int>(std::lround(c.delays[i] / c.run.dt)); });
   const CounterRng pulses{seed, 0x70756c7365ULL};  // "pulse"
   for (int i = 0; i < c.perturbation_runs; ++i)
-    add(kPerturbation, i, 0, [&](RealAiGymConditions& x) { x.pulses = draw_pulses(c, pulses, i, joint); });
+    add(kPerturbation, i, 0, [&](RealAiGymConditions& x) { x.pulses = c.replay.empty() ? draw_pulses(c, pulses, i, joint) : c.replay[i][joint]; });
   return out;
 }
 
+}  // namespace
+
+namespace {
+// Their controller's own model: the plant without rotor inertia and friction (their
+// SymbolicDoublePendulum on the nominal parameters).
+ChainParams<2> design_params(ChainParams<2> p) {
+  p.rotor_inertia.setZero(), p.viscous.setZero(), p.coulomb.setZero();
+  return p;
+}
 }  // namespace
 
 nlohmann::json run_realaigym(const RealAiGymConfig& c, std::uint64_t seed, int threads) {
@@ -196,23 +263,31 @@ nlohmann::json run_realaigym(const RealAiGymConfig& c, std::uint64_t seed, int t
   const ChainModel<2> nominal_plant = make_chain_model(p);
   const int joint = single_actuated_joint(nominal_plant);
   const Samples<4>& s = c.nominal.samples;
-  const ChainTvlqr<2> K = design_chain_tvlqr(nominal_plant, joint, s, c.nominal.steps, c.weights);
+  const bool ours = c.controller == "tvlqr";
+  const ChainTvlqr<2> K = ours ? design_chain_tvlqr(nominal_plant, joint, s, c.nominal.steps, c.weights) : ChainTvlqr<2>{};
+  DfkiTvlqrParams dp = c.dfki;
+  dp.torque_limit.setZero();
+  dp.torque_limit(joint) = c.run.torque_limit;
+  const DfkiTvlqr theirs = ours ? DfkiTvlqr{} : design_dfki_tvlqr(make_chain_model(design_params(p)), c.trajectory, dp);
   const Eigen::Vector4d goal = Eigen::Map<const Eigen::Vector4d>(c.plant.chain_case.target.data());
-  const auto controller = [&](long k, double, const Eigen::Vector4d& y) {
-    if (k < s.samples()) return s.u[k] - K.K[k].dot(y - s.x[k]);
-    Eigen::Vector4d e = y - goal;
-    e(0) = wrap_to_upright(e(0)), e(1) = wrap_to_upright(e(1));
-    return -K.K_goal.dot(e);
-  };
+  const Eigen::Vector4d x0 = ours ? s.x.front() : Eigen::Map<const Eigen::Vector4d>(c.plant.chain_case.start.data());
   const std::vector<Run> runs = runs_of(c, seed, joint);
   std::vector<char> ok(runs.size());
   parallel_for(static_cast<long>(runs.size()), threads, [&](long i) {
     const Run& r = runs[i];
     const ChainModel<2> plant = r.category == kModel ? make_chain_model(realaigym_varied(p, r.parameter, r.value)) : nominal_plant;
-    const Eigen::Vector4d x = fly_realaigym(plant, joint, s.x.front(), controller, r.conditions, c.run);
+    DfkiTvlqrController dfki{&theirs};
+    const auto controller = [&](long k, double t, const Eigen::Vector4d& y) {
+      if (!ours) return dfki.command(t, y)(joint);
+      if (k < s.samples()) return s.u[k] - K.K[k].dot(y - s.x[k]);
+      Eigen::Vector4d e = y - goal;
+      e(0) = wrap_to_upright(e(0)), e(1) = wrap_to_upright(e(1));
+      return -K.K_goal.dot(e);
+    };
+    const Eigen::Vector4d x = fly_realaigym(plant, joint, x0, controller, r.conditions, c.run);
     ok[i] = realaigym_success(x, c.run);
   });
-  nlohmann::json out = {{"benchmark", c.name}, {"plant", c.plant.name}, {"seed", seed}, {"runs", runs.size()}};
+  nlohmann::json out = {{"benchmark", c.name}, {"plant", c.plant.name}, {"controller", c.controller}, {"seed", seed}, {"runs", runs.size()}};
   double overall = 0;
   int categories = 0;
   for (int cat = 0; cat < kCategories; ++cat) {
@@ -225,6 +300,9 @@ nlohmann::json run_realaigym(const RealAiGymConfig& c, std::uint64_t seed, int t
       grid.back().push_back(ok[i] != 0);
     }
     if (levels.empty()) continue;
+    if (cat == kModel)  // by parameter, as theirs are listed
+      for (size_t i = 0; i < runs.size(); ++i)
+        if (runs[i].category == kModel) out["model_runs"][runs[i].parameter].push_back(ok[i] != 0);
     const double score = realaigym_score(levels);
     out["scores"][kCategoryNames[cat]] = score, out["successes"][kCategoryNames[cat]] = grid;
     overall += score, ++categories;

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "swingup/control/chain_tvlqr.hpp"
+#include "swingup/control/dfki_tvlqr.hpp"
 #include "swingup/io/chain_nominal_file.hpp"
 #include "swingup/model/chain_config.hpp"
 #include "swingup/simulation/realaigym_flight.hpp"
@@ -24,13 +25,21 @@ struct RealAiGymParameter {
 struct RealAiGymConfig {
   std::string path, name;
   ChainPlantConfig plant;   ///< a double pendulum with one actuated joint
+  /// "tvlqr": swingup's TVLQR on the chain nominal, then the goal's LQR; "dfki_tvlqr":
+  /// the port of theirs on their stored trajectory (control/dfki_tvlqr.hpp).
+  std::string controller = "tvlqr";
   ChainNominalFile<2> nominal;
-  ChainLqrWeights weights;  ///< swingup's TVLQR on the nominal, then the goal's LQR
+  ChainLqrWeights weights;
+  DfkiTrajectory trajectory;
+  DfkiTvlqrParams dfki;
   RealAiGymOptions run;
   int repetitions = 10;     ///< per noise level
   std::vector<RealAiGymParameter> model;
   std::vector<double> velocity_sigmas, torque_sigmas, responses, delays;  ///< [rad/s], [N m], k, [s]
   int perturbation_runs = 50, pulses_per_joint = 3;
+  /// [perturbation] replay: the pulses of published runs (per run, per joint), replayed
+  /// instead of drawn; empty: drawn by their recipe.
+  std::vector<std::array<std::vector<TorquePulse>, 2>> replay;
   double pulse_min_distance = 1.0;        ///< [s] between pulse centres
   double pulse_sigma[2] = {0.05, 0.1};    ///< [s], uniform
   double pulse_amplitude[2] = {0.5, 5.0}; ///< |a| [N m], uniform, random sign

@@ -26,7 +26,7 @@ for arg in "$@"; do
   case "$arg" in
     --with-mpi) packages+=(libopenmpi-dev openmpi-bin) ;;
     --with-bench-tools) packages+=(libbenchmark-tools python3-scipy python3-numpy) ;;  # compare.py, the reference of swingup bench-compare
-    --with-peers) packages+=(python3-scipy python3-numpy libpagmo-dev) ;;
+    --with-peers) packages+=(python3-scipy python3-numpy libpagmo-dev python3-sympy python3-pandas python3-matplotlib python3-yaml) ;;  # bench/peers: their RealAIGym code too
     --with-browser) packages+=(chromium) ;;  # tests/cli/report_browser.sh renders the report
     --with-fuzz) packages+=(clang libclang-rt-14-dev) ;;  # scripts/fuzz.sh: libFuzzer, ASan, UBSan
     *) echo "setup.sh: unknown option '$arg' (allowed: --with-mpi, --with-bench-tools, --with-peers, --with-browser, --with-fuzz)" >&2; exit 2 ;;

@@ -5,11 +5,14 @@
 // semantics; the whole protocol gives the same runs on 1 and 2 threads.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include "realaigym.hpp"
+#include "swingup/io/dfki_trajectory_file.hpp"
+#include "test_util.hpp"
 
 using namespace swingup;
 using namespace swingup::mc;
@@ -104,4 +107,74 @@ TEST_CASE("RealAIGym: the whole protocol gives the same runs on 1 and 2 threads"
   CHECK(a["runs"] == 722);
   CHECK(a["successes"]["model"] == d["successes"]["model"]);  // deterministic categories ignore the seed
   CHECK(a["successes"]["velocity_noise"] != d["successes"]["velocity_noise"]);
+}
+
+TEST_CASE("RealAIGym: the port of their TVLQR agrees with their published runs in the deterministic categories and the replayed pulses", "[realaigym][dfki]") {
+  for (const char* robot : {"acrobot", "pendubot"}) {
+    INFO(robot);
+    const RealAiGymConfig c = load_realaigym_config(src(std::string("configs/realaigym/") + robot + "-v2-dfki-tvlqr.toml"));
+    const nlohmann::json ours = run_realaigym(c, 1, 2);
+    std::ifstream in(src(std::string("tests/data/realaigym/") + robot + "-tvlqr-v2.json"));
+    const nlohmann::json theirs = nlohmann::json::parse(in)["results"];
+    long same = 0, runs = 0;
+    for (const auto& [name, p] : theirs["model_robustness"].items()) {
+      const std::vector<bool> a = ours["model_runs"][name].get<std::vector<bool>>(), b = p["successes"].get<std::vector<bool>>();
+      REQUIRE(a.size() == b.size());
+      for (size_t i = 0; i < a.size(); ++i) same += a[i] == b[i], ++runs;
+    }
+    const auto flat = [](const nlohmann::json& levels) {
+      std::vector<bool> v;
+      for (const auto& l : levels) v.push_back(l[0].get<bool>());
+      return v;
+    };
+    for (const auto& [mine, key] : {std::pair<const char*, const char*>{"response", "u_responsiveness_robustness"}, {"delay", "delay_robustness"}}) {
+      const std::vector<bool> a = flat(ours["successes"][mine]), b = theirs[key]["successes"].get<std::vector<bool>>();
+      REQUIRE(a.size() == b.size());
+      for (size_t i = 0; i < a.size(); ++i) same += a[i] == b[i], ++runs;
+    }
+    CHECK(runs == 252);
+    INFO(same << " of " << runs << " runs as theirs");
+    CHECK(same >= 0.98 * runs);
+    // Their perturbation runs' pulses, replayed (configs/realaigym/pulses/): run for run too.
+    const std::vector<bool> a = flat(ours["successes"]["perturbation"]), b = theirs["perturbation_robustness"]["successes"].get<std::vector<bool>>();
+    REQUIRE(a.size() == 50);
+    long pulses = 0;
+    for (size_t i = 0; i < a.size(); ++i) pulses += a[i] == b[i];
+    CHECK(pulses >= 49);
+  }
+}
+
+TEST_CASE("RealAIGym: a trajectory CSV that is not one is refused naming the file and the line", "[realaigym][dfki]") {
+  const auto refused = [](const std::string& text, const std::string& where, const std::string& what) {
+    const std::string path = test::write_temp("traj.csv", text);
+    try {
+      read_dfki_trajectory(path);
+      FAIL("accepted: " << text);
+    } catch (const ConfigError& e) {
+      const std::string m = e.what();
+      INFO(m);
+      CHECK(m.find(path) != std::string::npos);
+      CHECK(m.find(where) != std::string::npos);
+      CHECK(m.find(what) != std::string::npos);
+    }
+    test::remove_temp(path);
+  };
+  const std::string head = "time,pos1,pos2,vel1,vel2,tau1,tau2,K11\n";
+  refused("time,pos1,pos2,vel1,vel2,tau1\n0,0,0,0,0,0\n", "line 1", "tau2");
+  refused(head + "0,0,0,0,0,0,0,0\n0.001,0,nan,0,0,0,0,0\n", "line 3", "pos2");
+  refused(head + "0,0,0,0,0,0,0,0\n0.001,0,0,0,0,0,0,0\n0.003,0,0,0,0,0,0,0\n", "line 3", "even spacing");
+  refused(head + "0,0,0,0,0,0,0,0\n", "", "at least 2");
+  const std::string ok = test::write_temp("traj.csv", head + "0, 1, 2, 3, 4, 5, 6, 7\n0.001, 1, 2, 3, 4, 5, 6, 7\n");
+  const DfkiTrajectory t = read_dfki_trajectory(ok);
+  test::remove_temp(ok);
+  CHECK(t.t.size() == 2);
+  CHECK(t.x[1] == Eigen::Vector4d(1, 2, 3, 4));
+  CHECK(t.u[1] == Eigen::Vector2d(5, 6));
+  // The fit: a cubic is reproduced exactly on every piece; a series of zeros stays zero.
+  std::vector<double> ts, ys, zs(400, 0.0);
+  for (int k = 0; k < 400; ++k) ts.push_back(k * 0.01), ys.push_back(1 - 2 * ts.back() + 0.5 * std::pow(ts.back(), 3));
+  const PiecewiseCubic f = fit_piecewise_cubic(ts, ys, 7), z = fit_piecewise_cubic(ts, zs, 7);
+  CHECK(f.t_last.size() == 7);
+  for (double x : {0.0, 0.555, 1.7, 3.99}) CHECK(f(x) == Approx(1 - 2 * x + 0.5 * x * x * x).margin(1e-9));
+  CHECK(z(2.0) == 0.0);
 }

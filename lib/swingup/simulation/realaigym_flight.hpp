@@ -2,6 +2,8 @@
 // One run of DFKI's RealAIGym robustness protocol (docs/realaigym.md, 'One run'): their
 // simulator's step order at their 2 ms, written for any controller and any registered
 // plant with one actuated coordinate. Each step k (t = k dt):
+// t accumulated as theirs (t += dt) and handed to the controller; the pulses read at
+// their sampled index int(t / dt) (one step early for some steps, as theirs).
 //   1. the measurement: the state of `delay_steps` steps ago (the start before that),
 //      positions and velocities alike; Gaussian noise on the velocities;
 //   2. the controller's command u from the measurement;
@@ -75,8 +77,9 @@ Eigen::Matrix<double, 2 * Plant::kDof, 1> fly_realaigym(const Plant& plant, int 
   VecX x = x0;
   double last = 0;
   const long steps = realaigym_steps(o);
-  for (long k = 0; k < steps && x.allFinite(); ++k) {
-    const double t = k * o.dt;
+  double t = 0;
+  for (long k = 0; k < steps && x.allFinite(); ++k, t += o.dt) {
+    const double tp = static_cast<double>(static_cast<long>(t / o.dt)) * o.dt;  // their pulse array's sample
     past[k % past.size()] = x;
     VecX y = past[std::max(0L, k - c.delay_steps) % past.size()];
     if (c.velocity_sigma > 0)
@@ -85,7 +88,7 @@ Eigen::Matrix<double, 2 * Plant::kDof, 1> fly_realaigym(const Plant& plant, int 
     double nu = last + c.response * (u - last);
     if (c.torque_sigma > 0) nu += c.torque_sigma * c.noise.normal(static_cast<std::uint64_t>(k), 2);
     nu = std::clamp(nu, -o.torque_limit, o.torque_limit);
-    for (const TorquePulse& p : c.pulses) nu += p.amplitude * std::exp(-(t - p.mu) * (t - p.mu) / (2 * p.sigma * p.sigma));
+    for (const TorquePulse& p : c.pulses) nu += p.amplitude * std::exp(-(tp - p.mu) * (tp - p.mu) / (2 * p.sigma * p.sigma));
     last = nu;
     rk4::integrate<2 * N>(m, x, nu, o.dt, 1);
   }
