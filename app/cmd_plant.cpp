@@ -6,6 +6,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +14,7 @@
 #include "swingup/files/atomic_file.hpp"
 #include "swingup/files/config_reader.hpp"
 #include "swingup/io/chain_nominal_file.hpp"
+#include "swingup/io/dfki_trajectory_file.hpp"
 #include "swingup/simulation/chain_balance.hpp"
 #include "swingup/simulation/chain_flight.hpp"
 #include "statistics.hpp"
@@ -23,7 +25,7 @@ namespace {
 
 struct PlantCmd {
   CommonOptions common;
-  std::string out, nominal;
+  std::string out, nominal, export_dfki;
   ChainBalanceOptions flight;
   ChainLqrWeights weights;
   ChainFlightOptions tvlqr;  ///< with --nominal
@@ -44,6 +46,15 @@ nlohmann::json fly_nominal(const PlantCmd& o, const ChainPlantConfig& cfg, const
   ChainFlightOptions fo = o.tvlqr;
   fo.seed = o.common.seed, fo.steps = nom.steps;
   const ChainTvlqr<N> K = design_chain_tvlqr(c, joint, nom.samples, nom.steps, o.weights);
+  if (!o.export_dfki.empty()) {
+    if constexpr (std::is_same_v<Plant, ChainModel<2>>) {
+      if (c.params.zero != AngleZero::Hanging)
+        throw ConfigError(cfg.file, "plant.angle_zero", "is \"upright\"; --export-dfki writes their convention, q = 0 hanging: allowed \"hanging\"");
+      write_dfki_trajectory(o.export_dfki, nom.samples, K, joint);
+    } else {
+      throw ConfigError(cfg.file, "plant", "is not a double pendulum; --export-dfki writes DFKI's double-pendulum CSV: allowed a chain of 2 links");
+    }
+  }
   ChainFlightOptions nominal_plant = fo;
   nominal_plant.spread = 0;
   const ChainFlightResult f0 = fly_chain_nominal(c, joint, cfg.chain_case, nom.samples, K, nominal_plant);
@@ -165,6 +176,8 @@ Runner register_plant(CLI::App& app) {
   sub->add_option("--q-velocity", o->weights.velocity, "LQR weight of each joint velocity")->capture_default_str();
   sub->add_option("--r", o->weights.input, "LQR weight of each actuated joint's torque")->capture_default_str();
   sub->add_option("--nominal", o->nominal, "also fly this chain nominal (swingup collocate on the plant file) under its TVLQR");
+  sub->add_option("--export-dfki", o->export_dfki, "with --nominal: write it and its TVLQR as DFKI's trajectory CSV (docs/realaigym.md, 'Interop')")
+      ->needs("--nominal");
   sub->add_option("--trials", o->trials, "perturbed plants the TVLQR flies the nominal on")->check(CLI::Range(1L, 1000000L))->capture_default_str();
   sub->add_option("--spread", o->tvlqr.spread, "relative spread of every mass, length and inertia (uniform)")->capture_default_str();
   sub->add_option("--balance", o->tvlqr.balance, "seconds of the goal's LQR after the nominal's end")->capture_default_str();

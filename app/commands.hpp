@@ -30,6 +30,7 @@ Runner register_merge(CLI::App& app);
 Runner register_roa(CLI::App& app);
 Runner register_plant(CLI::App& app);
 Runner register_realaigym(CLI::App& app);
+Runner register_replay(CLI::App& app);
 Runner register_bench_compare(CLI::App& app);
 Runner register_collocate(CLI::App& app);
 

@@ -51,7 +51,7 @@ int dispatch(int argc, char** argv) {
       {"evaluate", register_evaluate(app)}, {"optimize", register_optimize(app)}, {"simulate", register_simulate(app)},
       {"sweep", register_sweep(app)},       {"merge", register_merge(app)},       {"report", register_report(app)},
       {"roa", register_roa(app)},           {"collocate", register_collocate_forward(app, argc, argv)},
-      {"bench-compare", register_bench_compare(app)}, {"plant", register_plant(app)}, {"realaigym", register_realaigym(app)},
+      {"bench-compare", register_bench_compare(app)}, {"plant", register_plant(app)}, {"realaigym", register_realaigym(app)}, {"replay", register_replay(app)},
   };
   try {
     app.parse(argc, argv);

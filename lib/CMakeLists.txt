@@ -38,6 +38,8 @@ add_library(swingup_core
   swingup/io/nominal_file.cpp
   swingup/io/chain_nominal_file.cpp
   swingup/io/dfki_trajectory_file.cpp
+  swingup/io/hardware_log_file.cpp
+  swingup/simulation/log_replay.cpp
 )
 target_include_directories(swingup_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swingup_core

@@ -214,18 +214,7 @@ TEST_CASE("Plant files: the kind picks the model; bad kinds and keys are refused
   const std::string base = "[plant]\nname = \"c\"\nkind = \"cart_pole\"\nactuated = [1]\n";
   const std::string cs = "[case]\nstart = [0, 0, 0, 0]\ntarget = [0, \"pi\", 0, 0]\n";
   const auto refused_with = [&](const std::string& plant, const std::string& key, const std::string& range) {
-    const std::string path = test::write_temp("kind.toml", plant + cs);
-    try {
-      load_chain_config(path);
-      FAIL("accepted: " << plant);
-    } catch (const ConfigError& e) {
-      const std::string what = e.what();
-      INFO(what);
-      CHECK(what.find(path) != std::string::npos);
-      CHECK(what.find(key) != std::string::npos);
-      CHECK(what.find(range) != std::string::npos);
-    }
-    test::remove_temp(path);
+    test::refused_file("kind.toml", plant + cs, [](const std::string& path) { load_chain_config(path); }, key, range);
   };
   refused_with("[plant]\nname = \"c\"\nkind = \"cartpole\"\nactuated = [1]\n", "plant.kind", "\"chain\", \"cart_pole\"");
   refused_with(base + "pole_length = 0.5\npole_com = 0.6\n", "plant.pole_com", "[0, length = 0.5");

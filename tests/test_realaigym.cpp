@@ -146,18 +146,7 @@ TEST_CASE("RealAIGym: the port of their TVLQR agrees with their published runs i
 
 TEST_CASE("RealAIGym: a trajectory CSV that is not one is refused naming the file and the line", "[realaigym][dfki]") {
   const auto refused = [](const std::string& text, const std::string& where, const std::string& what) {
-    const std::string path = test::write_temp("traj.csv", text);
-    try {
-      read_dfki_trajectory(path);
-      FAIL("accepted: " << text);
-    } catch (const ConfigError& e) {
-      const std::string m = e.what();
-      INFO(m);
-      CHECK(m.find(path) != std::string::npos);
-      CHECK(m.find(where) != std::string::npos);
-      CHECK(m.find(what) != std::string::npos);
-    }
-    test::remove_temp(path);
+    test::refused_file("traj.csv", text, [](const std::string& path) { read_dfki_trajectory(path); }, where, what);
   };
   const std::string head = "time,pos1,pos2,vel1,vel2,tau1,tau2,K11\n";
   refused("time,pos1,pos2,vel1,vel2,tau1\n0,0,0,0,0,0\n", "line 1", "tau2");

@@ -111,6 +111,24 @@ inline void remove_temp(const std::string& path) {
   std::remove(path.substr(0, path.rfind('/')).c_str());
 }
 
+/// Writes `text` to a temporary file `name`, reads it with `read` and expects a
+/// ConfigError whose message names the file, `where` (its key or line) and `what`.
+inline void refused_file(const std::string& name, const std::string& text, const std::function<void(const std::string&)>& read,
+                         const std::string& where, const std::string& what) {
+  const std::string path = write_temp(name, text);
+  try {
+    read(path);
+    FAIL("accepted: " << text);
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    INFO(m);
+    CHECK(m.find(path) != std::string::npos);
+    CHECK(m.find(where) != std::string::npos);
+    CHECK(m.find(what) != std::string::npos);
+  }
+  remove_temp(path);
+}
+
 /// `o` with the trace kept (ClosedLoopOptions::record_trace), for tests that read it.
 /// Checks that `change` applied to `base` makes its validate() throw InvalidOption naming
 /// `field` (the message starting "Struct.field = ").

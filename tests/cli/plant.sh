@@ -143,3 +143,20 @@ sed "s/^response = .*/response = [0.0, 2.0, 21]/; s|\"\.\./|\"$cfgs/../|" "$cfgs
 set +e; "$bin" realaigym --config "$tmp/bad-rg.toml" --out "$tmp/bad-rg.json" --quiet 2>"$tmp/err"; rc=$?; set -e
 [ $rc = 2 ] && grep -q "actuator.response" "$tmp/err" && [ ! -e "$tmp/bad-rg.json" ] || { echo "bad realaigym grid: exit $rc: $(cat "$tmp/err")"; exit 1; }
 echo "ok realaigym: a bad grid is refused"
+# The real machine's logs (docs/realaigym.md, 'The real machine'): the identified model
+# predicts the acrobot's log better than the model without its motor and friction terms,
+# at every horizon, and errors grow with the horizon.
+logs=$(dirname "$plants")/../tests/data/realaigym/hardware
+"$bin" replay --config "$plants/acrobot.toml" --log "$logs/acrobot-ilqr_tvlqr_lqr-experiment01.csv.gz" --out "$tmp/replay.json" --plots "$tmp/plots" --quiet
+python3 - "$tmp/replay.json" "$tmp/plots" <<'PY'
+import json, os, sys
+r = json.load(open(sys.argv[1]))
+(log, v), = r["logs"].items()
+full, none = v["as given"], v["none of them"]
+hs = sorted(full, key=float)
+assert len(hs) == 4 and all(full[h]["starts"] > 100 for h in hs), full
+assert all(full[h]["median"] < none[h]["median"] for h in hs), (full, none)
+assert all(full[a]["median"] < full[b]["median"] for a, b in zip(hs, hs[1:])), full
+assert len([f for f in os.listdir(sys.argv[2]) if f.endswith(".svg")]) == 4
+print(f"ok replay: median error at 0.1 s {full['0.1']['median']:.4f} rad identified, {none['0.1']['median']:.4f} without motor and friction")
+PY

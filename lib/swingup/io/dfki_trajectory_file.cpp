@@ -1,12 +1,14 @@
 #include "swingup/io/dfki_trajectory_file.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <vector>
 
+#include "swingup/files/atomic_file.hpp"
 #include "swingup/files/config_reader.hpp"
 
 namespace swingup {
@@ -60,6 +62,27 @@ DfkiTrajectory read_dfki_trajectory(const std::string& path) {
     if (!(dt > 0) || std::abs(tr.t[k] - tr.t[k - 1] - dt) > 1e-6 * dt)
       throw ConfigError(path, "line " + std::to_string(k + 2), "time " + std::to_string(tr.t[k]) + " breaks the even spacing of " + std::to_string(dt) + " s");
   return tr;
+}
+
+void write_dfki_trajectory(const std::string& path, const Samples<4>& s, const ChainTvlqr<2>& K, int joint) {
+  std::string out = "time,pos1,pos2,vel1,vel2,tau1,tau2,K11,K12,K13,K14,K21,K22,K23,K24,k1,k2\n";
+  const int n = s.samples();
+  char buf[64];
+  const auto put = [&](double v, const char* sep) {
+    std::snprintf(buf, sizeof buf, "%.17g%s", v, sep);
+    out += buf;
+  };
+  for (int k = 0; k <= n; ++k) {
+    put(s.T * k / n, ",");
+    for (int i = 0; i < 4; ++i) put(s.x[k](i), ",");
+    const double u = k < n ? s.u[k] : 0.0;
+    put(joint == 0 ? u : 0.0, ","), put(joint == 1 ? u : 0.0, ",");
+    const Eigen::Matrix<double, 1, 4> g = -(k < n ? K.K[k] : K.K_goal);
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 4; ++i) put(j == joint ? g(i) : 0.0, ",");
+    put(0.0, ","), put(0.0, "\n");
+  }
+  write_file_atomically(path, out);
 }
 
 }  // namespace swingup
