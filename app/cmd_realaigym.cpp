@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "realaigym.hpp"
+#include "realaigym_page.hpp"
 #include "swingup/files/atomic_file.hpp"
 
 namespace swingup::cli {
@@ -15,12 +16,13 @@ namespace swingup::cli {
 Runner register_realaigym(CLI::App& app) {
   struct Cmd {
     CommonOptions common;
-    std::string out;
+    std::string out, report;
   };
   auto o = std::make_shared<Cmd>();
   CLI::App* sub = app.add_subcommand("realaigym", "RealAIGym's robustness protocol (configs/realaigym/*.toml): six category scores and the overall one");
   add_common_options(*sub, o->common);
   sub->add_option("--out", o->out, "write the scores and every run's success as JSON");
+  sub->add_option("--report", o->report, "write an HTML page: the scores beside the config's leaderboard, every run's success");
   return [o] {
     const mc::RealAiGymConfig c = mc::load_realaigym_config(o->common.config);
     const int threads = o->common.threads > 0 ? o->common.threads : omp_get_max_threads();
@@ -34,6 +36,7 @@ Runner register_realaigym(CLI::App& app) {
       for (const auto& [k, v] : r["scores"].items()) std::printf("  %-15s %.3f\n", k.c_str(), v.get<double>());
     }
     if (!o->out.empty()) write_file_atomically(o->out, r.dump(2) + "\n");
+    if (!o->report.empty()) write_file_atomically(o->report, report::realaigym_page(r, c.leaderboard));
     return 0;
   };
 }

@@ -141,6 +141,7 @@ RealAiGymConfig load_realaigym_config(const std::string& path) {
   c.path = path;
   c.name = b.string_or("name", "realaigym");
   c.controller = b.choice_or("controller", "tvlqr", {"tvlqr", "dfki_tvlqr"});
+  c.leaderboard = b.path_or("leaderboard", "");
   const std::string plant_file = b.path_or("plant", ""), nominal_file = b.path_or("nominal", "");
   if (plant_file.empty()) b.fail("plant", "missing; expected a plant file (configs/plants/)");
   if (nominal_file.empty() && c.controller == "tvlqr")

@@ -24,6 +24,7 @@ struct RealAiGymParameter {
 
 struct RealAiGymConfig {
   std::string path, name;
+  std::string leaderboard;  ///< [realaigym] leaderboard: their published CSV, for the page; empty: none
   ChainPlantConfig plant;   ///< a double pendulum with one actuated joint
   /// "tvlqr": swingup's TVLQR on the chain nominal, then the goal's LQR; "dfki_tvlqr":
   /// the port of theirs on their stored trajectory (control/dfki_tvlqr.hpp).

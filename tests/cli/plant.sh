@@ -128,10 +128,13 @@ echo "ok: evaluate refuses a plant file"
 # The RealAIGym protocol (docs/realaigym.md): the whole v2 run writes its scores; a grid
 # outside its range is exit 2 naming the key, with nothing written.
 cfgs=$(dirname "$plants")/realaigym
-"$bin" realaigym --config "$cfgs/pendubot-v2.toml" --out "$tmp/rg.json" --threads 2 --quiet
-python3 - "$tmp/rg.json" <<'PY'
+"$bin" realaigym --config "$cfgs/pendubot-v2.toml" --out "$tmp/rg.json" --report "$tmp/rg.html" --threads 2 --quiet
+python3 - "$tmp/rg.json" "$tmp/rg.html" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
+page = open(sys.argv[2]).read()
+assert "AR-EAPO" in page and "swingup: pendubot-v2" in page, "the page holds the leaderboard's rows and ours"
+assert page.count("width:9px") == r["runs"], (page.count("width:9px"), r["runs"])  # a cell per run
 assert r["runs"] == 722, r["runs"]
 s = r["scores"]
 assert set(s) == {"model", "velocity_noise", "torque_noise", "response", "delay", "perturbation", "overall"}, s
