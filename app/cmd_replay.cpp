@@ -37,7 +37,7 @@ double quantile(std::vector<double> v, double q) {
 
 // One figure per horizon: the error along the log from each start, the plant as given
 // and without its motor and friction terms.
-void plot(const std::string& dir, const std::string& log, const std::vector<std::vector<ReplayHorizon>>& by_variant) {
+void plot(const std::string& dir, size_t index, const std::string& log, const std::vector<std::vector<ReplayHorizon>>& by_variant) {
   std::filesystem::create_directories(dir);
   for (size_t h = 0; h < by_variant[0].size(); ++h) {
     std::vector<report::Series> s;
@@ -52,9 +52,10 @@ void plot(const std::string& dir, const std::string& log, const std::vector<std:
     const std::string svg = report::gnuplot_svg(
         std::string(title) + "set xlabel 'start in the log [s]'\nset ylabel 'max |q - measured q| [rad]'\nset logscale y\nset key inside bottom right\n",
         "plot $0 u 1:2 w l lw 1.5 t 'as given', $1 u 1:2 w l lw 1.5 t 'no rotor inertia, no friction'", s, 720, 320);
-    char name[64];
-    std::snprintf(name, sizeof name, "/%s-h%.3g.svg", std::filesystem::path(log).stem().stem().c_str(), by_variant[0][h].horizon);
-    write_file_atomically(dir + name, svg);
+    char horizon[32];
+    std::snprintf(horizon, sizeof horizon, "-h%.3g.svg", by_variant[0][h].horizon);
+    // The log's place in the command and its name: their logs are all called trajectory.csv.
+    write_file_atomically(dir + "/" + std::to_string(index + 1) + "-" + std::filesystem::path(log).stem().stem().string() + horizon, svg);
   }
 }
 
@@ -81,7 +82,8 @@ Runner register_replay(CLI::App& app) {
       throw ConfigError(o->common.config, "plant", "is not a double pendulum; allowed: a chain of 2 links");
     const ChainParams<2>& p = std::get<ChainParams<2>>(cfg.params);
     nlohmann::json r = {{"plant", cfg.name}, {"horizons", o->replay.horizons}, {"logs", nlohmann::json::object()}};
-    for (const std::string& path : o->logs) {
+    for (size_t n = 0; n < o->logs.size(); ++n) {
+      const std::string& path = o->logs[n];
       const HardwareLog log = read_hardware_log(path);
       std::vector<std::vector<ReplayHorizon>> all;
       for (const Variant& v : kVariants) {
@@ -107,7 +109,7 @@ Runner register_replay(CLI::App& app) {
           std::printf("\n");
         }
       }
-      if (!o->plots.empty()) plot(o->plots, path, all);
+      if (!o->plots.empty()) plot(o->plots, n, path, all);
     }
     if (!o->out.empty()) write_file_atomically(o->out, r.dump(2) + "\n");
     return 0;

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <utility>
 
 #include "swingup/files/config_reader.hpp"
 #include "swingup/files/json_file.hpp"
+#include "swingup/invalid_option.hpp"
 #include "swingup/io/dfki_trajectory_file.hpp"
 #include "swingup/numerics/parallel.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
@@ -50,8 +52,8 @@ std::vector<std::array<std::vector<TorquePulse>, 2>> read_pulses(const std::stri
       if (mu.size() != 2 || s.size() != 2 || a.size() != 2 || mu[j].size() != s[j].size() || mu[j].size() != a[j].size() || mu[j].size() > 64)
         throw ConfigError(path, where + "mu", "expected two rows (the joints) of equally many pulses, at most 64");
       for (size_t i = 0; i < mu[j].size(); ++i) {
-        if (!(s[j][i] > 0) || !std::isfinite(mu[j][i]) || !std::isfinite(a[j][i]))
-          throw ConfigError(path, where + "sigma", "holds a pulse with sigma <= 0 or a centre or amplitude that is not finite");
+        if (!(s[j][i] >= 1e-6 && s[j][i] < 1e6) || !std::isfinite(mu[j][i]) || !std::isfinite(a[j][i]))
+          throw ConfigError(path, where + "sigma", "holds a pulse with sigma outside [1e-6, 1e6) s or a centre or amplitude that is not finite");
         run[j].push_back({mu[j][i], s[j][i], a[j][i]});
       }
     }
@@ -86,18 +88,48 @@ void read_categories(TableReader& root, RealAiGymConfig& c) {
   p.finish();
 }
 
-void check_plant(const TableReader& t, RealAiGymConfig& c, const std::string& plant_file) {
+// Their protocol's plant: a double pendulum, one joint actuated, q = 0 hanging, the goal
+// (pi, 0, 0, 0), inertias about the pivots (what their m1 r1 and m2 r2 variations assume).
+void check_plant(const TableReader& b, RealAiGymConfig& c, const std::string& plant_file) {
   if (!std::holds_alternative<ChainParams<2>>(c.plant.params))
-    t.fail("plant", "names " + plant_file + ", which is not a double pendulum; allowed: a chain of 2 links");
+    b.fail("plant", "names " + plant_file + ", which is not a double pendulum; allowed: a chain of 2 links");
   const ChainParams<2>& p = std::get<ChainParams<2>>(c.plant.params);
-  if (p.actuated[0] == p.actuated[1]) t.fail("plant", "names " + plant_file + " with both or no joints actuated; allowed: one");
+  if (p.actuated[0] == p.actuated[1]) b.fail("plant", "names " + plant_file + " with both or no joints actuated; allowed: one");
+  const std::vector<double>& g = c.plant.chain_case.target;
+  if (p.zero != AngleZero::Hanging || p.inertia_about != InertiaAbout::Pivot || g[0] != M_PI || g[1] != 0 || g[2] != 0 || g[3] != 0)
+    b.fail("plant", "names " + plant_file + "; allowed: angle_zero = \"hanging\", inertia_about = \"pivot\" and the target [pi, 0, 0, 0], as their protocol's");
   const double hz = c.nominal.samples.samples() / c.nominal.samples.T;
   if (c.controller == "tvlqr" && std::abs(hz * c.run.dt - 1) > 1e-9)
-    t.fail("dt", "= " + std::to_string(c.run.dt) + " s, but the nominal is sampled at " + std::to_string(hz) + " Hz; allowed: 1 / its rate");
+    b.fail("dt", "= " + std::to_string(c.run.dt) + " s, but the nominal is sampled at " + std::to_string(hz) + " Hz; allowed: 1 / its rate");
   c.run.torque_limit = c.plant.chain_case.torque_limit;
-  if (!(c.run.torque_limit > 0)) t.fail("plant", "names " + plant_file + " without a torque limit; allowed: case.torque_limit > 0");
-  if (std::lround(c.delays.back() / c.run.dt) > kMaxRealAiGymDelay)
-    t.fail("actuator.delay", "reaches " + std::to_string(c.delays.back()) + " s, more than " + std::to_string(kMaxRealAiGymDelay) + " steps");
+  if (!(c.run.torque_limit > 0 && c.run.torque_limit < 1e6))
+    b.fail("plant", "names " + plant_file + " with case.torque_limit = " + std::to_string(c.run.torque_limit) + "; allowed: (0, 1e6) N m");
+}
+
+// What the runs will meet, checked before any runs: the delays a flight holds, every
+// model value a plant, the [dfki_tvlqr] design's own checks.
+void check_runs(const TableReader& root, const RealAiGymConfig& c) {
+  const double longest = *std::max_element(c.delays.begin(), c.delays.end());
+  if (std::lround(longest / c.run.dt) > kMaxRealAiGymDelay)
+    root.fail("actuator.delay", "reaches " + std::to_string(longest) + " s, more than " + std::to_string(kMaxRealAiGymDelay) + " steps of dt");
+  const ChainParams<2>& p = std::get<ChainParams<2>>(c.plant.params);
+  for (const RealAiGymParameter& m : c.model)
+    for (double v : m.values) try {
+        realaigym_varied(p, m.name, v);
+      } catch (const InvalidParameter& e) {
+        root.fail("model." + m.name, "holds " + std::to_string(v) + ", which gives no plant: " + e.what());
+      }
+  if (c.controller != "dfki_tvlqr") return;
+  DfkiTvlqrParams dp = c.dfki;
+  dp.torque_limit.setConstant(c.run.torque_limit);
+  try {
+    dp.validate();
+  } catch (const InvalidOption& e) {
+    root.fail("dfki_tvlqr." + e.field, e.problem());
+  }
+  if (c.trajectory.t.size() < static_cast<size_t>(4 * dp.segments))
+    root.fail("dfki_tvlqr.segments", "= " + std::to_string(dp.segments) + " cubic pieces for " + std::to_string(c.trajectory.t.size()) +
+                                         " samples; allowed: at most a quarter of the samples");
 }
 
 // [dfki_tvlqr]: their TVLQR's weights and trajectory (docs/realaigym.md, 'Their TVLQR').
@@ -146,11 +178,14 @@ RealAiGymConfig load_realaigym_config(const std::string& path) {
   if (plant_file.empty()) b.fail("plant", "missing; expected a plant file (configs/plants/)");
   if (nominal_file.empty() && c.controller == "tvlqr")
     b.fail("nominal", "missing; expected its chain nominal (swingup collocate on the plant file) for controller \"tvlqr\"");
-  c.run.dt = b.number_or("dt", c.run.dt, Range::open_closed(0, 0.1));
+  c.run.dt = b.number_or("dt", c.run.dt, Range::closed(1e-5, 0.1));
   c.run.t_final = b.number_or("t_final", c.run.t_final, Range::open_closed(0, 600));
+  if (c.run.t_final / c.run.dt > 1e7) b.fail("t_final", "/ dt = " + std::to_string(c.run.t_final / c.run.dt) + " steps; allowed: at most 1e7");
   const std::vector<double> tol = b.numbers("tolerance", 4, Range::open_closed(0, 100));
   std::copy(tol.begin(), tol.end(), c.run.tolerance.begin());
   b.finish();
+  if (!c.leaderboard.empty() && !std::filesystem::is_regular_file(c.leaderboard))
+    b.fail("leaderboard", "= " + c.leaderboard + " is not a readable file; expected their leaderboard CSV");
   TableReader w = root.table("tvlqr", true);
   c.weights.angle = w.number_or("q_angle", c.weights.angle, Range::open_closed(0, 1e12));
   c.weights.velocity = w.number_or("q_velocity", c.weights.velocity, Range::open_closed(0, 1e12));
@@ -161,7 +196,8 @@ RealAiGymConfig load_realaigym_config(const std::string& path) {
   root.finish();
   c.plant = load_chain_config(plant_file);
   if (!nominal_file.empty()) c.nominal = read_chain_nominal_file<2>(nominal_file, c.plant.name, c.plant.chain_case);
-  check_plant(root, c, plant_file);
+  check_plant(b, c, plant_file);
+  check_runs(root, c);
   return c;
 }
 

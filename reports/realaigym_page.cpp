@@ -1,6 +1,7 @@
 #include "realaigym_page.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <vector>
@@ -39,7 +40,13 @@ std::vector<std::string> fields(const std::string& line) {
 std::vector<Row> published(const std::string& path) {
   std::vector<Row> rows;
   if (path.empty()) return rows;
-  std::istringstream in(read_maybe_gzip(path));
+  std::string text;
+  try {
+    text = read_maybe_gzip(path);
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(path, "", std::string("cannot be read: ") + e.what());
+  }
+  std::istringstream in(text);
   std::string line;
   std::getline(in, line);
   for (int n = 2; std::getline(in, line); ++n) {
@@ -49,7 +56,7 @@ std::vector<Row> published(const std::string& path) {
     for (int k = 0; k < 7; ++k) {
       char* end = nullptr;
       const double v = std::strtod(f[2 + k].c_str(), &end);
-      if (end == f[2 + k].c_str()) throw ConfigError(path, "line " + std::to_string(n), "field " + std::to_string(3 + k) + " is not a number");
+      if (end == f[2 + k].c_str() || *end != '\0' || !std::isfinite(v)) throw ConfigError(path, "line " + std::to_string(n), "field " + std::to_string(3 + k) + " is not a number");
       if (k < 6) r.score[k] = v / 100; else r.overall = v;
     }
     rows.push_back(r);

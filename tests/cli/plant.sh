@@ -142,10 +142,25 @@ assert abs(s["overall"] - sum(v for k, v in s.items() if k != "overall") / 6) < 
 assert len(r["successes"]["velocity_noise"]) == 21 and all(len(l) == 10 for l in r["successes"]["velocity_noise"])
 print(f"ok realaigym pendubot: overall {s['overall']:.3f}")
 PY
-sed "s/^response = .*/response = [0.0, 2.0, 21]/; s|\"\.\./|\"$cfgs/../|" "$cfgs/pendubot-v2.toml" > "$tmp/bad-rg.toml"
+sed "s/^response = .*/response = [0.0, 2.0, 21]/; s|\"\.\./|\"$cfgs/../|; s|\"leaderboards/|\"$cfgs/leaderboards/|" "$cfgs/pendubot-v2.toml" > "$tmp/bad-rg.toml"
 set +e; "$bin" realaigym --config "$tmp/bad-rg.toml" --out "$tmp/bad-rg.json" --quiet 2>"$tmp/err"; rc=$?; set -e
 [ $rc = 2 ] && grep -q "actuator.response" "$tmp/err" && [ ! -e "$tmp/bad-rg.json" ] || { echo "bad realaigym grid: exit $rc: $(cat "$tmp/err")"; exit 1; }
 echo "ok realaigym: a bad grid is refused"
+# What the runs would meet is checked before them: a delay beyond a flight's ring (a
+# descending grid too), a model value that is no plant, a design's own ranges, a plant
+# other than their protocol's.
+rg2() {  # rg2 KEY SED-EXPRESSION [CONFIG]: exit 2 naming KEY
+  sed "$2; s|\"\.\./|\"$cfgs/../|; s|\"trajectories/|\"$cfgs/trajectories/|; s|\"pulses/|\"$cfgs/pulses/|; s|\"leaderboards/|\"$cfgs/leaderboards/|" "$cfgs/${3:-pendubot-v2-dfki-tvlqr}.toml" > "$tmp/rg2.toml"
+  set +e; "$bin" realaigym --config "$tmp/rg2.toml" --quiet 2>"$tmp/err"; local rc=$?; set -e
+  [ $rc = 2 ] && grep -q -- "$1" "$tmp/err" || { echo "realaigym $2: exit $rc, not naming $1: $(cat "$tmp/err")"; exit 1; }
+}
+rg2 "actuator.delay" 's/^delay = .*/delay = [0.2, 0.0, 21]/'
+rg2 "model.m2" 's/^m2 = .*/m2 = [-1.0, 1.0, 3]/'
+rg2 "dfki_tvlqr.segments" 's/^segments = .*/segments = 5000/'
+rg2 "dfki_tvlqr.switch_eps" 's/^switch_eps = .*/switch_eps = [1e7, 0.1, 0.1, 0.1]/'
+rg2 "realaigym.plant" 's|^plant = .*|plant = "../plants/app.toml"|'
+rg2 "realaigym.t_final" 's/^dt = .*/dt = 1e-5/; s/^t_final = .*/t_final = 600/'
+echo "ok realaigym: what the runs would meet is refused before them"
 # The real machine's logs (docs/realaigym.md, 'The real machine'): the identified model
 # predicts the acrobot's log better than the model without its motor and friction terms,
 # at every horizon, and errors grow with the horizon.

@@ -18,7 +18,14 @@ HardwareLog read_hardware_log(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw ConfigError(path, "", "is not a regular file; expected a log CSV (or .csv.gz)");
   if (std::filesystem::file_size(path, ec) > (256u << 20)) throw ConfigError(path, "", "is larger than 256 MB; allowed: at most 256 MB");
-  std::istringstream in(read_maybe_gzip(path));
+  std::string text;
+  try {
+    text = read_maybe_gzip(path);
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(path, "", std::string("cannot be read: ") + e.what());
+  }
+  if (text.size() > (1u << 30)) throw ConfigError(path, "", "holds more than 1 GB uncompressed; allowed: at most 1 GB");
+  std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line)) throw ConfigError(path, "line 1", "is missing; expected a header naming time, pos_meas1, ...");
   std::vector<std::string> head;
@@ -47,6 +54,8 @@ HardwareLog read_hardware_log(const std::string& path) {
     }
     if (!log.t.empty() && !(x[0] > log.t.back()))
       throw ConfigError(path, "line " + std::to_string(row), "time " + std::to_string(x[0]) + " does not increase");
+    if (!log.t.empty() && x[0] - log.t.back() > 1.0)
+      throw ConfigError(path, "line " + std::to_string(row), "time " + std::to_string(x[0]) + " is more than 1 s after the last; allowed: gaps up to 1 s");
     log.t.push_back(x[0]);
     log.x.emplace_back(x[1], x[2], x[3], x[4]);
     log.tau.emplace_back(x[5], x[6]);

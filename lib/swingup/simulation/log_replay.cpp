@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace swingup {
 
@@ -20,6 +21,9 @@ Eigen::Vector4d step(const ChainModel<2>& c, const Eigen::Vector4d& x, const Eig
 }  // namespace
 
 std::vector<ReplayHorizon> replay_log(const ChainModel<2>& plant, const HardwareLog& log, const ReplayOptions& o) {
+  if (o.horizons.empty() || !(o.start_every > 0) || !(o.max_step > 0) ||
+      std::any_of(o.horizons.begin(), o.horizons.end(), [](double h) { return !(h > 0); }))
+    throw std::invalid_argument("ReplayOptions: horizons, start_every and max_step must be positive, at least one horizon");
   std::vector<ReplayHorizon> out;
   for (double h : o.horizons) out.push_back({h, {}, {}});
   const double longest = *std::max_element(o.horizons.begin(), o.horizons.end());
@@ -44,6 +48,8 @@ std::vector<ReplayHorizon> replay_log(const ChainModel<2>& plant, const Hardware
         ++done;
       }
     }
+    for (ReplayHorizon& r : out)  // diverged before a horizon: that start's error there is infinite
+      if (r.t_start.empty() || r.t_start.back() != log.t[i]) r.t_start.push_back(log.t[i]), r.angle_error.push_back(INFINITY);
   }
   return out;
 }

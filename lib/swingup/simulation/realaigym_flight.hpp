@@ -18,6 +18,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "swingup/model/plant.hpp"
@@ -72,6 +74,9 @@ Eigen::Matrix<double, 2 * Plant::kDof, 1> fly_realaigym(const Plant& plant, int 
                                                          const RealAiGymOptions& o) {
   constexpr int N = Plant::kDof;
   using VecX = Eigen::Matrix<double, 2 * N, 1>;
+  if (c.delay_steps < 0 || c.delay_steps > kMaxRealAiGymDelay)
+    throw std::invalid_argument("RealAiGymConditions.delay_steps = " + std::to_string(c.delay_steps) + ": allowed [0, " +
+                                std::to_string(kMaxRealAiGymDelay) + "]");
   const PlantInputModel<Plant> m{&plant, joint};
   std::array<VecX, kMaxRealAiGymDelay + 1> past;  // past[k % size]: the state at the start of step k
   VecX x = x0;
