@@ -253,7 +253,8 @@ nlohmann::json chain_sweep_json(const ChainSweepConfig& s) {
         [&](const auto& d) {
           cases.push_back({{"file", c.plant_path}, {"nominal", c.nominal_path}, {"name", c.name}, {"plant", c.plant.name},
                            {"sensing", sensing_json(d.estimator.p)},
-                           {"links", std::decay_t<decltype(d.model)>::kDof}, {"kind", kind_of(d.model)}, {"actuated_joint", d.joint + 1},
+                           {"links", std::decay_t<decltype(d.model)>::kDof}, {"kind", kind_of(d.model)},
+                           {"input_unit", std::decay_t<decltype(d.model)>::is_angle(d.joint) ? "N m" : "N"}, {"actuated_joint", d.joint + 1},
                            {"torque_limit", c.plant.chain_case.torque_limit}, {"samples", d.nominal.samples.samples()},
                            {"duration", d.nominal.samples.T}, {"steps_per_sample", d.nominal.steps}});
         },

@@ -40,7 +40,7 @@ void joint_figure(Html& h, const mc::ChainExample& ex, int j) {
   h.figure(gnuplot_svg(kKey + hand_over(ex.switch_time) + "set xlabel 't [s]'\nset ylabel '" + q + " [" + unit(ex, j, "rad", "m") + "]'",
                        "plot $0 u 1:2 w l lw 2 lc rgb '" + colour(j) + "' t '" + q + "', $1 u 1:2 w l lw 1.5 dt 3 lc rgb 'black' t 'nominal'",
                        {curve(ex.trace, at), curve(ex.reference, at)}, kW, kH),
-           "joint " + std::to_string(j + 1) + (j == ex.actuated_joint ? " (actuated)" : " (passive)") + ": " +
+           unit(ex, j, "joint ", "coordinate ") + std::to_string(j + 1) + (j == ex.actuated_joint ? " (actuated)" : " (passive)") + ": " +
                unit(ex, j, "angle", "position") + " and the nominal's",
            "data-y='angle'");
 }

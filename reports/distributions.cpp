@@ -175,9 +175,9 @@ void distributions_section(Html& h, const SweepInput& in, const TorqueLimits& li
     metrics.push_back({"Fluctuation delta of q1 after the switch", "delta q1 [rad]", true, true, false, fluct(0)});
   }
   const std::vector<Metric> rest = {
-      {"Max commanded torque", "max |" + tau + "| commanded [N m]", true, true, true,
+      {"Max commanded torque", "max |" + tau + "| commanded [" + in.input_unit() + "]", true, true, true,
        [](const json& m) { return num_at(m, "max_torque"); }},
-      {"Max applied torque (after the actuator's saturation)", "max |" + tau + "| applied [N m]", true, true, true,
+      {"Max applied torque (after the actuator's saturation)", "max |" + tau + "| applied [" + in.input_unit() + "]", true, true, true,
        [](const json& m) { return num_at(m, "max_applied_torque"); }},
       {"State error at the switch", "|x - x*|_1 at t_s", true, false, false,
        [](const json& m) { return num_at(m, "state_error_at_switch_l1"); }},

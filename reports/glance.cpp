@@ -87,11 +87,12 @@ double robust_up_to(const std::map<double, const CellInfo*>& by_level) {
   return upto;
 }
 
-// "case2 (186 N m limit)", "case2 (no limit)", or the name alone when the config was not reloaded.
-std::string case_label(const std::string& name, const TorqueLimits& limits) {
+// "case2 (186 N m limit)", "cart-pole (10 N limit)", "case2 (no limit)", or the name alone
+// when the config was not reloaded.
+std::string case_label(const SweepInput& in, const std::string& name, const TorqueLimits& limits) {
   const auto it = limits.find(name);
   if (it == limits.end()) return name;
-  return name + (it->second > 0 ? " (" + fmt(it->second, "%g") + " N m limit)" : " (no limit)");
+  return name + (it->second > 0 ? " (" + fmt(it->second, "%g") + " " + in.input_unit(name) + " limit)" : " (no limit)");
 }
 
 void findings_table(Html& h, const SweepInput& in, const TorqueLimits& limits) {
@@ -116,7 +117,7 @@ void findings_table(Html& h, const SweepInput& in, const TorqueLimits& limits) {
   if (best) {
     const CellInfo& c = *rows.at(*best).begin()->second;
     h.body << "<p class='headline'>Most robust: <b>" << html_escape(c.pipeline) << "</b> on <b>"
-           << html_escape(case_label(c.case_name, limits)) << "</b>, at least 95 % stabilised at every level up to "
+           << html_escape(case_label(in, c.case_name, limits)) << "</b>, at least 95 % stabilised at every level up to "
            << fmt(best_score.first) << " % (" << html_escape(c.parameter) << ", " << html_escape(c.scenario) << ").</p>\n";
   } else {
     h.body << "<p class='headline'>No case and pipeline stabilised 95 % of its trials even at its lowest level.</p>\n";
@@ -127,7 +128,7 @@ void findings_table(Html& h, const SweepInput& in, const TorqueLimits& limits) {
   h.body << "</tr>\n";
   for (const auto& [k, by_level] : rows) {
     const CellInfo& any = *by_level.begin()->second;
-    h.body << "<tr><td>" << html_escape(case_label(any.case_name, limits)) << "</td><td>" << html_escape(any.pipeline) << "</td><td>"
+    h.body << "<tr><td>" << html_escape(case_label(in, any.case_name, limits)) << "</td><td>" << html_escape(any.pipeline) << "</td><td>"
            << html_escape(any.parameter) << "</td><td>" << html_escape(any.scenario) << "</td>";
     for (double l : levels) {
       const auto it = by_level.find(l);

@@ -149,6 +149,21 @@ int SweepInput::case_index(const std::string& n) const { return index_of(cases, 
 int SweepInput::scenario_index(const std::string& n) const { return index_of(scenarios, n); }
 int SweepInput::pipeline_index(const std::string& n) const { return index_of(pipelines, n); }
 
+std::string SweepInput::input_unit(const std::string& n) const {
+  const nlohmann::json& cs = summary.contains("config") ? summary["config"].value("cases", nlohmann::json::array()) : nlohmann::json::array();
+  for (const nlohmann::json& c : cs)
+    if (c.is_object() && c.value("name", std::string()) == n && c.contains("input_unit") && c["input_unit"].is_string())
+      return c["input_unit"].get<std::string>();
+  return "N m";
+}
+
+std::string SweepInput::input_unit() const {
+  std::string all;
+  for (const std::string& c : cases)
+    if (const std::string u = input_unit(c); all.find(u) == std::string::npos) all += (all.empty() ? "" : " | ") + u;
+  return all.empty() ? "N m" : all;
+}
+
 bool SweepInput::before(const CellInfo& a, const CellInfo& b) const {
   return std::make_tuple(case_index(a.case_name), a.parameter, a.level, scenario_index(a.scenario),
                          pipeline_index(a.pipeline)) <

@@ -40,6 +40,11 @@ struct SweepInput {
   int case_index(const std::string& name) const;
   int scenario_index(const std::string& name) const;
   int pipeline_index(const std::string& name) const;
+  /// The unit of case `name`'s actuated input, from the config's cases: "N m" for a joint
+  /// torque (the APP's, a chain's), "N" for a cart's force.
+  std::string input_unit(const std::string& name) const;
+  /// Every case's one unit, or both joined ("N m | N") when the cases mix them.
+  std::string input_unit() const;
   /// Cell order for tables: case, parameter, level (numerically), scenario, pipeline.
   bool before(const CellInfo& a, const CellInfo& b) const;
 };
