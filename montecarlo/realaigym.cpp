@@ -157,14 +157,6 @@ void read_dfki_table(TableReader t, RealAiGymConfig& c) {
 
 }  // namespace
 
-bool is_realaigym_file(const std::string& path) {
-  try {
-    return TomlDocument(path).root().has("realaigym");
-  } catch (const ConfigError&) {
-    return false;
-  }
-}
-
 RealAiGymConfig load_realaigym_config(const std::string& path) {
   const TomlDocument doc(path);
   TableReader root = doc.root();

@@ -48,8 +48,6 @@ struct RealAiGymConfig {
 
 /// Reads and validates a RealAIGym config: ConfigError naming file, key and range.
 RealAiGymConfig load_realaigym_config(const std::string& path);
-/// True when `path` is a TOML file with a [realaigym] table.
-bool is_realaigym_file(const std::string& path);
 
 /// The parameters of `p` with `name` at `value` (their semantics: m1r1 and m2r2 move r at
 /// fixed m and pivot inertia, m2 keeps r2 and I2, Ir is both motors' rotor inertia).

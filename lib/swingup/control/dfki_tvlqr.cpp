@@ -24,9 +24,13 @@ void DfkiTvlqrParams::validate() const {
   for (int j = 0; j < 2; ++j) require_option(torque_limit(j) >= 0 && torque_limit(j) < 1e6, S, "torque_limit", torque_limit(j), "[0, 1e6)");
 }
 
-double PiecewiseCubic::operator()(double t) const {
+size_t PiecewiseCubic::piece(double t) const {
   size_t k = 0;
-  while (k + 1 < t_last.size() && t_last[k] < t) ++k;  // the first piece whose last time is at or after t
+  while (k + 1 < t_last.size() && t_last[k] < t) ++k;
+  return k;
+}
+
+double PiecewiseCubic::at(size_t k, double t) const {
   const double s = t - t0[k];
   const Eigen::Vector4d& a = c[k];
   return a(0) + s * (a(1) + s * (a(2) + s * a(3)));
@@ -115,8 +119,7 @@ double mod(double a, double m) { return a - m * std::floor(a / m); }  // Python'
 
 Eigen::Vector2d DfkiTvlqrController::command(double t, const Eigen::Vector4d& x) {
   const DfkiTvlqrParams& p = d->p;
-  Eigen::Vector4d top = x;  // their wrap_angles_top
-  top(0) = mod(x(0), kTwoPi), top(1) = mod(x(1) + M_PI, kTwoPi) - M_PI;
+  const Eigen::Vector4d top = wrap_angles_top(x);
   if (!lqr) lqr = ((top - d->goal).cwiseAbs() - p.switch_eps).maxCoeff() <= 0;
   Eigen::Vector2d u;
   if (lqr) {
@@ -124,12 +127,13 @@ Eigen::Vector2d DfkiTvlqrController::command(double t, const Eigen::Vector4d& x)
     u = y.dot(d->lqr_S * y) > p.cost_cut ? Eigen::Vector2d::Zero() : Eigen::Vector2d(-d->lqr_K * y);
   } else {
     const double tt = std::min(t, d->t_max);
+    const size_t k = d->X[0].piece(tt);  // every series' (DfkiTvlqr)
     Eigen::Vector4d e;
-    for (int i = 0; i < 4; ++i) e(i) = x(i) - d->X[i](tt);
+    for (int i = 0; i < 4; ++i) e(i) = x(i) - d->X[i].at(k, tt);
     e(0) = mod(e(0) + M_PI, kTwoPi) - M_PI, e(1) = mod(e(1) + M_PI, kTwoPi) - M_PI;  // their wrap_angles_diff
     for (int j = 0; j < 2; ++j) {
-      u(j) = d->U[j](tt);
-      for (int i = 0; i < 4; ++i) u(j) -= d->K[4 * j + i](tt) * e(i);
+      u(j) = d->U[j].at(k, tt);
+      for (int i = 0; i < 4; ++i) u(j) -= d->K[4 * j + i].at(k, tt) * e(i);
     }
   }
   return u.cwiseMax(-p.torque_limit).cwiseMin(p.torque_limit);

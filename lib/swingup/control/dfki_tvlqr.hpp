@@ -14,6 +14,7 @@
 //     [-pi, pi)), u = 0 when y' S y exceeds the cost-to-go cut; each joint clipped.
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include "swingup/model/chain.hpp"
@@ -47,10 +48,24 @@ struct PiecewiseCubic {
   std::vector<double> t_last;                     ///< each piece's last time
   std::vector<double> t0;                         ///< each piece's first time
   std::vector<Eigen::Vector4d> c;                 ///< a + b s + c s^2 + d s^3, s = t - t0 (the same cubic, better conditioned)
-  double operator()(double t) const;
+  /// The first piece whose last time is at or after t (the last one beyond it).
+  size_t piece(double t) const;
+  double at(size_t k, double t) const;
+  double operator()(double t) const { return at(piece(t), t); }
 };
 PiecewiseCubic fit_piecewise_cubic(const std::vector<double>& t, const std::vector<double>& y, int segments);
 
+/// Their wrap_angles_top: q1 to [0, 2 pi), q2 to [-pi, pi), velocities as they are.
+inline Eigen::Vector4d wrap_angles_top(const Eigen::Vector4d& x) {
+  const double two_pi = 2 * M_PI;
+  Eigen::Vector4d y = x;
+  y(0) = x(0) - two_pi * std::floor(x(0) / two_pi);
+  y(1) = x(1) + M_PI - two_pi * std::floor((x(1) + M_PI) / two_pi) - M_PI;
+  return y;
+}
+
+/// Every series is fitted on the same pieces (the trajectory's time stamps, `segments`
+/// of them), so one piece index serves them all.
 struct DfkiTvlqr {
   std::array<PiecewiseCubic, 4> X;
   std::array<PiecewiseCubic, 2> U;

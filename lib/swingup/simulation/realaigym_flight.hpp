@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "swingup/control/dfki_tvlqr.hpp"
 #include "swingup/model/plant.hpp"
 #include "swingup/numerics/counter_rng.hpp"
 #include "swingup/numerics/rk4.hpp"
@@ -52,11 +53,9 @@ struct RealAiGymOptions {
 
 /// Their success test on a final state of a double pendulum (goal (pi, 0, 0, 0)).
 inline bool realaigym_success(const Eigen::Vector4d& x, const RealAiGymOptions& o) {
-  const double two_pi = 2 * M_PI;
-  const double q1 = x(0) - two_pi * std::floor(x(0) / two_pi);              // [0, 2 pi)
-  const double q2 = x(1) + M_PI - two_pi * std::floor((x(1) + M_PI) / two_pi) - M_PI;  // [-pi, pi)
-  return std::abs(q1 - M_PI) < o.tolerance[0] && std::abs(q2) < o.tolerance[1] && std::abs(x(2)) < o.tolerance[2] &&
-         std::abs(x(3)) < o.tolerance[3] && x.allFinite();
+  const Eigen::Vector4d y = wrap_angles_top(x);
+  return std::abs(y(0) - M_PI) < o.tolerance[0] && std::abs(y(1)) < o.tolerance[1] && std::abs(y(2)) < o.tolerance[2] &&
+         std::abs(y(3)) < o.tolerance[3] && x.allFinite();
 }
 
 /// The steps a run flies: their t += dt accumulated while t < t_final (5000 at 2 ms, 10 s).
