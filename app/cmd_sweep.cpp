@@ -8,6 +8,7 @@
 #include "swingup/files/config_reader.hpp"
 #include "sweep_merge.hpp"
 #include "chain_sweep.hpp"
+#include "realaigym.hpp"
 #include "sweep_runner.hpp"
 #include "trial.hpp"
 #ifdef SWINGUP_HAVE_MPI
@@ -46,14 +47,18 @@ int processes() {
 }
 
 int run_sweep_command(const SweepOptions& o) {
-  // Every error before any trial: an APP sweep, or a chain sweep ([[case]] plant files).
+  // Every error before any trial: an APP sweep, a chain sweep ([[case]] plant files), or
+  // a RealAIGym protocol ([realaigym]).
   std::unique_ptr<mc::SweepConfig> app;
   std::unique_ptr<mc::ChainSweepConfig> chain;
-  if (mc::is_chain_sweep_file(o.common.config))
+  std::unique_ptr<mc::RealAiGymConfig> realaigym;
+  if (mc::is_realaigym_file(o.common.config))
+    realaigym = std::make_unique<mc::RealAiGymConfig>(mc::load_realaigym_config(o.common.config));
+  else if (mc::is_chain_sweep_file(o.common.config))
     chain = std::make_unique<mc::ChainSweepConfig>(mc::load_chain_sweep_config(o.common.config));
   else
     app = std::make_unique<mc::SweepConfig>(mc::load_sweep_config(o.common.config));
-  const mc::SweepPlan plan = chain ? mc::sweep_plan(*chain) : mc::sweep_plan(*app);
+  const mc::SweepPlan plan = realaigym ? mc::sweep_plan(*realaigym) : chain ? mc::sweep_plan(*chain) : mc::sweep_plan(*app);
   mc::SweepRunOptions ro;
   ro.out_dir = o.out;
   ro.seed = o.common.seed;

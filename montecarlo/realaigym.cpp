@@ -4,12 +4,15 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <map>
+#include <memory>
 #include <utility>
 
 #include "swingup/files/config_reader.hpp"
 #include "swingup/files/json_file.hpp"
 #include "swingup/invalid_option.hpp"
 #include "swingup/io/dfki_trajectory_file.hpp"
+#include "swingup/io/sensing_config.hpp"
 #include "swingup/numerics/parallel.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
 
@@ -183,6 +186,18 @@ RealAiGymConfig load_realaigym_config(const std::string& path) {
   c.weights.velocity = w.number_or("q_velocity", c.weights.velocity, Range::open_closed(0, 1e12));
   c.weights.input = w.number_or("r", c.weights.input, Range::open_closed(0, 1e12));
   w.finish();
+  TableReader bal = root.table("balance", true);
+  c.own_balance = bal.has("q_angle") || bal.has("q_velocity") || bal.has("r");
+  c.balance = c.weights;
+  c.balance.angle = bal.number_or("q_angle", c.balance.angle, Range::open_closed(0, 1e12));
+  c.balance.velocity = bal.number_or("q_velocity", c.balance.velocity, Range::open_closed(0, 1e12));
+  c.balance.input = bal.number_or("r", c.balance.input, Range::open_closed(0, 1e12));
+  bal.finish();
+  TableReader sensing = root.table("sensing", true);
+  c.sensing = read_sensing<2>(sensing, 1 / c.run.dt, "realaigym.dt");
+  if (c.sensing.sensor.counts_per_rev.maxCoeff() > 0) sensing.fail("counts_per_rev", "is set; the protocol measures exact angles (allowed: 0)");
+  if (c.sensing.active() && c.controller != "tvlqr") sensing.fail("estimator", "is set for controller \"" + c.controller + "\"; allowed with \"tvlqr\" only");
+  sensing.finish();
   read_categories(root, c);
   read_dfki_table(root.table("dfki_tvlqr", c.controller != "dfki_tvlqr"), c);
   root.finish();
@@ -242,102 +257,217 @@ std::vector<TorquePulse> draw_pulses(const RealAiGymConfig& c, const CounterRng&
   return out;
 }
 
+// One run of the protocol, as far as it does not depend on the seed.
 struct Run {
   Category category;
-  int level = 0, repetition = 0;
-  RealAiGymConditions conditions;
-  std::string parameter;  ///< model runs
-  double value = 0;
+  int level = 0, repetition = 0;  ///< runs of one (category, level) are scored as one level
+  std::string parameter;          ///< model runs: the parameter varied, at `value`
+  double value = 0;               ///< the level's value: a parameter's, a sigma, k, a delay [s]; pulses: 0
 };
 
-std::vector<Run> runs_of(const RealAiGymConfig& c, std::uint64_t seed, int joint) {
+// Every run, in the order they are listed, scored and dealt to cells and shards.
+std::vector<Run> protocol_runs(const RealAiGymConfig& c) {
   std::vector<Run> out;
-  const auto add = [&](Category cat, int level, int rep, const std::function<void(RealAiGymConditions&)>& set) {
-    Run r{cat, level, rep, {}, "", 0};
-    r.conditions.noise = CounterRng{seed, 0x7265616c00ULL + out.size()};  // "real", one stream per run
-    set(r.conditions);
-    out.push_back(std::move(r));
+  const auto levels = [&](Category cat, const std::vector<double>& values, int reps) {
+    for (size_t i = 0; i < values.size(); ++i)
+      for (int k = 0; k < reps; ++k) out.push_back({cat, static_cast<int>(i), k, "", values[i]});
   };
   for (const RealAiGymParameter& p : c.model)
-    for (size_t i = 0; i < p.values.size(); ++i) {
-      add(kModel, static_cast<int>(out.size()), 0, [](RealAiGymConditions&) {});
-      out.back().parameter = p.name, out.back().value = p.values[i];
-    }
-  for (size_t i = 0; i < c.velocity_sigmas.size(); ++i)
-    for (int k = 0; k < c.repetitions; ++k) add(kVelocityNoise, i, k, [&](RealAiGymConditions& x) { x.velocity_sigma = c.velocity_sigmas[i]; });
-  for (size_t i = 0; i < c.torque_sigmas.size(); ++i)
-    for (int k = 0; k < c.repetitions; ++k) add(kTorqueNoise, i, k, [&](RealAiGymConditions& x) { x.torque_sigma = c.torque_sigmas[i]; });
-  for (size_t i = 0; i < c.responses.size(); ++i) add(kResponse, i, 0, [&](RealAiGymConditions& x) { x.response = c.responses[i]; });
-  for (size_t i = 0; i < c.delays.size(); ++i)
-    add(kDelay, i, 0, [&](RealAiGymConditions& x) { x.delay_steps = static_cast<int>(std::lround(c.delays[i] / c.run.dt)); });
-  const CounterRng pulses{seed, 0x70756c7365ULL};  // "pulse"
-  for (int i = 0; i < c.perturbation_runs; ++i)
-    add(kPerturbation, i, 0, [&](RealAiGymConditions& x) { x.pulses = c.replay.empty() ? draw_pulses(c, pulses, i, joint) : c.replay[i][joint]; });
+    for (double v : p.values) out.push_back({kModel, static_cast<int>(out.size()), 0, p.name, v});
+  levels(kVelocityNoise, c.velocity_sigmas, c.repetitions);
+  levels(kTorqueNoise, c.torque_sigmas, c.repetitions);
+  levels(kResponse, c.responses, 1);
+  levels(kDelay, c.delays, 1);
+  for (int i = 0; i < c.perturbation_runs; ++i) out.push_back({kPerturbation, i, 0, "", 0});
   return out;
 }
 
-}  // namespace
-
-namespace {
 // Their controller's own model: the plant without rotor inertia and friction (their
 // SymbolicDoublePendulum on the nominal parameters).
 ChainParams<2> design_params(ChainParams<2> p) {
   p.rotor_inertia.setZero(), p.viscous.setZero(), p.coulomb.setZero();
   return p;
 }
+
 }  // namespace
 
-nlohmann::json run_realaigym(const RealAiGymConfig& c, std::uint64_t seed, int threads) {
-  const ChainParams<2>& p = std::get<ChainParams<2>>(c.plant.params);
-  const ChainModel<2> nominal_plant = make_chain_model(p);
-  const int joint = single_actuated_joint(nominal_plant);
-  const Samples<4>& s = c.nominal.samples;
-  const bool ours = c.controller == "tvlqr";
-  const ChainTvlqr<2> K = ours ? design_chain_tvlqr(nominal_plant, joint, s, c.nominal.steps, c.weights) : ChainTvlqr<2>{};
-  DfkiTvlqrParams dp = c.dfki;
-  dp.torque_limit.setZero();
-  dp.torque_limit(joint) = c.run.torque_limit;
-  const DfkiTvlqr theirs = ours ? DfkiTvlqr{} : design_dfki_tvlqr(make_chain_model(design_params(p)), c.trajectory, dp);
-  const Eigen::Vector4d goal = Eigen::Map<const Eigen::Vector4d>(c.plant.chain_case.target.data());
-  const Eigen::Vector4d x0 = ours ? s.x.front() : Eigen::Map<const Eigen::Vector4d>(c.plant.chain_case.start.data());
-  const std::vector<Run> runs = runs_of(c, seed, joint);
-  std::vector<char> ok(runs.size());
-  parallel_for(static_cast<long>(runs.size()), threads, [&](long i) {
-    const Run& r = runs[i];
-    const ChainModel<2> plant = r.category == kModel ? make_chain_model(realaigym_varied(p, r.parameter, r.value)) : nominal_plant;
-    DfkiTvlqrController dfki{&theirs};
-    const auto controller = [&](long k, double t, const Eigen::Vector4d& y) {
-      if (!ours) return dfki.command(t, y)(joint);
-      if (k < s.samples()) return s.u[k] - K.K[k].dot(y - s.x[k]);
-      Eigen::Vector4d e = y - goal;
+/// The protocol's runs and controllers, designed once and shared read-only by every run
+/// (`swingup realaigym`'s and a sweep's trials alike): run i of seed s is one pure function.
+class RealAiGymProtocol {
+ public:
+  explicit RealAiGymProtocol(const RealAiGymConfig& c)
+      : c_(c), p_(std::get<ChainParams<2>>(c.plant.params)), plant_(make_chain_model(p_)), joint_(single_actuated_joint(plant_)),
+        runs_(protocol_runs(c)), goal_(Eigen::Map<const Eigen::Vector4d>(c.plant.chain_case.target.data())) {
+    const Samples<4>& s = c.nominal.samples;
+    if (ours()) {
+      K_ = design_chain_tvlqr(plant_, joint_, s, c.nominal.steps, c.weights);
+      K_goal_ = c.own_balance ? design_chain_tvlqr(plant_, joint_, s, c.nominal.steps, c.balance).K_goal : K_.K_goal;
+    } else {
+      DfkiTvlqrParams dp = c.dfki;
+      dp.torque_limit.setZero();
+      dp.torque_limit(joint_) = c.run.torque_limit;
+      theirs_ = design_dfki_tvlqr(make_chain_model(design_params(p_)), c.trajectory, dp);
+    }
+    estimator_ = design_estimator(c.sensing, EstimatorPlant{plant_, joint_}, goal_, 1 / c.run.dt, c.run.torque_limit);
+  }
+  const RealAiGymConfig& config() const { return c_; }
+  const std::vector<Run>& runs() const { return runs_; }
+  /// Flies run i with the draws of `seed`: its final state.
+  Eigen::Vector4d fly(size_t i, std::uint64_t seed) const {
+    const Run& r = runs_[i];
+    const ChainModel<2> plant = r.category == kModel ? make_chain_model(realaigym_varied(p_, r.parameter, r.value)) : plant_;
+    const Samples<4>& s = c_.nominal.samples;
+    DfkiTvlqrController dfki{&theirs_};
+    const bool sensed = c_.sensing.estimator != EstimatorKind::None;
+    BasicEstimator<EstimatorPlant> estimator(sensed ? &estimator_ : nullptr);
+    double last = 0;
+    const auto controller = [&](long k, double t, const Eigen::Vector4d& measured) {
+      if (!ours()) return dfki.command(t, measured)(joint_);
+      const Eigen::Vector4d y = sensed ? estimator.update(k, measured.head<2>(), last, k < s.samples() ? 0 : 1) : measured;
+      if (k < s.samples()) return last = s.u[k] - K_.K[k].dot(y - s.x[k]);
+      Eigen::Vector4d e = y - goal_;
       e(0) = wrap_to_upright(e(0)), e(1) = wrap_to_upright(e(1));
-      return -K.K_goal.dot(e);
+      return last = -K_goal_.dot(e);
     };
-    const Eigen::Vector4d x = fly_realaigym(plant, joint, x0, controller, r.conditions, c.run);
-    ok[i] = realaigym_success(x, c.run);
-  });
-  nlohmann::json out = {{"benchmark", c.name}, {"plant", c.plant.name}, {"controller", c.controller}, {"seed", seed}, {"runs", runs.size()}};
+    const Eigen::Vector4d x0 = ours() ? s.x.front() : Eigen::Map<const Eigen::Vector4d>(c_.plant.chain_case.start.data());
+    return fly_realaigym(plant, joint_, x0, controller, conditions(i, seed), c_.run);
+  }
+
+ private:
+  using EstimatorPlant = PlantEstimatorModel<ChainModel<2>>;
+  bool ours() const { return c_.controller == "tvlqr"; }
+  // Run i's conditions: its noise from its own stream, its pulses from the seed's.
+  RealAiGymConditions conditions(size_t i, std::uint64_t seed) const {
+    const Run& r = runs_[i];
+    RealAiGymConditions x;
+    x.noise = CounterRng{seed, 0x7265616c00ULL + i};  // "real", one stream per run
+    if (r.category == kVelocityNoise) x.velocity_sigma = r.value;
+    if (r.category == kTorqueNoise) x.torque_sigma = r.value;
+    if (r.category == kResponse) x.response = r.value;
+    if (r.category == kDelay) x.delay_steps = static_cast<int>(std::lround(r.value / c_.run.dt));
+    if (r.category == kPerturbation)
+      x.pulses = c_.replay.empty() ? draw_pulses(c_, CounterRng{seed, 0x70756c7365ULL}, r.level, joint_) : c_.replay[r.level][joint_];  // "pulse"
+    return x;
+  }
+  RealAiGymConfig c_;
+  ChainParams<2> p_;
+  ChainModel<2> plant_;
+  int joint_;
+  std::vector<Run> runs_;
+  Eigen::Vector4d goal_;
+  ChainTvlqr<2> K_;
+  Eigen::Matrix<double, 1, 4> K_goal_ = Eigen::Matrix<double, 1, 4>::Zero();
+  DfkiTvlqr theirs_;
+  BasicEstimatorDesign<EstimatorPlant> estimator_;
+};
+
+nlohmann::json realaigym_results(nlohmann::json head, const std::vector<RealAiGymOutcome>& runs) {
   double overall = 0;
   int categories = 0;
   for (int cat = 0; cat < kCategories; ++cat) {
     std::vector<std::vector<bool>> levels;
     nlohmann::json grid = nlohmann::json::array();
     for (size_t i = 0; i < runs.size(); ++i) {
-      if (runs[i].category != cat) continue;
-      if (runs[i].repetition == 0) levels.emplace_back(), grid.push_back(nlohmann::json::array());
-      levels.back().push_back(ok[i] != 0);
-      grid.back().push_back(ok[i] != 0);
+      if (runs[i].category != kCategoryNames[cat]) continue;
+      if (levels.empty() || i == 0 || runs[i - 1].category != runs[i].category || runs[i - 1].level != runs[i].level)
+        levels.emplace_back(), grid.push_back(nlohmann::json::array());
+      levels.back().push_back(runs[i].success);
+      grid.back().push_back(runs[i].success);
+      if (cat == kModel) head["model_runs"][runs[i].parameter].push_back(runs[i].success);  // by parameter, as theirs are listed
     }
     if (levels.empty()) continue;
-    if (cat == kModel)  // by parameter, as theirs are listed
-      for (size_t i = 0; i < runs.size(); ++i)
-        if (runs[i].category == kModel) out["model_runs"][runs[i].parameter].push_back(ok[i] != 0);
     const double score = realaigym_score(levels);
-    out["scores"][kCategoryNames[cat]] = score, out["successes"][kCategoryNames[cat]] = grid;
+    head["scores"][kCategoryNames[cat]] = score, head["successes"][kCategoryNames[cat]] = grid;
     overall += score, ++categories;
   }
-  out["scores"]["overall"] = categories ? overall / categories : NAN;
-  return out;
+  head["scores"]["overall"] = categories ? overall / categories : NAN;
+  return head;
+}
+
+nlohmann::json run_realaigym(const RealAiGymConfig& c, std::uint64_t seed, int threads) {
+  const RealAiGymProtocol protocol(c);
+  const std::vector<Run>& runs = protocol.runs();
+  std::vector<char> ok(runs.size());
+  parallel_for(static_cast<long>(runs.size()), threads,
+               [&](long i) { ok[i] = realaigym_success(protocol.fly(static_cast<size_t>(i), seed), c.run); });
+  std::vector<RealAiGymOutcome> out;
+  for (size_t i = 0; i < runs.size(); ++i) out.push_back({kCategoryNames[runs[i].category], runs[i].level, runs[i].parameter, ok[i] != 0});
+  return realaigym_results({{"benchmark", c.name}, {"plant", c.plant.name}, {"controller", c.controller}, {"seed", seed}, {"runs", runs.size()}}, out);
+}
+
+bool is_realaigym_file(const std::string& path) {
+  try {
+    const TomlDocument doc(path);
+    return doc.root().has("realaigym");
+  } catch (const ConfigError&) {
+    return false;
+  }
+}
+
+namespace {
+// The resolved config, as the manifest records it (a resume or a shard compares it).
+nlohmann::json realaigym_json(const RealAiGymConfig& c) {
+  nlohmann::json model = nlohmann::json::object();
+  for (const RealAiGymParameter& p : c.model) model[p.name] = p.values;
+  nlohmann::json j = {{"kind", "realaigym"}, {"path", c.path}, {"name", c.name}, {"plant", c.plant.name}, {"controller", c.controller},
+                      {"trials", c.repetitions}, {"dt", c.run.dt}, {"t_final", c.run.t_final}, {"tolerance", c.run.tolerance},
+                      {"torque_limit", c.run.torque_limit}, {"model", model}, {"velocity_noise", c.velocity_sigmas},
+                      {"torque_noise", c.torque_sigmas}, {"response", c.responses}, {"delay", c.delays},
+                      {"perturbation", {{"runs", c.perturbation_runs}, {"replayed", !c.replay.empty()}}}};
+  if (c.controller == "tvlqr")
+    j["tvlqr"] = {{"q_angle", c.weights.angle}, {"q_velocity", c.weights.velocity}, {"r", c.weights.input}},
+    j["estimator"] = to_string(c.sensing.estimator);
+  // What every sweep's summary names (the report reads them): the pipeline, the case, the
+  // scenarios (here the categories).
+  j["pipelines"] = {c.controller};
+  j["cases"] = {{{"name", c.plant.name}, {"torque_limit", c.run.torque_limit}, {"input_unit", "N m"}}};
+  j["scenarios"] = nlohmann::json::array();
+  for (const char* k : kCategoryNames) j["scenarios"].push_back({{"name", k}});
+  if (c.own_balance) j["balance"] = {{"q_angle", c.balance.angle}, {"q_velocity", c.balance.velocity}, {"r", c.balance.input}};
+  return j;
+}
+}  // namespace
+
+SweepPlan sweep_plan(const RealAiGymConfig& c) {
+  auto protocol = std::make_shared<const RealAiGymProtocol>(c);
+  const std::vector<Run>& runs = protocol->runs();
+  std::vector<PlanCell> cells;
+  std::vector<size_t> first;  // per cell, its first run
+  std::map<std::string, int> values;  // model cells so far, per parameter
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const Run& r = runs[i];
+    const bool pulses = r.category == kPerturbation;
+    if (i > 0 && runs[i - 1].category == r.category && (pulses || runs[i - 1].level == r.level)) {
+      ++cells.back().trials;
+      continue;
+    }
+    const std::string cat = kCategoryNames[r.category];
+    PlanCell k;
+    const int index = r.category == kModel ? values[r.parameter]++ : r.level;
+    k.id = pulses ? cat : cat + "/" + (r.category == kModel ? r.parameter + "/" : "") + std::to_string(index);
+    k.pipeline = c.controller, k.case_name = c.plant.name, k.scenario = cat;
+    k.parameter = r.category == kModel ? r.parameter : cat;
+    k.level = r.value, k.trials = 1;
+    cells.push_back(k), first.push_back(i);
+  }
+  std::vector<std::string> ids;
+  for (const PlanCell& k : cells) ids.push_back(k.id);
+  const auto run = [protocol, first, ids](int cell, int trial, std::uint64_t seed) {
+    const size_t i = first[static_cast<size_t>(cell)] + static_cast<size_t>(trial);
+    nlohmann::json row = {{"cell", ids[static_cast<size_t>(cell)]}, {"trial", trial}};
+    try {
+      const Eigen::Vector4d x = protocol->fly(i, seed);
+      const bool ok = realaigym_success(x, protocol->config().run);
+      Eigen::Vector4d e = wrap_angles_top(x) - Eigen::Vector4d(M_PI, 0, 0, 0);
+      row["success"] = ok;
+      row["failure"] = ok ? "" : !x.allFinite() ? "diverged (the state left the finite numbers)" : "outside the tolerance at the end";
+      row["metrics"] = x.allFinite() ? nlohmann::json{{"final_error_l1", e.lpNorm<1>()}} : nlohmann::json(nullptr);
+    } catch (const std::exception& ex) {
+      row["success"] = false, row["failure"] = std::string("error: ") + ex.what(), row["metrics"] = nullptr;
+    }
+    return row;
+  };
+  return {c.path, c.name, c.repetitions, std::move(cells), realaigym_json(c), run};
 }
 
 }  // namespace swingup::mc

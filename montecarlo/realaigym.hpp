@@ -11,7 +11,9 @@
 #include "swingup/control/dfki_tvlqr.hpp"
 #include "swingup/io/chain_nominal_file.hpp"
 #include "swingup/model/chain_config.hpp"
+#include "swingup/sensing/estimator.hpp"
 #include "swingup/simulation/realaigym_flight.hpp"
+#include "sweep_plan.hpp"
 
 namespace swingup::mc {
 
@@ -31,6 +33,13 @@ struct RealAiGymConfig {
   std::string controller = "tvlqr";
   ChainNominalFile<2> nominal;
   ChainLqrWeights weights;
+  /// [balance]: the goal LQR's own weights (discrete, at the nominal's rate); absent: the
+  /// TVLQR's, whose terminal cost it is.
+  ChainLqrWeights balance;
+  bool own_balance = false;
+  /// [sensing] (swingup's TVLQR only): the estimator between the measurement and the
+  /// controller, on the angles alone (docs/sensing.md); none: the measurement as it is.
+  BasicSensingParams<2> sensing;
   DfkiTrajectory trajectory;
   DfkiTvlqrParams dfki;
   RealAiGymOptions run;
@@ -60,5 +69,27 @@ double realaigym_score(const std::vector<std::vector<bool>>& levels);
 /// Every category's runs on `threads` threads (the results do not depend on it): the
 /// scores, the overall mean and each run's success, as JSON.
 nlohmann::json run_realaigym(const RealAiGymConfig& c, std::uint64_t seed, int threads);
+
+/// A run's result as the scores need it: consecutive runs of one (category, level) are
+/// one scored level (a noise level's repetitions).
+struct RealAiGymOutcome {
+  std::string category;   ///< model, velocity_noise, torque_noise, response, delay, perturbation
+  int level = 0;
+  std::string parameter;  ///< model runs: the parameter varied
+  bool success = false;
+};
+/// `head` with the scores, the overall mean, each category's successes by level and the
+/// model's by parameter, from the runs in protocol order.
+nlohmann::json realaigym_results(nlohmann::json head, const std::vector<RealAiGymOutcome>& runs);
+
+/// Whether a config file is a RealAIGym protocol (a [realaigym] table), for `swingup
+/// sweep`; false for a file that does not parse (its own reader says why).
+bool is_realaigym_file(const std::string& path);
+/// The protocol as a sweep (sweep_plan.hpp; docs/realaigym.md, 'As a sweep'): a cell per
+/// model value, response and delay (one trial each), per noise level (its repetitions),
+/// and one for the pulses (a trial per run). Trial t of cell k is run first(k) + t of
+/// run_realaigym, with the same draws: the sweep's rows are its runs.
+SweepPlan sweep_plan(const RealAiGymConfig& c);
+SweepPlan sweep_plan(RealAiGymConfig&&) = delete;
 
 }  // namespace swingup::mc

@@ -126,16 +126,24 @@ void check_manifest(const nlohmann::json& m, const std::string& file) {
   const long trials = need_integer(need(m, "config", file), "trials", 1, 10000000, file, "config.");
   const nlohmann::json& cells = need(m, "cells", file);
   if (!cells.is_array() || cells.empty()) throw ConfigError(file, "cells", "must be a non-empty array");
-  if (static_cast<double>(cells.size()) * trials > kMaxSweepTrials)
-    throw ConfigError(file, "config.trials", "x the number of cells exceeds 500000 trials");
   std::set<std::string> ids;
+  double total = 0;
   for (size_t i = 0; i < cells.size(); ++i) {
     const std::string at = "cells[" + std::to_string(i) + "].";
     for (const char* k : {"pipeline", "case", "parameter", "scenario"}) need_as<std::string>(cells[i], k, file, at);
     need_as<double>(cells[i], "level", file, at);
+    total += cells[i].contains("trials") ? need_integer(cells[i], "trials", 1, 10000000, file, at) : trials;
     if (!ids.insert(need_as<std::string>(cells[i], "id", file, at)).second)
       throw ConfigError(file, at + "id", "repeats the id of an earlier cell");
   }
+  if (total > kMaxSweepTrials) throw ConfigError(file, "config.trials", "x the number of cells exceeds 500000 trials");
+}
+
+TrialIndex trial_index(const nlohmann::json& manifest) {
+  const int trials = manifest.at("config").at("trials").get<int>();
+  TrialIndex ix;
+  for (const nlohmann::json& c : manifest.at("cells")) ix.add(c.value("trials", trials));
+  return ix;
 }
 
 void ensure_dir(const std::string& d) {

@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sweep_plan.hpp"
+
 #include "swingup/files/json_file.hpp"
 
 namespace swingup::mc {
@@ -65,6 +67,9 @@ class RowFiles {
 /// Checks a manifest read back (a shard's): seed, config.trials, and the cells with
 /// distinct ids and every key the summary reads, within kMaxSweepTrials.
 void check_manifest(const nlohmann::json& m, const std::string& file);
+/// A checked manifest's cells' trial counts (a cell's "trials", else config.trials) and
+/// their global indices, as trial_index of the plan that wrote it.
+TrialIndex trial_index(const nlohmann::json& manifest);
 
 /// Creates directory d (not its parents). ConfigError if its parent does not exist or d
 /// is not a directory; std::runtime_error naming d if it cannot be created.

@@ -86,11 +86,13 @@ nlohmann::json merged_manifest(const ShardSet& set) {
 
 // Every trial's row in (cell, trial) order; throws unless each shard holds exactly its own trials.
 std::vector<nlohmann::json> gather_rows(ShardSet& set) {
-  const long trials = set.common["config"]["trials"].get<long>();
+  const TrialIndex ix = trial_index(set.common);
   const int n = set.n;
   std::map<std::string, int> cell_index;
   for (const nlohmann::json& c : set.common["cells"]) cell_index[c["id"]] = static_cast<int>(cell_index.size());
-  std::vector<nlohmann::json> rows(cell_index.size() * trials);
+  std::vector<nlohmann::json> rows(ix.total);
+  std::vector<int> cell_of(ix.total);
+  for (size_t ci = 0; ci < ix.count.size(); ++ci) std::fill_n(cell_of.begin() + ix.first[ci], ix.count[ci], static_cast<int>(ci));
   std::vector<char> have(rows.size(), 0);
   for (int k = 1; k <= n; ++k) {
     const std::string& d = set.by_shard[k];
@@ -101,9 +103,9 @@ std::vector<nlohmann::json> gather_rows(ShardSet& set) {
       const std::string at = line_of(rows_file, lines.lines[i]), cell = r["cell"];
       const auto it = cell_index.find(cell);
       const long t = r["trial"].get<long>();
-      if (it == cell_index.end() || t >= trials)
+      if (it == cell_index.end() || t >= ix.count[it->second])
         throw ConfigError(at, "", "holds a row of no cell or trial of this sweep: " + cell);
-      const long g = static_cast<long>(it->second) * trials + t;
+      const long g = ix.global(it->second, t);
       if (!in_shard(g, k, n))
         throw ConfigError(at, "", "holds trial " + std::to_string(t) + " of " + cell + ", which belongs to another shard");
       if (have[g]) throw ConfigError(at, "", "repeats trial " + std::to_string(t) + " of " + cell);
@@ -114,8 +116,9 @@ std::vector<nlohmann::json> gather_rows(ShardSet& set) {
   for (size_t g = 0; g < rows.size(); ++g)
     if (!have[g]) {
       const int k = static_cast<int>(g % n) + 1;
-      throw ConfigError(set.by_shard[k], kFinalRows, "is missing trial " + std::to_string(g % trials) + " of " +
-                                                             set.common["cells"][g / trials]["id"].get<std::string>() +
+      const int ci = cell_of[g];
+      throw ConfigError(set.by_shard[k], kFinalRows, "is missing trial " + std::to_string(g - ix.first[ci]) + " of " +
+                                                             set.common["cells"][ci]["id"].get<std::string>() +
                                                              " (is shard " + std::to_string(k) + " finished?)");
     }
   return rows;

@@ -18,16 +18,36 @@ struct PlanCell {
   std::string id;  ///< "pipeline/case/parameter/level/scenario": stable, keys the randomness
   std::string pipeline, case_name, parameter, scenario;
   double level = 0;
+  int trials = 0;  ///< this cell's trials; 0: the plan's (a RealAIGym protocol's cells differ)
 };
 
 struct SweepPlan {
   std::string path;             ///< the sweep's config file
   std::string name;
-  int trials = 0;               ///< per cell
+  int trials = 0;               ///< per cell, unless the cell says otherwise
   std::vector<PlanCell> cells;
   nlohmann::json config;        ///< the resolved config (manifest.json and summary.json's "config")
   /// The row of trial `trial` of cell `cell`; thread-safe, never throws for numerical trouble.
   std::function<nlohmann::json(int cell, int trial, std::uint64_t seed)> run;
 };
+
+/// Each cell's trial count and the index of its first trial among all the sweep's: shards
+/// deal trials by that index (global % shards), so it must be the same wherever it is made.
+struct TrialIndex {
+  std::vector<int> count;
+  std::vector<long> first;
+  long total = 0;
+  long global(size_t cell, long trial) const { return first[cell] + trial; }
+  /// Appends a cell of n trials.
+  void add(int n) {
+    count.push_back(n), first.push_back(total);
+    total += n;
+  }
+};
+inline TrialIndex trial_index(const SweepPlan& s) {
+  TrialIndex ix;
+  for (const PlanCell& c : s.cells) ix.add(c.trials > 0 ? c.trials : s.trials);
+  return ix;
+}
 
 }  // namespace swingup::mc

@@ -28,13 +28,15 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 nlohmann::json sweep_manifest(const SweepPlan& s, std::uint64_t seed, int shard, int shards) {
   nlohmann::json cells = nlohmann::json::array();
-  for (const PlanCell& c : s.cells)
+  for (const PlanCell& c : s.cells) {
     cells.push_back({{"id", c.id},
                      {"pipeline", c.pipeline},
                      {"case", c.case_name},
                      {"parameter", c.parameter},
                      {"level", c.level},
                      {"scenario", c.scenario}});
+    if (c.trials > 0) cells.back()["trials"] = c.trials;  // only where it is the cell's own
+  }
   nlohmann::json m = {{"seed", seed}, {"code_revision", code_revision()}, {"config", s.config}, {"cells", cells}};
   if (shards > 1) m["shard"] = {shard, shards};
   return m;
@@ -83,6 +85,7 @@ void check_or_write_manifest(const std::string& out_dir, const nlohmann::json& m
 // The trials of this process's shard: where each one's row is once done (the rows stay
 // in their files until the final write reads them back a cell at a time), and what is left.
 struct Ledger {
+  TrialIndex index;                               ///< each cell's trials and where they fall among all
   RowFiles files;                                 ///< the final rows of an earlier run (plain), journal.jsonl
   std::uint32_t journal_file = 0;
   std::vector<std::vector<RowRef>> done;          ///< [cell][trial]; length 0 while not done
@@ -93,20 +96,20 @@ struct Ledger {
   bool journal_torn = false;                      ///< its last line was cut short (a kill)
 };
 
-bool owned(const SweepPlan& s, const SweepRunOptions& o, int ci, int t) {
-  return in_shard(static_cast<long>(ci) * s.trials + t, o.shard, o.shards);
+bool owned(const Ledger& L, const SweepRunOptions& o, int ci, int t) {
+  return in_shard(L.index.global(static_cast<size_t>(ci), t), o.shard, o.shards);
 }
 
 // Where the rows of an earlier run are, into the ledger (a later row of a trial wins);
 // a row of no cell or trial of this shard is an error.
-JsonLines take_rows(const SweepPlan& s, const SweepRunOptions& o, const std::map<std::string, int>& cell_index,
+JsonLines take_rows(const SweepRunOptions& o, const std::map<std::string, int>& cell_index,
                     const std::string& path, TornTail tail, Ledger& L) {
   const std::uint32_t file = L.files.add(path);
   if (tail == TornTail::Drop) L.journal_file = file;  // the journal: this run appends to it
   return scan_rows(path, tail, file, [&](nlohmann::json& r, long line, const RowRef& at) {
     const auto it = cell_index.find(r["cell"].get<std::string>());
     const long t = r["trial"].get<long>();
-    if (it == cell_index.end() || t >= s.trials || !owned(s, o, it->second, static_cast<int>(t)))
+    if (it == cell_index.end() || t >= L.index.count[it->second] || !owned(L, o, it->second, static_cast<int>(t)))
       throw ConfigError(line_of(path, line), "", "trial " + std::to_string(t) + " of " + r["cell"].get<std::string>() +
                                                      " is not a trial of this sweep or shard");
     L.done[it->second][t] = at;
@@ -138,15 +141,17 @@ std::string earlier_rows(const std::string& dir) {
 void load_ledger(const SweepPlan& s, const SweepRunOptions& o, const std::vector<PlanCell>& cells, Ledger& L) {
   std::map<std::string, int> cell_index;
   for (size_t i = 0; i < cells.size(); ++i) cell_index[cells[i].id] = static_cast<int>(i);
-  L.done.assign(cells.size(), std::vector<RowRef>(s.trials));
-  take_rows(s, o, cell_index, earlier_rows(o.out_dir), TornTail::Refuse, L);
-  const JsonLines journal = take_rows(s, o, cell_index, o.out_dir + "/journal.jsonl", TornTail::Drop, L);
+  L.index = trial_index(s);
+  L.done.resize(cells.size());
+  for (size_t ci = 0; ci < cells.size(); ++ci) L.done[ci].resize(L.index.count[ci]);
+  take_rows(o, cell_index, earlier_rows(o.out_dir), TornTail::Refuse, L);
+  const JsonLines journal = take_rows(o, cell_index, o.out_dir + "/journal.jsonl", TornTail::Drop, L);
   L.journal_bytes = journal.complete_bytes;
   L.journal_torn = journal.torn_tail;
   L.left.assign(cells.size(), 0);
   for (int ci = 0; ci < static_cast<int>(cells.size()); ++ci)
-    for (int t = 0; t < s.trials; ++t) {
-      if (!owned(s, o, ci, t)) continue;
+    for (int t = 0; t < L.index.count[ci]; ++t) {
+      if (!owned(L, o, ci, t)) continue;
       ++L.total;
       if (L.done[ci][t].length == 0) {
         L.pending.emplace_back(ci, t);
@@ -193,8 +198,8 @@ SweepOutcome run_sweep(const SweepPlan& s, const SweepRunOptions& o) {
 
   SweepOutcome out;
   write_final_by_cell(o.out_dir, manifest, o.shards == 1, [&](size_t ci, const RowTaker& take) {
-    for (int t = 0; t < s.trials; ++t)
-      if (owned(s, o, static_cast<int>(ci), t)) {
+    for (int t = 0; t < L.index.count[ci]; ++t)
+      if (owned(L, o, static_cast<int>(ci), t)) {
         const nlohmann::json row = L.files.read(L.done[ci][t]);
         out.successes += row.value("success", false);
         take(row);

@@ -100,14 +100,13 @@ void grid(Html& h, const nlohmann::json& given, const char* title) {
 
 }  // namespace
 
-std::string realaigym_page(const nlohmann::json& result, const std::string& leaderboard) {
+void realaigym_sections(Html& h, const nlohmann::json& result, const std::string& leaderboard) {
   std::vector<Row> rows = published(leaderboard);
   Row ours{"swingup: " + result.value("benchmark", std::string()) + " (" + result.value("controller", std::string()) + ", seed " +
                std::to_string(result.value("seed", 0ULL)) + ")",
            {}, num_at(result["scores"], "overall"), true};
   for (int k = 0; k < 6; ++k) ours.score[k] = num_at(result["scores"], kCategories[k]);
   rows.push_back(ours);
-  Html h;
   h.section("scores", "RealAIGym robustness scores");
   h.body << "<p>" << html_escape(result.value("plant", std::string())) << ": " << result.value("runs", 0) << " runs; "
          << (leaderboard.empty() ? "no leaderboard given" : "beside the published leaderboard (" + html_escape(leaderboard) + ")")
@@ -120,6 +119,11 @@ std::string realaigym_page(const nlohmann::json& result, const std::string& lead
   for (int k = 0; k < 6; ++k)
     if (k == 0 && result.contains("model_runs")) grid(h, result["model_runs"], kTitles[k]);  // a row per parameter
     else if (result.contains("successes") && result["successes"].contains(kCategories[k])) grid(h, result["successes"][kCategories[k]], kTitles[k]);
+}
+
+std::string realaigym_page(const nlohmann::json& result, const std::string& leaderboard) {
+  Html h;
+  realaigym_sections(h, result, leaderboard);
   return html_page("RealAIGym: " + result.value("benchmark", std::string()), h);
 }
 

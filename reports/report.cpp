@@ -10,6 +10,8 @@
 #include "report_input.hpp"
 #include "sections.hpp"
 #include "chain_sweep.hpp"
+#include "realaigym.hpp"
+#include "realaigym_page.hpp"
 #include "sweep_config.hpp"
 #include "swingup/files/atomic_file.hpp"
 
@@ -64,10 +66,38 @@ std::optional<Config> reload_sweep(const SweepInput& in, std::string& why, Confi
   }
 }
 mc::SweepConfig load_app_sweep(const std::string& path) { return mc::load_sweep_config(path); }
+
+// A RealAIGym protocol run as a sweep (docs/realaigym.md, 'As a sweep'): its scores from
+// the rows, beside the leaderboard of its config (reloaded), the runs' grids, the cells.
+void write_realaigym_report(const ReportOptions& o, const SweepInput& in) {
+  std::string why;
+  const std::optional<mc::RealAiGymConfig> c = reload_sweep(in, why, &mc::load_realaigym_config);
+  std::map<const CellInfo*, int> index;
+  for (const CellInfo& k : in.cells) index.emplace(&k, static_cast<int>(index.size()));
+  std::vector<mc::RealAiGymOutcome> runs;
+  for (size_t i = 0; i < in.trials.size(); ++i) {
+    const CellInfo& k = *in.trials[i].cell;
+    const bool pulses = k.scenario == "perturbation";  // each of its trials a run of its own
+    runs.push_back({k.scenario, pulses ? in.rows[i]["trial"].get<int>() : index[&k], k.parameter, in.trials[i].success});
+  }
+  const json& config = in.summary["config"];
+  const json result = mc::realaigym_results({{"benchmark", config.value("name", "")}, {"plant", config.value("plant", "")},
+                                             {"controller", config.value("controller", "")}, {"seed", in.summary["seed"]},
+                                             {"runs", runs.size()}},
+                                            runs);
+  Html h;
+  if (!c) h.body << "<p class='warning'>The config could not be reloaded (" << html_escape(why) << "): no leaderboard beside the scores.</p>\n";
+  realaigym_sections(h, result, c ? c->leaderboard : "");
+  about_section(h, in);
+  h.section("config", "Configuration");
+  h.body << "<pre>" << html_escape(config.dump(2)) << "</pre>\n";
+  write_file_atomically(o.out, html_page("swingup report: " + config.value("name", std::string("realaigym")), h));
+}
 }  // namespace
 
 void write_report(const ReportOptions& o) {
   const SweepInput in = load_sweep_input(o.sweep_dir);
+  if (in.summary["config"].value("kind", "") == "realaigym") return write_realaigym_report(o, in);
   json base;
   if (!o.baseline_dir.empty()) base = read_summary(o.baseline_dir + "/summary.json");
   std::string why;

@@ -167,3 +167,24 @@ TEST_CASE("RealAIGym: a trajectory CSV that is not one is refused naming the fil
   for (double x : {0.0, 0.555, 1.7, 3.99}) CHECK(f(x) == Approx(1 - 2 * x + 0.5 * x * x * x).margin(1e-9));
   CHECK(z(2.0) == 0.0);
 }
+
+TEST_CASE("RealAIGym: an EKF on the angles alone makes the runs blind to the velocities' noise, which fells the TVLQR without it", "[realaigym]") {
+  // The velocity-noise category alone, at no noise and at their largest sigma: the
+  // estimator never reads a measured velocity, so every noisy run flies as the clean one.
+  const auto noise_only = [](RealAiGymConfig c) {
+    c.model.clear(), c.torque_sigmas = {0.0}, c.responses = {1.0}, c.delays = {0.0}, c.perturbation_runs = 0;
+    c.velocity_sigmas = {0.0, 0.5}, c.repetitions = 6;
+    return c;
+  };
+  const RealAiGymConfig ekf = noise_only(load_realaigym_config(src("configs/realaigym/acrobot-v2-ekf.toml")));
+  RealAiGymConfig raw = ekf;
+  raw.sensing.estimator = EstimatorKind::None;
+  const nlohmann::json a = run_realaigym(ekf, 3, 2), b = run_realaigym(raw, 3, 2);
+  const nlohmann::json& g = a["successes"]["velocity_noise"];
+  REQUIRE(g.size() == 2);
+  CHECK(g[0] == std::vector<bool>(6, true));
+  CHECK(g[1] == g[0]);
+  const auto& h = b["successes"]["velocity_noise"];
+  CHECK(h[0] == std::vector<bool>(6, true));
+  CHECK(std::count(h[1].begin(), h[1].end(), true) < 3);  // the same controller on the raw measurement
+}

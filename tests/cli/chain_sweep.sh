@@ -10,28 +10,8 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
 cfg=$data/chain_sweep.toml
-same() {  # what, dir a, dir b
-  for f in trials.jsonl.gz summary.json manifest.json; do
-    cmp -s "$2/$f" "$3/$f" || { echo "FAIL: $1: $f differs"; fail=1; }
-  done
-}
-"$bin" sweep --config "$cfg" --out "$tmp/one" --seed 3 --threads 1 --quiet || { echo "FAIL: the sweep (1 thread)"; exit 1; }
-"$bin" sweep --config "$cfg" --out "$tmp/two" --seed 3 --threads 2 --quiet || { echo "FAIL: the sweep (2 threads)"; exit 1; }
-same "1 against 2 threads" "$tmp/one" "$tmp/two"
-# A kill mid-sweep, then the resume: nothing lost, nothing repeated.
-"$bin" sweep --config "$cfg" --out "$tmp/killed" --seed 3 --threads 1 --quiet & pid=$!
-sleep 0.5; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
-[ -e "$tmp/killed/summary.json" ] && echo "note: the sweep ended before the kill"
-"$bin" sweep --config "$cfg" --out "$tmp/killed" --seed 3 --threads 2 --quiet || { echo "FAIL: the resume"; fail=1; }
-same "killed and resumed" "$tmp/one" "$tmp/killed"
-for k in 1 2; do "$bin" sweep --config "$cfg" --out "$tmp/s$k" --shard "$k/2" --seed 3 --threads 1 --quiet; done
-"$bin" merge "$tmp/s2" "$tmp/s1" --out "$tmp/merged" --quiet || { echo "FAIL: merge"; fail=1; }
-same "two shards merged" "$tmp/one" "$tmp/merged"
-if [ -n "$mpiexec" ]; then
-  "$mpiexec" --allow-run-as-root --oversubscribe -n 2 "$bin" sweep --config "$cfg" --out "$tmp/mpi" --seed 3 --threads 1 --quiet ||
-    { echo "FAIL: the sweep under MPI"; fail=1; }
-  same "2 MPI ranks" "$tmp/one" "$tmp/mpi"
-fi
+. "$(dirname "$0")/sweep_equivalence.sh"
+sweep_equivalence "$bin" "$cfg" "$tmp" 3 2 0.5 "$mpiexec" || exit 1
 python3 - "$tmp/one" <<'PY' || fail=1
 import gzip, json, sys
 d = sys.argv[1]

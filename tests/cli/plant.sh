@@ -160,6 +160,9 @@ rg2 "dfki_tvlqr.segments" 's/^segments = .*/segments = 5000/'
 rg2 "dfki_tvlqr.switch_eps" 's/^switch_eps = .*/switch_eps = [1e7, 0.1, 0.1, 0.1]/'
 rg2 "realaigym.plant" 's|^plant = .*|plant = "../plants/app.toml"|'
 rg2 "realaigym.t_final" 's/^dt = .*/dt = 1e-5/; s/^t_final = .*/t_final = 600/'
+rg2 "sensing.estimator" 's/^\[dfki_tvlqr\]/[sensing]\nestimator = "ekf"\n\n[dfki_tvlqr]/'
+rg2 "sensing.counts_per_rev" 's/^estimator = "ekf"/estimator = "ekf"\ncounts_per_rev = [4096, 4096]/' pendubot-v2-ekf
+rg2 "balance.r" 's/^r = 30.0/r = 0/' pendubot-v2-ekf
 echo "ok realaigym: what the runs would meet is refused before them"
 # The real machine's logs (docs/realaigym.md, 'The real machine'): the identified model
 # predicts the acrobot's log better than the model without its motor and friction terms,
