@@ -59,9 +59,9 @@ Runner register_bench_compare(CLI::App& app) {
       "2 on bad input (naming the file and the key).");
   sub->add_option("old", o->old_file, "the earlier run (scripts/bench.sh --out)")->required();
   sub->add_option("new", o->new_file, "the later run")->required();
-  sub->add_option("--alpha", o->criterion.alpha, "significance level of the U test")->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--alpha", o->criterion.alpha, "significance level of the U test")->check(in_range(0.0, 1.0));
   sub->add_option("--threshold", o->criterion.threshold, "smallest median slow-down flagged (0.05: 5 %)")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(in_range(0.0, 1e6));
   sub->add_option("--json", o->json_out, "also write every comparison as JSON (written atomically)");
   return [o] {
     const report::BenchRun old_run = report::read_bench_json(o->old_file), new_run = report::read_bench_json(o->new_file);

@@ -327,20 +327,20 @@ int run_collocate(const CollocateOptions& o) {
 void add_robust_options(CLI::App& sub, CollocateOptions& o) {
   sub.add_option("--robust-members", o.robust.members,
                  "ensemble: this many perturbed plants fly the nominal under its TVLQR while it is re-solved; 0: off")
-      ->check(CLI::Range(0, 64))->capture_default_str();
+      ->check(in_range(0, 64))->capture_default_str();
   sub.add_option("--robust-validation", o.robust.validation,
                  "held-out plants: the round whose nominal they fly best is kept")
-      ->check(CLI::Range(1, 100000))->capture_default_str();
+      ->check(in_range(1, 100000))->capture_default_str();
   sub.add_option("--robust-level", o.robust.level, "the members' mass and inertia spread (relative, uniform)")
-      ->check(CLI::Range(0.0, 0.5))->capture_default_str();
+      ->check(in_range(0.0, 0.5))->capture_default_str();
   sub.add_option("--robust-rounds", o.robust.rounds, "ensemble solves, the TVLQR redesigned between them")
-      ->check(CLI::Range(1, 20))->capture_default_str();
+      ->check(in_range(1, 20))->capture_default_str();
   sub.add_option("--robust-weight", o.robust.weight, "weight of the members' mean squared deviation")
-      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
+      ->check(in_range(0.0, 1e6))->capture_default_str();
   sub.add_option("--robust-terminal-weight", o.robust.terminal_weight, "the deviation at t_s counts this many times")
-      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
+      ->check(in_range(0.0, 1e6))->capture_default_str();
   sub.add_option("--robust-tolerance", o.robust.tolerance, "Ipopt's tol in the ensemble solves")
-      ->check(CLI::Range(1e-12, 1e-2))->capture_default_str();
+      ->check(in_range(1e-12, 1e-2))->capture_default_str();
 }
 
 void add_options(CLI::App& sub, CollocateOptions& o) {
@@ -350,14 +350,14 @@ void add_options(CLI::App& sub, CollocateOptions& o) {
       ->check(CLI::ExistingFile);
   sub.add_option("--params", o.params, "start from this eq. (6) vector (JSON \"params\") instead of [trajectory]");
   sub.add_option("--torque-limit", o.torque_limit, "|tau1| bound [N m] on every sample; 0: none (default: [actuator])")
-      ->check(CLI::Range(0.0, 1e5));
+      ->check(in_range(0.0, 1e5));
   sub.add_option("--rate", o.rate_hz, "control rate [Hz]: the sample grid (default: [simulation] rate_hz)")
-      ->check(CLI::Range(10.0, 1e5));
+      ->check(in_range(10.0, 1e5));
   sub.add_option("--steps", o.steps, "RK4 steps per sample (the nominal's, and the snapped re-solve's)")
-      ->check(CLI::Range(1, 64))->capture_default_str();
+      ->check(in_range(1, 64))->capture_default_str();
   sub.add_option("--free-steps", o.free_steps,
                  "RK4 steps per sample of the free-time solve, whose end the snapped re-solve on --steps moves; 0: --steps")
-      ->check(CLI::Range(0, 64))->capture_default_str();
+      ->check(in_range(0, 64))->capture_default_str();
   sub.add_option("--free-step-computation", o.free_step_computation,
                  "the free-time solve's search directions: fast (one KKT solve, no iterative refinement; Ipopt's "
                  "fast_step_computation) | refined (Ipopt's default); the snapped re-solve refines its own")
@@ -365,9 +365,9 @@ void add_options(CLI::App& sub, CollocateOptions& o) {
   sub.add_option("--coarse", o.coarse,
                  "plant files: the free-time solve on a grid this many times coarser, the snapped re-solve at --rate "
                  "from it (default 4; 1: one grid)")
-      ->check(CLI::Range(1, 16));
+      ->check(in_range(1, 16));
   sub.add_option("--segment", o.segment, "samples per shooting segment (the torque is linear between segment ends)")
-      ->check(CLI::Range(1, 1000))->capture_default_str();
+      ->check(in_range(1, 1000))->capture_default_str();
   sub.add_option("--objective", o.objective, "effort (integral of tau1^2) | peak (max |tau1|)")
       ->check(CLI::IsMember(names_of(collocation::kObjectiveNames)))->capture_default_str();
   sub.add_option("--hessian", o.hessian,
@@ -377,23 +377,23 @@ void add_options(CLI::App& sub, CollocateOptions& o) {
   sub.add_option("--snap-hessian", o.snap_hessian, "the snapped re-solve's Hessian (the same choices)")
       ->check(CLI::IsMember(names_of(collocation::kHessianNames)))->capture_default_str();
   sub.add_option("--smoothness", o.smoothness, "weight [s^2] of the integral of (dtau1/dt)^2")
-      ->check(CLI::Range(0.0, 1e3))->capture_default_str();
+      ->check(in_range(0.0, 1e3))->capture_default_str();
   sub.add_option("--guess-noise", o.guess_noise,
                  "amplitude [N m] of a seeded smooth perturbation of the initial torque guess (a restart)")
-      ->check(CLI::Range(0.0, 1e4))->capture_default_str()
+      ->check(in_range(0.0, 1e4))->capture_default_str()
       ->each([&o](const std::string&) { o.guess_noise_set = true; });
   sub.add_option("--max-defect", o.max_defect, "refuse a nominal whose re-integrated sample defect exceeds this")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(positive())->capture_default_str();
   sub.add_option("--max-seconds", o.max_seconds, "Ipopt's time limit per solve [s]")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(positive())->capture_default_str();
   sub.add_option("--objective-scaling", o.objective_scaling,
                  "Ipopt's obj_scaling_factor for the free and snapped solves (default: 100 for effort, 1 for peak)")
-      ->check(CLI::Range(1e-6, 1e6));
-  sub.add_option("--print-level", o.print_level, "Ipopt's own output (0 to 12)")->check(CLI::Range(0, 12));
+      ->check(in_range(1e-6, 1e6));
+  sub.add_option("--print-level", o.print_level, "Ipopt's own output (0 to 12)")->check(in_range(0, 12));
   add_robust_options(sub, o);
   sub.add_option("--refine-iterations", o.refine_iterations,
                  "Newton steps on the torques so the open-loop flight arrives (0: no refinement)")
-      ->check(CLI::Range(0, 100))->capture_default_str();
+      ->check(in_range(0, 100))->capture_default_str();
   sub.add_option("--refine-precision", o.refine_precision,
                  "the refined flight's arithmetic: extended (long double) or double")
       ->check(CLI::IsMember({"extended", "double"}))->capture_default_str();

@@ -116,13 +116,13 @@ Runner register_optimize(CLI::App& app) {
   sub->add_option("--out", o->out, "output JSON (params, f, f_verified, history, ...)")->required();
   sub->add_option("--mode", o->mode, join_names(names_of(kOptimizerModeNames)) + " (default: the config's [optimizer].mode)");
   sub->add_option("--target", o->target, "stop at f below this (default: [optimizer].target, 0.001)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--generations", o->generations, "override Gmax (paper) / generations per restart (hybrid)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   sub->add_option("--correction-terms", o->correction_terms,
                   "terminal correction of q1 with N Chebyshev terms after each hybrid round (beyond the paper; "
                   "default: [optimizer].correction_terms, 0 = off)")
-      ->check(CLI::Range(0, kMaxCorrectionTerms));
+      ->check(in_range(0, kMaxCorrectionTerms));
   return [o] { return run_optimize(*o); };
 }
 

@@ -178,7 +178,7 @@ Runner register_plant(CLI::App& app) {
   sub->add_option("--nominal", o->nominal, "also fly this chain nominal (swingup collocate on the plant file) under its TVLQR");
   sub->add_option("--export-dfki", o->export_dfki, "with --nominal: write it and its TVLQR as DFKI's trajectory CSV (docs/realaigym.md, 'Interop')")
       ->needs("--nominal");
-  sub->add_option("--trials", o->trials, "perturbed plants the TVLQR flies the nominal on")->check(CLI::Range(1L, 1000000L))->capture_default_str();
+  sub->add_option("--trials", o->trials, "perturbed plants the TVLQR flies the nominal on")->check(in_range(1L, 1000000L))->capture_default_str();
   sub->add_option("--spread", o->tvlqr.spread, "relative spread of every mass, length and inertia (uniform)")->capture_default_str();
   sub->add_option("--balance", o->tvlqr.balance, "seconds of the goal's LQR after the nominal's end")->capture_default_str();
   return [o] { return run(*o); };

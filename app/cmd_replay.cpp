@@ -72,8 +72,8 @@ Runner register_replay(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("replay", "a double-pendulum plant file against logs of the real machine: open-loop prediction errors");
   add_common_options(*sub, o->common);
   sub->add_option("--log", o->logs, "a log (their trajectory.csv, plain or .gz); repeatable")->required();
-  sub->add_option("--horizons", o->replay.horizons, "prediction horizons [s]")->check(CLI::Range(1e-3, 10.0))->capture_default_str();
-  sub->add_option("--every", o->replay.start_every, "seconds between start points")->check(CLI::Range(1e-3, 100.0))->capture_default_str();
+  sub->add_option("--horizons", o->replay.horizons, "prediction horizons [s]")->check(in_range(1e-3, 10.0))->capture_default_str();
+  sub->add_option("--every", o->replay.start_every, "seconds between start points")->check(in_range(1e-3, 100.0))->capture_default_str();
   sub->add_option("--out", o->out, "write the errors' quantiles as JSON");
   sub->add_option("--plots", o->plots, "write one SVG per log and horizon into this folder");
   return [o] {

@@ -35,7 +35,7 @@ Runner register_report(CLI::App& app) {
   sub->add_option("--baseline", o->baseline, "an earlier sweep directory: adds the trend section")->excludes(index);
   sub->add_option("--out", o->out, "HTML file to write")->required();
   sub->add_option("--bench-nights", o->bench_nights, "nights in the benchmark trend (nights with a bench.json)")
-      ->check(CLI::Range(1, 10000));
+      ->check(in_range(1, 10000));
   sub->add_flag("--no-examples", o->no_examples, "skip the simulated example runs")->excludes(index);
   sub->callback([o] {
     if (o->index.empty() && o->dir.empty()) throw CLI::RequiredError("a sweep directory or --index NIGHTLY_DIR");

@@ -20,7 +20,7 @@ Runner register_roa(CLI::App& app) {
   auto o = std::make_shared<RoaCmd>();
   CLI::App* sub = app.add_subcommand("roa", "region of attraction of the balancing LQR (per direction and in norm)");
   add_common_options(*sub, o->common);
-  sub->add_option("--samples", o->samples, "random directions per radius")->check(CLI::Range(10, 1000000))->capture_default_str();
+  sub->add_option("--samples", o->samples, "random directions per radius")->check(in_range(10, 1000000))->capture_default_str();
   sub->add_option("--out", o->out, "write the estimate as JSON");
   return [o] {
     mc::RoaOptions ro;

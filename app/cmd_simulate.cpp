@@ -119,9 +119,9 @@ Runner register_simulate(CLI::App& app) {
   sub->add_option("--controller", o->controller, "swing-up controller (default: [simulation].controller):" + controller_help(kSwingUp));
   sub->add_option("--switch", o->switch_rule, join_names(names_of(kSwitchRuleNames)) + " (default: [simulation].switch)");
   sub->add_option("--rate", o->rate, "controller rate in Hz, 0 = continuous (default: [simulation].rate_hz)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   sub->add_option("--torque-limit", o->torque_limit, "actuator limit in N m, 0 = none (default: [actuator].torque_limit)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   sub->add_option("--trace", o->trace, "write the trace (t, q, dq, tau, applied, reference, phase, s) as CSV");
   sub->add_option("--out", o->out, "write metrics and the LQR design as JSON");
   return [o] { return run_simulate(*o); };

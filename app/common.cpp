@@ -1,9 +1,30 @@
 // Options and helpers every subcommand shares (swingup and swingup-collocate).
 #include <unistd.h>
 
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
 #include "commands.hpp"
 
 namespace swingup::cli {
+
+CLI::Validator in_range_of(double lo, double hi, bool integer, bool lo_open) {
+  std::ostringstream d;
+  d << (integer ? "INT" : "FLOAT") << " in " << (lo_open ? "(" : "[") << lo << " - " << hi << "]";
+  const std::string range = d.str();
+  return CLI::Validator(
+      [lo, hi, lo_open, range](std::string& text) -> std::string {
+        errno = 0;
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0') return "Value " + text + " is not a number; allowed: " + range;
+        if (!std::isfinite(v) || v < lo || (lo_open && v == lo) || v > hi) return "Value " + text + " not in range; allowed: " + range;
+        return std::string();
+      },
+      range);
+}
 
 CLI::Validator seed_range() {
   return CLI::Validator(
@@ -22,7 +43,7 @@ void add_common_options(CLI::App& sub, CommonOptions& o, bool config_required) {
       ->check(seed_range())
       ->capture_default_str();
   sub.add_option("--threads", o.threads, "OpenMP threads (0: all cores)")
-      ->check(CLI::Range(0, 1024))
+      ->check(in_range(0, 1024))
       ->capture_default_str();
   sub.add_flag("--quiet", o.quiet, "no progress or summary on the terminal");
 }

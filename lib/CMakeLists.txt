@@ -7,6 +7,7 @@ add_library(swingup_core
   swingup/numerics/integrator.cpp
   swingup/files/config_reader.cpp
   swingup/files/atomic_file.cpp
+  swingup/files/input_file.cpp
   swingup/files/json_file.cpp
   swingup/files/gzip_file.cpp
   swingup/model/model.cpp

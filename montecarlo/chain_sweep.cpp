@@ -116,7 +116,7 @@ void validated(const TableReader& t, const Check& check, const std::map<std::str
 }
 
 void read_sweep_table(TableReader t, ChainSweepConfig& c) {
-  c.name = t.string_or("name", "chain-sweep");
+  c.name = t.name_or("name", "chain-sweep");
   if (c.name.empty() || c.name.find('/') != std::string::npos) t.fail("name", "= \"" + c.name + "\"; expected a non-empty name without '/'");
   c.trials = static_cast<int>(t.integer("trials", 1, 10000000));
   c.one_at_a_time = t.choice_or("mode", "joint", {"joint", "one_at_a_time"}) == "one_at_a_time";
@@ -283,7 +283,7 @@ void expand_sensing(TableReader& root, ChainSweepConfig& c) {
   if (entries.empty()) return;
   std::vector<std::string> names;
   for (TableReader& e : entries) {
-    const std::string name = e.string_or("name", "");
+    const std::string name = e.name_or("name", "");
     if (name.empty() || name.find_first_of("/@") != std::string::npos ||
         std::find(names.begin(), names.end(), name) != names.end())
       e.fail("name", "= \"" + name + "\"; allowed: a non-empty name without '/' or '@', each entry its own");

@@ -166,7 +166,7 @@ RealAiGymConfig load_realaigym_config(const std::string& path) {
   TableReader b = root.table("realaigym");
   RealAiGymConfig c;
   c.path = path;
-  c.name = b.string_or("name", "realaigym");
+  c.name = b.name_or("name", "realaigym");
   c.controller = b.choice_or("controller", "tvlqr", {"tvlqr", "dfki_tvlqr"});
   c.leaderboard = b.path_or("leaderboard", "");
   const std::string plant_file = b.path_or("plant", ""), nominal_file = b.path_or("nominal", "");

@@ -46,7 +46,7 @@ void check_distinct(TableReader& t, const SweepConfig& c) {
 }
 
 void parse_sweep_table(TableReader t, SweepConfig& c) {
-  c.name = t.string_or("name", "sweep");
+  c.name = t.name_or("name", "sweep");
   c.trials = static_cast<int>(t.integer("trials", 1, 10000000));
   c.rate_hz = t.number_or("rate_hz", -1.0, Range::closed(-1.0, 1e7));
   c.torque_limit = t.number_or("torque_limit", -1.0, Range::closed(-1.0, 1e300));
@@ -108,7 +108,7 @@ void expand_sensing(TableReader& root, SweepConfig& c) {
   std::vector<std::string> paths, files;
   std::vector<std::string> names;
   for (size_t e = 0; e < entries.size(); ++e) {
-    const std::string name = entries[e].string_or("name", "");
+    const std::string name = entries[e].name_or("name", "");
     if (name.empty() || name.find_first_of("/@") != std::string::npos)
       entries[e].fail("name", "= \"" + name + "\"; expected a non-empty name without '/' or '@'");
     if (std::find(names.begin(), names.end(), name) != names.end())
@@ -176,7 +176,7 @@ void check_cells_and_work(const std::string& path, const SweepConfig& c) {
 
 Scenario parse_scenario(TableReader& t, int joints) {
   Scenario s;
-  s.name = t.string_or("name", "");
+  s.name = t.name_or("name", "");
   if (s.name.empty()) t.fail("name", "missing; expected a scenario name");
   if (s.name.find('/') != std::string::npos)
     t.fail("name", "= \"" + s.name + "\" contains '/'; allowed: a name without '/' (cell ids are separated by '/')");

@@ -160,7 +160,8 @@ void ensure_dir(const std::string& d) {
 
 DirLock::DirLock(const std::string& dir) {
   const std::string p = dir + "/.lock";
-  fd_ = ::open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  fd_ = ::open(p.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);  // a planted link is refused
+  if (fd_ < 0 && errno == ELOOP) throw ConfigError(p, "", "is a symbolic link; allowed: a plain file (or none), which the sweep creates");
   if (fd_ < 0) throw std::runtime_error("cannot open " + p + ": " + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
@@ -170,7 +171,7 @@ DirLock::DirLock(const std::string& dir) {
                                      "); wait for it to end, or use another --out");
     throw std::runtime_error("cannot lock " + p + ": " + std::strerror(err));
   }
-  // Temporaries of a writer killed mid-write (write_file_atomically's FILE.tmp.PID):
+  // Temporaries of a writer killed mid-write (write_file_atomically's FILE.tmp.XXXXXX):
   // nobody else writes here now, so they can go.
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
@@ -184,7 +185,8 @@ DirLock::DirLock(const std::string& dir) {
 DirLock::~DirLock() { ::close(fd_); }  // closing releases the lock
 
 Journal::Journal(const std::string& path, size_t complete_bytes, bool torn_tail) : path_(path) {
-  fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd_ < 0 && errno == ELOOP) throw ConfigError(path, "", "is a symbolic link; allowed: a plain file (or none), which the sweep creates");
   if (fd_ < 0) throw std::runtime_error("cannot append to " + path + ": " + std::strerror(errno));
   if (torn_tail && ::ftruncate(fd_, static_cast<off_t>(complete_bytes)) != 0) {
     const int err = errno;

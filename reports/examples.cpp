@@ -151,7 +151,7 @@ void disturbance_panels(Html& h, const mc::SweepConfig& s, const std::vector<std
     err.push_back(curve(tracking, [](const TraceRow& t) { return t.x(0) - t.q_ref; }));
     sl.push_back(curve(tracking, [](const TraceRow& t) { return t.s; }));
     const std::string c = std::string(k ? ", " : "") + "$" + std::to_string(k) + " u 1:2 w l lw 2 lc rgb '" + colour(k) +
-                          "' t '" + pipelines[k] + "'";
+                          "' t " + gnuplot_quoted(pipelines[k]);
     pe += c;
     ps += c;
   }

@@ -122,7 +122,7 @@ void sensing_panel(Html& h, const std::vector<SensedCell>& cells, const CellInfo
     if (s.rows.empty()) continue;
     std::sort(s.rows.begin(), s.rows.end());
     plot += std::string(series.empty() ? "" : ", ") + "$" + std::to_string(series.size()) +
-            " u 1:2:3:4 w yerrorlines lw 2 pt 7 lc rgb '" + colour(static_cast<size_t>(kind)) + "' t '" + name + "'";
+            " u 1:2:3:4 w yerrorlines lw 2 pt 7 lc rgb '" + colour(static_cast<size_t>(kind)) + "' t " + gnuplot_quoted(name);
     series.push_back(std::move(s));
   }
   if (truth) {

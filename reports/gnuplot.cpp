@@ -17,7 +17,9 @@ namespace swingup::report {
 std::string gnuplot_quoted(const std::string& s) {
   std::string o = "'";
   for (char c : s) {
-    if (c == '\'') o += "''";  // a single quote inside a single-quoted string
+    // A line break would end the command inside the string: control characters go.
+    if (std::iscntrl(static_cast<unsigned char>(c))) o += ' ';
+    else if (c == '\'') o += "''";  // a single quote inside a single-quoted string
     else if (std::string("@^_&~{}\\").find(c) != std::string::npos) o += std::string("\\") + c;  // enhanced text's markup
     else o += c;
   }

@@ -66,7 +66,7 @@ void trend_figure(Html& h, const std::vector<Night>& nights, const std::vector<s
       if (n.by_pipeline.count(pipes[k]) && n.by_pipeline.at(pipes[k]).second)
         s.rows.push_back({epoch(n.date), static_cast<double>(n.by_pipeline.at(pipes[k]).first) / n.by_pipeline.at(pipes[k]).second});
     plot += std::string(k ? ", " : "") + "$" + std::to_string(k) + " u 1:2 w linespoints lw 2 pt 7 lc rgb '" + colour(k) +
-            "' t '" + pipes[k] + "'";
+            "' t " + gnuplot_quoted(pipes[k]);
     series.push_back(std::move(s));
   }
   const std::string first = nights.empty() ? "1970-01-01" : nights.front().date;

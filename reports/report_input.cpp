@@ -30,22 +30,30 @@ bool exists(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0;
 }
 
+// A name of the sweep's (docs/architecture.md, 'Rules the code keeps'): a sweep
+// directory's files are input like any other, and these reach HTML and gnuplot.
+std::string need_name(const json& j, const std::string& key, const std::string& file, const std::string& at) {
+  const std::string s = need_as<std::string>(j, key, file, at);
+  if (!is_plain_name(s)) throw ConfigError(file, at + key, "is not a name; " + plain_name_rule());
+  return s;
+}
+
 std::vector<std::string> names(const json& list, const std::string& file, const std::string& where) {
   if (!list.is_array()) throw ConfigError(file, where, "must be an array");
   std::vector<std::string> out;
   for (size_t i = 0; i < list.size(); ++i)
-    out.push_back(need_as<std::string>(list[i], "name", file, where + "[" + std::to_string(i) + "]."));
+    out.push_back(need_name(list[i], "name", file, where + "[" + std::to_string(i) + "]."));
   return out;
 }
 
 CellInfo read_cell(const json& c, const std::string& file, const std::string& at) {
   CellInfo k;
   k.json = &c;
-  k.id = need_as<std::string>(c, "id", file, at);
-  k.pipeline = need_as<std::string>(c, "pipeline", file, at);
-  k.case_name = need_as<std::string>(c, "case", file, at);
-  k.parameter = need_as<std::string>(c, "parameter", file, at);
-  k.scenario = need_as<std::string>(c, "scenario", file, at);
+  k.id = need_name(c, "id", file, at);
+  k.pipeline = need_name(c, "pipeline", file, at);
+  k.case_name = need_name(c, "case", file, at);
+  k.parameter = need_name(c, "parameter", file, at);
+  k.scenario = need_name(c, "scenario", file, at);
   k.level = need_as<double>(c, "level", file, at);
   k.trials = need_as<long>(c, "trials", file, at);
   k.successes = need_as<long>(c, "successes", file, at);
@@ -111,11 +119,13 @@ int index_of(const std::vector<std::string>& v, const std::string& s) {
 json read_summary(const std::string& path) {
   json s = parse_file(path);
   const json& config = need(s, "config", path);
-  need_as<std::string>(config, "name", path, "config.");
+  need_name(config, "name", path, "config.");
   if (config.contains("path")) need_as<std::string>(config, "path", path, "config.");  // the report shows and reloads it
   check_optional(s, path, {"git_revision", "interval"}, {});
   need(s, "seed", path);
-  need_as<std::vector<std::string>>(config, "pipelines", path, "config.");
+  const std::vector<std::string> pipelines = need_as<std::vector<std::string>>(config, "pipelines", path, "config.");
+  for (size_t i = 0; i < pipelines.size(); ++i)
+    if (!is_plain_name(pipelines[i])) throw ConfigError(path, "config.pipelines[" + std::to_string(i) + "]", "is not a name; " + plain_name_rule());
   if (!need(s, "cells", path).is_array()) throw ConfigError(path, "cells", "must be an array");
   for (size_t i = 0; i < s["cells"].size(); ++i) read_cell(s["cells"][i], path, "cells[" + std::to_string(i) + "].");
   return s;

@@ -87,6 +87,8 @@ add_test(NAME cli.shards
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/shards.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 # Hardening: bad --seed and --out, the output lock, write failures (file-size limit, a
 # full tmpfs where it can be mounted), read-only output, code revisions, forged shards, bad rows.
+add_test(NAME cli.hardening_round3
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hardening_round3.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 add_test(NAME cli.hardening
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hardening.sh $<TARGET_FILE:swingup> ${CMAKE_SOURCE_DIR}/configs)
 # kill -9 at random moments of a sweep and of a merge, then the same command again: the

@@ -5,8 +5,12 @@
 #include <vector>
 
 #include "gnuplot.hpp"
+#include "swingup/files/config_reader.hpp"
 
 using swingup::report::log_axis_ticks;
+using swingup::report::gnuplot_quoted;
+using swingup::is_plain_name;
+using swingup::kMaxNameLength;
 using V = std::vector<double>;
 
 namespace {
@@ -29,4 +33,21 @@ TEST_CASE("A log axis gets at least two ticks inside its range, however short", 
   check_ticks(0.11, 0.19, {0.11, 0.19});                                 // none of the ladder: the ends
   CHECK(log_axis_ticks(0.1151, 0.1159).empty());                         // not two at two digits
   CHECK(log_axis_ticks(0.0, 1.0).empty());                               // not a log range
+}
+
+TEST_CASE("Names are data: gnuplot sees every name inside one single-quoted string, and the readers refuse names outside the set", "[report][hardening]") {
+  // A line break would end gnuplot's command inside the string; a quote would end the string.
+  const std::string q = gnuplot_quoted("a'\nsystem('touch x')\r#`id`");
+  CHECK(q.front() == '\'');
+  CHECK(q.back() == '\'');
+  CHECK(q.find('\n') == std::string::npos);
+  CHECK(q.find('\r') == std::string::npos);
+  // Inside, every quote is doubled: the string never ends before its last character.
+  const std::string inner = q.substr(1, q.size() - 2);
+  for (size_t i = 0; i < inner.size(); ++i)
+    if (inner[i] == '\'') CHECK((i + 1 < inner.size() && inner[++i] == '\''));
+  CHECK(is_plain_name("tvlqr/acrobot-ideal@ekf/mass/0.05/none"));
+  CHECK(is_plain_name("case2 (unlimited), 1e-05"));
+  for (const char* bad : {"", "a'b", "a\"b", "a\nb", "a`id`", "a;b", "a$b", "a|b", "a\\b", "a<b>"}) CHECK_FALSE(is_plain_name(bad));
+  CHECK_FALSE(is_plain_name(std::string(kMaxNameLength + 1, 'a')));
 }

@@ -1,6 +1,7 @@
 #include "swingup/files/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -10,12 +11,18 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "swingup/files/input_file.hpp"
+
 namespace swingup {
 
-AtomicFileWriter::AtomicFileWriter(const std::string& path)
-    : path_(path), tmp_(path + ".tmp." + std::to_string(::getpid())) {
-  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+AtomicFileWriter::AtomicFileWriter(const std::string& path) : path_(path), tmp_(path + ".tmp.XXXXXX") {
+  // A name of its own, created exclusively (mkostemp: O_CREAT | O_EXCL): a file or a
+  // symbolic link planted where the temporary will be is never written through.
+  fd_ = ::mkostemp(tmp_.data(), O_CLOEXEC);
   if (fd_ < 0) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  if (::fchmod(fd_, 0666 & ~mask) != 0) fail("cannot write ", errno);
 }
 
 AtomicFileWriter::~AtomicFileWriter() {
@@ -63,12 +70,27 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   w.commit();
 }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
+std::string read_file(const std::string& path, std::size_t max_bytes) {
+  const int fd = open_input_file(path, max_bytes);
+  std::string out;
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw std::runtime_error("cannot read " + path + ": " + std::strerror(err));
+    }
+    if (n == 0) break;
+    if (out.size() + static_cast<size_t>(n) > max_bytes) {  // it grew while being read
+      ::close(fd);
+      throw std::runtime_error("cannot read " + path + ": it is larger than " + describe_bytes(max_bytes) + ", allowed at most for this input");
+    }
+    out.append(buf, static_cast<size_t>(n));
+  }
+  ::close(fd);
+  return out;
 }
 
 }  // namespace swingup

@@ -2,14 +2,17 @@
 // Results are written atomically: to a temporary file in the same directory, flushed
 // to disk, then renamed over the destination. A reader never sees half a file, and a
 // crash leaves the previous version (or none) in place.
+#include <cstddef>
 #include <string>
+
+#include "swingup/files/input_file.hpp"
 
 namespace swingup {
 
 /// Throws std::runtime_error naming the path on failure (the temporary is removed).
 void write_file_atomically(const std::string& path, const std::string& content);
 
-/// The same, written piece by piece: PATH.tmp.PID is filled by write() and renamed over
+/// The same, written piece by piece: PATH.tmp.XXXXXX (a new file of its own) is filled by write() and renamed over
 /// PATH by commit(); destroyed uncommitted (an exception), it removes the temporary.
 class AtomicFileWriter {
  public:
@@ -27,7 +30,8 @@ class AtomicFileWriter {
   bool committed_ = false;
 };
 
-/// Reads a whole file; throws std::runtime_error naming the path if it cannot.
-std::string read_file(const std::string& path);
+/// Reads a whole regular file of at most max_bytes (input_file.hpp); throws
+/// std::runtime_error naming the path if it cannot, or if it is not one.
+std::string read_file(const std::string& path, std::size_t max_bytes = kMaxInputBytes);
 
 }  // namespace swingup

@@ -1,4 +1,7 @@
 #include "swingup/files/config_reader.hpp"
+#include "swingup/files/atomic_file.hpp"
+
+#include <cctype>
 
 #include <algorithm>
 #include <cmath>
@@ -146,6 +149,27 @@ std::string TableReader::string_or(const std::string& key, const std::string& de
   auto s = n->as_string();
   if (!s) fail(key, "is " + type_name(*n) + "; expected a string");
   return s->get();
+}
+
+bool is_plain_name(const std::string& s) {
+  if (s.empty() || s.size() > kMaxNameLength) return false;
+  for (char c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && std::string(" _.,:@+=/()-").find(c) == std::string::npos) return false;
+  return true;
+}
+
+std::string plain_name_rule() {
+  return "allowed: 1 to " + std::to_string(kMaxNameLength) + " letters, digits, spaces and _ . , : @ + = / ( ) - (names are data)";
+}
+
+std::string TableReader::name_or(const std::string& key, const std::string& def) {
+  const std::string name = string_or(key, def);
+  if (!(name.empty() && def.empty()) && !is_plain_name(name)) {
+    std::string shown;  // the name as far as it can be shown: control characters as '?'
+    for (char c : name.substr(0, 60)) shown += std::iscntrl(static_cast<unsigned char>(c)) ? '?' : c;
+    fail(key, "= \"" + shown + (name.size() > 60 ? "..." : "") + "\"; " + plain_name_rule());
+  }
+  return name;
 }
 
 namespace {
@@ -311,8 +335,14 @@ void TableReader::finish() const {
 
 namespace {
 toml::table parse_toml(const std::string& path) {
+  std::string text;
   try {
-    return toml::parse_file(path);
+    text = read_file(path);  // a regular file of bounded size (input_file.hpp)
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(path, "", e.what());
+  }
+  try {
+    return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
     std::string where = b.line ? "line " + std::to_string(b.line) + ", column " + std::to_string(b.column) + ": " : "";

@@ -25,6 +25,15 @@ class ConfigError : public std::runtime_error {
   std::string file, key;
 };
 
+/// Names (of sweeps, cases, plants, pipelines, scenarios, entries) are data: they reach
+/// file names, HTML and gnuplot scripts, and none of them may mean anything there. A name
+/// is 1 to kMaxNameLength characters of letters, digits, space and _ . , : @ + = / ( ) -
+/// (docs/architecture.md, 'Rules the code keeps'); the readers refuse others (exit 2).
+inline constexpr std::size_t kMaxNameLength = 200;
+bool is_plain_name(const std::string& s);
+/// The rule above as an error message's "allowed: ..." part.
+std::string plain_name_rule();
+
 /// Interval of allowed values; open or closed at each end.
 struct Range {
   double lo, hi;
@@ -54,6 +63,8 @@ class TableReader {
   std::string choice_or(const std::string& key, const std::string& def,
                         const std::vector<std::string>& allowed);
   std::string string_or(const std::string& key, const std::string& def);
+  /// A name (is_plain_name); "" when absent and def is "".
+  std::string name_or(const std::string& key, const std::string& def);
   /// A file name written under `key`, resolved against the directory of the file that
   /// wrote it (an included file's own directory for a key it sets); absolute names and
   /// "" pass through.

@@ -1,10 +1,13 @@
 #include "swingup/files/gzip_file.hpp"
 
+#include <unistd.h>
 #include <zlib.h>
 
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+
+#include "swingup/files/input_file.hpp"
 
 namespace swingup {
 
@@ -46,10 +49,13 @@ void GzipFileWriter::commit() {
 }
 
 GzipReader::GzipReader(const std::string& path) : path_(path) {
+  const int fd = open_input_file(path, kMaxStreamBytes);  // a regular file only, bounded
   errno = 0;
-  file_ = gzopen(path.c_str(), "rb");
-  if (!file_)
+  file_ = gzdopen(fd, "rb");
+  if (!file_) {
+    ::close(fd);
     throw std::runtime_error("cannot read " + path + ": " + (errno ? std::strerror(errno) : "zlib could not open it"));
+  }
   gzbuffer(static_cast<gzFile>(file_), 1 << 17);
 }
 
@@ -73,7 +79,11 @@ bool GzipReader::next(std::string& block) {
 std::string read_maybe_gzip(const std::string& path) {
   GzipReader in(path);
   std::string all, block;
-  while (in.next(block)) all += block;
+  while (in.next(block)) {
+    all += block;
+    if (all.size() > kMaxInputBytes)  // a small file may inflate to any size
+      throw std::runtime_error("cannot read " + path + ": it holds more than " + describe_bytes(kMaxInputBytes) + " once decompressed; allowed: at most that");
+  }
   return all;
 }
 

@@ -4,14 +4,41 @@
 
 #include <cerrno>
 #include <cstring>
+#include <algorithm>
 #include <fstream>
 
 #include "swingup/files/atomic_file.hpp"
 #include "swingup/files/gzip_file.hpp"
+#include "swingup/files/input_file.hpp"
 
 namespace swingup {
 
+namespace {
+// The deepest nesting of arrays and objects in `text`, strings skipped: measured before
+// parsing, since copying, comparing or printing a deeper document recurses once a level.
+size_t nesting_depth(const std::string& text, size_t stop_above) {
+  size_t depth = 0, deepest = 0;
+  bool in_string = false, escaped = false;
+  for (char c : text) {
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if ((deepest = std::max(deepest, ++depth)) > stop_above) return deepest;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
+}  // namespace
+
 nlohmann::json parse_json(const std::string& text, const std::string& file) {
+  if (nesting_depth(text, kMaxJsonDepth) > kMaxJsonDepth)
+    throw ConfigError(file, "", "nests arrays and objects more than " + std::to_string(kMaxJsonDepth) + " deep; allowed: at most that");
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e999
@@ -40,6 +67,8 @@ JsonLines for_each_json_line(const std::string& path, TornTail tail, bool missin
       for (size_t from = 0; from < block.size();) {
         const size_t nl = block.find('\n', from);
         text.append(block, from, nl == std::string::npos ? std::string::npos : nl - from);
+        if (text.size() > kMaxLineBytes)
+          throw ConfigError(line_of(path, line + 1), "", "is longer than " + describe_bytes(kMaxLineBytes) + "; allowed: at most that (a row is a few kB)");
         if (nl == std::string::npos) break;
         from = nl + 1;
         ++line;

@@ -17,8 +17,12 @@
 
 namespace swingup {
 
-/// Parses JSON text from `file` (for a JSON Lines row: line_of(path, n)). Syntax errors
-/// and numbers out of the double range (1e999) are ConfigErrors.
+/// Arrays and objects nested deeper than this are refused (the files the program writes
+/// nest fewer than ten levels).
+inline constexpr size_t kMaxJsonDepth = 100;
+/// Parses JSON text from `file` (for a JSON Lines row: line_of(path, n)). Syntax errors,
+/// nesting deeper than kMaxJsonDepth and numbers out of the double range (1e999) are
+/// ConfigErrors.
 nlohmann::json parse_json(const std::string& text, const std::string& file);
 /// "PATH line N": how errors name a row of a JSON Lines file.
 inline std::string line_of(const std::string& path, long line) { return path + " line " + std::to_string(line); }

@@ -79,7 +79,7 @@ TrajectoryParams parse_trajectory(TableReader& t) {
 
 namespace {
 void parse_case(TableReader t, Config& c) {
-  c.name = t.string_or("name", "");
+  c.name = t.name_or("name", "");
   const Eigen::Vector3d q0 = t.angles3("initial_q");
   const Eigen::Vector3d dq0 = t.vec3("initial_dq", Range::closed(0.0, 0.0));  // eq. (6) starts at rest
   c.problem.x0 << q0, dq0;

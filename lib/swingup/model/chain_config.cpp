@@ -151,7 +151,7 @@ ChainPlantConfig load_chain_config(const std::string& path) {
   TableReader plant = root.table("plant");
   ChainPlantConfig out;
   out.file = path;
-  out.name = plant.string_or("name", "");
+  out.name = plant.name_or("name", "");
   if (out.name.empty()) plant.fail("name", "missing; expected the plant's name");
   out.params = read_any_params(plant);
   plant.finish();

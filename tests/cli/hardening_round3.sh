@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# Hardening, round 3 (docs/architecture.md, 'Rules the code keeps'): one section per class
+# of hostile input, each failing on the code before it. Names are data (no command runs
+# on a name's behalf, in a config or in a sweep directory's files); JSON nested beyond the
+# bound is exit 2 wherever it is read; no temporary or lock is written through a planted
+# link; a device, a FIFO or an oversized file is refused before it is read; no numeric
+# flag accepts NaN or infinity.
+set -u
+bin=$1 configs=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+expect() {  # what, expected exit code, words the message must hold, -- command...
+  local what=$1 code=$2; shift 2
+  local words=()
+  while [ "$1" != "--" ]; do words+=("$1"); shift; done
+  shift
+  timeout 60 "$@" >/dev/null 2>"$tmp/err"; local rc=$?
+  if [ $rc -ne "$code" ]; then echo "FAIL $what: exit $rc, expected $code: $(head -c 300 "$tmp/err")"; fail=1; return; fi
+  for w in "${words[@]}"; do
+    grep -qF -- "$w" "$tmp/err" || { echo "FAIL $what: message lacks '$w': $(head -c 300 "$tmp/err")"; fail=1; return; }
+  done
+  echo "ok   $what: $(head -c 160 "$tmp/err" | tr '\n' ' ')"
+}
+plants=$configs/plants
+nominal=$configs/nominals/acrobot-ideal.json
+
+# 1. Names are data. A name that would end gnuplot's string and run a command is refused
+# in a config, and in a sweep directory's summary (report, nightly index); no file appears.
+sed "s|^name = .*|name = \"x'; system('touch $tmp/PWNED')\"|; s|\"\.\./|\"$configs/|" "$configs/sweeps/cart-pole.toml" > "$tmp/name.toml"
+expect "1. a sweep name with a quote" 2 "sweep.name" "names are data" -- "$bin" sweep --config "$tmp/name.toml" --out "$tmp/n" --quiet
+sed "s|\"\.\./|\"$configs/|" "$configs/sweeps/cart-pole.toml" > "$tmp/ok.toml"
+"$bin" sweep --config "$tmp/ok.toml" --out "$tmp/cp" --threads 2 --quiet || { echo "FAIL: the cart-pole sweep"; fail=1; }
+mkdir -p "$tmp/nights/2026-12-01"
+python3 - "$tmp/cp/summary.json" "$tmp/PWNED" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+s["config"]["pipelines"][0] = "tvlqr'\nsystem('touch %s')\n#" % sys.argv[2]
+s["cells"][0]["scenario"] = "none`touch %s`" % sys.argv[2]
+json.dump(s, open(sys.argv[1], "w"))
+PY
+cp -r "$tmp/cp/." "$tmp/nights/2026-12-01/"
+expect "1. a pipeline name with a line break, in summary.json" 2 "config.pipelines[0]" "is not a name" -- "$bin" report "$tmp/cp" --out "$tmp/r.html"
+expect "1. the same in a night of the nightly index" 2 "config.pipelines[0]" -- "$bin" report --index "$tmp/nights" --out "$tmp/i.html"
+[ -e "$tmp/PWNED" ] && { echo "FAIL 1: a command ran on a name's behalf"; fail=1; }
+[ -e "$tmp/r.html" ] || [ -e "$tmp/i.html" ] && { echo "FAIL 1: a page was written"; fail=1; }
+
+# 2. Nested JSON: a million levels, as a nominal, a resumed manifest and a report's summary.
+python3 -c "print('[' * 1000000 + ']' * 1000000)" > "$tmp/deep.json"
+expect "2. a nominal nested 1e6 deep" 2 "nests arrays and objects more than 100 deep" -- "$bin" plant --config "$plants/acrobot-ideal.toml" --nominal "$tmp/deep.json" --quiet
+cp -r "$tmp/cp" "$tmp/deepdir"; cp "$tmp/deep.json" "$tmp/deepdir/manifest.json"
+expect "2. a manifest nested 1e6 deep, on resume" 2 "manifest.json" "more than 100 deep" -- "$bin" sweep --config "$tmp/ok.toml" --out "$tmp/deepdir" --quiet
+cp "$tmp/deep.json" "$tmp/deepdir/summary.json"
+expect "2. a summary nested 1e6 deep, in the report" 2 "summary.json" "more than 100 deep" -- "$bin" report "$tmp/deepdir" --out "$tmp/deep.html"
+
+# 3. Planted links. The temporary of an output and the lock are never written through one.
+echo "precious" > "$tmp/victim"
+sh -c 'ln -s "$1" "$2.tmp.$$"; exec "$3" plant --config "$4" --out "$2" --quiet' sh "$tmp/victim" "$tmp/plant.json" "$bin" "$plants/acrobot-ideal.toml"
+[ "$(cat "$tmp/victim")" = "precious" ] && [ -s "$tmp/plant.json" ] && [ ! -L "$tmp/plant.json" ] && echo "ok   3. a link at the output's old temporary name: the victim is intact, the output written" ||
+  { echo "FAIL 3: a planted link at the temporary clobbered its target or stopped the write"; fail=1; }
+mkdir -p "$tmp/locked"; ln -s "$tmp/victim" "$tmp/locked/.lock"
+expect "3. a link as the lock" 2 ".lock" "is a symbolic link" -- "$bin" sweep --config "$tmp/ok.toml" --out "$tmp/locked" --quiet
+[ "$(cat "$tmp/victim")" = "precious" ] || { echo "FAIL 3: the lock's link target changed"; fail=1; }
+
+# 4. Inputs read without bound: a device, a FIFO with no writer, a sparse 3 GB file.
+mkfifo "$tmp/fifo"; truncate -s 3G "$tmp/sparse.json"
+expect "4. /dev/zero as a nominal" 2 "/dev/zero" "it is a device" -- "$bin" plant --config "$plants/acrobot-ideal.toml" --nominal /dev/zero --quiet
+expect "4. a FIFO as a params file" 2 "it is a FIFO" -- "$bin" evaluate --config "$configs/case1.toml" --params "$tmp/fifo" --quiet
+expect "4. /dev/zero as a config" 2 "/dev/zero" "allowed: a regular file" -- "$bin" sweep --config /dev/zero --out "$tmp/z" --quiet
+expect "4. a sparse 3 GB nominal" 2 "3221225472 bytes" "at most 256 MiB" -- "$bin" plant --config "$plants/acrobot-ideal.toml" --nominal "$tmp/sparse.json" --quiet
+expect "4. /dev/zero as a bench JSON" 2 "/dev/zero" -- "$bin" bench-compare /dev/zero /dev/zero
+expect "4. a directory as a log" 2 "not a regular file" -- "$bin" replay --config "$plants/acrobot.toml" --log "$tmp" --quiet
+
+# 6. NaN and infinity on the command line, every numeric flag through one range check.
+for a in "simulate --config $configs/case1.toml --rate nan" "simulate --config $configs/case1.toml --torque-limit nan" \
+         "optimize --config $configs/case1.toml --out $tmp/o.json --target nan" "bench-compare a b --alpha nan" \
+         "bench-compare a b --threshold nan" "collocate --config $configs/case1.toml --out $tmp/c.json --max-defect nan" \
+         "collocate --config $configs/case1.toml --out $tmp/c.json --rate inf" "replay --config $plants/acrobot.toml --log x --every nan"; do
+  # shellcheck disable=SC2086
+  expect "6. $a" 2 "${a##* }" "not in range" -- "$bin" $a --quiet
+done
+ls "$tmp"/o.json "$tmp"/c.json 2>/dev/null && { echo "FAIL 6: a result was written"; fail=1; }
+[ $fail -eq 0 ] && echo "ok: hardening round 3"
+exit $fail
