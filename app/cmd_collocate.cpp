@@ -205,7 +205,24 @@ std::string defect_refused(double defect, double bound) {
 }
 
 // --refine-only: the nominal `from` refined and checked again; its record kept.
+// A nominal about to be written must fly its case, as the case's reader will check it
+// (check_nominal_fits): a solve whose result it would refuse writes nothing (exit 1).
+void refuse_unfit(const Config& cfg, const nlohmann::json& meta, const Samples6& s, const std::string& out) {
+  try {
+    check_nominal_fits(s, meta, nominal_case(cfg), out);
+  } catch (const ConfigError& e) {
+    throw std::runtime_error(std::string("the nominal does not fit the case, so it is not written: ") + e.what());
+  }
+}
+
+// The nominal, written when verified (and fit for its case) or when --keep-failed asks.
+void write_nominal(const Config& cfg, const CollocateOptions& o, const nlohmann::json& meta, const Samples6& s, bool verified) {
+  if (verified) refuse_unfit(cfg, meta, s, o.out);
+  if (verified || o.keep_failed) write_file_atomically(o.out, nominal_json(meta, s).dump(1) + "\n");
+}
+
 int refine_only(const Config& cfg, const CollocateOptions& o, const CollocationOptions& co, const NominalFile& from) {
+  check_nominal_fits(from.samples, from.meta, nominal_case(cfg), from.path);  // another case's nominal is refused
   CollocationResult r;
   r.samples = from.samples;  // a verified nominal: no solve to gate the refinement on
   const PlantCoefficients c = coefficients(cfg.problem.plant);
@@ -226,7 +243,7 @@ int refine_only(const Config& cfg, const CollocateOptions& o, const CollocationO
                 r.check.max_defect, r.check.terminal_error_l1);
   if (!o.summary.empty()) write_file_atomically(o.summary, meta.dump(2) + "\n");
   const bool verified = r.check.max_defect <= o.max_defect;
-  if (verified || o.keep_failed) write_file_atomically(o.out, nominal_json(meta, r.samples).dump(1) + "\n");
+  write_nominal(cfg, o, meta, r.samples, verified);
   if (!verified)
     throw std::runtime_error(defect_refused(r.check.max_defect, o.max_defect) + (o.keep_failed ? "" : "; no nominal written"));
   return 0;
@@ -312,7 +329,7 @@ int run_collocate(const CollocateOptions& o) {
                 : r.refinement.applied ? " (above its tolerance, within its acceptance: kept)"
                                        : " (not within its acceptance: not kept)");
   if (!o.summary.empty()) write_file_atomically(o.summary, meta.dump(2) + "\n");
-  if (verified || o.keep_failed) write_file_atomically(o.out, nominal_json(meta, r.samples).dump(1) + "\n");
+  write_nominal(cfg, o, meta, r.samples, verified);
   const std::string kept = o.keep_failed ? "" : "; no nominal written";
   if (!r.solve.success)
     throw std::runtime_error("collocation failed: Ipopt " + r.solve.status + ", constraint violation at its last iterate " +

@@ -37,7 +37,8 @@ Collected collect(const SweepInput& in, const Metric& m) {
   for (const TrialInfo& t : in.trials) {
     if (!t.metrics) continue;
     const double v = m.get(*t.metrics);
-    if (!std::isfinite(v) || (m.logx && v <= 0)) continue;
+    // Beyond 1e300 a value is as good as infinite, and its range would overflow.
+    if (!std::isfinite(v) || std::abs(v) > kMaxPlotted || (m.logx && v <= 0)) continue;
     if (m.success_only && !t.success) {
       ++c.left_out;
       c.left_out_max = std::max(c.left_out_max, v);

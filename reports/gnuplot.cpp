@@ -52,7 +52,8 @@ std::string gnuplot_svg(const std::string& setup, const std::string& plot, const
     std::ofstream out(file);
     out.precision(10);
     for (const auto& row : series[i].rows) {
-      for (size_t k = 0; k < row.size(); ++k) out << (k ? " " : "") << (std::isfinite(row[k]) ? row[k] : NAN);
+      for (size_t k = 0; k < row.size(); ++k)  // missing beyond kMaxPlotted: gnuplot's autoscale would overflow
+        out << (k ? " " : "") << (std::isfinite(row[k]) && std::abs(row[k]) <= kMaxPlotted ? row[k] : NAN);
       out << '\n';
     }
     const std::string tag = "$" + std::to_string(i);

@@ -28,6 +28,9 @@ std::string compact_svg(const std::string& svg);
 /// otherwise get one tick or none (gnuplot's own log ticks are the decades).
 std::vector<double> log_axis_ticks(double lo, double hi);
 
+/// Values beyond this magnitude are drawn as missing (and left out of ranges).
+inline constexpr double kMaxPlotted = 1e300;
+
 /// Escapes text for HTML.
 std::string html_escape(const std::string& s);
 /// `s` as a single-quoted gnuplot string that prints as written: names from configs

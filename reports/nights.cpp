@@ -18,10 +18,20 @@ bool is_night_name(const std::string& name) {
 }
 
 std::vector<fs::path> night_dirs(const std::string& nights_dir) {
-  if (!fs::is_directory(nights_dir)) throw ConfigError(nights_dir, "", "is not a directory");
+  std::error_code ec;
+  if (!fs::is_directory(nights_dir, ec)) throw ConfigError(nights_dir, "", ec ? "cannot be read: " + ec.message() : "is not a directory");
   std::vector<fs::path> dirs;
-  for (const auto& e : fs::directory_iterator(nights_dir))
-    if (e.is_directory() && is_night_name(e.path().filename().string())) dirs.push_back(e.path());
+  // Every file system error is the folder's (a link loop, a night that cannot be read):
+  // exit 2 naming it, never an exception from <filesystem>.
+  fs::directory_iterator it(nights_dir, ec), end;
+  for (; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (!is_night_name(name)) continue;
+    const bool dir = it->is_directory(ec);
+    if (ec) throw ConfigError(it->path().string(), "", "cannot be read: " + ec.message());
+    if (dir) dirs.push_back(it->path());
+  }
+  if (ec) throw ConfigError(nights_dir, "", "cannot be read: " + ec.message());
   std::sort(dirs.begin(), dirs.end());
   return dirs;
 }
@@ -36,11 +46,11 @@ double epoch(const std::string& date) {
 
 std::string date_axis(const std::string& first, const std::string& last, int max_ticks) {
   const double t0 = epoch(first), t1 = epoch(last), days = (t1 - t0) / 86400;
-  const int step = 86400 * std::max(1, static_cast<int>(std::ceil(days / max_ticks)));
+  const double step = 86400 * std::max(1.0, std::ceil(days / max_ticks));  // nights centuries apart too
   // The range is fixed and the ticks start at the first night: autoscaling would widen
   // the axis to whole ticks, days before the first night and after the last.
   char range[96];
-  std::snprintf(range, sizeof range, "set xrange [%.0f:%.0f]\nset xtics %.0f, %d", t0 - 43200, t1 + 43200, t0, step);
+  std::snprintf(range, sizeof range, "set xrange [%.0f:%.0f]\nset xtics %.0f, %.0f", t0 - 43200, t1 + 43200, t0, step);
   return "set xdata time\nset timefmt '%s'\nset format x '%Y-%m-%d'\n" + std::string(range) +
          " rotate by -30 font ',9'\n";
 }

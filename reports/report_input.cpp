@@ -55,8 +55,9 @@ CellInfo read_cell(const json& c, const std::string& file, const std::string& at
   k.parameter = need_name(c, "parameter", file, at);
   k.scenario = need_name(c, "scenario", file, at);
   k.level = need_as<double>(c, "level", file, at);
-  k.trials = need_as<long>(c, "trials", file, at);
-  k.successes = need_as<long>(c, "successes", file, at);
+  // Counts a sweep can hold (kMaxSweepTrials), so that sums over cells and nights cannot overflow.
+  k.trials = need_integer(c, "trials", 0, 100000000, file, at);
+  k.successes = need_integer(c, "successes", 0, k.trials, file, at);
   k.rate = need_as<double>(c, "success_rate", file, at);
   const auto ci = need_as<std::vector<double>>(c, "ci95", file, at);
   if (ci.size() != 2) throw ConfigError(file, at + "ci95", "must hold two numbers");

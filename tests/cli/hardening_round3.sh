@@ -4,7 +4,9 @@
 # on a name's behalf, in a config or in a sweep directory's files); JSON nested beyond the
 # bound is exit 2 wherever it is read; no temporary or lock is written through a planted
 # link; a device, a FIFO or an oversized file is refused before it is read; no numeric
-# flag accepts NaN or infinity.
+# flag accepts NaN or infinity; work is bounded before it starts; a nominal is checked
+# against its case wherever it is read or written; the nightly index and the report stand
+# link loops, nights centuries apart and metrics near the largest double.
 set -u
 bin=$1 configs=$2
 tmp=$(mktemp -d)
@@ -80,5 +82,51 @@ for a in "simulate --config $configs/case1.toml --rate nan" "simulate --config $
   expect "6. $a" 2 "${a##* }" "not in range" -- "$bin" $a --quiet
 done
 ls "$tmp"/o.json "$tmp"/c.json 2>/dev/null && { echo "FAIL 6: a result was written"; fail=1; }
+# 5. Work bounded before it starts, on the paths that reach it.
+expect "5. the APP's collocation at 1e5 Hz (250,000 samples)" 2 "rate_hz" "20000 samples" -- "$bin" collocate --config "$configs/case1.toml" --out "$tmp/c5.json" --rate 100000 --quiet
+expect "5. 1e7 IDE generations (5e8 evaluations of f)" 2 "gmax" "1e8 objective evaluations" -- "$bin" optimize --config "$configs/case1.toml" --out "$tmp/o5.json" --generations 10000000 --quiet
+[ -e "$tmp/c5.json" ] || [ -e "$tmp/o5.json" ] && { echo "FAIL 5: a result was written"; fail=1; }
+
+# 7. A nominal is checked against its case wherever it is read or written.
+nom=$configs/nominals/case1.json
+python3 - "$nom" "$tmp/over.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["tau"][10] = 1.5 * j["torque_limit"]
+json.dump(j, open(sys.argv[2], "w"))
+PY
+sed "s|^nominal = .*|nominal = \"$tmp/over.json\"|; s|^include = \"\(.*\)\"|include = \"$configs/limited/\1\"|" "$configs/limited/case1.toml" > "$tmp/over.toml"
+expect "7. a nominal above its own torque limit" 2 "over.json" "tau[10]" "exceeds its own torque_limit" -- "$bin" simulate --config "$tmp/over.toml" --quiet
+expect "7. collocate --refine-only on another case's nominal" 2 "case1.json" "is not the case's target" -- "$bin" collocate --config "$configs/case2.toml" --from "$nom" --refine-only --out "$tmp/r7.json" --quiet
+[ -e "$tmp/r7.json" ] && { echo "FAIL 7: another case's nominal was written"; fail=1; }
+
+# 9. The nightly index and the report: a link loop, nights centuries apart, huge metrics.
+mkdir -p "$tmp/n9"
+cp -r "$tmp/cp" "$tmp/n9/2026-12-01" && cp -r "$tmp/cp" "$tmp/n9/1200-01-01"
+python3 - "$tmp/n9/2026-12-01/summary.json" "$tmp/n9/1200-01-01/summary.json" <<'PY'
+import json, sys
+for f in sys.argv[1:]:  # undo section 1's hostile names
+    s = json.load(open(f)); s["config"]["pipelines"][0] = "tvlqr"; s["cells"][0]["scenario"] = "none"; json.dump(s, open(f, "w"))
+PY
+expect "9. nights 826 years apart" 0 -- "$bin" report --index "$tmp/n9" --out "$tmp/n9/index.html"
+ln -s loop "$tmp/n9/2026-12-02"; ln -s "$tmp/n9/2026-12-02" "$tmp/n9/loop"
+expect "9. a night that is a link loop" 2 "2026-12-02" "cannot be read" -- "$bin" report --index "$tmp/n9" --out "$tmp/n9/index2.html"
+rm "$tmp/n9/2026-12-02" "$tmp/n9/loop"
+python3 - "$tmp/n9/2026-12-01" <<'PY'
+import gzip, json, sys
+d = sys.argv[1]
+rows = [json.loads(l) for l in gzip.open(d + "/trials.jsonl.gz", "rt")]
+for r in rows:
+    if r["metrics"]:
+        for k, v in r["metrics"].items():
+            if isinstance(v, float): r["metrics"][k] = 1.7e308
+with gzip.open(d + "/trials.jsonl.gz", "wt") as f:
+    f.writelines(json.dumps(r) + "\n" for r in rows)
+PY
+expect "9. metrics of 1.7e308" 0 -- "$bin" report "$tmp/n9/2026-12-01" --out "$tmp/n9/r.html"
+[ -s "$tmp/n9/r.html" ] && [ -s "$tmp/n9/index.html" ] || { echo "FAIL 9: a page is missing"; fail=1; }
+sed "s/^initial_dq = .*/initial_dq = [1e300, 0, 0]/" "$configs/case1.toml" > "$tmp/big.toml"
+expect "9. 1e300 in a range message prints as itself" 2 "1e+300" -- "$bin" simulate --config "$tmp/big.toml" --quiet
+
 [ $fail -eq 0 ] && echo "ok: hardening round 3"
 exit $fail

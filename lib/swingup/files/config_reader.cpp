@@ -13,8 +13,6 @@ namespace swingup {
 
 namespace {
 std::string fmt(double v) {
-  if (v >= 1e300) return "inf";
-  if (v <= -1e300) return "-inf";
   std::ostringstream os;
   os.precision(10);
   os << v;
@@ -50,8 +48,13 @@ bool Range::contains(double v) const {
   return true;
 }
 
+namespace {
+// A range's end: 1e300 and beyond stand for no bound (a value itself prints as it is).
+std::string bound(double v) { return v >= 1e300 ? "inf" : v <= -1e300 ? "-inf" : fmt(v); }
+}  // namespace
+
 std::string Range::describe() const {
-  return std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open || hi >= 1e300 ? ")" : "]");
+  return std::string(lo_open ? "(" : "[") + bound(lo) + ", " + bound(hi) + (hi_open || hi >= 1e300 ? ")" : "]");
 }
 
 TableReader::TableReader(const toml::table& t, std::string file, std::string prefix)

@@ -1,4 +1,7 @@
 #include "swingup/io/config.hpp"
+
+#include <unistd.h>
+
 #include "swingup/model/chain_config.hpp"
 
 #include "swingup/io/params_json.hpp"
@@ -250,21 +253,13 @@ std::vector<StepDisturbance> parse_disturbances(TableReader& root) {
 }  // namespace
 
 namespace {
-// [trajectory] nominal, relative to the config file that writes it; the file must be this case's.
-void parse_nominal(TableReader& t, Config& c) {
+// [trajectory] nominal, relative to the config file that writes it; the file must be this
+// case's (checked by check_nominal_fits once [actuator] is read).
+NominalFile parse_nominal(TableReader& t, Config& c) {
   c.nominal_path = t.path_or("nominal", "");
   if (c.nominal_path.empty()) t.fail("nominal", "is empty; expected a nominal file's name");
-  if (!std::ifstream(c.nominal_path)) t.fail("nominal", "names '" + c.nominal_path + "', which cannot be opened");
-  const NominalFile f = read_nominal_file(c.nominal_path);
-  const collocation::Samples<6>& s = f.samples;
-  const Vec6 target = c.problem.target();
-  if ((s.x.front() - c.problem.x0).cwiseAbs().maxCoeff() > 1e-9)
-    throw ConfigError(c.nominal_path, "x[0]", "is not the case's initial state ([case] initial_q, initial_dq)");
-  if ((s.x.back() - target).cwiseAbs().maxCoeff() > 1e-9)
-    throw ConfigError(c.nominal_path, "x[" + std::to_string(s.samples()) + "]", "is not the case's target at rest");
-  if (s.T < c.problem.ts_min - 1e-9 || s.T > c.problem.ts_max + 1e-9)
-    throw ConfigError(c.nominal_path, "ts", "is outside the case's [case] ts_interval");
-  c.nominal = std::make_shared<const NominalTrajectory>(nominal_from_samples(coefficients(c.problem.plant), s));
+  if (::access(c.nominal_path.c_str(), R_OK) != 0) t.fail("nominal", "names '" + c.nominal_path + "', which cannot be opened");
+  return read_nominal_file(c.nominal_path);
 }
 }  // namespace
 void check_trial_length(const std::string& file, const std::string& key, double rate_hz, double ts, double t_after) {
@@ -285,6 +280,7 @@ Config load_config(const std::string& path) {
   TomlDocument doc(path);
   TableReader root = doc.root();
   Config c;
+  NominalFile nominal;
   c.path = root.file();
   parse_case(root.table("case"), c);
   c.problem.plant = parse_plant(root.table("plant"));
@@ -292,12 +288,16 @@ Config load_config(const std::string& path) {
   {
     TableReader t = root.table("trajectory");
     c.trajectory = parse_trajectory(t);
-    if (t.has("nominal")) parse_nominal(t, c);
+    if (t.has("nominal")) nominal = parse_nominal(t, c);
     t.finish();
   }
   parse_optimizer(root.table("optimizer", true), c.optimizer);
   parse_simulation(root.table("simulation", true), c.pipeline, c.closed_loop);
   c.closed_loop.actuator = parse_actuator(root.table("actuator"));
+  if (!c.nominal_path.empty()) {
+    check_nominal_fits(nominal.samples, nominal.meta, nominal_case(c), c.nominal_path);
+    c.nominal = std::make_shared<const NominalTrajectory>(nominal_from_samples(coefficients(c.problem.plant), nominal.samples));
+  }
   check_closed_loop(c.path, c.closed_loop);
   c.controllers = read_controller_tables(root);
   c.closed_loop.disturbances = parse_disturbances(root);
@@ -309,6 +309,10 @@ Config load_config(const std::string& path) {
   check_trial_length(c.path, "simulation.rate_hz", c.closed_loop.rate_hz, c.nominal ? c.nominal->ts : c.trajectory.ts,
                      c.closed_loop.t_after);
   return c;
+}
+
+NominalCase nominal_case(const Config& c) {
+  return {c.problem.x0, c.problem.target(), c.problem.ts_min, c.problem.ts_max, c.closed_loop.actuator.torque_limit};
 }
 
 SwingUpReference reference_of(const Config& c, const TrajectoryParams& traj) {

@@ -7,6 +7,7 @@
 #include "swingup/control/pipeline.hpp"
 #include "swingup/control/registry.hpp"
 #include "swingup/files/config_reader.hpp"
+#include "swingup/io/nominal_file.hpp"
 #include "swingup/simulation/closed_loop.hpp"
 #include "swingup/numerics/integrator.hpp"
 #include "swingup/model/problem.hpp"
@@ -45,6 +46,8 @@ SensingParams parse_sensing(TableReader& t, const ClosedLoopOptions& cl);
 
 /// What the case's swing-up follows: its nominal file if it has one, else eq. (6) `traj`.
 SwingUpReference reference_of(const Config& c, const TrajectoryParams& traj);
+/// What a nominal must fit to fly case `c` (nominal_file.hpp's check_nominal_fits).
+NominalCase nominal_case(const Config& c);
 
 /// The case's pipeline `spec`, designed on its nominal model for reference_of(c, traj).
 Pipeline design_pipeline(const Config& c, const PipelineSpec& spec, const TrajectoryParams& traj);

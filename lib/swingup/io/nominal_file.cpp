@@ -53,6 +53,24 @@ NominalFile read_nominal_file(const std::string& path) {
   return n;
 }
 
+void check_nominal_fits(const collocation::Samples<6>& s, const nlohmann::json& meta, const NominalCase& c, const std::string& file) {
+  if ((s.x.front() - c.x0).cwiseAbs().maxCoeff() > 1e-9)
+    throw ConfigError(file, "x[0]", "is not the case's initial state ([case] initial_q, initial_dq)");
+  if ((s.x.back() - c.target).cwiseAbs().maxCoeff() > 1e-9)
+    throw ConfigError(file, "x[" + std::to_string(s.samples()) + "]", "is not the case's target at rest");
+  if (s.T < c.ts_min - 1e-9 || s.T > c.ts_max + 1e-9)
+    throw ConfigError(file, "ts", "= " + std::to_string(s.T) + " s is outside the case's [case] ts_interval [" + std::to_string(c.ts_min) +
+                                      ", " + std::to_string(c.ts_max) + "]");
+  const double own = meta.is_object() && meta.contains("torque_limit") && meta["torque_limit"].is_number() ? meta["torque_limit"].get<double>() : 0;
+  for (const auto& [limit, whose] : {std::pair{own, "its own torque_limit"}, std::pair{c.limit, "the case's [actuator] torque_limit"}}) {
+    if (!(limit > 0)) continue;
+    for (size_t k = 0; k < s.u.size(); ++k)
+      if (std::abs(s.u[k]) > limit * (1 + 1e-9))
+        throw ConfigError(file, "tau[" + std::to_string(k) + "]", "= " + std::to_string(s.u[k]) + " N m exceeds " + whose + ", " +
+                                                                       std::to_string(limit) + " N m");
+  }
+}
+
 nlohmann::json nominal_json(const nlohmann::json& meta, const collocation::Samples<6>& s) {
   nlohmann::json j = meta;
   j["kind"] = "swingup nominal";

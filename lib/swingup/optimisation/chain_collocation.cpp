@@ -103,10 +103,11 @@ template <class Plant>
 ChainCollocationResult<Plant::kDof> collocate_chain(const Plant& c, const ChainCase& cs, const ChainCollocationOptions& o) {
   constexpr int N = Plant::kDof;
   o.validate();
-  if (!(cs.T_max * o.rate_hz <= 200000))
-    throw std::invalid_argument("ChainCollocationOptions.rate_hz = " + std::to_string(o.rate_hz) +
-                                ": at most 200000 samples over the case's swing_up_window, i.e. rate_hz <= " +
-                                std::to_string(200000 / cs.T_max) + " Hz");
+  if (!(cs.T_max * o.rate_hz <= collocation::kMaxSamples))
+    throw std::invalid_argument("ChainCollocationOptions.rate_hz = " + std::to_string(o.rate_hz) + ": at most " +
+                                std::to_string(static_cast<long>(collocation::kMaxSamples)) +
+                                " samples over the case's swing_up_window, i.e. rate_hz <= " +
+                                std::to_string(collocation::kMaxSamples / cs.T_max) + " Hz");
   const auto start = std::chrono::steady_clock::now();
   const int joint = single_actuated_joint(c);
   Eigen::Matrix<double, 2 * N, 1> x0, xf;

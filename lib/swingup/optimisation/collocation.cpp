@@ -122,6 +122,9 @@ void CollocationOptions::validate() const {
 
 CollocationResult collocate_swing_up(const SwingUpProblem& p, const Samples6& guess, const CollocationOptions& o) {
   o.validate();
+  require_option(o.rate_hz * p.ts_max <= collocation::kMaxSamples, "CollocationOptions", "rate_hz", o.rate_hz,
+                 "at most " + std::to_string(static_cast<long>(collocation::kMaxSamples / p.ts_max)) + " Hz: " +
+                     std::to_string(static_cast<long>(collocation::kMaxSamples)) + " samples over t_s <= " + std::to_string(p.ts_max) + " s");
   const auto start = std::chrono::steady_clock::now();
   const PlantCoefficients c = coefficients(p.plant);
   collocation::ShootingSetup setup = shooting_setup(o, p.ts_min, p.ts_max);

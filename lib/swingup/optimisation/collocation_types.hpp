@@ -14,6 +14,10 @@
 
 namespace swingup::collocation {
 
+/// Samples a collocation may ask for over its t_s window (rate x the window's end): the
+/// APP's and the chains' alike, checked before the solve.
+inline constexpr double kMaxSamples = 20000;
+
 struct Bounds {
   double u_limit = 0.0;       ///< |u| <= u_limit on every sample; 0: none
   double T_min = 1, T_max = 1;

@@ -58,6 +58,14 @@ void OptimizerOptions::validate() const {
   require_option(robust_plants >= 0 && robust_plants <= 1000, S, "robust_plants", robust_plants, "[0, 1000]");
   require_option(robust_plants == 0 || shooting_segments == 1, S, "shooting_segments", shooting_segments,
                  "1 with robust_plants > 0 (multiple shooting is for the nominal plant only)");
+  // The work, bounded before it starts: objective evaluations of the IDE (eq. 11), at
+  // some 20 us each on one core (docs/performance.md), at most about half an hour.
+  const double evaluations = mode == OptimizerMode::Paper ? static_cast<double>(ide.np) * ide.gmax
+                                                           : static_cast<double>(ide.np) * hybrid_generations * (restarts + 1.0);
+  require_option(evaluations <= kMaxObjectiveEvaluations, S, mode == OptimizerMode::Paper ? "ide.gmax" : "hybrid_generations",
+                 mode == OptimizerMode::Paper ? ide.gmax : hybrid_generations,
+                 "np x generations" + std::string(mode == OptimizerMode::Paper ? "" : " x (restarts + 1)") +
+                     " <= 1e8 objective evaluations (asked: " + std::to_string(static_cast<long long>(evaluations)) + ")");
   require_option(robust_mass >= 0 && robust_mass < 1, S, "robust_mass", robust_mass, "[0, 1)");
   require_option(robust_inertia >= 0 && robust_inertia < 1, S, "robust_inertia", robust_inertia, "[0, 1)");
   require_option(correction_terms >= 0 && correction_terms <= kMaxCorrectionTerms, S, "correction_terms", correction_terms,

@@ -28,6 +28,9 @@ struct SearchBounds {
   // t_s in the case's interval; t_i in [0, ts_max].
 };
 
+/// The IDE's evaluations of f (eq. 11) one optimisation may ask for (OptimizerOptions::validate).
+inline constexpr double kMaxObjectiveEvaluations = 1e8;
+
 struct OptimizerOptions {
   OptimizerMode mode = OptimizerMode::Paper;
   IdeOptions ide;                 ///< paper: Np 50, Gmax 500, F0 0.5, cr0 0.75 (eq. 30)
