@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <climits>
 #include <cstdint>
 #include <cstring>
@@ -61,6 +62,23 @@ std::string final_rows_path(const std::string& dir) {
   return ::access(gz.c_str(), F_OK) != 0 && ::access(plain.c_str(), F_OK) == 0 ? plain : gz;
 }
 
+std::string run_identity(const nlohmann::json& m) {
+  const std::string text = nlohmann::json{{"seed", m.at("seed")}, {"config", m.at("config")}, {"cells", m.at("cells")}}.dump();
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a, 64 bits
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
+  h ^= h >> 33, h *= 0xff51afd7ed558ccdULL, h ^= h >> 33;  // a final mix: nearby runs look apart
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+void check_row_run(const nlohmann::json& r, const std::string& run, const std::string& where) {
+  const auto it = r.find("run");
+  if (it == r.end() || !it->is_string() || it->get<std::string>() != run)
+    throw ConfigError(where, "run", (it == r.end() ? std::string("is missing") : "= " + it->dump()) + ": the row is not of this run (" +
+                                        run + "); rows of another run, seed or build are never adopted: use another --out or remove them");
+}
+
 namespace {
 // check_row's checks, errors naming `file` (a line or a byte offset of a row file).
 void check_row_at(const nlohmann::json& r, const std::string& file) {
@@ -69,6 +87,7 @@ void check_row_at(const nlohmann::json& r, const std::string& file) {
   need_integer(r, "trial", 0, 100000000, file);
   need_as<bool>(r, "success", file);
   need_as<std::string>(r, "failure", file);
+  if (r.contains("run")) need_as<std::string>(r, "run", file);  // absent in rows of builds before it
   const nlohmann::json& m = need(r, "metrics", file);
   if (!m.is_object() && !m.is_null()) throw ConfigError(file, "metrics", "must be an object or null");
 }
@@ -137,6 +156,8 @@ void check_manifest(const nlohmann::json& m, const std::string& file) {
       throw ConfigError(file, at + "id", "repeats the id of an earlier cell");
   }
   if (total > kMaxSweepTrials) throw ConfigError(file, "config.trials", "x the number of cells exceeds 500000 trials");
+  if (m.contains("run_id") && need_as<std::string>(m, "run_id", file) != run_identity(m))
+    throw ConfigError(file, "run_id", "does not match the manifest's own seed, config and cells (edited by hand?)");
 }
 
 TrialIndex trial_index(const nlohmann::json& manifest) {

@@ -67,6 +67,14 @@ class RowFiles {
 /// Checks a manifest read back (a shard's): seed, config.trials, and the cells with
 /// distinct ids and every key the summary reads, within kMaxSweepTrials.
 void check_manifest(const nlohmann::json& m, const std::string& file);
+/// A sweep's identity: a hash of its seed, resolved config and cells (not of the code
+/// revision or the shard: every shard of a run, and its merge, share it). The manifest,
+/// the summary and every row carry it, and every reader of rows checks it against the
+/// manifest or summary it reads them with, so rows of another run are never adopted.
+std::string run_identity(const nlohmann::json& manifest);
+/// Throws ConfigError(where, "run") unless row r carries the run identity `run`.
+void check_row_run(const nlohmann::json& r, const std::string& run, const std::string& where);
+
 /// A checked manifest's cells' trial counts (a cell's "trials", else config.trials) and
 /// their global indices, as trial_index of the plan that wrote it.
 TrialIndex trial_index(const nlohmann::json& manifest);

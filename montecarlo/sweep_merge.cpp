@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <map>
+#include <memory>
 
 #include "swingup/files/atomic_file.hpp"
+#include "swingup/files/gzip_file.hpp"
+#include "swingup/files/input_file.hpp"
 #include "swingup/files/json_file.hpp"
 #include "sweep_files.hpp"
 #include "sweep_runner.hpp"
@@ -84,44 +88,85 @@ nlohmann::json merged_manifest(const ShardSet& set) {
   return m;
 }
 
-// Every trial's row in (cell, trial) order; throws unless each shard holds exactly its own trials.
-std::vector<nlohmann::json> gather_rows(ShardSet& set) {
-  const TrialIndex ix = trial_index(set.common);
-  const int n = set.n;
-  std::map<std::string, int> cell_index;
-  for (const nlohmann::json& c : set.common["cells"]) cell_index[c["id"]] = static_cast<int>(cell_index.size());
-  std::vector<nlohmann::json> rows(ix.total);
-  std::vector<int> cell_of(ix.total);
-  for (size_t ci = 0; ci < ix.count.size(); ++ci) std::fill_n(cell_of.begin() + ix.first[ci], ix.count[ci], static_cast<int>(ci));
-  std::vector<char> have(rows.size(), 0);
-  for (int k = 1; k <= n; ++k) {
-    const std::string& d = set.by_shard[k];
-    const std::string rows_file = final_rows_path(d);
-    JsonLines lines = read_rows(rows_file, TornTail::Refuse);
-    for (size_t i = 0; i < lines.rows.size(); ++i) {
-      nlohmann::json& r = lines.rows[i];
-      const std::string at = line_of(rows_file, lines.lines[i]), cell = r["cell"];
-      const auto it = cell_index.find(cell);
-      const long t = r["trial"].get<long>();
-      if (it == cell_index.end() || t >= ix.count[it->second])
-        throw ConfigError(at, "", "holds a row of no cell or trial of this sweep: " + cell);
-      const long g = ix.global(it->second, t);
-      if (!in_shard(g, k, n))
-        throw ConfigError(at, "", "holds trial " + std::to_string(t) + " of " + cell + ", which belongs to another shard");
-      if (have[g]) throw ConfigError(at, "", "repeats trial " + std::to_string(t) + " of " + cell);
-      have[g] = 1;
-      rows[g] = std::move(r);
+// One shard's rows file read a row at a time (a merge holds one row per shard, whatever
+// the sweep's size: docs/architecture.md, 'Rules the code keeps').
+class ShardRows {
+  template <class F>
+  auto reading(const F& f) const {  // a bad gzip file is bad input: exit 2 naming it
+    try {
+      return f();
+    } catch (const std::runtime_error& e) {
+      if (dynamic_cast<const ConfigError*>(&e)) throw;
+      throw ConfigError(path_, "", e.what());
     }
   }
-  for (size_t g = 0; g < rows.size(); ++g)
-    if (!have[g]) {
-      const int k = static_cast<int>(g % n) + 1;
-      const int ci = cell_of[g];
-      throw ConfigError(set.by_shard[k], kFinalRows, "is missing trial " + std::to_string(g - ix.first[ci]) + " of " +
-                                                             set.common["cells"][ci]["id"].get<std::string>() +
-                                                             " (is shard " + std::to_string(k) + " finished?)");
+
+ public:
+  explicit ShardRows(const std::string& dir) : path_(final_rows_path(dir)), in_(reading([&] { return std::make_unique<GzipReader>(path_); })) {}
+  // The next row, checked; false at the end of the file.
+  bool next(nlohmann::json& row, std::string& where) {
+    for (;;) {
+      const size_t nl = buf_.find('\n', from_);
+      if (nl == std::string::npos) {
+        buf_.erase(0, from_), from_ = 0;
+        if (buf_.size() > kMaxLineBytes)
+          throw ConfigError(line_of(path_, line_ + 1), "", "is longer than " + describe_bytes(kMaxLineBytes) + "; allowed: at most that");
+        if (!reading([&] { return in_->next(block_); })) {
+          if (!buf_.empty()) throw ConfigError(line_of(path_, line_ + 1), "", "is cut short (no newline at the end of the file)");
+          return false;
+        }
+        buf_ += block_;
+        continue;
+      }
+      const std::string text = buf_.substr(from_, nl - from_);
+      from_ = nl + 1, ++line_;
+      if (text.empty()) continue;
+      where = line_of(path_, line_);
+      row = parse_json(text, where);
+      check_row(row, path_, line_);
+      return true;
     }
-  return rows;
+  }
+
+ private:
+  std::string path_;
+  std::unique_ptr<GzipReader> in_;
+  std::string buf_, block_;
+  size_t from_ = 0;
+  long line_ = 0;
+};
+
+// Every trial's row in (cell, trial) order, streamed into `take` a cell at a time: trial g
+// (the global index) is the next row of shard g % n + 1, so each shard is read once, in
+// order. Throws unless each shard holds exactly its own trials, of this run.
+void stream_rows(const ShardSet& set, const std::function<void(const std::function<void(size_t, const RowTaker&)>&)>& write) {
+  const TrialIndex ix = trial_index(set.common);
+  const int n = set.n;
+  const std::string run = set.common.value("run_id", "");
+  std::vector<std::unique_ptr<ShardRows>> shards(n + 1);
+  for (int k = 1; k <= n; ++k) shards[k] = std::make_unique<ShardRows>(set.by_shard[k]);
+  const nlohmann::json& cells = set.common["cells"];
+  write([&](size_t ci, const RowTaker& take) {
+    const std::string id = cells[ci]["id"].get<std::string>();
+    for (long t = 0; t < ix.count[ci]; ++t) {
+      const long g = ix.global(ci, t);
+      const int k = static_cast<int>(g % n) + 1;
+      nlohmann::json r;
+      std::string at;
+      if (!shards[k]->next(r, at))
+        throw ConfigError(set.by_shard[k], kFinalRows, "is missing trial " + std::to_string(t) + " of " + id + " (is shard " + std::to_string(k) + " finished?)");
+      if (!run.empty()) check_row_run(r, run, at);
+      if (r["cell"].get<std::string>() != id || r["trial"].get<long>() != t)
+        throw ConfigError(at, "", "holds trial " + r["trial"].dump() + " of " + r["cell"].get<std::string>() + " where shard " + std::to_string(k) +
+                                      "'s next trial is " + std::to_string(t) + " of " + id + " (a row of another shard, repeated or out of order)");
+      take(r);
+    }
+  });
+  for (int k = 1; k <= n; ++k) {
+    nlohmann::json r;
+    std::string at;
+    if (shards[k]->next(r, at)) throw ConfigError(at, "", "holds a row beyond this shard's trials: " + r["cell"].dump());
+  }
 }
 }  // namespace
 
@@ -129,16 +174,26 @@ SweepOutcome merge_sweeps(const std::vector<std::string>& dirs, const std::strin
   const auto t0 = std::chrono::steady_clock::now();
   if (dirs.empty()) throw ConfigError("merge", "", "no shard directories given");
   ShardSet set = read_shards(dirs, allow_mixed_revisions);
-  const std::vector<nlohmann::json> rows = gather_rows(set);
   const nlohmann::json manifest = merged_manifest(set);
-  const FinalFiles files = render_final(manifest, rows, true);  // every check before --out is touched
+  // Every row checked before --out is touched (a first pass, reading each shard once; the
+  // merge holds one row per shard, not the sweep).
+  stream_rows(set, [&](const std::function<void(size_t, const RowTaker&)>& rows_of) {
+    for (size_t ci = 0; ci < manifest["cells"].size(); ++ci) rows_of(ci, [](const nlohmann::json&) {});
+  });
   ensure_dir(out_dir);
   const DirLock lock(out_dir);
-  write_file_atomically(out_dir + "/manifest.json", manifest.dump(2) + "\n");
-  write_final(out_dir, files);
+  // The rows and the summary go to temporaries, renamed only once every row is checked;
+  // the manifest last, so a merge stopped before it leaves the older result whole.
   SweepOutcome out;
-  out.trials_total = static_cast<long>(rows.size());
-  for (const nlohmann::json& r : rows) out.successes += r.value("success", false);
+  stream_rows(set, [&](const std::function<void(size_t, const RowTaker&)>& rows_of) {
+    write_final_by_cell(out_dir, manifest, true, [&](size_t ci, const RowTaker& take) {
+      rows_of(ci, [&](const nlohmann::json& r) {
+        ++out.trials_total, out.successes += r.value("success", false);
+        take(r);
+      });
+    });
+  });
+  write_file_atomically(out_dir + "/manifest.json", manifest.dump(2) + "\n");
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json run = {{"merged_from", dirs}, {"seconds", out.seconds}};
   // The first shard's config path, for the report (shards from other machines: theirs).

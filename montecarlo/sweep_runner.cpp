@@ -38,6 +38,7 @@ nlohmann::json sweep_manifest(const SweepPlan& s, std::uint64_t seed, int shard,
     if (c.trials > 0) cells.back()["trials"] = c.trials;  // only where it is the cell's own
   }
   nlohmann::json m = {{"seed", seed}, {"code_revision", code_revision()}, {"config", s.config}, {"cells", cells}};
+  m["run_id"] = run_identity(m);
   if (shards > 1) m["shard"] = {shard, shards};
   return m;
 }
@@ -85,6 +86,7 @@ void check_or_write_manifest(const std::string& out_dir, const nlohmann::json& m
 // The trials of this process's shard: where each one's row is once done (the rows stay
 // in their files until the final write reads them back a cell at a time), and what is left.
 struct Ledger {
+  std::string run;                                ///< the run identity every row carries
   TrialIndex index;                               ///< each cell's trials and where they fall among all
   RowFiles files;                                 ///< the final rows of an earlier run (plain), journal.jsonl
   std::uint32_t journal_file = 0;
@@ -107,6 +109,7 @@ JsonLines take_rows(const SweepRunOptions& o, const std::map<std::string, int>& 
   const std::uint32_t file = L.files.add(path);
   if (tail == TornTail::Drop) L.journal_file = file;  // the journal: this run appends to it
   return scan_rows(path, tail, file, [&](nlohmann::json& r, long line, const RowRef& at) {
+    check_row_run(r, L.run, line_of(path, line));  // a directory's rows are this run's, or refused
     const auto it = cell_index.find(r["cell"].get<std::string>());
     const long t = r["trial"].get<long>();
     if (it == cell_index.end() || t >= L.index.count[it->second] || !owned(L, o, it->second, static_cast<int>(t)))
@@ -142,6 +145,7 @@ void load_ledger(const SweepPlan& s, const SweepRunOptions& o, const std::vector
   std::map<std::string, int> cell_index;
   for (size_t i = 0; i < cells.size(); ++i) cell_index[cells[i].id] = static_cast<int>(i);
   L.index = trial_index(s);
+  L.run = run_identity(sweep_manifest(s, o.seed));
   L.done.resize(cells.size());
   for (size_t ci = 0; ci < cells.size(); ++ci) L.done[ci].resize(L.index.count[ci]);
   take_rows(o, cell_index, earlier_rows(o.out_dir), TornTail::Refuse, L);
@@ -170,6 +174,7 @@ void run_pending(const SweepPlan& s, const SweepRunOptions& o, Ledger& L, std::c
   std::mutex mu;
   if (o.progress) o.progress({L.finished, L.total, L.cells_done, cells, 0, 0.0});
   const RowSink sink = [&](int ci, int t, nlohmann::json row) {
+    row["run"] = L.run;
     const std::string line = row.dump() + "\n";
     std::lock_guard<std::mutex> lock(mu);
     const std::uint64_t at = journal.append(line);  // throws on a failed write: the executor stops and rethrows

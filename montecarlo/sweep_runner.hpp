@@ -1,6 +1,7 @@
 #pragma once
 // Runs a sweep into a directory, resumably:
-//   manifest.json  seed, code revision and the resolved config (a resume must match it)
+//   manifest.json  seed, code revision, the resolved config and the run's identity
+//                  (run_id; a resume must match it, and every row carries it as "run")
 //   journal.jsonl  one line per finished trial, appended as trials end (crash-safe:
 //                  a torn last line is ignored on resume)
 //   trials.jsonl.gz  the final rows, sorted by (cell, trial), gzip (JSON Lines inside;

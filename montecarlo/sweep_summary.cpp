@@ -101,6 +101,7 @@ nlohmann::json summary_head(const nlohmann::json& manifest) {
   nlohmann::json out;
   out["seed"] = manifest.at("seed");
   out["config"] = manifest.at("config");
+  if (manifest.contains("run_id")) out["run_id"] = manifest.at("run_id");
   out["git_revision"] = code_revision();
   out["interval"] = "Wilson score, 95 %";
   return out;

@@ -1,5 +1,7 @@
 #include "report_input.hpp"
 
+#include <unistd.h>
+
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -68,6 +70,19 @@ CellInfo read_cell(const json& c, const std::string& file, const std::string& at
   return k;
 }
 
+// The summary and the manifest beside it are of one run: a sweep or merge stopped between
+// its writes leaves them apart, and then nothing in the directory is trusted.
+void check_run_identity(const SweepInput& in, const std::string& dir) {
+  if (in.summary.contains("run_id") && !in.summary["run_id"].is_string())
+    throw ConfigError(dir + "/summary.json", "run_id", "is not a string");
+  const std::string manifest = dir + "/manifest.json";
+  if (!in.summary.contains("run_id") || ::access(manifest.c_str(), F_OK) != 0) return;
+  const json m = parse_file(manifest);
+  if (!m.is_object() || m.value("run_id", "") != in.summary["run_id"].get<std::string>())
+    throw ConfigError(manifest, "run_id", "is not summary.json's run (" + in.summary["run_id"].get<std::string>() +
+                                              "): a sweep or merge was stopped between its writes; rerun it");
+}
+
 void read_trials(SweepInput& in, const std::string& file) {
   std::map<std::string, const CellInfo*> by_id;
   for (const CellInfo& c : in.cells) by_id[c.id] = &c;
@@ -79,6 +94,8 @@ void read_trials(SweepInput& in, const std::string& file) {
     const auto it = by_id.find(r["cell"].get<std::string>());
     if (it == by_id.end())
       throw ConfigError(line_of(file, lines.lines[i]), "cell", "names a cell that summary.json does not hold");
+    if (in.summary.contains("run_id"))  // rows of another run beside this summary are refused
+      mc::check_row_run(r, in.summary["run_id"].get<std::string>(), line_of(file, lines.lines[i]));
     const json& m = r["metrics"];
     in.trials.push_back({it->second, r["success"].get<bool>(), m.is_object() ? &m : nullptr});
   }
@@ -144,6 +161,7 @@ SweepInput load_sweep_input(const std::string& dir) {
   if (config.contains("kind")) in.chain = need_as<std::string>(config, "kind", sp, "config.") == "chain";
   for (size_t i = 0; i < in.summary["cells"].size(); ++i)
     in.cells.push_back(read_cell(in.summary["cells"][i], sp, "cells[" + std::to_string(i) + "]."));
+  check_run_identity(in, dir);
   read_trials(in, mc::final_rows_path(dir));
   if (exists(dir + "/run.json")) {
     in.run = parse_file(dir + "/run.json");

@@ -15,7 +15,8 @@ import math
 import os
 import sys
 
-SKIPPED = {"git_revision", "code_revision"}
+# A run's identity hashes its config as given (paths included), so it is the machine's.
+SKIPPED = {"git_revision", "code_revision", "run", "run_id"}
 
 
 def load(path):
@@ -41,8 +42,8 @@ def walk(a, b, where, out):
         rel = abs(a - b) / max(abs(a), abs(b))
         return rel
     if isinstance(a, dict) and isinstance(b, dict):
-        if set(a) != set(b):
-            out.append((where, f"keys differ: {sorted(set(a) ^ set(b))}"))
+        if set(a) - SKIPPED != set(b) - SKIPPED:
+            out.append((where, f"keys differ: {sorted((set(a) ^ set(b)) - SKIPPED)}"))
             return 0.0
         return max([walk(a[k], b[k], f"{where}.{k}", out) for k in a if k not in SKIPPED], default=0.0)
     if isinstance(a, list) and isinstance(b, list):

@@ -100,6 +100,29 @@ expect "7. a nominal above its own torque limit" 2 "over.json" "tau[10]" "exceed
 expect "7. collocate --refine-only on another case's nominal" 2 "case1.json" "is not the case's target" -- "$bin" collocate --config "$configs/case2.toml" --from "$nom" --refine-only --out "$tmp/r7.json" --quiet
 [ -e "$tmp/r7.json" ] && { echo "FAIL 7: another case's nominal was written"; fail=1; }
 
+# 8. Rows tied to their run: rows of another seed in a directory without a manifest, a
+# merge stopped between its writes over an older result, and its rerun.
+"$bin" sweep --config "$tmp/ok.toml" --out "$tmp/foreign" --seed 1 --threads 2 --quiet
+rm -f "$tmp/foreign/manifest.json" "$tmp/foreign/summary.json"
+expect "8. a resume over another seed's rows, no manifest" 2 "key 'run'" "not of this run" -- "$bin" sweep --config "$tmp/ok.toml" --out "$tmp/foreign" --seed 2 --quiet
+for k in 1 2; do
+  "$bin" sweep --config "$tmp/ok.toml" --out "$tmp/a$k" --shard "$k/2" --seed 3 --threads 2 --quiet
+  "$bin" sweep --config "$tmp/ok.toml" --out "$tmp/b$k" --shard "$k/2" --seed 4 --threads 2 --quiet
+done
+"$bin" merge "$tmp/a1" "$tmp/a2" --out "$tmp/merged" --quiet
+python3 - "$tmp/b1/manifest.json" "$tmp/merged/manifest.json" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1])); m.pop("shard", None)  # the seed-4 merge's manifest, its renames stopped there
+json.dump(m, open(sys.argv[2], "w"), indent=2)
+PY
+expect "8. the report of a merge stopped between its writes" 2 "manifest.json" "is not summary.json's run" -- "$bin" report "$tmp/merged" --out "$tmp/merged/r.html"
+expect "8. a resume of it keeps none of the older rows" 2 "not of this run" -- "$bin" sweep --config "$tmp/ok.toml" --out "$tmp/merged" --seed 4 --quiet
+expect "8. the merge rerun finishes it" 0 -- "$bin" merge "$tmp/b1" "$tmp/b2" --out "$tmp/merged" --quiet
+"$bin" merge "$tmp/b2" "$tmp/b1" --out "$tmp/fresh" --quiet
+cmp -s "$tmp/merged/trials.jsonl.gz" "$tmp/fresh/trials.jsonl.gz" && cmp -s "$tmp/merged/summary.json" "$tmp/fresh/summary.json" &&
+  echo "ok   8. the rerun merge equals an uninterrupted one" || { echo "FAIL 8: the rerun merge differs from an uninterrupted one"; fail=1; }
+expect "8. and its report renders" 0 -- "$bin" report "$tmp/merged" --out "$tmp/merged/r.html" --no-examples
+
 # 9. The nightly index and the report: a link loop, nights centuries apart, huge metrics.
 mkdir -p "$tmp/n9"
 cp -r "$tmp/cp" "$tmp/n9/2026-12-01" && cp -r "$tmp/cp" "$tmp/n9/1200-01-01"
