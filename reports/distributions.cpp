@@ -19,7 +19,7 @@ namespace {
 struct Metric {
   std::string title, label;
   bool logx, success_only, torque;
-  std::function<double(const json&)> get;
+  std::function<double(const TrialInfo&)> get;
 };
 
 struct Collected {
@@ -35,8 +35,8 @@ const char* const kDash[] = {"", "6,3", "2,3", "8,3,2,3"};
 Collected collect(const SweepInput& in, const Metric& m) {
   Collected c;
   for (const TrialInfo& t : in.trials) {
-    if (!t.metrics) continue;
-    const double v = m.get(*t.metrics);
+    if (!t.has_metrics) continue;
+    const double v = m.get(t);
     // Beyond 1e300 a value is as good as infinite, and its range would overflow.
     if (!std::isfinite(v) || std::abs(v) > kMaxPlotted || (m.logx && v <= 0)) continue;
     if (m.success_only && !t.success) {
@@ -162,12 +162,7 @@ void distribution_figure(Html& h, const SweepInput& in, Metric m, const TorqueLi
 
 void distributions_section(Html& h, const SweepInput& in, const TorqueLimits& limits) {
   h.section("distributions", "Distributions");
-  auto fluct = [](int j) {
-    return [j](const json& m) {
-      const json& f = m.contains("fluctuation") ? m["fluctuation"] : json();
-      return f.is_array() && f.size() > static_cast<size_t>(j) ? num_at(f[j], "delta") : NAN;
-    };
-  };
+  auto fluct = [](int j) { return [j](const TrialInfo& t) { return t.fluctuation_delta[static_cast<size_t>(j)]; }; };
   // A chain's torque is its actuated joint's; it has no fluctuation deltas (eq. 37 is the APP's).
   const std::string tau = in.chain ? "tau" : "tau1";  // a chain's: its actuated joint's (the axis has no room to say so)
   std::vector<Metric> metrics;
@@ -177,13 +172,13 @@ void distributions_section(Html& h, const SweepInput& in, const TorqueLimits& li
   }
   const std::vector<Metric> rest = {
       {"Max commanded torque", "max |" + tau + "| commanded [" + in.input_unit() + "]", true, true, true,
-       [](const json& m) { return num_at(m, "max_torque"); }},
+       [](const TrialInfo& t) { return t.max_torque; }},
       {"Max applied torque (after the actuator's saturation)", "max |" + tau + "| applied [" + in.input_unit() + "]", true, true, true,
-       [](const json& m) { return num_at(m, "max_applied_torque"); }},
+       [](const TrialInfo& t) { return t.max_applied_torque; }},
       {"State error at the switch", "|x - x*|_1 at t_s", true, false, false,
-       [](const json& m) { return num_at(m, "state_error_at_switch_l1"); }},
+       [](const TrialInfo& t) { return t.state_error_at_switch_l1; }},
       {"Settle time", "settle time after t_s [s]", false, true, false,
-       [](const json& m) { return num_at(m, "settle_time"); }},
+       [](const TrialInfo& t) { return t.settle_time; }},
   };
   metrics.insert(metrics.end(), rest.begin(), rest.end());
   for (const Metric& m : metrics) distribution_figure(h, in, m, limits);

@@ -227,7 +227,7 @@ void roa_section(Html& h, const SweepInput& in) {
   h.body << "</table></div>\n";
   std::vector<std::pair<long, long>> outside(in.pipelines.size() + 1);  // by pipeline: (outside, total)
   for (const TrialInfo& t : in.trials) {
-    const double e = t.metrics ? num_at(*t.metrics, "state_error_at_switch_l1") : NAN;
+    const double e = t.has_metrics ? t.state_error_at_switch_l1 : NAN;
     if (!std::isfinite(e)) continue;
     auto& c = outside[in.pipeline_index(t.cell->pipeline)];
     c.first += e > r95;

@@ -78,7 +78,7 @@ void write_realaigym_report(const ReportOptions& o, const SweepInput& in) {
   for (size_t i = 0; i < in.trials.size(); ++i) {
     const CellInfo& k = *in.trials[i].cell;
     const bool pulses = k.scenario == "perturbation";  // each of its trials a run of its own
-    runs.push_back({k.scenario, pulses ? in.rows[i]["trial"].get<int>() : index[&k], k.parameter, in.trials[i].success});
+    runs.push_back({k.scenario, pulses ? in.trials[i].trial : index[&k], k.parameter, in.trials[i].success});
   }
   const json& config = in.summary["config"];
   const json result = mc::realaigym_results({{"benchmark", config.value("name", "")}, {"plant", config.value("plant", "")},

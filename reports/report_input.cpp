@@ -83,22 +83,36 @@ void check_run_identity(const SweepInput& in, const std::string& dir) {
                                               "): a sweep or merge was stopped between its writes; rerun it");
 }
 
+// A row as the report keeps it (TrialInfo).
+TrialInfo trial_of(const json& r, const CellInfo* cell) {
+  TrialInfo t;
+  t.cell = cell, t.success = r["success"].get<bool>(), t.trial = static_cast<int>(r["trial"].get<long>());
+  const json& m = r["metrics"];
+  if (!m.is_object()) return t;
+  t.has_metrics = true;
+  const auto number = [&m](const char* k) { return m.contains(k) && m[k].is_number() ? m[k].get<double>() : NAN; };
+  t.max_torque = number("max_torque"), t.max_applied_torque = number("max_applied_torque");
+  t.state_error_at_switch_l1 = number("state_error_at_switch_l1"), t.settle_time = number("settle_time");
+  if (m.contains("fluctuation") && m["fluctuation"].is_array())
+    for (size_t j = 0; j < t.fluctuation_delta.size() && j < m["fluctuation"].size(); ++j) {
+      const json& f = m["fluctuation"][j];
+      if (f.is_object() && f.contains("delta") && f["delta"].is_number()) t.fluctuation_delta[j] = f["delta"].get<double>();
+    }
+  return t;
+}
+
 void read_trials(SweepInput& in, const std::string& file) {
   std::map<std::string, const CellInfo*> by_id;
   for (const CellInfo& c : in.cells) by_id[c.id] = &c;
-  JsonLines lines = mc::read_rows(file, TornTail::Refuse);  // each row checked, a cut-short last line refused
-  in.rows = std::move(lines.rows);
-  in.trials.reserve(in.rows.size());
-  for (size_t i = 0; i < in.rows.size(); ++i) {
-    const json& r = in.rows[i];
+  // A row at a time, each checked (a cut-short last line refused), kept as a TrialInfo.
+  for_each_json_line(file, TornTail::Refuse, true, [&](json& r, long line, size_t, size_t) {
+    mc::check_row(r, file, line);
     const auto it = by_id.find(r["cell"].get<std::string>());
-    if (it == by_id.end())
-      throw ConfigError(line_of(file, lines.lines[i]), "cell", "names a cell that summary.json does not hold");
+    if (it == by_id.end()) throw ConfigError(line_of(file, line), "cell", "names a cell that summary.json does not hold");
     if (in.summary.contains("run_id"))  // rows of another run beside this summary are refused
-      mc::check_row_run(r, in.summary["run_id"].get<std::string>(), line_of(file, lines.lines[i]));
-    const json& m = r["metrics"];
-    in.trials.push_back({it->second, r["success"].get<bool>(), m.is_object() ? &m : nullptr});
-  }
+      mc::check_row_run(r, in.summary["run_id"].get<std::string>(), line_of(file, line));
+    in.trials.push_back(trial_of(r, it->second));
+  });
 }
 
 // Keys the report reads with a default (value()): each, when present, of the type it is read as.

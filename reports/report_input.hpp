@@ -1,6 +1,8 @@
 #pragma once
 // What a report reads from a sweep directory, checked once up front so that a bad file
 // fails with its name and the offending key before anything is drawn.
+#include <array>
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -18,11 +20,16 @@ struct CellInfo {
   double rate = 0, lo = 0, hi = 1;  ///< success rate and its 95 % interval
 };
 
-/// One row of trials.jsonl.
+/// What the report draws of one row of trials.jsonl.gz, kept as it is read (a few dozen
+/// bytes a trial, not the row). NaN where the row has no such metric. A section that draws
+/// another metric adds its field here and in report_input.cpp's trial_of.
 struct TrialInfo {
   const CellInfo* cell = nullptr;
   bool success = false;
-  const nlohmann::json* metrics = nullptr;  ///< null when the trial raised an error
+  bool has_metrics = false;  ///< false when the trial raised an error (metrics null)
+  int trial = 0;
+  double max_torque = NAN, max_applied_torque = NAN, state_error_at_switch_l1 = NAN, settle_time = NAN;
+  std::array<double, 3> fluctuation_delta{NAN, NAN, NAN};  ///< the APP's joints' delta after the switch (eq. 37)
 };
 
 struct SweepInput {
@@ -31,7 +38,6 @@ struct SweepInput {
   SweepInput(SweepInput&&) = default;
   std::string dir;
   nlohmann::json summary, run, roa;  ///< run, roa: null when the file is absent
-  std::vector<nlohmann::json> rows;
   std::vector<std::string> pipelines, cases, scenarios;  ///< in the sweep config's order
   bool chain = false;  ///< a chain sweep (config.kind "chain", docs/plants.md 'Sweeps'): no fluctuation, no RoA
   std::vector<CellInfo> cells;
