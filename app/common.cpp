@@ -15,10 +15,11 @@ CLI::Validator in_range_of(double lo, double hi, bool integer, bool lo_open) {
   d << (integer ? "INT" : "FLOAT") << " in " << (lo_open ? "(" : "[") << lo << " - " << hi << "]";
   const std::string range = d.str();
   return CLI::Validator(
-      [lo, hi, lo_open, range](std::string& text) -> std::string {
+      [lo, hi, lo_open, integer, range](std::string& text) -> std::string {
         errno = 0;
         char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
+        // An integer as CLI11 converts it (base 0: "010" is 8), so the value checked is the value used.
+        const double v = integer ? static_cast<double>(std::strtoll(text.c_str(), &end, 0)) : std::strtod(text.c_str(), &end);
         if (end == text.c_str() || *end != '\0') return "Value " + text + " is not a number; allowed: " + range;
         if (!std::isfinite(v) || v < lo || (lo_open && v == lo) || v > hi) return "Value " + text + " not in range; allowed: " + range;
         return std::string();

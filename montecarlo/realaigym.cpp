@@ -8,6 +8,7 @@
 #include <memory>
 #include <utility>
 
+#include "swingup/files/atomic_file.hpp"
 #include "swingup/files/config_reader.hpp"
 #include "swingup/files/json_file.hpp"
 #include "swingup/invalid_option.hpp"
@@ -15,6 +16,7 @@
 #include "swingup/io/sensing_config.hpp"
 #include "swingup/numerics/parallel.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
+#include "sweep_files.hpp"
 
 namespace swingup::mc {
 
@@ -86,7 +88,7 @@ void read_categories(TableReader& root, RealAiGymConfig& c) {
   const std::vector<double> s = p.numbers("sigma", 2, Range::open_closed(0, 10)), amp = p.numbers("amplitude", 2, Range::closed(0, 100));
   if (!(s[0] <= s[1]) || !(amp[0] <= amp[1])) p.fail(!(s[0] <= s[1]) ? "sigma" : "amplitude", "is not an interval [lo, hi] with lo <= hi");
   c.pulse_sigma[0] = s[0], c.pulse_sigma[1] = s[1], c.pulse_amplitude[0] = amp[0], c.pulse_amplitude[1] = amp[1];
-  const std::string replay = p.path_or("replay", "");
+  const std::string replay = c.replay_file = p.path_or("replay", "");
   if (!replay.empty()) c.replay = read_pulses(replay), c.perturbation_runs = static_cast<int>(c.replay.size());
   p.finish();
 }
@@ -139,7 +141,7 @@ void check_runs(const TableReader& root, const RealAiGymConfig& c) {
 void read_dfki_table(TableReader t, RealAiGymConfig& c) {
   if (c.controller != "dfki_tvlqr") return t.finish();
   DfkiTvlqrParams& p = c.dfki;
-  const std::string traj = t.path_or("trajectory", "");
+  const std::string traj = c.trajectory_file = t.path_or("trajectory", "");
   if (traj.empty()) t.fail("trajectory", "missing; expected their trajectory CSV (time,pos1,pos2,vel1,vel2,tau1,tau2,...)");
   c.trajectory = read_dfki_trajectory(traj);
   const auto vec4 = [&](const char* key, Eigen::Vector4d& v) {
@@ -201,10 +203,19 @@ RealAiGymConfig load_realaigym_config(const std::string& path) {
   read_categories(root, c);
   read_dfki_table(root.table("dfki_tvlqr", c.controller != "dfki_tvlqr"), c);
   root.finish();
+  c.inputs = {path, plant_file};
+  for (const std::string& f : {nominal_file, c.replay_file, c.trajectory_file})
+    if (!f.empty()) c.inputs.push_back(f);
   c.plant = load_chain_config(plant_file);
   if (!nominal_file.empty()) c.nominal = read_chain_nominal_file<2>(nominal_file, c.plant.name, c.plant.chain_case);
   check_plant(b, c, plant_file);
   check_runs(root, c);
+  double runs = static_cast<double>(c.velocity_sigmas.size() + c.torque_sigmas.size()) * c.repetitions + c.responses.size() +
+                c.delays.size() + c.perturbation_runs;
+  for (const RealAiGymParameter& m : c.model) runs += static_cast<double>(m.values.size());
+  if (runs > kMaxSweepTrials)
+    root.fail("noise.repetitions", "and the grids give " + std::to_string(static_cast<long>(runs)) + " runs; allowed: at most " +
+                                       std::to_string(static_cast<long>(kMaxSweepTrials)) + " (a sweep's bound)");
   return c;
 }
 
@@ -414,6 +425,9 @@ nlohmann::json realaigym_json(const RealAiGymConfig& c) {
                       {"torque_limit", c.run.torque_limit}, {"model", model}, {"velocity_noise", c.velocity_sigmas},
                       {"torque_noise", c.torque_sigmas}, {"response", c.responses}, {"delay", c.delays},
                       {"perturbation", {{"runs", c.perturbation_runs}, {"replayed", !c.replay.empty()}}}};
+  // Everything else that decides a run (the plant's values, the nominal, the pulses' recipe
+  // or replay, [dfki_tvlqr], [sensing], [balance]) is in these files' contents.
+  for (const std::string& f : c.inputs) j["inputs"].push_back({{"file", f}, {"digest", content_digest(read_file(f))}});
   if (c.controller == "tvlqr")
     j["tvlqr"] = {{"q_angle", c.weights.angle}, {"q_velocity", c.weights.velocity}, {"r", c.weights.input}},
     j["estimator"] = to_string(c.sensing.estimator);

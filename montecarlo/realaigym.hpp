@@ -26,6 +26,11 @@ struct RealAiGymParameter {
 
 struct RealAiGymConfig {
   std::string path, name;
+  /// The files whose content decides the runs (the config, plant, nominal, pulses,
+  /// trajectory): their digests are in the resolved config, so a resume or a merge of
+  /// rows flown with other contents is refused (sweep_files.hpp's run identity).
+  std::vector<std::string> inputs;
+  std::string replay_file, trajectory_file;  ///< [perturbation] replay, [dfki_tvlqr] trajectory; "" if none
   std::string leaderboard;  ///< [realaigym] leaderboard: their published CSV, for the page; empty: none
   ChainPlantConfig plant;   ///< a double pendulum with one actuated joint
   /// "tvlqr": swingup's TVLQR on the chain nominal, then the goal's LQR; "dfki_tvlqr":

@@ -1,5 +1,7 @@
 #include "sweep_config.hpp"
 
+#include <unistd.h>
+
 #include "chain_sweep.hpp"
 #include "swingup/model/chain_config.hpp"
 
@@ -74,7 +76,7 @@ void parse_sweep_table(TableReader t, SweepConfig& c) {
 void load_cases(const std::string& path, SweepConfig& c) {
   for (size_t i = 0; i < c.case_paths.size(); ++i) {
     const std::string& file = c.case_files[i];
-    if (!std::ifstream(file))
+    if (::access(file.c_str(), R_OK) != 0)  // not an ifstream: a FIFO would block it
       throw ConfigError(path, "sweep.cases[" + std::to_string(i) + "]",
                         "names " + file + ", which cannot be read; expected a case config (relative to the file that lists it)");
     c.cases.push_back(load_config(file));

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "perturbation_groups.hpp"
+#include "sweep_plan.hpp"
 #include "swingup/io/config.hpp"
 
 namespace swingup::mc {
@@ -87,11 +88,9 @@ SweepConfig load_sweep_config(const std::string& path, bool design = true);
 /// The torque limit a trial of case c starts from (before the torque_limit group's draw).
 double torque_limit_of(const SweepConfig& s, const Config& c);
 
-/// Bounds checked before any work starts: trials of a sweep (cells x trials; the runner
-/// keeps 16 bytes per trial, and one cell's metric values at its final write, but `swingup
-/// merge` still holds every row of the sweep) and control samples of a sweep (the sum over its
-/// trials of rate_hz x (t_s + t_after)).
-inline constexpr long kMaxSweepTrials = 500000;  // merge: about 5 KB of memory each
+/// Bounds checked before any work starts: trials of a sweep (cells x trials, at most
+/// kMaxSweepTrials, sweep_plan.hpp; the runner keeps 16 bytes per trial, merge one row per
+/// shard) and control samples of a sweep (the sum over its trials of rate_hz x (t_s + t_after)).
 inline constexpr double kMaxSweepSamples = 1e11;
 /// A level as it appears in cell ids ("%g": 6 significant digits).
 std::string level_id(double level);

@@ -63,7 +63,10 @@ std::string final_rows_path(const std::string& dir) {
 }
 
 std::string run_identity(const nlohmann::json& m) {
-  const std::string text = nlohmann::json{{"seed", m.at("seed")}, {"config", m.at("config")}, {"cells", m.at("cells")}}.dump();
+  return content_digest(nlohmann::json{{"seed", m.at("seed")}, {"config", m.at("config")}, {"cells", m.at("cells")}}.dump());
+}
+
+std::string content_digest(const std::string& text) {
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a, 64 bits
   for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
   h ^= h >> 33, h *= 0xff51afd7ed558ccdULL, h ^= h >> 33;  // a final mix: nearby runs look apart

@@ -72,6 +72,9 @@ void check_manifest(const nlohmann::json& m, const std::string& file);
 /// the summary and every row carry it, and every reader of rows checks it against the
 /// manifest or summary it reads them with, so rows of another run are never adopted.
 std::string run_identity(const nlohmann::json& manifest);
+/// 16 hex digits of a text's hash (the run identity's): what a config records of an input
+/// file whose content, not only its name, decides the runs.
+std::string content_digest(const std::string& text);
 /// Throws ConfigError(where, "run") unless row r carries the run identity `run`.
 void check_row_run(const nlohmann::json& r, const std::string& run, const std::string& where);
 

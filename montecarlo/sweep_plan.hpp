@@ -13,6 +13,10 @@
 
 namespace swingup::mc {
 
+/// The trials any sweep may hold (merge and report stream them; the bound keeps a
+/// directory's files and a run's work finite).
+inline constexpr long kMaxSweepTrials = 500000;
+
 /// A cell as the manifest and the summary name it.
 struct PlanCell {
   std::string id;  ///< "pipeline/case/parameter/level/scenario": stable, keys the randomness

@@ -28,6 +28,10 @@ std::vector<fs::path> night_dirs(const std::string& nights_dir) {
     const std::string name = it->path().filename().string();
     if (!is_night_name(name)) continue;
     const bool dir = it->is_directory(ec);
+    if (ec == std::errc::no_such_file_or_directory) {  // a dangling link: no night
+      ec.clear();
+      continue;
+    }
     if (ec) throw ConfigError(it->path().string(), "", "cannot be read: " + ec.message());
     if (dir) dirs.push_back(it->path());
   }

@@ -81,8 +81,9 @@ void write_realaigym_report(const ReportOptions& o, const SweepInput& in) {
     runs.push_back({k.scenario, pulses ? in.trials[i].trial : index[&k], k.parameter, in.trials[i].success});
   }
   const json& config = in.summary["config"];
-  const json result = mc::realaigym_results({{"benchmark", config.value("name", "")}, {"plant", config.value("plant", "")},
-                                             {"controller", config.value("controller", "")}, {"seed", in.summary["seed"]},
+  const auto text = [&config](const char* k) { return config.contains(k) && config[k].is_string() ? config[k].get<std::string>() : std::string(); };
+  const json result = mc::realaigym_results({{"benchmark", text("name")}, {"plant", text("plant")},
+                                             {"controller", text("controller")}, {"seed", in.summary["seed"]},
                                              {"runs", runs.size()}},
                                             runs);
   Html h;
@@ -91,7 +92,7 @@ void write_realaigym_report(const ReportOptions& o, const SweepInput& in) {
   about_section(h, in);
   h.section("config", "Configuration");
   h.body << "<pre>" << html_escape(config.dump(2)) << "</pre>\n";
-  write_file_atomically(o.out, html_page("swingup report: " + config.value("name", std::string("realaigym")), h));
+  write_file_atomically(o.out, html_page("swingup report: " + text("name"), h));
 }
 }  // namespace
 

@@ -76,10 +76,12 @@ void check_run_identity(const SweepInput& in, const std::string& dir) {
   if (in.summary.contains("run_id") && !in.summary["run_id"].is_string())
     throw ConfigError(dir + "/summary.json", "run_id", "is not a string");
   const std::string manifest = dir + "/manifest.json";
-  if (!in.summary.contains("run_id") || ::access(manifest.c_str(), F_OK) != 0) return;
+  if (::access(manifest.c_str(), F_OK) != 0) return;
   const json m = parse_file(manifest);
-  if (!m.is_object() || m.value("run_id", "") != in.summary["run_id"].get<std::string>())
-    throw ConfigError(manifest, "run_id", "is not summary.json's run (" + in.summary["run_id"].get<std::string>() +
+  const std::string ours = in.summary.contains("run_id") ? in.summary["run_id"].get<std::string>() : "";
+  const std::string theirs = m.is_object() && m.contains("run_id") && m["run_id"].is_string() ? m["run_id"].get<std::string>() : "";
+  if (ours != theirs)
+    throw ConfigError(manifest, "run_id", "is not summary.json's run (" + (ours.empty() ? std::string("none") : ours) +
                                               "): a sweep or merge was stopped between its writes; rerun it");
 }
 
@@ -111,6 +113,8 @@ void read_trials(SweepInput& in, const std::string& file) {
     if (it == by_id.end()) throw ConfigError(line_of(file, line), "cell", "names a cell that summary.json does not hold");
     if (in.summary.contains("run_id"))  // rows of another run beside this summary are refused
       mc::check_row_run(r, in.summary["run_id"].get<std::string>(), line_of(file, line));
+    else if (r.contains("run"))  // a summary of an earlier build beside rows of a run
+      throw ConfigError(line_of(file, line), "run", "is a run's identity, but summary.json has none: the rows are not its run's");
     in.trials.push_back(trial_of(r, it->second));
   });
 }
@@ -171,6 +175,9 @@ SweepInput load_sweep_input(const std::string& dir) {
   const json& config = in.summary["config"];
   in.pipelines = config["pipelines"].get<std::vector<std::string>>();
   in.cases = names(need(config, "cases", sp, "config."), sp, "config.cases");
+  for (size_t i = 0; i < config["cases"].size(); ++i)  // a unit reaches the axes' labels: one of the program's own
+    if (const json& c = config["cases"][i]; c.contains("input_unit") && !(c["input_unit"] == "N m" || c["input_unit"] == "N"))
+      throw ConfigError(sp, "config.cases[" + std::to_string(i) + "].input_unit", "is not a unit of this program; allowed: \"N m\" or \"N\"");
   in.scenarios = names(need(config, "scenarios", sp, "config."), sp, "config.scenarios");
   if (config.contains("kind")) in.chain = need_as<std::string>(config, "kind", sp, "config.") == "chain";
   for (size_t i = 0; i < in.summary["cells"].size(); ++i)

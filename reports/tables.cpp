@@ -202,7 +202,7 @@ void sensing_section(Html& h, const SweepInput& in, const SensingOf& of) {
 void cells_section(Html& h, const SweepInput& in) {
   h.section("cells", "All cells");
   h.body << "<table><tr><th>cell</th><th>success</th><th>95 % interval</th><th>|x - x*|<sub>1</sub> at switch p50</th>"
-         << "<th>max torque p50 [" << in.input_unit() << "]</th><th>applied p50 [" << in.input_unit()
+         << "<th>max torque p50 [" << html_escape(in.input_unit()) << "]</th><th>applied p50 [" << html_escape(in.input_unit())
          << "]</th><th>saturated p50</th><th>settle time p50 [s]</th><th>failures</th></tr>\n";
   std::vector<const CellInfo*> cells = sorted_cells(in);
   std::stable_sort(cells.begin(), cells.end(), [&](const CellInfo* a, const CellInfo* b) {

@@ -44,6 +44,14 @@ PY
 cp -r "$tmp/cp/." "$tmp/nights/2026-12-01/"
 expect "1. a pipeline name with a line break, in summary.json" 2 "config.pipelines[0]" "is not a name" -- "$bin" report "$tmp/cp" --out "$tmp/r.html"
 expect "1. the same in a night of the nightly index" 2 "config.pipelines[0]" -- "$bin" report --index "$tmp/nights" --out "$tmp/i.html"
+cp -r "$tmp/cp" "$tmp/unit" && python3 - "$tmp/unit/summary.json" "$tmp/PWNED" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+s["config"]["pipelines"][0] = "tvlqr"; s["cells"][0]["scenario"] = "none"
+s["config"]["cases"][0]["input_unit"] = "N m'; system('touch %s'); #" % sys.argv[2]  # reaches the axes' labels
+json.dump(s, open(sys.argv[1], "w"))
+PY
+expect "1. an input unit with a quote, in summary.json" 2 "input_unit" "allowed: \"N m\" or \"N\"" -- "$bin" report "$tmp/unit" --out "$tmp/r.html"
 [ -e "$tmp/PWNED" ] && { echo "FAIL 1: a command ran on a name's behalf"; fail=1; }
 [ -e "$tmp/r.html" ] || [ -e "$tmp/i.html" ] && { echo "FAIL 1: a page was written"; fail=1; }
 
@@ -82,6 +90,8 @@ for a in "simulate --config $configs/case1.toml --rate nan" "simulate --config $
   expect "6. $a" 2 "${a##* }" "not in range" -- "$bin" $a --quiet
 done
 ls "$tmp"/o.json "$tmp"/c.json 2>/dev/null && { echo "FAIL 6: a result was written"; fail=1; }
+# An integer flag is checked as CLI11 converts it: "010" is 8, below --samples' 10.
+expect "6. roa --samples 010 (octal 8)" 2 "--samples" "not in range" -- "$bin" roa --config "$configs/case1.toml" --samples 010 --out "$tmp/roa.json" --quiet
 # 5. Work bounded before it starts, on the paths that reach it.
 expect "5. the APP's collocation at 1e5 Hz (250,000 samples)" 2 "rate_hz" "20000 samples" -- "$bin" collocate --config "$configs/case1.toml" --out "$tmp/c5.json" --rate 100000 --quiet
 expect "5. 1e7 IDE generations (5e8 evaluations of f)" 2 "gmax" "1e8 objective evaluations" -- "$bin" optimize --config "$configs/case1.toml" --out "$tmp/o5.json" --generations 10000000 --quiet
@@ -122,6 +132,22 @@ expect "8. the merge rerun finishes it" 0 -- "$bin" merge "$tmp/b1" "$tmp/b2" --
 cmp -s "$tmp/merged/trials.jsonl.gz" "$tmp/fresh/trials.jsonl.gz" && cmp -s "$tmp/merged/summary.json" "$tmp/fresh/summary.json" &&
   echo "ok   8. the rerun merge equals an uninterrupted one" || { echo "FAIL 8: the rerun merge differs from an uninterrupted one"; fail=1; }
 expect "8. and its report renders" 0 -- "$bin" report "$tmp/merged" --out "$tmp/merged/r.html" --no-examples
+python3 - "$tmp/merged/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1])); del s["run_id"]; json.dump(s, open(sys.argv[1], "w"))  # an earlier build's summary
+PY
+rm "$tmp/merged/manifest.json"
+expect "8. a summary without a run beside rows of one" 2 "key 'run'" "summary.json has none" -- "$bin" report "$tmp/merged" --out "$tmp/merged/r2.html"
+# A RealAIGym sweep's identity holds its input files' contents: another nominal is another run.
+rg=$configs/realaigym
+sed "s/, 21\]/, 2]/; s/^repetitions = .*/repetitions = 2/; s/^runs = .*/runs = 2/; s|\"\.\./nominals/acrobot-ideal-fast.json\"|\"$tmp/nominal.json\"|; s|\"\.\./|\"$rg/../|; s|\"leaderboards/|\"$rg/leaderboards/|" "$rg/acrobot-v2-ekf.toml" > "$tmp/rg.toml"
+cp "$configs/nominals/acrobot-ideal-fast.json" "$tmp/nominal.json"
+"$bin" sweep --config "$tmp/rg.toml" --out "$tmp/rgdir" --threads 2 --quiet
+python3 - "$tmp/nominal.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1])); j["samples"]["u"][5] += 1e-3; json.dump(j, open(sys.argv[1], "w"))
+PY
+expect "8. a RealAIGym resume after its nominal changed" 2 "manifest.json differs" -- "$bin" sweep --config "$tmp/rg.toml" --out "$tmp/rgdir" --quiet
 
 # 9. The nightly index and the report: a link loop, nights centuries apart, huge metrics.
 mkdir -p "$tmp/n9"

@@ -20,9 +20,12 @@ AtomicFileWriter::AtomicFileWriter(const std::string& path) : path_(path), tmp_(
   // symbolic link planted where the temporary will be is never written through.
   fd_ = ::mkostemp(tmp_.data(), O_CLOEXEC);
   if (fd_ < 0) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  if (::fchmod(fd_, 0666 & ~mask) != 0) fail("cannot write ", errno);
+  static const mode_t mask = [] {  // read once: umask can only be read by setting it
+    const mode_t m = ::umask(0);
+    ::umask(m);
+    return m;
+  }();
+  if (::fchmod(fd_, 0644 & ~mask) != 0) fail("cannot write ", errno);  // as open(..., 0644) gave
 }
 
 AtomicFileWriter::~AtomicFileWriter() {

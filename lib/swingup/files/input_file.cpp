@@ -16,7 +16,7 @@ std::string describe_bytes(std::size_t n) {
 
 int open_input_file(const std::string& path, std::size_t max_bytes) {
   // O_NONBLOCK: opening a FIFO that has no writer must not wait for one.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
   if (fd < 0) throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
   struct stat st {};
   const auto refuse = [&](const std::string& why) {

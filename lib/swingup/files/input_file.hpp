@@ -12,7 +12,7 @@ namespace swingup {
 inline constexpr std::size_t kMaxInputBytes = std::size_t{256} << 20;
 /// A file read as a stream (rows, journals, gzip'd logs): its size on disk.
 inline constexpr std::size_t kMaxStreamBytes = std::size_t{16} << 30;
-/// One line of a JSON Lines file, and one decompressed whole file.
+/// One line of a JSON Lines file (a gzip'd file read whole is bounded by kMaxInputBytes once inflated).
 inline constexpr std::size_t kMaxLineBytes = std::size_t{16} << 20;
 
 /// An open, blocking, close-on-exec descriptor of the regular file `path` of at most
