@@ -189,11 +189,13 @@ RealAiGymConfig load_realaigym_config(const std::string& path) {
   c.weights.input = w.number_or("r", c.weights.input, Range::open_closed(0, 1e12));
   w.finish();
   TableReader bal = root.table("balance", true);
-  c.own_balance = bal.has("q_angle") || bal.has("q_velocity") || bal.has("r");
-  c.balance = c.weights;
-  c.balance.angle = bal.number_or("q_angle", c.balance.angle, Range::open_closed(0, 1e12));
-  c.balance.velocity = bal.number_or("q_velocity", c.balance.velocity, Range::open_closed(0, 1e12));
-  c.balance.input = bal.number_or("r", c.balance.input, Range::open_closed(0, 1e12));
+  if (bal.has("q_angle") || bal.has("q_velocity") || bal.has("r")) {
+    ChainLqrWeights w = c.weights;
+    w.angle = bal.number_or("q_angle", w.angle, Range::open_closed(0, 1e12));
+    w.velocity = bal.number_or("q_velocity", w.velocity, Range::open_closed(0, 1e12));
+    w.input = bal.number_or("r", w.input, Range::open_closed(0, 1e12));
+    c.balance = w;
+  }
   bal.finish();
   TableReader sensing = root.table("sensing", true);
   c.sensing = read_sensing<2>(sensing, 1 / c.run.dt, "realaigym.dt");
@@ -307,12 +309,12 @@ ChainParams<2> design_params(ChainParams<2> p) {
 class RealAiGymProtocol {
  public:
   explicit RealAiGymProtocol(const RealAiGymConfig& c)
-      : c_(c), p_(std::get<ChainParams<2>>(c.plant.params)), plant_(make_chain_model(p_)), joint_(single_actuated_joint(plant_)),
+      : c_(c), ours_(c.controller == "tvlqr"), p_(std::get<ChainParams<2>>(c.plant.params)), plant_(make_chain_model(p_)), joint_(single_actuated_joint(plant_)),
         runs_(protocol_runs(c)), goal_(Eigen::Map<const Eigen::Vector4d>(c.plant.chain_case.target.data())) {
     const Samples<4>& s = c.nominal.samples;
     if (ours()) {
       K_ = design_chain_tvlqr(plant_, joint_, s, c.nominal.steps, c.weights);
-      K_goal_ = c.own_balance ? design_chain_tvlqr(plant_, joint_, s, c.nominal.steps, c.balance).K_goal : K_.K_goal;
+      K_goal_ = c.balance ? design_chain_tvlqr(plant_, joint_, s, c.nominal.steps, *c.balance).K_goal : K_.K_goal;
     } else {
       DfkiTvlqrParams dp = c.dfki;
       dp.torque_limit.setZero();
@@ -346,7 +348,7 @@ class RealAiGymProtocol {
 
  private:
   using EstimatorPlant = PlantEstimatorModel<ChainModel<2>>;
-  bool ours() const { return c_.controller == "tvlqr"; }
+  bool ours() const { return ours_; }  // swingup's TVLQR, not the port of theirs
   // Run i's conditions: its noise from its own stream, its pulses from the seed's.
   RealAiGymConditions conditions(size_t i, std::uint64_t seed) const {
     const Run& r = runs_[i];
@@ -361,6 +363,7 @@ class RealAiGymProtocol {
     return x;
   }
   RealAiGymConfig c_;
+  bool ours_;
   ChainParams<2> p_;
   ChainModel<2> plant_;
   int joint_;
@@ -437,7 +440,7 @@ nlohmann::json realaigym_json(const RealAiGymConfig& c) {
   j["cases"] = {{{"name", c.plant.name}, {"torque_limit", c.run.torque_limit}, {"input_unit", "N m"}}};
   j["scenarios"] = nlohmann::json::array();
   for (const char* k : kCategoryNames) j["scenarios"].push_back({{"name", k}});
-  if (c.own_balance) j["balance"] = {{"q_angle", c.balance.angle}, {"q_velocity", c.balance.velocity}, {"r", c.balance.input}};
+  if (c.balance) j["balance"] = {{"q_angle", c.balance->angle}, {"q_velocity", c.balance->velocity}, {"r", c.balance->input}};
   return j;
 }
 }  // namespace

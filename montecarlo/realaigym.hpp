@@ -2,6 +2,7 @@
 // DFKI's RealAIGym robustness protocol as a swingup benchmark (docs/realaigym.md): the
 // categories of a config (configs/realaigym/*.toml), each a grid of runs of one
 // condition at a time, flown by simulation/realaigym_flight.hpp, scored by their rules.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,10 +39,9 @@ struct RealAiGymConfig {
   std::string controller = "tvlqr";
   ChainNominalFile<2> nominal;
   ChainLqrWeights weights;
-  /// [balance]: the goal LQR's own weights (discrete, at the nominal's rate); absent: the
+  /// [balance]: the goal LQR's own weights (discrete, at the nominal's rate); none: the
   /// TVLQR's, whose terminal cost it is.
-  ChainLqrWeights balance;
-  bool own_balance = false;
+  std::optional<ChainLqrWeights> balance;
   /// [sensing] (swingup's TVLQR only): the estimator between the measurement and the
   /// controller, on the angles alone (docs/sensing.md); none: the measurement as it is.
   BasicSensingParams<2> sensing;

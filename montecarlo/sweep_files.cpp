@@ -67,8 +67,7 @@ std::string run_identity(const nlohmann::json& m) {
 }
 
 std::string content_digest(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a, 64 bits
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
+  std::uint64_t h = fnv1a(text);
   h ^= h >> 33, h *= 0xff51afd7ed558ccdULL, h ^= h >> 33;  // a final mix: nearby runs look apart
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));

@@ -8,8 +8,6 @@
 #include <memory>
 
 #include "swingup/files/atomic_file.hpp"
-#include "swingup/files/gzip_file.hpp"
-#include "swingup/files/input_file.hpp"
 #include "swingup/files/json_file.hpp"
 #include "sweep_files.hpp"
 #include "sweep_runner.hpp"
@@ -88,52 +86,23 @@ nlohmann::json merged_manifest(const ShardSet& set) {
   return m;
 }
 
-// One shard's rows file read a row at a time (a merge holds one row per shard, whatever
-// the sweep's size: docs/architecture.md, 'Rules the code keeps').
+// One shard's rows file read a row at a time, each checked (a merge holds one row per
+// shard, whatever the sweep's size: docs/architecture.md, 'Rules the code keeps').
 class ShardRows {
-  template <class F>
-  auto reading(const F& f) const {  // a bad gzip file is bad input: exit 2 naming it
-    try {
-      return f();
-    } catch (const std::runtime_error& e) {
-      if (dynamic_cast<const ConfigError*>(&e)) throw;
-      throw ConfigError(path_, "", e.what());
-    }
-  }
-
  public:
-  explicit ShardRows(const std::string& dir) : path_(final_rows_path(dir)), in_(reading([&] { return std::make_unique<GzipReader>(path_); })) {}
+  explicit ShardRows(const std::string& dir) : in_(final_rows_path(dir), TornTail::Refuse) {}
   // The next row, checked; false at the end of the file.
   bool next(nlohmann::json& row, std::string& where) {
-    for (;;) {
-      const size_t nl = buf_.find('\n', from_);
-      if (nl == std::string::npos) {
-        buf_.erase(0, from_), from_ = 0;
-        if (buf_.size() > kMaxLineBytes)
-          throw ConfigError(line_of(path_, line_ + 1), "", "is longer than " + describe_bytes(kMaxLineBytes) + "; allowed: at most that");
-        if (!reading([&] { return in_->next(block_); })) {
-          if (!buf_.empty()) throw ConfigError(line_of(path_, line_ + 1), "", "is cut short (no newline at the end of the file)");
-          return false;
-        }
-        buf_ += block_;
-        continue;
-      }
-      const std::string text = buf_.substr(from_, nl - from_);
-      from_ = nl + 1, ++line_;
-      if (text.empty()) continue;
-      where = line_of(path_, line_);
-      row = parse_json(text, where);
-      check_row(row, path_, line_);
-      return true;
-    }
+    long line = 0;
+    size_t offset = 0, length = 0;
+    if (!in_.next(row, line, offset, length)) return false;
+    check_row(row, in_.path(), line);
+    where = line_of(in_.path(), line);
+    return true;
   }
 
  private:
-  std::string path_;
-  std::unique_ptr<GzipReader> in_;
-  std::string buf_, block_;
-  size_t from_ = 0;
-  long line_ = 0;
+  JsonLineReader in_;
 };
 
 // Every trial's row in (cell, trial) order, streamed into `take` a cell at a time: trial g

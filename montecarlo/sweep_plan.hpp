@@ -35,6 +35,14 @@ struct SweepPlan {
   std::function<nlohmann::json(int cell, int trial, std::uint64_t seed)> run;
 };
 
+/// FNV-1a (64 bits) of a text: cell ids' stream keys (trial.hpp's cell_key) and run
+/// identities (sweep_files.hpp) hash with it.
+inline std::uint64_t fnv1a(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
+  return h;
+}
+
 /// Each cell's trial count and the index of its first trial among all the sweep's: shards
 /// deal trials by that index (global % shards), so it must be the same wherever it is made.
 struct TrialIndex {

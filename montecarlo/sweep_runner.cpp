@@ -141,11 +141,11 @@ std::string earlier_rows(const std::string& dir) {
 }
 
 // What is already done: the final rows of an earlier complete run, and the journal.
-void load_ledger(const SweepPlan& s, const SweepRunOptions& o, const std::vector<PlanCell>& cells, Ledger& L) {
+void load_ledger(const SweepPlan& s, const SweepRunOptions& o, const std::vector<PlanCell>& cells, const std::string& run, Ledger& L) {
   std::map<std::string, int> cell_index;
   for (size_t i = 0; i < cells.size(); ++i) cell_index[cells[i].id] = static_cast<int>(i);
   L.index = trial_index(s);
-  L.run = run_identity(sweep_manifest(s, o.seed));
+  L.run = run;
   L.done.resize(cells.size());
   for (size_t ci = 0; ci < cells.size(); ++ci) L.done[ci].resize(L.index.count[ci]);
   take_rows(o, cell_index, earlier_rows(o.out_dir), TornTail::Refuse, L);
@@ -198,7 +198,7 @@ SweepOutcome run_sweep(const SweepPlan& s, const SweepRunOptions& o) {
   const nlohmann::json manifest = sweep_manifest(s, o.seed, o.shard, o.shards);
   check_or_write_manifest(o.out_dir, manifest, o.allow_mixed_revisions);
   Ledger L;
-  load_ledger(s, o, s.cells, L);
+  load_ledger(s, o, s.cells, manifest["run_id"].get<std::string>(), L);
   run_pending(s, o, L, t0);
 
   SweepOutcome out;

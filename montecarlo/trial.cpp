@@ -7,11 +7,7 @@
 
 namespace swingup::mc {
 
-std::uint64_t cell_key(const std::string& id) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : id) h = (h ^ c) * 1099511628211ULL;
-  return h;
-}
+std::uint64_t cell_key(const std::string& id) { return fnv1a(id); }
 
 std::vector<StepDisturbance> draw_scenario(const Scenario& sc, const CounterRng& rng, int trial, nlohmann::json& sampled) {
   std::vector<StepDisturbance> out;

@@ -56,38 +56,63 @@ nlohmann::json read_json_file(const std::string& path) {
   return parse_json(text, path);
 }
 
+JsonLineReader::JsonLineReader(const std::string& path, TornTail tail) : path_(path), tail_(tail) {
+  try {
+    in_ = std::make_unique<GzipReader>(path);  // gzip or plain: offsets are of the content
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(path, "", e.what());
+  }
+}
+JsonLineReader::~JsonLineReader() = default;
+JsonLineReader::JsonLineReader(JsonLineReader&&) noexcept = default;
+
+bool JsonLineReader::fill() {
+  buf_.erase(0, from_), from_ = 0;
+  try {
+    if (!in_->next(block_)) return false;
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(path_, "", e.what());
+  }
+  buf_ += block_;
+  return true;
+}
+
+bool JsonLineReader::next(nlohmann::json& row, long& line, size_t& offset, size_t& length) {
+  for (;;) {
+    const size_t nl = buf_.find('\n', from_);
+    if (nl == std::string::npos) {
+      if (buf_.size() - from_ > kMaxLineBytes)
+        throw ConfigError(line_of(path_, line_ + 1), "", "is longer than " + describe_bytes(kMaxLineBytes) + "; allowed: at most that (a row is a few kB)");
+      if (fill()) continue;
+      if (buf_.empty()) return false;
+      if (tail_ == TornTail::Refuse)  // no newline: the write was cut short
+        throw ConfigError(line_of(path_, line_ + 1), "", "is cut short (no newline at the end of the file)");
+      torn_ = true, buf_.clear();
+      return false;
+    }
+    const size_t at = complete_, n = nl - from_;
+    if (n > kMaxLineBytes)
+      throw ConfigError(line_of(path_, line_ + 1), "", "is longer than " + describe_bytes(kMaxLineBytes) + "; allowed: at most that (a row is a few kB)");
+    complete_ += n + 1, ++line_;
+    const size_t start = from_;
+    from_ = nl + 1;
+    if (n == 0) continue;
+    row = parse_json(buf_.substr(start, n), line_of(path_, line_));
+    line = line_, offset = at, length = n;
+    return true;
+  }
+}
+
 JsonLines for_each_json_line(const std::string& path, TornTail tail, bool missing_ok, const JsonLineVisitor& take) {
   JsonLines out;
   if (missing_ok && ::access(path.c_str(), F_OK) != 0) return out;
-  std::string block, text;
+  JsonLineReader in(path, tail);
+  nlohmann::json row;
   long line = 0;
-  try {
-    GzipReader in(path);  // gzip or plain: offsets are of the content
-    while (in.next(block))
-      for (size_t from = 0; from < block.size();) {
-        const size_t nl = block.find('\n', from);
-        text.append(block, from, nl == std::string::npos ? std::string::npos : nl - from);
-        if (text.size() > kMaxLineBytes)
-          throw ConfigError(line_of(path, line + 1), "", "is longer than " + describe_bytes(kMaxLineBytes) + "; allowed: at most that (a row is a few kB)");
-        if (nl == std::string::npos) break;
-        from = nl + 1;
-        ++line;
-        if (!text.empty()) {
-          nlohmann::json row = parse_json(text, line_of(path, line));
-          take(row, line, out.complete_bytes, text.size());
-        }
-        out.complete_bytes += text.size() + 1;
-        text.clear();
-      }
-  } catch (const std::runtime_error& e) {
-    if (dynamic_cast<const ConfigError*>(&e)) throw;
-    throw ConfigError(path, "", e.what());
-  }
-  if (!text.empty()) {  // no newline: the write was cut short
-    if (tail == TornTail::Refuse)
-      throw ConfigError(line_of(path, line + 1), "", "is cut short (no newline at the end of the file)");
-    out.torn_tail = true;
-  }
+  size_t offset = 0, length = 0;
+  while (in.next(row, line, offset, length)) take(row, line, offset, length);
+  out.complete_bytes = in.complete_bytes();
+  out.torn_tail = in.torn_tail();
   return out;
 }
 

@@ -6,6 +6,7 @@
 // what was expected, so the program exits with code 2 and a message, never with an
 // exception from nlohmann or undefined behaviour from a const operator[].
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -46,6 +47,31 @@ JsonLines read_json_lines(const std::string& path, TornTail tail, bool missing_o
 /// Returns rows empty, with complete_bytes and torn_tail set.
 using JsonLineVisitor = std::function<void(nlohmann::json& row, long line, size_t offset, size_t length)>;
 JsonLines for_each_json_line(const std::string& path, TornTail tail, bool missing_ok, const JsonLineVisitor& take);
+
+class GzipReader;
+/// The same rows pulled one at a time (a merge reads several files in step): next() gives
+/// the next parsed row, its line and its bytes, false at the end. Errors as above; a
+/// line over kMaxLineBytes is refused. A missing file is an error.
+class JsonLineReader {
+ public:
+  JsonLineReader(const std::string& path, TornTail tail);
+  ~JsonLineReader();
+  JsonLineReader(JsonLineReader&&) noexcept;
+  bool next(nlohmann::json& row, long& line, size_t& offset, size_t& length);
+  size_t complete_bytes() const { return complete_; }  ///< bytes up to and including the last newline read
+  bool torn_tail() const { return torn_; }             ///< after the end: the last line had no newline (dropped)
+  const std::string& path() const { return path_; }
+
+ private:
+  bool fill();  // more of the file into buf_; false at its end
+  std::string path_;
+  TornTail tail_;
+  std::unique_ptr<GzipReader> in_;
+  std::string buf_, block_;
+  size_t from_ = 0, complete_ = 0;
+  long line_ = 0;
+  bool torn_ = false;
+};
 
 /// j[key] of an object, or ConfigError(file, where + key, "missing").
 const nlohmann::json& need(const nlohmann::json& j, const std::string& key, const std::string& file,
