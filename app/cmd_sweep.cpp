@@ -22,6 +22,7 @@ struct SweepOptions {
   CommonOptions common;
   std::string out, shard;
   bool allow_mixed = false;
+  int lanes = kDefaultLanes;
 };
 
 // "K/N" with 1 <= K <= N.
@@ -58,7 +59,8 @@ int run_sweep_command(const SweepOptions& o) {
     chain = std::make_unique<mc::ChainSweepConfig>(mc::load_chain_sweep_config(o.common.config));
   else
     app = std::make_unique<mc::SweepConfig>(mc::load_sweep_config(o.common.config));
-  const mc::SweepPlan plan = realaigym ? mc::sweep_plan(*realaigym) : chain ? mc::sweep_plan(*chain) : mc::sweep_plan(*app);
+  mc::SweepPlan plan = realaigym ? mc::sweep_plan(*realaigym) : chain ? mc::sweep_plan(*chain) : mc::sweep_plan(*app);
+  plan.lanes = o.lanes;
   mc::SweepRunOptions ro;
   ro.out_dir = o.out;
   ro.seed = o.common.seed;
@@ -105,6 +107,10 @@ Runner register_sweep(CLI::App& app) {
                                        "combine the shard directories with `swingup merge`");
   sub->add_flag("--allow-mixed-revisions", o->allow_mixed,
                 "resume a directory whose rows come from another code revision (recorded as mixed)");
+  sub->add_option("--lanes", o->lanes, "APP trials side by side in the closed loop: 4, or 1 for one at a time (the rows "
+                                       "are the same bytes either way; docs/performance.md, 'Trials in lanes')")
+      ->check(CLI::IsMember({1, 4}))
+      ->capture_default_str();
   return [o] { return run_sweep_command(*o); };
 }
 

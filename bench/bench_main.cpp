@@ -310,4 +310,32 @@ BENCHMARK(BM_MonteCarlo_Nightly)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
+// The nightly mix as a sweep runs it, a cell's trials together (docs/performance.md, 'Trials
+// in lanes'): 24 cells spread over the nightly sweep, 8 trials each (192 trials), a batch
+// per cell, whole batches in parallel; arg 1 the lanes (1: one trial at a time, 4: side by
+// side). The rows are the same bytes either way (tests/test_lanes.cpp); only time differs.
+static void BM_MonteCarlo_NightlyLanes(benchmark::State& st) {
+  const int threads = static_cast<int>(st.range(0)), lanes = static_cast<int>(st.range(1));
+  static const mc::SweepConfig s = mc::load_sweep_config(SWINGUP_SOURCE_DIR "/configs/nightly.toml");
+  static const std::vector<mc::Cell> cells = mc::enumerate_cells(s);
+  const int n_cells = 24, per_cell = 8;
+  const std::vector<int> trials = [&] {
+    std::vector<int> t(per_cell);
+    for (int i = 0; i < per_cell; ++i) t[i] = i;
+    return t;
+  }();
+  long done = 0;
+  for (auto _ : st) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (int i = 0; i < n_cells; ++i) benchmark::DoNotOptimize(mc::run_trials(s, cells[(i * 13) % cells.size()], trials, 1, lanes));
+    done += n_cells * per_cell;
+  }
+  st.counters["trials_per_s"] = benchmark::Counter(static_cast<double>(done), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MonteCarlo_NightlyLanes)
+    ->ArgNames({"threads", "lanes"})
+    ->ArgsProduct({{1, 2}, {1, 4}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
 BENCHMARK_MAIN();

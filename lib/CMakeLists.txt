@@ -48,6 +48,15 @@ target_link_libraries(swingup_core
   PRIVATE SUNDIALS::arkode_shared tomlplusplus::tomlplusplus ZLIB::ZLIB ${LAPACK_LIBRARIES})
 target_compile_features(swingup_core PUBLIC cxx_std_17)
 
+# Trials side by side in the closed loop (swingup/simulation/closed_loop.hpp,
+# docs/performance.md, 'Trials in lanes'): the default of `sweep --lanes`. 4, or 1 for the
+# scalar loop; the rows are the same bytes either way.
+set(SWINGUP_LANES 4 CACHE STRING "Trials side by side in the closed loop by default: 4, or 1")
+if(NOT SWINGUP_LANES MATCHES "^(1|4)$")
+  message(FATAL_ERROR "SWINGUP_LANES=${SWINGUP_LANES}: allowed 1 or 4")
+endif()
+target_compile_definitions(swingup_core PUBLIC SWINGUP_LANES=${SWINGUP_LANES})
+
 # glibc's vector math library (part of libc6 on amd64) for the hot paths' sin, cos and exp
 # (swingup/numerics/vector_math.hpp); without it, or with -DSWINGUP_LIBMVEC=OFF, they use std::sin,
 # std::cos and std::exp (results then agree with another path's to a few ulp, not bitwise).

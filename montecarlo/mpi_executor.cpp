@@ -51,8 +51,14 @@ namespace {
 // Rows of a chunk, one JSON line each, in chunk order.
 std::string run_chunk(const SweepPlan& s, const std::vector<int>& pairs, std::uint64_t seed, int threads) {
   const int n = static_cast<int>(pairs.size() / 2);
+  std::vector<std::pair<int, int>> pending;
+  for (int i = 0; i < n; ++i) pending.push_back({pairs[2 * i], pairs[2 * i + 1]});
+  const std::vector<std::pair<size_t, size_t>> batches = trial_batches(s, pending);  // rows as alone, byte for byte
   std::vector<std::string> lines(n);
-  parallel_for(n, threads, [&](long i) { lines[i] = s.run(pairs[2 * i], pairs[2 * i + 1], seed).dump() + "\n"; });
+  parallel_for(static_cast<long>(batches.size()), threads, [&](long k) {
+    const std::vector<nlohmann::json> rows = run_batch(s, pending, batches[k], seed);
+    for (size_t i = batches[k].first; i < batches[k].second; ++i) lines[i] = rows[i - batches[k].first].dump() + "\n";
+  });
   std::string out;
   for (const std::string& l : lines) out += l;
   return out;

@@ -33,7 +33,23 @@ struct SweepPlan {
   nlohmann::json config;        ///< the resolved config (manifest.json and summary.json's "config")
   /// The row of trial `trial` of cell `cell`; thread-safe, never throws for numerical trouble.
   std::function<nlohmann::json(int cell, int trial, std::uint64_t seed)> run;
+  /// Optional: the rows of several trials of one cell, `lanes` at a time side by side,
+  /// each row byte for byte run's (the APP's: trial.hpp's run_trials). Unset: run.
+  std::function<std::vector<nlohmann::json>(int cell, const std::vector<int>& trials, std::uint64_t seed, int lanes)>
+      run_cell;
+  int lanes = 1;  ///< how the executors call run_cell: not part of the run's identity
 };
+
+/// The trials a worker takes at once when the plan can run a cell's trials side by side:
+/// enough for the lanes to refill from (a lane whose trial ends takes the next).
+inline constexpr int kTrialsPerBatch = 16;
+
+/// Consecutive (cell, trial) pairs of `pending` in batches of at most kTrialsPerBatch
+/// trials of one cell (one pair each without run_cell), as [begin, end) indices.
+std::vector<std::pair<size_t, size_t>> trial_batches(const SweepPlan& s, const std::vector<std::pair<int, int>>& pending);
+/// The rows of pending[b.first, b.second): run_cell's, or run's one by one.
+std::vector<nlohmann::json> run_batch(const SweepPlan& s, const std::vector<std::pair<int, int>>& pending,
+                                      std::pair<size_t, size_t> b, std::uint64_t seed);
 
 /// FNV-1a (64 bits) of a text: cell ids' stream keys (trial.hpp's cell_key) and run
 /// identities (sweep_files.hpp) hash with it.

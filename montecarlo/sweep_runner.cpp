@@ -43,12 +43,40 @@ nlohmann::json sweep_manifest(const SweepPlan& s, std::uint64_t seed, int shard,
   return m;
 }
 
+std::vector<std::pair<size_t, size_t>> trial_batches(const SweepPlan& s, const std::vector<std::pair<int, int>>& pending) {
+  std::vector<std::pair<size_t, size_t>> out;
+  const size_t most = s.run_cell && s.lanes > 1 ? kTrialsPerBatch : 1;
+  for (size_t i = 0; i < pending.size();) {
+    size_t j = i + 1;
+    while (j < pending.size() && j - i < most && pending[j].first == pending[i].first) ++j;
+    out.push_back({i, j});
+    i = j;
+  }
+  return out;
+}
+
+std::vector<nlohmann::json> run_batch(const SweepPlan& s, const std::vector<std::pair<int, int>>& pending,
+                                      std::pair<size_t, size_t> b, std::uint64_t seed) {
+  if (b.second - b.first == 1 || !s.run_cell) {
+    std::vector<nlohmann::json> rows;
+    for (size_t i = b.first; i < b.second; ++i) rows.push_back(s.run(pending[i].first, pending[i].second, seed));
+    return rows;
+  }
+  std::vector<int> trials;
+  for (size_t i = b.first; i < b.second; ++i) trials.push_back(pending[i].second);
+  return s.run_cell(pending[b.first].first, trials, seed, s.lanes);
+}
+
 void run_trials_locally(const SweepPlan& s, const std::vector<std::pair<int, int>>& pending, std::uint64_t seed,
                         int threads, const RowSink& sink) {
-  // The sink throws when the journal cannot be written: the loop stops and rethrows.
-  parallel_for(static_cast<long>(pending.size()), threads, [&](long i) {
-    const auto [ci, t] = pending[i];
-    sink(ci, t, s.run(ci, t, seed));
+  // A worker takes a batch of one cell's trials (trial_batches); each row is the one
+  // the trial gives alone, so the batching changes no byte. The sink throws when the
+  // journal cannot be written: the loop stops and rethrows.
+  const std::vector<std::pair<size_t, size_t>> batches = trial_batches(s, pending);
+  parallel_for(static_cast<long>(batches.size()), threads, [&](long k) {
+    std::vector<nlohmann::json> rows = run_batch(s, pending, batches[k], seed);
+    for (size_t i = batches[k].first; i < batches[k].second; ++i)
+      sink(pending[i].first, pending[i].second, std::move(rows[i - batches[k].first]));
   });
 }
 
@@ -213,7 +241,7 @@ SweepOutcome run_sweep(const SweepPlan& s, const SweepRunOptions& o) {
   out.trials_total = L.total;
   out.trials_run = L.ran;
   out.seconds = seconds_since(t0);
-  write_run(o.out_dir, {{"threads", o.threads}, {"trials_run", L.ran}, {"seconds", out.seconds},
+  write_run(o.out_dir, {{"threads", o.threads}, {"lanes", s.run_cell ? s.lanes : 1}, {"trials_run", L.ran}, {"seconds", out.seconds},
                         {"trials_per_second", L.ran > 0 ? L.ran / std::max(out.seconds, 1e-9) : 0.0},
                         {"shard", {o.shard, o.shards}},
                         // The manifest keeps the path as given (shards on other machines

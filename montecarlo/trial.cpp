@@ -96,28 +96,63 @@ TrialDraw draw_trial(const SweepConfig& s, const Cell& cell, int trial, std::uin
   return d;
 }
 
-nlohmann::json run_trial(const SweepConfig& s, const Cell& cell, int trial, std::uint64_t seed) {
-  const Config& cfg = s.cases[cell.case_index];
-  const TrialDraw d = draw_trial(s, cell, trial, seed);
-  ClosedLoopOptions o = cfg.closed_loop;
-  o.imperfections = d.imperfections;
-  o.actuator.torque_limit = d.torque_limit;
-  o.disturbances = d.disturbances;
+namespace {
+// The row's head (ids and draws) and the trial's closed-loop input.
+nlohmann::json row_head(const Cell& cell, int trial, const TrialDraw& d) {
   nlohmann::json row;
   row["cell"] = cell.id;
   row["trial"] = trial;
   row["sampled"] = d.sampled;
-  try {
-    const ClosedLoopResult r = simulate_closed_loop(d.plant, s.pipeline(cell.pipeline, cell.case_index), d.x0, o);
-    row["success"] = r.metrics.success;
-    row["failure"] = r.metrics.failure;
-    row["metrics"] = metrics_to_json(r.metrics);
-  } catch (const std::exception& e) {
+  return row;
+}
+LaneTrial lane_trial(const Config& cfg, const TrialDraw& d) {
+  LaneTrial t{d.plant, d.x0, cfg.closed_loop};
+  t.options.imperfections = d.imperfections;
+  t.options.actuator.torque_limit = d.torque_limit;
+  t.options.disturbances = d.disturbances;
+  return t;
+}
+void add_outcome(nlohmann::json& row, const ClosedLoopMetrics* m, const std::string& error) {
+  if (m) {
+    row["success"] = m->success;
+    row["failure"] = m->failure;
+    row["metrics"] = metrics_to_json(*m);
+  } else {
     row["success"] = false;
-    row["failure"] = std::string("error: ") + e.what();
+    row["failure"] = "error: " + error;
     row["metrics"] = nullptr;
   }
+}
+}  // namespace
+
+nlohmann::json run_trial(const SweepConfig& s, const Cell& cell, int trial, std::uint64_t seed) {
+  const Config& cfg = s.cases[cell.case_index];
+  const TrialDraw d = draw_trial(s, cell, trial, seed);
+  const LaneTrial t = lane_trial(cfg, d);
+  nlohmann::json row = row_head(cell, trial, d);
+  try {
+    const ClosedLoopResult r = simulate_closed_loop(t.plant, s.pipeline(cell.pipeline, cell.case_index), t.x0, t.options);
+    add_outcome(row, &r.metrics, "");
+  } catch (const std::exception& e) {
+    add_outcome(row, nullptr, e.what());
+  }
   return row;
+}
+
+std::vector<nlohmann::json> run_trials(const SweepConfig& s, const Cell& cell, const std::vector<int>& trials,
+                                       std::uint64_t seed, int lanes) {
+  const Config& cfg = s.cases[cell.case_index];
+  std::vector<nlohmann::json> rows;
+  std::vector<LaneTrial> batch;
+  for (int t : trials) {
+    const TrialDraw d = draw_trial(s, cell, t, seed);
+    rows.push_back(row_head(cell, t, d));
+    batch.push_back(lane_trial(cfg, d));
+  }
+  const std::vector<LaneOutcome> out = simulate_closed_loop_lanes(batch, s.pipeline(cell.pipeline, cell.case_index), lanes);
+  for (size_t i = 0; i < rows.size(); ++i)
+    add_outcome(rows[i], out[i].error.empty() ? &out[i].result.metrics : nullptr, out[i].error);
+  return rows;
 }
 
 nlohmann::json sweep_config_json(const SweepConfig& s) {
@@ -148,8 +183,12 @@ SweepPlan sweep_plan(const SweepConfig& s) {
   for (const Cell& c : cells)
     plan.push_back({c.id, s.pipelines[c.pipeline], s.cases[c.case_index].name, c.parameter, s.scenarios[c.scenario_index].name,
                     s.levels[c.level_index]});
-  return {s.path, s.name, s.trials, std::move(plan), sweep_config_json(s),
-          [&s, cells](int cell, int trial, std::uint64_t seed) { return run_trial(s, cells[cell], trial, seed); }};
+  SweepPlan out{s.path, s.name, s.trials, std::move(plan), sweep_config_json(s),
+                [&s, cells](int cell, int trial, std::uint64_t seed) { return run_trial(s, cells[cell], trial, seed); }};
+  out.run_cell = [&s, cells](int cell, const std::vector<int>& trials, std::uint64_t seed, int lanes) {
+    return run_trials(s, cells[cell], trials, seed, lanes);
+  };
+  return out;
 }
 
 }  // namespace swingup::mc

@@ -27,6 +27,11 @@ TrialDraw draw_trial(const SweepConfig& s, const Cell& cell, int trial, std::uin
 /// throws for numerical trouble: a failed trial is a row with its reason.
 nlohmann::json run_trial(const SweepConfig& s, const Cell& cell, int trial, std::uint64_t seed);
 
+/// The rows of several trials of one cell, `lanes` (1 or 4) of them side by side in the
+/// closed loop (simulate_closed_loop_lanes): each row is run_trial's, byte for byte.
+std::vector<nlohmann::json> run_trials(const SweepConfig& s, const Cell& cell, const std::vector<int>& trials,
+                                       std::uint64_t seed, int lanes);
+
 /// A scenario's steps drawn for one trial (streams from 1000, 8 per step, of `rng`),
 /// each drawn value recorded in `sampled` (step1_joint, step1_amplitude, ...).
 std::vector<StepDisturbance> draw_scenario(const Scenario& sc, const CounterRng& rng, int trial, nlohmann::json& sampled);

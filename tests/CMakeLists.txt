@@ -43,6 +43,9 @@ endif()
 add_test(NAME data.realaigym_fixtures COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/realaigym_fixtures.py ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.chain_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/chain_sweep.sh $<TARGET_FILE:swingup>
          ${CMAKE_CURRENT_SOURCE_DIR}/data ${SWINGUP_CHAIN_MPIEXEC})
+# Trials in lanes: the same rows with --lanes 1 and 4, threads, shards, MPI, resume.
+add_test(NAME cli.sweep_lanes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_lanes.sh $<TARGET_FILE:swingup>
+         ${CMAKE_CURRENT_SOURCE_DIR}/data ${SWINGUP_CHAIN_MPIEXEC})
 add_test(NAME cli.realaigym_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/realaigym_sweep.sh $<TARGET_FILE:swingup>
          ${CMAKE_SOURCE_DIR}/configs/realaigym ${SWINGUP_CHAIN_MPIEXEC})
 # The APP's golden outputs: a refactor keeps every number within 1e-12 relative

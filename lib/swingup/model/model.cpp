@@ -1,5 +1,5 @@
 #include "swingup/model/model.hpp"
-#include "swingup/numerics/vector_math.hpp"
+#include "swingup/model/model_terms.hpp"
 
 #include <cmath>
 
@@ -23,87 +23,15 @@ PlantCoefficients coefficients(const PlantParams& p) {
   return c;
 }
 
-namespace {
+// The equations' terms (trig, M, Coriolis, gravity, the solve) are model_terms.hpp's,
+// shared with the trials-in-lanes model (model_lanes.hpp) so both round alike.
+using detail::mass_matrix;
+using detail::coriolis;
+using detail::gravity;
+using detail::trig;
+using Trig = detail::TrigOf<double>;
 template <class S>
-using V3 = Eigen::Matrix<S, 3, 1>;
-
-// Every trigonometric value the equations need, from the sines and cosines of the three
-// joint angles and angle addition (the right-hand side of eq. 10 is the optimiser's inner
-// loop). Templated on the scalar for the extended-precision flights
-// (state_derivative_extended); double is the model everywhere else.
-template <class S>
-struct TrigOf {
-  S c2, s2, c3, s3, c23, s23;  // of q2, q3, q2 + q3
-  V3<S> sth, cth;              // sin(theta_i), cos(theta_i)
-};
-template <class S>
-inline TrigOf<S> trig_from(const S s[3], const S c[3]) {
-  TrigOf<S> t;
-  const S c1 = c[0], s1 = s[0];
-  t.c2 = c[1];
-  t.s2 = s[1];
-  t.c3 = c[2];
-  t.s3 = s[2];
-  t.c23 = t.c2 * t.c3 - t.s2 * t.s3;
-  t.s23 = t.s2 * t.c3 + t.c2 * t.s3;
-  const S cth2 = c1 * t.c2 - s1 * t.s2, sth2 = s1 * t.c2 + c1 * t.s2;
-  t.sth = V3<S>(s1, sth2, sth2 * t.c3 + cth2 * t.s3);
-  t.cth = V3<S>(c1, cth2, cth2 * t.c3 - sth2 * t.s3);
-  return t;
-}
-template <class S>
-inline TrigOf<S> trig(const V3<S>& q) {
-  using std::cos;
-  using std::sin;
-  const S s[3] = {sin(q(0)), sin(q(1)), sin(q(2))}, c[3] = {cos(q(0)), cos(q(1)), cos(q(2))};
-  return trig_from(s, c);
-}
-using Trig = TrigOf<double>;
-// The double model's: the same angle addition on sincos3's values (libmvec where it runs).
-inline Trig trig(const Vec3& q) {  // also for Eigen expressions
-  const SinCos3 sc = sincos3(q(0), q(1), q(2));
-  return trig_from(sc.s, sc.c);
-}
-
-// M = T^T D T with T = [[1,0,0],[1,1,0],[1,1,1]] and D the absolute-angle inertia:
-// D12 = b12 cos(q2), D13 = b13 cos(q2 + q3), D23 = b23 cos(q3) (cos is even).
-template <class S>
-inline Eigen::Matrix<S, 3, 3> mass_matrix(const PlantCoefficients& c, const TrigOf<S>& t) {
-  const S D12 = c.b12 * t.c2, D13 = c.b13 * t.c23, D23 = c.b23 * t.c3;
-  const S d1 = c.d(0), d2 = c.d(1), d3 = c.d(2);
-  Eigen::Matrix<S, 3, 3> M;
-  M(2, 2) = d3;
-  M(1, 2) = d3 + D23;
-  M(1, 1) = d2 + d3 + 2.0 * D23;
-  M(0, 2) = d3 + D23 + D13;
-  M(0, 1) = d2 + d3 + 2.0 * D23 + D12 + D13;
-  M(0, 0) = d1 + d2 + d3 + 2.0 * (D12 + D13 + D23);
-  M(2, 1) = M(1, 2);
-  M(2, 0) = M(0, 2);
-  M(1, 0) = M(0, 1);
-  return M;
-}
-
-// In absolute angles the Lagrangian gives c_i = sum_j b_ij sin(theta_i - theta_j) w_j^2;
-// generalised forces map back to joint coordinates by T^T (suffix sums).
-template <class S>
-inline V3<S> coriolis(const PlantCoefficients& c, const TrigOf<S>& t, const V3<S>& dq) {
-  const S w1 = dq(0), w2 = w1 + dq(1), w3 = w2 + dq(2);
-  const S w1s = w1 * w1, w2s = w2 * w2, w3s = w3 * w3;
-  // sin(theta1 - theta2) = -s2, sin(theta1 - theta3) = -s23, sin(theta2 - theta3) = -s3.
-  const S c1 = -c.b12 * t.s2 * w2s - c.b13 * t.s23 * w3s;
-  const S c2 = c.b12 * t.s2 * w1s - c.b23 * t.s3 * w3s;
-  const S c3 = c.b13 * t.s23 * w1s + c.b23 * t.s3 * w2s;
-  return V3<S>(c1 + c2 + c3, c2 + c3, c3);
-}
-
-// G = T^T dV/dtheta with V = g sum_i a_i cos(theta_i).
-template <class S>
-inline V3<S> gravity(const PlantCoefficients& c, const TrigOf<S>& t) {
-  const S g1 = -c.g * c.a(0) * t.sth(0), g2 = -c.g * c.a(1) * t.sth(1), g3 = -c.g * c.a(2) * t.sth(2);
-  return V3<S>(g1 + g2 + g3, g2 + g3, g3);
-}
-}  // namespace
+using V3 = detail::V3<S>;
 
 Mat3 mass_matrix(const PlantCoefficients& c, const Vec3& q) { return mass_matrix(c, trig(q)); }
 
@@ -135,11 +63,7 @@ DriftAndInput drift_and_input(const PlantCoefficients& c, const Vec3& q, const V
 
 Vec3 forward_dynamics(const PlantCoefficients& c, const Vec3& q, const Vec3& dq, double tau1,
                       const Vec3& d) {
-  const Trig t = trig(q);
-  const Vec3 tau(tau1 + d(0), d(1), d(2));
-  // Closed-form 3x3 inverse (cofactors): a third cheaper than LDLT here (callgrind),
-  // and M is well conditioned (eigenvalues above 1e-3 on any q, tested).
-  return mass_matrix(c, t).inverse() * (tau - coriolis(c, t, dq) - gravity(c, t));
+  return detail::accelerations(c, trig(q), dq, tau1, d);
 }
 
 Vec6 state_derivative(const PlantCoefficients& c, const Vec6& x, double tau1, const Vec3& d) {
@@ -151,7 +75,7 @@ Vec6 state_derivative(const PlantCoefficients& c, const Vec6& x, double tau1, co
 
 Vec6L state_derivative_extended(const PlantCoefficients& c, const Vec6L& x, long double tau1) {
   const V3<long double> q = x.head<3>(), dq = x.tail<3>();
-  const TrigOf<long double> t = trig(q);
+  const detail::TrigOf<long double> t = detail::trig(q);
   const V3<long double> tau(tau1, 0, 0);
   Vec6L dx;
   dx.head<3>() = dq;

@@ -29,6 +29,19 @@ __attribute__((target("avx2"))) Exp4 exp4_avx2(double x0, double x1, double x2, 
   return r;
 }
 
+// Four values a call; a short last group is padded with zeros (a lane's result does not
+// depend on its neighbours: the kernels are lane-wise, their special-case path too).
+__attribute__((target("avx2"))) void sin_cos_avx2(const double* x, int n, double* s, double* c) {
+  for (int i = 0; i < n; i += 4) {
+    alignas(32) double in[4] = {0, 0, 0, 0}, so[4], co[4];
+    for (int k = 0; k < 4 && i + k < n; ++k) in[k] = x[i + k];
+    const __m256d v = _mm256_load_pd(in);
+    _mm256_store_pd(so, _ZGVdN4v_sin(v));
+    _mm256_store_pd(co, _ZGVdN4v_cos(v));
+    for (int k = 0; k < 4 && i + k < n; ++k) s[i + k] = so[k], c[i + k] = co[k];
+  }
+}
+
 bool cpu_has_avx2() {
   __builtin_cpu_init();
   return __builtin_cpu_supports("avx2");
@@ -59,6 +72,13 @@ Exp4 exp4(double x0, double x1, double x2, double x3) {
   if (vectorised()) return exp4_avx2(x0, x1, x2, x3);
 #endif
   return {{std::exp(x0), std::exp(x1), std::exp(x2), std::exp(x3)}};
+}
+
+void sin_cos_lanes(const double* x, int n, double* s, double* c) {
+#if defined(SWINGUP_HAVE_LIBMVEC)
+  if (vectorised()) return sin_cos_avx2(x, n, s, c);
+#endif
+  for (int i = 0; i < n; ++i) s[i] = std::sin(x[i]), c[i] = std::cos(x[i]);
 }
 
 bool vector_math_is_vectorised() { return vectorised(); }

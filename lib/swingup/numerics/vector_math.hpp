@@ -27,6 +27,11 @@ struct Exp4 {
 };
 Exp4 exp4(double x0, double x1, double x2, double x3);
 
+/// sin(x_i) and cos(x_i) for n values, each as sincos3 computes it (the same kernel, or
+/// std::sin and std::cos where it does not run): the trials-in-lanes model (lanes.hpp)
+/// agrees bitwise with the scalar one.
+void sin_cos_lanes(const double* x, int n, double* s, double* c);
+
 /// True when these run on libmvec's AVX2 kernels (fixed at start-up by the CPU).
 bool vector_math_is_vectorised();
 

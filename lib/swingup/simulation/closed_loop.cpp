@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 
@@ -10,6 +11,8 @@
 #include <boost/numeric/odeint/external/eigen/eigen_algebra.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 
+#include "swingup/model/model_lanes.hpp"
+#include "swingup/numerics/rk4_lanes.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
 
 namespace swingup {
@@ -42,13 +45,18 @@ struct Loop {
   // disturbance: both integrators' right-hand side.
   Vec6 derivative(double t, const Vec6& x) const {
     const double tau = continuous ? saturate(control(t, x, phase, 0.0).tau) : act.at(t);
+    return state_derivative(plant, x, tau, joint_torques(x(3), x(4), x(5)));
+  }
+  // The disturbance less the joints' friction at rates dq.
+  Vec3 joint_torques(double dq1, double dq2, double dq3) const {
     const Imperfections& im = o->imperfections;
+    const double dq[3] = {dq1, dq2, dq3};
     Vec3 dist = d;
     for (int j = 0; j < 3; ++j) {
-      dist(j) -= im.viscous(j) * x(3 + j);
-      if (im.coulomb(j) != 0) dist(j) -= im.coulomb(j) * std::tanh(x(3 + j) / im.coulomb_width);  // tanh is costly
+      dist(j) -= im.viscous(j) * dq[j];
+      if (im.coulomb(j) != 0) dist(j) -= im.coulomb(j) * std::tanh(dq[j] / im.coulomb_width);  // tanh is costly
     }
-    return state_derivative(plant, x, tau, dist);
+    return dist;
   }
 
   static int rhs(double t, const double* y, double* dy, void* self) {
@@ -223,6 +231,14 @@ double hold_after(const std::vector<Mark>& marks, size_t i) {
   return 0.0;
 }
 
+// The fixed path's steps over one interval between marks: up to three smooth pieces
+// (the actuator's: actuator.hpp), n[k] RK4 steps of h[k] from t0[k] on each.
+struct FixedPieces {
+  double t0[3], h[3];
+  int n[3];
+  int count = 0, total = 0;
+};
+
 // One trial's state between marks: the loop, the delayed commands, the sample count.
 struct Run {
   Loop L;
@@ -336,13 +352,108 @@ struct Run {
   // caller's divergence check.
   int advance(FixedStepper& stepper, double ta, double tb, Vec6& x) const {
     const auto f = [this](const Vec6& y, Vec6& dy, double t) { dy = L.derivative(t, y); };
+    const FixedPieces p = fixed_pieces(ta, tb);
+    for (int k = 0; k < p.count; ++k)
+      for (int i = 0; i < p.n[k]; ++i) stepper.do_step(f, x, p.t0[k] + i * p.h[k], p.h[k]);
+    return 0;
+  }
+  // The fixed path's steps over [ta, tb]: n[k] steps of h[k] from t0[k] on each piece.
+  FixedPieces fixed_pieces(double ta, double tb) const {
     const double per_second = (L.phase == 0 ? L.o->steps_per_sample : L.o->balance_steps_per_sample) * L.o->rate_hz;
-    return for_each_piece(ta, tb, [&](double t0, double t1) {
+    FixedPieces p;
+    for_each_piece(ta, tb, [&](double t0, double t1) {
       const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) * per_second - 1e-9)));
-      const double h = (t1 - t0) / n;
-      for (int i = 0; i < n; ++i) stepper.do_step(f, x, t0 + i * h, h);
+      p.t0[p.count] = t0, p.h[p.count] = (t1 - t0) / n, p.n[p.count] = n;
+      p.total += n, ++p.count;
       return 0;
     });
+    return p;
+  }
+};
+
+// One trial from its start to its result: its Run, its marks and where it is in them,
+// its state. Both drivers below step it mark by mark: alone (simulate_closed_loop), or
+// in a lane beside others (simulate_closed_loop_lanes), with the same calls in the same
+// order, so a trial's result does not depend on the driver.
+struct Trial {
+  Run run;
+  std::vector<Mark> marks;
+  size_t i = 0;            // the current mark
+  double ta = 0, tb = 0;   // the interval being integrated
+  Vec6 x;
+  std::optional<ErkSolver> solver;  // the reference path only: its set-up is not free
+  long slot = 0;           // its place among a batch's trials
+
+  Trial(const PlantParams& plant, const Pipeline& pipeline, const Vec6& x0, const ClosedLoopOptions& o) : x(x0) {
+    o.validate();
+    Loop& L = run.L;
+    L.plant = coefficients(plant);
+    L.pipe = &pipeline;
+    L.o = &o;
+    L.continuous = o.rate_hz <= 0;
+    for (const AnyController* c : {&pipeline.swing_up, &pipeline.balance})
+      require_option(!L.continuous || !keeps_state(*c), "ClosedLoopOptions", "rate_hz", o.rate_hz,
+                     std::string("> 0 Hz: the controller \"") + controller_name(*c) +
+                         "\" keeps a per-run state, updated once per control sample");
+    L.data = {make_data(pipeline.swing_up), make_data(pipeline.balance)};  // fresh for this run
+    const double t_end = pipeline.ts() + o.t_after;
+    require_option(L.continuous || o.rate_hz * t_end <= kMaxSamplesPerTrial, "ClosedLoopOptions", "rate_hz", o.rate_hz,
+                   "at most 1e6 control samples per trial: rate_hz x (t_s + t_after) <= 1e6 with t_s + t_after = " +
+                       std::to_string(t_end) + " s");
+    run.pending.assign(static_cast<size_t>(o.imperfections.delay_samples) + 1, 0.0);
+    run.start_sensing();
+    marks = event_marks(o, pipeline.ts(), t_end);
+    run.metrics.emplace(pipeline.x_star, o, marks.back().t);
+    if (o.record_trace) run.r.trace.reserve(marks.size());
+    if (!fixed()) solver.emplace(6, o.integrator, &Loop::rhs, &run.L);
+  }
+  Trial(const Trial&) = delete;  // the solver points into run.L
+
+  bool fixed() const { return !run.L.continuous && run.L.o->plant_integrator == PlantIntegrator::Fixed; }
+
+  // At mark i: the control sample (if any) and, at a restart, the disturbance of the
+  // interval to the next mark. Returns false once the run has ended.
+  bool begin_interval() {
+    const ClosedLoopOptions& o = *run.L.o;
+    ta = marks[i].t;
+    bool restart = i == 0 || marks[i].restart;
+    if (marks[i].sample || i + 1 == marks.size()) restart = run.on_sample(ta, marks[i].k, hold_after(marks, i), x) || restart;
+    if (i + 1 == marks.size()) return false;
+    tb = marks[i + 1].t;
+    if (restart) {
+      run.L.d = disturbance_at(o, 0.5 * (ta + tb));
+      // Try the whole segment as the first step: between samples the motion is smooth
+      // and a 1 ms step passes the error test, where estimating one costs RHS calls.
+      if (solver) solver->reset(ta, x.data(), tb - ta);
+    }
+    return true;
+  }
+
+  // After the interval: the integrator's flag and the divergence check. Returns false
+  // once the run has ended.
+  bool end_interval(int flag) {
+    ClosedLoopMetrics& m = run.r.metrics;
+    if (flag != 0) {
+      m.failure = "integrator: " + integrator_error(flag) + " at t = " + std::to_string(ta);
+      return false;
+    }
+    if (!x.allFinite() || x.cwiseAbs().maxCoeff() > run.L.o->divergence_limit) {
+      m.failure = "diverged at t = " + std::to_string(tb);
+      return false;
+    }
+    ++i;
+    return true;
+  }
+
+  ClosedLoopResult finish() {
+    const Pipeline& pipeline = *run.L.pipe;
+    ClosedLoopMetrics& m = run.r.metrics;
+    m.samples = run.metrics->rows();
+    run.finish_sensing();
+    if (pipeline.has_prediction && m.switch_time >= 0)
+      m.deviation_from_prediction_l1 = (m.state_error_at_switch + pipeline.x_star - pipeline.predicted_at_switch).cwiseAbs().sum();
+    run.metrics->finish(m);
+    return std::move(run.r);
   }
 };
 
@@ -390,65 +501,158 @@ void ClosedLoopOptions::validate() const {
                  "0 with a continuous controller (rate_hz = 0)");
 }
 
+namespace {
+// A trial on its own: ARKODE (reference, continuous) or the scalar fixed path.
+ClosedLoopResult run_alone(Trial& tr) {
+  FixedStepper stepper;
+  while (tr.begin_interval()) {
+    const int flag = tr.solver ? tr.run.advance(*tr.solver, tr.ta, tr.tb, tr.x) : tr.run.advance(stepper, tr.ta, tr.tb, tr.x);
+    if (!tr.end_interval(flag)) break;
+  }
+  return tr.finish();
+}
+}  // namespace
+
 ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& pipeline, const Vec6& x0,
                                       const ClosedLoopOptions& o) {
-  o.validate();
-  const Imperfections& im = o.imperfections;
-  Run run;
-  Loop& L = run.L;
-  L.plant = coefficients(plant);
-  L.pipe = &pipeline;
-  L.o = &o;
-  L.continuous = o.rate_hz <= 0;
-  for (const AnyController* c : {&pipeline.swing_up, &pipeline.balance})
-    require_option(!L.continuous || !keeps_state(*c), "ClosedLoopOptions", "rate_hz", o.rate_hz,
-                   std::string("> 0 Hz: the controller \"") + controller_name(*c) +
-                       "\" keeps a per-run state, updated once per control sample");
-  L.data = {make_data(pipeline.swing_up), make_data(pipeline.balance)};  // fresh for this run
-  const double t_end = pipeline.ts() + o.t_after;
-  require_option(L.continuous || o.rate_hz * t_end <= kMaxSamplesPerTrial, "ClosedLoopOptions", "rate_hz", o.rate_hz,
-                 "at most 1e6 control samples per trial: rate_hz x (t_s + t_after) <= 1e6 with t_s + t_after = " +
-                     std::to_string(t_end) + " s");
-  run.pending.assign(static_cast<size_t>(im.delay_samples) + 1, 0.0);
-  run.start_sensing();
+  Trial tr(plant, pipeline, x0, o);
+  return run_alone(tr);
+}
 
-  const std::vector<Mark> marks = event_marks(o, pipeline.ts(), t_end);
-  run.metrics.emplace(pipeline.x_star, o, marks.back().t);
-  if (o.record_trace) run.r.trace.reserve(marks.size());
-  const bool fixed = !L.continuous && o.plant_integrator == PlantIntegrator::Fixed;
-  std::optional<ErkSolver> solver;  // the reference path only: its set-up is not free
-  if (!fixed) solver.emplace(6, o.integrator, &Loop::rhs, &L);
-  FixedStepper stepper;
-  ClosedLoopMetrics& m = run.r.metrics;
-  Vec6 x = x0;
-  for (size_t i = 0; i < marks.size(); ++i) {
-    const double ta = marks[i].t;
-    bool restart = i == 0 || marks[i].restart;
-    if (marks[i].sample || i + 1 == marks.size()) restart = run.on_sample(ta, marks[i].k, hold_after(marks, i), x) || restart;
-    if (i + 1 == marks.size()) break;
-    const double tb = marks[i + 1].t;
-    if (restart) {
-      L.d = disturbance_at(o, 0.5 * (ta + tb));
-      // Try the whole segment as the first step: between samples the motion is smooth
-      // and a 1 ms step passes the error test, where estimating one costs RHS calls.
-      if (solver) solver->reset(ta, x.data(), tb - ta);
-    }
-    const int flag = solver ? run.advance(*solver, ta, tb, x) : run.advance(stepper, ta, tb, x);
-    if (flag != 0) {
-      m.failure = "integrator: " + integrator_error(flag) + " at t = " + std::to_string(ta);
-      break;
-    }
-    if (!x.allFinite() || x.cwiseAbs().maxCoeff() > o.divergence_limit) {
-      m.failure = "diverged at t = " + std::to_string(tb);
-      break;
+namespace {
+
+// W trials of one pipeline in lockstep on the fixed path. Each lane keeps its own trial
+// (plant, marks, controller data, draws, estimator, metrics) and takes its own steps;
+// what the lanes share is the right-hand side's arithmetic, one lane per SIMD slot. A
+// lane whose trial ends takes the next one waiting, so a short trial (an early
+// divergence) does not leave its lane idle. Lanes with fewer steps in an interval than
+// their neighbours keep their state through the surplus steps.
+template <int W>
+class LaneBatch {
+ public:
+  using S = LaneOf<W>;
+  using X = Vec6Lanes<W>;
+
+  // Runs trials[0..n) to their ends (each Trial already set up; null: failed set-up).
+  void run(Trial* const* trials, int n, std::vector<std::string>& errors) {
+    int next = 0;
+    for (int l = 0; l < W; ++l) take(l, trials, n, next);
+    while (std::any_of(lane_, lane_ + W, [](const Trial* t) { return t != nullptr; })) {
+      for (int l = 0; l < W; ++l)
+        while (lane_[l] && !guarded(l, errors, [&] { return lane_[l]->begin_interval(); })) take(l, trials, n, next);
+      advance();
+      for (int l = 0; l < W; ++l)
+        if (lane_[l] && !guarded(l, errors, [&] { return lane_[l]->end_interval(0); })) take(l, trials, n, next);
     }
   }
-  m.samples = run.metrics->rows();
-  run.finish_sensing();
-  if (pipeline.has_prediction && m.switch_time >= 0)
-    m.deviation_from_prediction_l1 = (m.state_error_at_switch + pipeline.x_star - pipeline.predicted_at_switch).cwiseAbs().sum();
-  run.metrics->finish(m);
-  return std::move(run.r);
+
+ private:
+  // The next set-up trial into lane l (or none); its plant and state into the lanes.
+  void take(int l, Trial* const* trials, int n, int& next) {
+    while (next < n && trials[next] == nullptr) ++next;
+    lane_[l] = next < n ? trials[next++] : nullptr;
+    if (lane_[l]) set_plant_lane(plant_, l, lane_[l]->run.L.plant);
+  }
+
+  // A lane's step of its trial; an exception ends that trial alone (simulate_closed_loop
+  // would have thrown it), recorded by the trial's own index.
+  template <class Step>
+  bool guarded(int l, std::vector<std::string>& errors, Step&& step) {
+    try {
+      return step();
+    } catch (const std::exception& e) {
+      errors[static_cast<size_t>(lane_[l]->slot)] = e.what();
+      return false;
+    }
+  }
+
+  // dx/dt in every lane: each lane's actuator output and joint torques at its own time,
+  // then the model lane-wise.
+  void derivative(const X& y, X& dy, S t) const {
+    S tau(0.0);
+    Vec3Lanes<W> dist;
+    for (int l = 0; l < W; ++l) {
+      const Loop& L = (lane_[l] ? lane_[l] : lane_[first_])->run.L;
+      set_lane(tau, l, L.act.at(lane(t, l)));
+      const Vec3 e = L.joint_torques(lane(y(3), l), lane(y(4), l), lane(y(5), l));
+      for (int j = 0; j < 3; ++j) set_lane(dist(j), l, e(j));
+    }
+    dy = state_derivative(plant_, y, tau, dist);
+  }
+
+  // Every lane over its interval [ta, tb], in the steps the trial alone would take.
+  void advance() {
+    first_ = static_cast<int>(std::find_if(lane_, lane_ + W, [](const Trial* t) { return t != nullptr; }) - lane_);
+    if (first_ == W) return;
+    FixedPieces p[W];
+    int piece[W] = {}, step[W] = {}, most = 0;
+    X x;
+    for (int l = 0; l < W; ++l) {
+      const Trial& tr = *(lane_[l] ? lane_[l] : lane_[first_]);
+      if (lane_[l]) p[l] = tr.run.fixed_pieces(tr.ta, tr.tb), most = std::max(most, p[l].total);
+      for (int j = 0; j < 6; ++j) set_lane(x(j), l, tr.x(j));
+    }
+    const auto f = [this](const X& y, X& dy, S t) { derivative(y, dy, t); };
+    for (int s = 0; s < most; ++s) {
+      S t(0.0), h(0.0);
+      bool on[W];
+      for (int l = 0; l < W; ++l) {
+        on[l] = lane_[l] && s < p[l].total;
+        if (!on[l]) continue;
+        set_lane(t, l, p[l].t0[piece[l]] + step[l] * p[l].h[piece[l]]);
+        set_lane(h, l, p[l].h[piece[l]]);
+        if (++step[l] == p[l].n[piece[l]]) ++piece[l], step[l] = 0;
+      }
+      const X before = x;
+      rk4_lanes_step(f, x, t, h);
+      for (int l = 0; l < W; ++l)
+        if (!on[l])
+          for (int j = 0; j < 6; ++j) set_lane(x(j), l, lane(before(j), l));
+    }
+    for (int l = 0; l < W; ++l)
+      if (lane_[l])
+        for (int j = 0; j < 6; ++j) lane_[l]->x(j) = lane(x(j), l);
+  }
+
+  Trial* lane_[W] = {};
+  int first_ = 0;
+  PlantLanes<W> plant_{};
+};
+
+}  // namespace
+
+std::vector<LaneOutcome> simulate_closed_loop_lanes(const std::vector<LaneTrial>& trials, const Pipeline& pipeline, int lanes) {
+  require_option(lanes == 1 || lanes == 4, "simulate_closed_loop_lanes", "lanes", lanes, "1 or 4");
+  std::vector<LaneOutcome> out(trials.size());
+  std::vector<std::unique_ptr<Trial>> set_up(trials.size());
+  std::vector<Trial*> batch;
+  std::vector<std::string> errors(trials.size());
+  for (size_t i = 0; i < trials.size(); ++i) {
+    try {
+      set_up[i] = std::make_unique<Trial>(trials[i].plant, pipeline, trials[i].x0, trials[i].options);
+      set_up[i]->slot = static_cast<long>(i);
+    } catch (const std::exception& e) {
+      out[i].error = e.what();
+      continue;
+    }
+    if (set_up[i]->fixed() && lanes > 1) {
+      batch.push_back(set_up[i].get());
+    } else {  // the reference path, a continuous controller, or one lane: the trial alone
+      try {
+        out[i].result = run_alone(*set_up[i]);
+      } catch (const std::exception& e) {
+        out[i].error = e.what();
+      }
+      set_up[i].reset();
+    }
+  }
+  if (!batch.empty()) LaneBatch<4>().run(batch.data(), static_cast<int>(batch.size()), errors);
+  for (Trial* t : batch) {
+    const size_t i = static_cast<size_t>(t->slot);
+    if (errors[i].empty()) out[i].result = t->finish();
+    else out[i].error = errors[i];
+  }
+  return out;
 }
 
 }  // namespace swingup

@@ -148,4 +148,28 @@ struct ClosedLoopResult {
 ClosedLoopResult simulate_closed_loop(const PlantParams& plant, const Pipeline& pipeline, const Vec6& x0,
                                       const ClosedLoopOptions& o);
 
+/// One trial of a batch: the simulated plant, its start and its options (its draws).
+struct LaneTrial {
+  PlantParams plant;
+  Vec6 x0;
+  ClosedLoopOptions options;
+};
+/// A batch trial's result, or what simulate_closed_loop would have thrown for it.
+struct LaneOutcome {
+  ClosedLoopResult result;
+  std::string error;  ///< empty: result holds the trial's outcome
+};
+/// How many trials advance side by side by default (SWINGUP_LANES at build time: 4, or 1
+/// for the scalar loop); `--lanes` overrides it per command.
+#ifndef SWINGUP_LANES
+#define SWINGUP_LANES 4
+#endif
+inline constexpr int kDefaultLanes = SWINGUP_LANES;
+
+/// The trials of one pipeline, `lanes` (1 or 4) at a time in lockstep on the fixed path
+/// (docs/performance.md, 'Trials in lanes'); trials on the reference integrator or with a
+/// continuous controller run alone. Each outcome is bit for bit simulate_closed_loop's
+/// for that trial, whatever `lanes` and the trial's neighbours (tests/test_lanes.cpp).
+std::vector<LaneOutcome> simulate_closed_loop_lanes(const std::vector<LaneTrial>& trials, const Pipeline& pipeline, int lanes);
+
 }  // namespace swingup

@@ -1,0 +1,104 @@
+#pragma once
+// W doubles side by side: one value per trial of a batch that advances in lockstep
+// (docs/performance.md, 'Trials in lanes'). Every operation is lane-wise and is the
+// IEEE operation the scalar code does, so a lane's value does not depend on its lane, its
+// neighbours or W: a trial run in lane 3 of 4 gives the bits it gives alone. GCC's vector
+// extension carries it (two SSE2 registers at W = 4 on the baseline ISA); no FMA, so no
+// contraction can change the rounding.
+#include <cmath>
+
+#include <Eigen/Core>
+
+#include "swingup/numerics/vector_math.hpp"
+
+namespace swingup {
+
+namespace lanes_detail {
+template <int W>
+struct VectorOf;
+template <>
+struct VectorOf<2> {
+  typedef double type __attribute__((vector_size(16)));
+};
+template <>
+struct VectorOf<4> {
+  typedef double type __attribute__((vector_size(32)));
+};
+template <>
+struct VectorOf<8> {
+  typedef double type __attribute__((vector_size(64)));
+};
+}  // namespace lanes_detail
+
+template <int W>
+struct Lanes {
+  using V = typename lanes_detail::VectorOf<W>::type;  // widths 2, 4, 8 (1 is plain double)
+  V v;
+
+  Lanes() = default;
+  Lanes(double x) : v(V{} + x) {}  // NOLINT: a constant in every lane, as Eigen's Scalar(1)
+  static Lanes of(V x) {
+    Lanes r;
+    r.v = x;
+    return r;
+  }
+  double operator[](int i) const { return v[i]; }
+  void set(int i, double x) { v[i] = x; }
+
+  friend Lanes operator+(Lanes a, Lanes b) { return of(a.v + b.v); }
+  friend Lanes operator-(Lanes a, Lanes b) { return of(a.v - b.v); }
+  friend Lanes operator*(Lanes a, Lanes b) { return of(a.v * b.v); }
+  friend Lanes operator/(Lanes a, Lanes b) { return of(a.v / b.v); }
+  friend Lanes operator-(Lanes a) { return of(-a.v); }
+  Lanes& operator+=(Lanes b) { return v += b.v, *this; }
+  Lanes& operator-=(Lanes b) { return v -= b.v, *this; }
+  Lanes& operator*=(Lanes b) { return v *= b.v, *this; }
+};
+
+/// The lanes' width of a batch: double for W = 1 (the scalar code itself), else Lanes<W>.
+template <int W>
+struct LaneType {
+  using type = Lanes<W>;
+};
+template <>
+struct LaneType<1> {
+  using type = double;
+};
+template <int W>
+using LaneOf = typename LaneType<W>::type;
+
+/// Lane i of a value (double: its only lane).
+inline double lane(double x, int) { return x; }
+template <int W>
+double lane(const Lanes<W>& x, int i) {
+  return x[i];
+}
+inline void set_lane(double& x, int, double v) { x = v; }
+template <int W>
+void set_lane(Lanes<W>& x, int i, double v) {
+  x.set(i, v);
+}
+
+/// sin and cos lane by lane (vector_math.hpp's sin_cos_lanes: bitwise the scalar model's).
+template <int W>
+void sin_cos(const Lanes<W>& x, Lanes<W>& s, Lanes<W>& c) {
+  alignas(64) double in[W], so[W], co[W];
+  for (int i = 0; i < W; ++i) in[i] = x[i];
+  sin_cos_lanes(in, W, so, co);
+  for (int i = 0; i < W; ++i) s.set(i, so[i]), c.set(i, co[i]);
+}
+
+}  // namespace swingup
+
+namespace Eigen {
+// Enough of Eigen's scalar traits to hold lanes in fixed-size matrices (storage and
+// element access; the lane kernels spell out their arithmetic).
+template <int W>
+struct NumTraits<swingup::Lanes<W>> : NumTraits<double> {
+  using Real = swingup::Lanes<W>;
+  using NonInteger = swingup::Lanes<W>;
+  using Nested = swingup::Lanes<W>;
+  using Literal = swingup::Lanes<W>;
+  enum { IsComplex = 0, IsInteger = 0, IsSigned = 1, RequireInitialization = 0, ReadCost = W, AddCost = W, MulCost = W };
+};
+}  // namespace Eigen
