@@ -421,7 +421,8 @@ SweepPlan sweep_plan(const ChainSweepConfig& s) {
   std::vector<PlanCell> plan;
   for (const ChainCellRef& c : cells) plan.push_back(c.cell);
   return {s.path, s.name, s.trials, std::move(plan), chain_sweep_json(s),
-          [&s, cells](int cell, int trial, std::uint64_t seed) { return run_chain_trial(s, cells[cell], trial, seed); }};
+          [&s, cells](int cell, int trial, std::uint64_t seed) { return run_chain_trial(s, cells[cell], trial, seed); },
+          nullptr};  // a trial at a time: the chains' loop has no lanes (yet)
 }
 
 }  // namespace swingup::mc

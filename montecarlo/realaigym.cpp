@@ -484,7 +484,7 @@ SweepPlan sweep_plan(const RealAiGymConfig& c) {
     }
     return row;
   };
-  return {c.path, c.name, c.repetitions, std::move(cells), realaigym_json(c), run};
+  return {c.path, c.name, c.repetitions, std::move(cells), realaigym_json(c), run, nullptr};  // a trial at a time
 }
 
 }  // namespace swingup::mc

@@ -183,12 +183,11 @@ SweepPlan sweep_plan(const SweepConfig& s) {
   for (const Cell& c : cells)
     plan.push_back({c.id, s.pipelines[c.pipeline], s.cases[c.case_index].name, c.parameter, s.scenarios[c.scenario_index].name,
                     s.levels[c.level_index]});
-  SweepPlan out{s.path, s.name, s.trials, std::move(plan), sweep_config_json(s),
-                [&s, cells](int cell, int trial, std::uint64_t seed) { return run_trial(s, cells[cell], trial, seed); }};
-  out.run_cell = [&s, cells](int cell, const std::vector<int>& trials, std::uint64_t seed, int lanes) {
-    return run_trials(s, cells[cell], trials, seed, lanes);
-  };
-  return out;
+  return {s.path, s.name, s.trials, std::move(plan), sweep_config_json(s),
+          [&s, cells](int cell, int trial, std::uint64_t seed) { return run_trial(s, cells[cell], trial, seed); },
+          [&s, cells](int cell, const std::vector<int>& trials, std::uint64_t seed, int lanes) {
+            return run_trials(s, cells[cell], trials, seed, lanes);
+          }};
 }
 
 }  // namespace swingup::mc

@@ -195,6 +195,9 @@ TEST_CASE("lanes: a batch of trials gives each trial's result alone, whatever th
     CHECK(successes >= (std::string(swing) == "tvlqr" ? 3 : 0));
     CHECK(in_lanes(trials, p, 4) == expected);
     CHECK(in_lanes(trials, p, 1) == expected);
+    set_lanes_in_registers(false);  // the path of a CPU without AVX2
+    CHECK(in_lanes(trials, p, 4) == expected);
+    set_lanes_in_registers(true);
     // The same trials in another order: other neighbours, other lanes.
     std::vector<LaneTrial> reversed(trials.rbegin(), trials.rend());
     std::vector<std::string> back = in_lanes(reversed, p, 4);

@@ -7,6 +7,10 @@
 #include "swingup/model/model_terms.hpp"
 #include "swingup/numerics/lanes.hpp"
 
+#if defined(SWINGUP_HAVE_LIBMVEC) && defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace swingup {
 
 template <int W>
@@ -43,11 +47,41 @@ TrigOf<Lanes<W>> trig(const V3<Lanes<W>>& q) {
 }
 }  // namespace detail
 
+/// How the lanes' sines and cosines are computed: through memory (sin_cos_lanes, any build
+/// and CPU), or in registers (lanes.hpp's avx2 kernels, only where the CPU has AVX2 and
+/// inside a function compiled for it). Both give the same bits.
+struct TrigThroughMemory {
+  template <class Q>
+  static auto of(const Q& q) {
+    return detail::trig(q);
+  }
+};
+
+#if defined(SWINGUP_HAVE_LIBMVEC) && defined(__x86_64__)
+}  // namespace swingup
+extern "C" __m256d _ZGVdN4v_sin(__m256d);  // libmvec (vector_math.cpp)
+extern "C" __m256d _ZGVdN4v_cos(__m256d);
+namespace swingup {
+/// The kernels on the lanes' registers, no round trip through memory. Only inside a
+/// function compiled for AVX2 (target("avx2")) and only on a CPU that has it, where
+/// sin_cos_lanes runs the same kernels.
+struct TrigInRegisters {
+  __attribute__((target("avx2"))) static detail::TrigOf<Lanes<4>> of(const Vec3Lanes<4>& q) {
+    Lanes<4> s[3], c[3];
+    for (int j = 0; j < 3; ++j) {
+      s[j].v = (Lanes<4>::V)_ZGVdN4v_sin((__m256d)q(j).v);
+      c[j].v = (Lanes<4>::V)_ZGVdN4v_cos((__m256d)q(j).v);
+    }
+    return detail::trig_from(s, c);
+  }
+};
+#endif
+
 /// dx/dt for x = [q, dq] in every lane, with joint torques [tau1 + d1, d2, d3] (eq. 4).
-template <int W>
+template <int W, class Trig = TrigThroughMemory>
 Vec6Lanes<W> state_derivative(const PlantLanes<W>& c, const Vec6Lanes<W>& x, LaneOf<W> tau1, const Vec3Lanes<W>& d) {
   const Vec3Lanes<W> q = x.template head<3>(), dq = x.template tail<3>();
-  const Vec3Lanes<W> ddq = detail::accelerations(c, detail::trig(q), dq, tau1, d);
+  const Vec3Lanes<W> ddq = detail::accelerations(c, Trig::of(q), dq, tau1, d);
   Vec6Lanes<W> dx;
   dx << dq, ddq;
   return dx;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -13,6 +14,7 @@
 
 #include "swingup/model/model_lanes.hpp"
 #include "swingup/numerics/rk4_lanes.hpp"
+#include "swingup/numerics/vector_math.hpp"
 #include "swingup/optimisation/switching_cost.hpp"
 
 namespace swingup {
@@ -262,8 +264,10 @@ struct Run {
   Vec6 measure(long k, const Vec6& x) {
     const Imperfections& im = L.o->imperfections;
     Vec6 xm = x;
-    if (im.q_noise > 0 || im.dq_noise > 0)
-      for (int j = 0; j < 6; ++j) xm(j) += (j < 3 ? im.q_noise : im.dq_noise) * im.noise.normal(sample, 10 + j);
+    // A channel without noise draws nothing (its normal would be multiplied by 0): each
+    // draw is keyed by (sample, channel), so the others' values do not move.
+    for (int j = 0; j < 6; ++j)
+      if (const double sigma = j < 3 ? im.q_noise : im.dq_noise; sigma > 0) xm(j) += sigma * im.noise.normal(sample, 10 + j);
     const EstimatorDesign& e = L.pipe->estimator;
     if (!e.p.active()) return xm;
     if (k < 0) return seen;
@@ -566,8 +570,14 @@ class LaneBatch {
     }
   }
 
+  // Every lane over its interval [ta, tb], in the steps the trial alone would take: on
+  // the lanes' registers where the CPU has AVX2 (a function compiled for it), else
+  // through memory; the same bits either way.
+  void advance();
+
   // dx/dt in every lane: each lane's actuator output and joint torques at its own time,
   // then the model lane-wise.
+  template <class Trig>
   void derivative(const X& y, X& dy, S t) const {
     S tau(0.0);
     Vec3Lanes<W> dist;
@@ -577,11 +587,13 @@ class LaneBatch {
       const Vec3 e = L.joint_torques(lane(y(3), l), lane(y(4), l), lane(y(5), l));
       for (int j = 0; j < 3; ++j) set_lane(dist(j), l, e(j));
     }
-    dy = state_derivative(plant_, y, tau, dist);
+    dy = state_derivative<W, Trig>(plant_, y, tau, dist);
   }
 
-  // Every lane over its interval [ta, tb], in the steps the trial alone would take.
-  void advance() {
+  // (Public for advance_in_registers, which compiles it for AVX2.)
+ public:
+  template <class Trig>
+  void advance_with() {
     first_ = static_cast<int>(std::find_if(lane_, lane_ + W, [](const Trial* t) { return t != nullptr; }) - lane_);
     if (first_ == W) return;
     FixedPieces p[W];
@@ -592,7 +604,7 @@ class LaneBatch {
       if (lane_[l]) p[l] = tr.run.fixed_pieces(tr.ta, tr.tb), most = std::max(most, p[l].total);
       for (int j = 0; j < 6; ++j) set_lane(x(j), l, tr.x(j));
     }
-    const auto f = [this](const X& y, X& dy, S t) { derivative(y, dy, t); };
+    const auto f = [this](const X& y, X& dy, S t) { derivative<Trig>(y, dy, t); };
     for (int s = 0; s < most; ++s) {
       S t(0.0), h(0.0);
       bool on[W];
@@ -614,12 +626,33 @@ class LaneBatch {
         for (int j = 0; j < 6; ++j) lane_[l]->x(j) = lane(x(j), l);
   }
 
+ private:
   Trial* lane_[W] = {};
   int first_ = 0;
   PlantLanes<W> plant_{};
 };
 
+#if defined(SWINGUP_HAVE_LIBMVEC) && defined(__x86_64__)
+// The whole interval compiled for AVX2, everything it calls inlined into it (flatten), so
+// that the lanes stay in 256-bit registers. Only called where the CPU has AVX2.
+__attribute__((target("avx2"), flatten)) void advance_in_registers(LaneBatch<4>& b) {
+  b.advance_with<TrigInRegisters>();
+}
+#endif
+
+std::atomic<bool> g_lanes_in_registers{true};
+
+template <>
+void LaneBatch<4>::advance() {
+#if defined(SWINGUP_HAVE_LIBMVEC) && defined(__x86_64__)
+  if (vector_math_is_vectorised() && g_lanes_in_registers.load(std::memory_order_relaxed)) return advance_in_registers(*this);
+#endif
+  advance_with<TrigThroughMemory>();
+}
+
 }  // namespace
+
+void set_lanes_in_registers(bool allowed) { g_lanes_in_registers.store(allowed); }
 
 std::vector<LaneOutcome> simulate_closed_loop_lanes(const std::vector<LaneTrial>& trials, const Pipeline& pipeline, int lanes) {
   require_option(lanes == 1 || lanes == 4, "simulate_closed_loop_lanes", "lanes", lanes, "1 or 4");

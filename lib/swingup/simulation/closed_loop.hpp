@@ -171,5 +171,8 @@ inline constexpr int kDefaultLanes = SWINGUP_LANES;
 /// continuous controller run alone. Each outcome is bit for bit simulate_closed_loop's
 /// for that trial, whatever `lanes` and the trial's neighbours (tests/test_lanes.cpp).
 std::vector<LaneOutcome> simulate_closed_loop_lanes(const std::vector<LaneTrial>& trials, const Pipeline& pipeline, int lanes);
+/// Where the CPU has AVX2 the lanes stay in its registers; false forces the path through
+/// memory that other CPUs take (for the tests: both give the same bits). Default true.
+void set_lanes_in_registers(bool allowed);
 
 }  // namespace swingup
