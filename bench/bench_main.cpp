@@ -311,14 +311,14 @@ BENCHMARK(BM_MonteCarlo_Nightly)
     ->Unit(benchmark::kMillisecond);
 
 // The nightly mix as a sweep runs it, a cell's trials together (docs/performance.md, 'Trials
-// in lanes'): 24 cells spread over the nightly sweep, 8 trials each (192 trials), a batch
+// in lanes'): 24 cells spread over the nightly sweep, 16 trials each (384 trials), a batch
 // per cell, whole batches in parallel; arg 1 the lanes (1: one trial at a time, 4: side by
 // side). The rows are the same bytes either way (tests/test_lanes.cpp); only time differs.
 static void BM_MonteCarlo_NightlyLanes(benchmark::State& st) {
   const int threads = static_cast<int>(st.range(0)), lanes = static_cast<int>(st.range(1));
   static const mc::SweepConfig s = mc::load_sweep_config(SWINGUP_SOURCE_DIR "/configs/nightly.toml");
   static const std::vector<mc::Cell> cells = mc::enumerate_cells(s);
-  const int n_cells = 24, per_cell = 8;
+  const int n_cells = 24, per_cell = mc::kTrialsPerBatch;
   const std::vector<int> trials = [&] {
     std::vector<int> t(per_cell);
     for (int i = 0; i < per_cell; ++i) t[i] = i;

@@ -5,7 +5,9 @@
 # much the reference itself decides, the floor), and on the fast path at each number
 # of RK4 steps per sample (S, or S/B: S before the switch, B after). Prints, per variant, how many trials it classifies as the
 # reference does (success / failure), overall and per pipeline, and writes
-# OUT/agreement.json and OUT/agreement.md.
+# OUT/agreement.json and OUT/agreement.md. The fast path runs its trials in lanes (sweep
+# --lanes 4, the default; docs/performance.md, 'Trials in lanes'); its rows are also run one
+# at a time (--lanes 1) and must be the same bytes, or the script fails.
 #   scripts/fast-vs-reference.sh [--config SWEEP] [--trials N] [--steps "1 2 4/1"]
 #                                [--seed S] [--threads T] [--out DIR] [--require PCT] [--no-floor]
 # --trials is per cell (default 8: 2,592 trials on the nightly's 324 cells); --require
@@ -60,6 +62,13 @@ for s in $steps; do  # S (before and after the switch) or S/B (B after it)
 done
 variant fixed-default 'integrator = "fixed"'  # each case's own steps_per_sample
 names+=(fixed-default)
+# The same sweep one trial at a time: the lanes change no byte of a row.
+"$bin" sweep --config "$out/fixed-default.toml" --out "$out/fixed-default-scalar" --seed "$seed" --threads "$threads" --quiet --lanes 1
+if ! cmp -s "$out/fixed-default/trials.jsonl.gz" "$out/fixed-default-scalar/trials.jsonl.gz"; then
+  echo "fast-vs-reference: the fast path's rows in lanes differ from its rows one at a time" >&2
+  exit 1
+fi
+echo "fast path in 4 lanes and one at a time: the same rows, byte for byte ($(zcat "$out/fixed-default/trials.jsonl.gz" | wc -l) trials)"
 
 python3 - "$out" "${require:-0}" "${names[@]}" <<'PY'
 import gzip, json, os, sys

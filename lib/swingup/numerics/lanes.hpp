@@ -6,6 +6,8 @@
 // extension carries it (two SSE2 registers at W = 4 on the baseline ISA); no FMA, so no
 // contraction can change the rounding.
 #include <cmath>
+#include <cstddef>
+#include <utility>
 
 #include <Eigen/Core>
 
@@ -54,6 +56,28 @@ struct Lanes {
   Lanes& operator-=(Lanes b) { return v -= b.v, *this; }
   Lanes& operator*=(Lanes b) { return v *= b.v, *this; }
 };
+
+/// Lanes from W values at once (built in registers: setting lanes one at a time goes
+/// through memory, and a wide load of narrow stores stalls).
+template <int W, std::size_t... I>
+Lanes<W> lanes_of_impl(const double* a, std::index_sequence<I...>) {
+  return Lanes<W>::of(typename Lanes<W>::V{a[I]...});
+}
+template <int W>
+Lanes<W> lanes_of(const double (&a)[W]) {
+  return lanes_of_impl<W>(a, std::make_index_sequence<W>{});
+}
+inline double lanes_of(const double (&a)[1]) { return a[0]; }
+
+/// a where on[i], else b: lane by lane, bit for bit.
+template <int W>
+Lanes<W> select(const bool (&on)[W], const Lanes<W>& a, const Lanes<W>& b) {
+  Lanes<W> r = b;
+  for (int i = 0; i < W; ++i)
+    if (on[i]) r.set(i, a[i]);
+  return r;
+}
+inline double select(const bool (&on)[1], double a, double b) { return on[0] ? a : b; }
 
 /// The lanes' width of a batch: double for W = 1 (the scalar code itself), else Lanes<W>.
 template <int W>

@@ -579,15 +579,14 @@ class LaneBatch {
   // then the model lane-wise.
   template <class Trig>
   void derivative(const X& y, X& dy, S t) const {
-    S tau(0.0);
-    Vec3Lanes<W> dist;
+    double tau[W], dist[3][W];
     for (int l = 0; l < W; ++l) {
       const Loop& L = (lane_[l] ? lane_[l] : lane_[first_])->run.L;
-      set_lane(tau, l, L.act.at(lane(t, l)));
+      tau[l] = L.act.at(lane(t, l));
       const Vec3 e = L.joint_torques(lane(y(3), l), lane(y(4), l), lane(y(5), l));
-      for (int j = 0; j < 3; ++j) set_lane(dist(j), l, e(j));
+      for (int j = 0; j < 3; ++j) dist[j][l] = e(j);
     }
-    dy = state_derivative<W, Trig>(plant_, y, tau, dist);
+    dy = state_derivative<W, Trig>(plant_, y, lanes_of(tau), Vec3Lanes<W>(lanes_of(dist[0]), lanes_of(dist[1]), lanes_of(dist[2])));
   }
 
   // (Public for advance_in_registers, which compiles it for AVX2.)
@@ -606,20 +605,19 @@ class LaneBatch {
     }
     const auto f = [this](const X& y, X& dy, S t) { derivative<Trig>(y, dy, t); };
     for (int s = 0; s < most; ++s) {
-      S t(0.0), h(0.0);
+      double t[W], h[W];
       bool on[W];
       for (int l = 0; l < W; ++l) {
         on[l] = lane_[l] && s < p[l].total;
+        t[l] = h[l] = 0.0;
         if (!on[l]) continue;
-        set_lane(t, l, p[l].t0[piece[l]] + step[l] * p[l].h[piece[l]]);
-        set_lane(h, l, p[l].h[piece[l]]);
+        t[l] = p[l].t0[piece[l]] + step[l] * p[l].h[piece[l]];
+        h[l] = p[l].h[piece[l]];
         if (++step[l] == p[l].n[piece[l]]) ++piece[l], step[l] = 0;
       }
       const X before = x;
-      rk4_lanes_step(f, x, t, h);
-      for (int l = 0; l < W; ++l)
-        if (!on[l])
-          for (int j = 0; j < 6; ++j) set_lane(x(j), l, lane(before(j), l));
+      rk4_lanes_step(f, x, lanes_of(t), lanes_of(h));
+      for (int j = 0; j < 6; ++j) x(j) = select(on, x(j), before(j));  // a lane without a step keeps its state
     }
     for (int l = 0; l < W; ++l)
       if (lane_[l])
