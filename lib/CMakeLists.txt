@@ -56,6 +56,9 @@ if(NOT SWINGUP_LANES MATCHES "^(1|4)$")
   message(FATAL_ERROR "SWINGUP_LANES=${SWINGUP_LANES}: allowed 1 or 4")
 endif()
 target_compile_definitions(swingup_core PUBLIC SWINGUP_LANES=${SWINGUP_LANES})
+# No fused multiply-add by contraction (GCC's default where FMA exists, e.g. -march=native):
+# the lanes and the scalar loop must round alike, operation for operation.
+target_compile_options(swingup_core PRIVATE -ffp-contract=off)
 
 # glibc's vector math library (part of libc6 on amd64) for the hot paths' sin, cos and exp
 # (swingup/numerics/vector_math.hpp); without it, or with -DSWINGUP_LIBMVEC=OFF, they use std::sin,

@@ -53,7 +53,7 @@ std::string run_chunk(const SweepPlan& s, const std::vector<int>& pairs, std::ui
   const int n = static_cast<int>(pairs.size() / 2);
   std::vector<std::pair<int, int>> pending;
   for (int i = 0; i < n; ++i) pending.push_back({pairs[2 * i], pairs[2 * i + 1]});
-  const std::vector<std::pair<size_t, size_t>> batches = trial_batches(s, pending);  // rows as alone, byte for byte
+  const std::vector<std::pair<size_t, size_t>> batches = trial_batches(s, pending, threads);  // rows as alone, byte for byte
   std::vector<std::string> lines(n);
   parallel_for(static_cast<long>(batches.size()), threads, [&](long k) {
     const std::vector<nlohmann::json> rows = run_batch(s, pending, batches[k], seed);

@@ -44,9 +44,11 @@ struct SweepPlan {
 /// enough for the lanes to refill from (a lane whose trial ends takes the next).
 inline constexpr int kTrialsPerBatch = 16;
 
-/// Consecutive (cell, trial) pairs of `pending` in batches of at most kTrialsPerBatch
-/// trials of one cell (one pair each without run_cell), as [begin, end) indices.
-std::vector<std::pair<size_t, size_t>> trial_batches(const SweepPlan& s, const std::vector<std::pair<int, int>>& pending);
+/// Consecutive (cell, trial) pairs of `pending` in batches of one cell's trials, at most
+/// kTrialsPerBatch and about pending / (2 threads) (one pair each without run_cell or with
+/// one lane), as [begin, end) indices.
+std::vector<std::pair<size_t, size_t>> trial_batches(const SweepPlan& s, const std::vector<std::pair<int, int>>& pending,
+                                                     int threads);
 /// The rows of pending[b.first, b.second): run_cell's, or run's one by one.
 std::vector<nlohmann::json> run_batch(const SweepPlan& s, const std::vector<std::pair<int, int>>& pending,
                                       std::pair<size_t, size_t> b, std::uint64_t seed);

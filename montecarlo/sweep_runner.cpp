@@ -43,9 +43,15 @@ nlohmann::json sweep_manifest(const SweepPlan& s, std::uint64_t seed, int shard,
   return m;
 }
 
-std::vector<std::pair<size_t, size_t>> trial_batches(const SweepPlan& s, const std::vector<std::pair<int, int>>& pending) {
+std::vector<std::pair<size_t, size_t>> trial_batches(const SweepPlan& s, const std::vector<std::pair<int, int>>& pending,
+                                                     int threads) {
   std::vector<std::pair<size_t, size_t>> out;
-  const size_t most = s.run_cell && s.lanes > 1 ? kTrialsPerBatch : 1;
+  // Batches of up to kTrialsPerBatch, but small enough that every thread gets two (an
+  // MPI chunk holds a few trials per thread), and never narrower than the lanes.
+  const size_t per_thread = pending.size() / (2 * static_cast<size_t>(std::max(threads, 1)));
+  const size_t most = s.run_cell && s.lanes > 1
+                          ? std::clamp(per_thread, static_cast<size_t>(s.lanes), static_cast<size_t>(kTrialsPerBatch))
+                          : 1;
   for (size_t i = 0; i < pending.size();) {
     size_t j = i + 1;
     while (j < pending.size() && j - i < most && pending[j].first == pending[i].first) ++j;
@@ -70,9 +76,10 @@ std::vector<nlohmann::json> run_batch(const SweepPlan& s, const std::vector<std:
 void run_trials_locally(const SweepPlan& s, const std::vector<std::pair<int, int>>& pending, std::uint64_t seed,
                         int threads, const RowSink& sink) {
   // A worker takes a batch of one cell's trials (trial_batches); each row is the one
-  // the trial gives alone, so the batching changes no byte. The sink throws when the
-  // journal cannot be written: the loop stops and rethrows.
-  const std::vector<std::pair<size_t, size_t>> batches = trial_batches(s, pending);
+  // the trial gives alone, so the batching changes no byte. A batch's rows reach the
+  // sink (the journal) when the batch ends. The sink throws when the journal cannot be
+  // written: the loop stops and rethrows.
+  const std::vector<std::pair<size_t, size_t>> batches = trial_batches(s, pending, threads);
   parallel_for(static_cast<long>(batches.size()), threads, [&](long k) {
     std::vector<nlohmann::json> rows = run_batch(s, pending, batches[k], seed);
     for (size_t i = batches[k].first; i < batches[k].second; ++i)
@@ -194,8 +201,9 @@ void load_ledger(const SweepPlan& s, const SweepRunOptions& o, const std::vector
   for (long l : L.left) L.cells_done += l == 0;
 }
 
-// Runs the pending trials, appending each row to journal.jsonl as it ends (a crash loses
-// no finished trial; a failed write stops the sweep at once) and reporting progress.
+// Runs the pending trials, appending each row to journal.jsonl as it ends, or as its batch
+// ends when the trials run in lanes (a crash loses no journaled row, only the batches in
+// flight; a failed write stops the sweep at once) and reporting progress.
 void run_pending(const SweepPlan& s, const SweepRunOptions& o, Ledger& L, std::chrono::steady_clock::time_point t0) {
   Journal journal(o.out_dir + "/journal.jsonl", L.journal_bytes, L.journal_torn);
   const long cells = static_cast<long>(L.left.size());

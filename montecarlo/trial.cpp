@@ -151,7 +151,7 @@ std::vector<nlohmann::json> run_trials(const SweepConfig& s, const Cell& cell, c
   }
   const std::vector<LaneOutcome> out = simulate_closed_loop_lanes(batch, s.pipeline(cell.pipeline, cell.case_index), lanes);
   for (size_t i = 0; i < rows.size(); ++i)
-    add_outcome(rows[i], out[i].error.empty() ? &out[i].result.metrics : nullptr, out[i].error);
+    add_outcome(rows[i], out[i].error ? nullptr : &out[i].result.metrics, out[i].error.value_or(""));
   return rows;
 }
 

@@ -62,13 +62,16 @@ for s in $steps; do  # S (before and after the switch) or S/B (B after it)
 done
 variant fixed-default 'integrator = "fixed"'  # each case's own steps_per_sample
 names+=(fixed-default)
-# The same sweep one trial at a time: the lanes change no byte of a row.
-"$bin" sweep --config "$out/fixed-default.toml" --out "$out/fixed-default-scalar" --seed "$seed" --threads "$threads" --quiet --lanes 1
-if ! cmp -s "$out/fixed-default/trials.jsonl.gz" "$out/fixed-default-scalar/trials.jsonl.gz"; then
+# The same sweep in 4 lanes and one trial at a time: the lanes change no byte of a row.
+for w in 1 4; do
+  rm -rf "$out/fixed-default-lanes$w"
+  "$bin" sweep --config "$out/fixed-default.toml" --out "$out/fixed-default-lanes$w" --seed "$seed" --threads "$threads" --quiet --lanes $w
+done
+if ! cmp -s "$out/fixed-default-lanes1/trials.jsonl.gz" "$out/fixed-default-lanes4/trials.jsonl.gz"; then
   echo "fast-vs-reference: the fast path's rows in lanes differ from its rows one at a time" >&2
   exit 1
 fi
-echo "fast path in 4 lanes and one at a time: the same rows, byte for byte ($(zcat "$out/fixed-default/trials.jsonl.gz" | wc -l) trials)"
+echo "fast path in 4 lanes and one at a time: the same rows, byte for byte ($(zcat "$out/fixed-default-lanes4/trials.jsonl.gz" | wc -l) trials)"
 
 python3 - "$out" "${require:-0}" "${names[@]}" <<'PY'
 import gzip, json, os, sys

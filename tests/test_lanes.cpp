@@ -7,6 +7,8 @@
 #include <cstring>
 #include <random>
 
+#include <Eigen/LU>
+
 #include <boost/numeric/odeint/algebra/vector_space_algebra.hpp>
 #include <boost/numeric/odeint/external/eigen/eigen_algebra.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
@@ -48,8 +50,8 @@ TEST_CASE("lanes: the model's derivative in 4 lanes is each plant's scalar deriv
   std::uniform_real_distribution<double> u(-50, 50);
   long compared = 0, differing = 0;
   for (int n = 0; n < 2000; ++n) {
-    // Angles up to 1e4 rad reach the kernels' special-case path as well.
-    const double q_max = n % 10 == 0 ? 1e4 : 7.0;
+    // Large angles take the kernels' other argument reductions (and special-case path).
+    const double q_max = n % 50 == 0 ? 1e300 : n % 20 == 0 ? 1e8 : n % 10 == 0 ? 1e4 : 7.0;
     PlantCoefficients c[4];
     Vec6 x[4];
     double tau[4];
@@ -81,6 +83,24 @@ TEST_CASE("lanes: the model's derivative in 4 lanes is each plant's scalar deriv
     }
   }
   CHECK(compared == 8000);
+  CHECK(differing == 0);
+}
+
+// The scalar model's solve, spelled out for the lanes (model_terms.hpp), rounds as the
+// Eigen inverse and product it replaced: the model did not move.
+TEST_CASE("lanes: the scalar model's written-out solve is Eigen's inverse times the forces, bit for bit", "[lanes][model]") {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-50, 50);
+  int differing = 0;
+  for (int n = 0; n < 5000; ++n) {
+    const PlantCoefficients c = coefficients(perturbed(rng, 0.3));
+    const Vec6 x = random_state(rng, 7.0, 30.0);
+    const Vec3 q = x.head<3>(), dq = x.tail<3>(), d = Vec3(u(rng), u(rng), u(rng)) * 0.1;
+    const double tau = u(rng);
+    const Vec3 eigen = mass_matrix(c, q).inverse() * (Vec3(tau + d(0), d(1), d(2)) - coriolis(c, q, dq) - gravity(c, q));
+    const Vec3 ours = forward_dynamics(c, q, dq, tau, d);
+    differing += std::memcmp(eigen.data(), ours.data(), sizeof(double) * 3) != 0;
+  }
   CHECK(differing == 0);
 }
 
@@ -169,7 +189,7 @@ std::vector<std::string> alone(const std::vector<LaneTrial>& trials, const Pipel
 std::vector<std::string> in_lanes(const std::vector<LaneTrial>& trials, const Pipeline& p, int lanes) {
   std::vector<std::string> out;
   for (const LaneOutcome& o : simulate_closed_loop_lanes(trials, p, lanes))
-    out.push_back(o.error.empty() ? metrics_to_json(o.result.metrics).dump() : "error: " + o.error);
+    out.push_back(o.error ? "error: " + *o.error : metrics_to_json(o.result.metrics).dump());
   return out;
 }
 }  // namespace

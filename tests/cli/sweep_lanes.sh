@@ -17,15 +17,19 @@ n=$(zcat "$tmp/scalar/trials.jsonl.gz" | wc -l)
 s=$(zcat "$tmp/scalar/trials.jsonl.gz" | grep -c '"success":true')
 f=$(zcat "$tmp/scalar/trials.jsonl.gz" | grep -c '"success":false')
 { [ "$s" -gt 20 ] && [ "$f" -gt 20 ]; } || { echo "FAIL want both successes and failures: $s and $f"; fail=1; }
+"$bin" sweep --config "$cfg" --out "$tmp/lanes" --seed 5 --lanes 4 --threads 2 --quiet || { echo "FAIL sweep --lanes 4"; exit 1; }
+same "--lanes 1 against --lanes 4" "$tmp/scalar" "$tmp/lanes"
+grep -q '"lanes": 4' "$tmp/lanes/run.json" || { echo "FAIL run.json does not record the lanes"; fail=1; }
+# The build's default width (4 unless built with -DSWINGUP_LANES=1) through threads, a
+# kill and resume, shards and MPI.
 sweep_equivalence "$bin" "$cfg" "$tmp" 5 3 0.4 "$mpiexec" || exit 1
-same "--lanes 1 against --lanes 4" "$tmp/scalar" "$tmp/one"
+same "--lanes 1 against the default" "$tmp/scalar" "$tmp/one"
 # Started one at a time, killed, resumed in lanes: the lanes are not the run's identity.
 "$bin" sweep --config "$cfg" --out "$tmp/mixed" --seed 5 --lanes 1 --threads 1 --quiet & pid=$!
 sleep 0.5; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 [ -e "$tmp/mixed/summary.json" ] && echo "note: the --lanes 1 sweep ended before the kill"
 "$bin" sweep --config "$cfg" --out "$tmp/mixed" --seed 5 --lanes 4 --threads 2 --quiet || { echo "FAIL resume in lanes"; fail=1; }
 same "--lanes 1 killed, resumed with --lanes 4" "$tmp/scalar" "$tmp/mixed"
-grep -q '"lanes": 4' "$tmp/one/run.json" || { echo "FAIL run.json does not record the lanes"; fail=1; }
 for bad in 0 2 8 x; do
   if "$bin" sweep --config "$cfg" --out "$tmp/bad" --lanes "$bad" --quiet 2>"$tmp/err"; then echo "FAIL --lanes $bad accepted"; fail=1; fi
   grep -q -- "--lanes" "$tmp/err" || { echo "FAIL --lanes $bad: the error does not name the flag"; cat "$tmp/err"; fail=1; }

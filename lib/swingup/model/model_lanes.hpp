@@ -2,7 +2,7 @@
 // The APP's state derivative (eq. 4) for W plants at once, one per lane (lanes.hpp): the
 // trials of a batch advance in lockstep through the closed loop (closed_loop.hpp). The
 // equations are model_terms.hpp's, as the scalar model's, so lane i's result is bit for
-// bit state_derivative(plant i, x_i, tau_i, d_i) (tests/test_model_lanes.cpp).
+// bit state_derivative(plant i, x_i, tau_i, d_i) (tests/test_lanes.cpp).
 #include "swingup/model/model.hpp"
 #include "swingup/model/model_terms.hpp"
 #include "swingup/numerics/lanes.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // The terms of the APP's equations of motion (eq. 1-5; docs/model.md), templated on the
 // scalar S and on the coefficients' type C (PlantCoefficients, or one plant per lane:
-// model_lanes.hpp). Internal to the model: model.cpp and model_lanes.cpp spell the
+// model_lanes.hpp). Internal to the model: model.cpp and model_lanes.hpp spell the
 // equations once here, so that a trial simulated in a lane rounds exactly as it does alone.
 #include <cmath>
 
@@ -103,7 +103,7 @@ inline S cofactor(const M3<S>& m, int i, int j) {
 // than LDLT here (callgrind), and M is well conditioned (eigenvalues above 1e-3 on any
 // q, tested). Spelled out in the order in which Eigen 3.4's inverse() and product round
 // on SSE2 (the model's arithmetic before the lanes), so the scalar model's results
-// did not move; tests/test_model_lanes.cpp checks the lanes against it bit for bit.
+// did not move; tests/test_lanes.cpp checks the lanes against it bit for bit.
 template <class S>
 inline V3<S> solve_mass(const M3<S>& m, const V3<S>& v) {
   const S k0 = cofactor(m, 0, 0), k1 = cofactor(m, 1, 0), k2 = cofactor(m, 2, 0);

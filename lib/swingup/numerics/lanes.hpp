@@ -38,7 +38,7 @@ struct Lanes {
   V v;
 
   Lanes() = default;
-  Lanes(double x) : v(V{} + x) {}  // NOLINT: a constant in every lane, as Eigen's Scalar(1)
+  Lanes(double x) : v(x - V{}) {}  // NOLINT: x in every lane (x - 0 keeps a -0), as Eigen's Scalar(1)
   static Lanes of(V x) {
     Lanes r;
     r.v = x;

@@ -3,7 +3,7 @@
 // own time and step. The operations are those of Boost.Odeint's runge_kutta4 (its
 // explicit_generic_rk with the classical tableau, on vector_space_algebra), in the same
 // order, zero coefficients included: a lane's step is bit for bit the step the scalar
-// closed loop takes (closed_loop.cpp's FixedStepper; tests/test_model_lanes.cpp).
+// closed loop takes (closed_loop.cpp's FixedStepper; tests/test_lanes.cpp).
 namespace swingup {
 
 /// x <- one RK4 step of dx/dt = f(x, t) from t with step dt; f(x, dxdt, t) writes dxdt.

@@ -537,37 +537,60 @@ class LaneBatch {
   using S = LaneOf<W>;
   using X = Vec6Lanes<W>;
 
-  // Runs trials[0..n) to their ends (each Trial already set up; null: failed set-up).
-  void run(Trial* const* trials, int n, std::vector<std::string>& errors) {
-    int next = 0;
-    for (int l = 0; l < W; ++l) take(l, trials, n, next);
-    while (std::any_of(lane_, lane_ + W, [](const Trial* t) { return t != nullptr; })) {
+  LaneBatch(const std::vector<LaneTrial>& in, const Pipeline& p, std::vector<LaneOutcome>& out) : in_(in), pipe_(p), out_(out) {}
+
+  // Runs every trial of the batch to its end, its outcome into out.
+  void run() {
+    for (int l = 0; l < W; ++l) take(l);
+    const auto any = [this] { return std::any_of(lane_, lane_ + W, [](const std::unique_ptr<Trial>& t) { return t != nullptr; }); };
+    while (any()) {
       for (int l = 0; l < W; ++l)
-        while (lane_[l] && !guarded(l, errors, [&] { return lane_[l]->begin_interval(); })) take(l, trials, n, next);
+        while (lane_[l] && !alive(l, [&] { return lane_[l]->begin_interval(); })) {
+        }
       advance();
       for (int l = 0; l < W; ++l)
-        if (lane_[l] && !guarded(l, errors, [&] { return lane_[l]->end_interval(0); })) take(l, trials, n, next);
+        if (lane_[l]) alive(l, [&] { return lane_[l]->end_interval(0); });
     }
   }
 
  private:
-  // The next set-up trial into lane l (or none); its plant and state into the lanes.
-  void take(int l, Trial* const* trials, int n, int& next) {
-    while (next < n && trials[next] == nullptr) ++next;
-    lane_[l] = next < n ? trials[next++] : nullptr;
-    if (lane_[l]) set_plant_lane(plant_, l, lane_[l]->run.L.plant);
+  // The next trial of the batch into lane l (or none), set up only now: at most W trials
+  // are alive at a time. A trial refused at set-up, or not on the fixed path (the
+  // reference integrator, a continuous controller), is done at once, alone.
+  void take(int l) {
+    lane_[l].reset();
+    while (next_ < in_.size()) {
+      const size_t i = next_++;
+      try {
+        auto t = std::make_unique<Trial>(in_[i].plant, pipe_, in_[i].x0, in_[i].options);
+        t->slot = static_cast<long>(i);
+        if (!t->fixed()) {
+          out_[i].result = run_alone(*t);
+          continue;
+        }
+        lane_[l] = std::move(t);
+        set_plant_lane(plant_, l, lane_[l]->run.L.plant);
+        return;
+      } catch (const std::exception& e) {
+        out_[i].error = e.what();  // what simulate_closed_loop would have thrown
+      }
+    }
   }
 
-  // A lane's step of its trial; an exception ends that trial alone (simulate_closed_loop
-  // would have thrown it), recorded by the trial's own index.
+  // A step of lane l's trial. When the trial ends (normally, or by an exception, as
+  // simulate_closed_loop would have thrown it) its outcome is kept and the lane takes the
+  // next trial; returns whether the trial goes on.
   template <class Step>
-  bool guarded(int l, std::vector<std::string>& errors, Step&& step) {
+  bool alive(int l, Step&& step) {
+    LaneOutcome& o = out_[static_cast<size_t>(lane_[l]->slot)];
     try {
-      return step();
+      if (step()) return true;
+      o.result = lane_[l]->finish();
     } catch (const std::exception& e) {
-      errors[static_cast<size_t>(lane_[l]->slot)] = e.what();
-      return false;
+      o.error = e.what();
     }
+    take(l);
+    return false;
   }
 
   // Every lane over its interval [ta, tb], in the steps the trial alone would take: on
@@ -593,7 +616,7 @@ class LaneBatch {
  public:
   template <class Trig>
   void advance_with() {
-    first_ = static_cast<int>(std::find_if(lane_, lane_ + W, [](const Trial* t) { return t != nullptr; }) - lane_);
+    first_ = static_cast<int>(std::find_if(lane_, lane_ + W, [](const std::unique_ptr<Trial>& t) { return t != nullptr; }) - lane_);
     if (first_ == W) return;
     FixedPieces p[W];
     int piece[W] = {}, step[W] = {}, most = 0;
@@ -625,7 +648,11 @@ class LaneBatch {
   }
 
  private:
-  Trial* lane_[W] = {};
+  const std::vector<LaneTrial>& in_;
+  const Pipeline& pipe_;
+  std::vector<LaneOutcome>& out_;
+  size_t next_ = 0;
+  std::unique_ptr<Trial> lane_[W];
   int first_ = 0;
   PlantLanes<W> plant_{};
 };
@@ -655,33 +682,16 @@ void set_lanes_in_registers(bool allowed) { g_lanes_in_registers.store(allowed);
 std::vector<LaneOutcome> simulate_closed_loop_lanes(const std::vector<LaneTrial>& trials, const Pipeline& pipeline, int lanes) {
   require_option(lanes == 1 || lanes == 4, "simulate_closed_loop_lanes", "lanes", lanes, "1 or 4");
   std::vector<LaneOutcome> out(trials.size());
-  std::vector<std::unique_ptr<Trial>> set_up(trials.size());
-  std::vector<Trial*> batch;
-  std::vector<std::string> errors(trials.size());
+  if (lanes == 4) {
+    LaneBatch<4>(trials, pipeline, out).run();
+    return out;
+  }
   for (size_t i = 0; i < trials.size(); ++i) {
     try {
-      set_up[i] = std::make_unique<Trial>(trials[i].plant, pipeline, trials[i].x0, trials[i].options);
-      set_up[i]->slot = static_cast<long>(i);
+      out[i].result = simulate_closed_loop(trials[i].plant, pipeline, trials[i].x0, trials[i].options);
     } catch (const std::exception& e) {
       out[i].error = e.what();
-      continue;
     }
-    if (set_up[i]->fixed() && lanes > 1) {
-      batch.push_back(set_up[i].get());
-    } else {  // the reference path, a continuous controller, or one lane: the trial alone
-      try {
-        out[i].result = run_alone(*set_up[i]);
-      } catch (const std::exception& e) {
-        out[i].error = e.what();
-      }
-      set_up[i].reset();
-    }
-  }
-  if (!batch.empty()) LaneBatch<4>().run(batch.data(), static_cast<int>(batch.size()), errors);
-  for (Trial* t : batch) {
-    const size_t i = static_cast<size_t>(t->slot);
-    if (errors[i].empty()) out[i].result = t->finish();
-    else out[i].error = errors[i];
   }
   return out;
 }

@@ -17,6 +17,7 @@
 //
 // The simulated plant may differ from the nominal model the controllers use (sweeps
 // perturb it); initial state and disturbances are inputs.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -157,7 +158,7 @@ struct LaneTrial {
 /// A batch trial's result, or what simulate_closed_loop would have thrown for it.
 struct LaneOutcome {
   ClosedLoopResult result;
-  std::string error;  ///< empty: result holds the trial's outcome
+  std::optional<std::string> error;  ///< the exception's message; none: result holds the trial's outcome
 };
 /// How many trials advance side by side by default (SWINGUP_LANES at build time: 4, or 1
 /// for the scalar loop); `--lanes` overrides it per command.
