@@ -126,17 +126,7 @@ void add_outcome(nlohmann::json& row, const ClosedLoopMetrics* m, const std::str
 }  // namespace
 
 nlohmann::json run_trial(const SweepConfig& s, const Cell& cell, int trial, std::uint64_t seed) {
-  const Config& cfg = s.cases[cell.case_index];
-  const TrialDraw d = draw_trial(s, cell, trial, seed);
-  const LaneTrial t = lane_trial(cfg, d);
-  nlohmann::json row = row_head(cell, trial, d);
-  try {
-    const ClosedLoopResult r = simulate_closed_loop(t.plant, s.pipeline(cell.pipeline, cell.case_index), t.x0, t.options);
-    add_outcome(row, &r.metrics, "");
-  } catch (const std::exception& e) {
-    add_outcome(row, nullptr, e.what());
-  }
-  return row;
+  return run_trials(s, cell, {trial}, seed, 1).front();
 }
 
 std::vector<nlohmann::json> run_trials(const SweepConfig& s, const Cell& cell, const std::vector<int>& trials,

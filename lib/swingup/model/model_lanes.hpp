@@ -48,7 +48,7 @@ TrigOf<Lanes<W>> trig(const V3<Lanes<W>>& q) {
 }  // namespace detail
 
 /// How the lanes' sines and cosines are computed: through memory (sin_cos_lanes, any build
-/// and CPU), or in registers (lanes.hpp's avx2 kernels, only where the CPU has AVX2 and
+/// and CPU), or in registers (TrigInRegisters below, only where the CPU has AVX2 and
 /// inside a function compiled for it). Both give the same bits.
 struct TrigThroughMemory {
   template <class Q>

@@ -11,30 +11,13 @@
 
 #include <Eigen/Core>
 
-#include "swingup/numerics/vector_math.hpp"
 
 namespace swingup {
 
-namespace lanes_detail {
-template <int W>
-struct VectorOf;
-template <>
-struct VectorOf<2> {
-  typedef double type __attribute__((vector_size(16)));
-};
-template <>
-struct VectorOf<4> {
-  typedef double type __attribute__((vector_size(32)));
-};
-template <>
-struct VectorOf<8> {
-  typedef double type __attribute__((vector_size(64)));
-};
-}  // namespace lanes_detail
-
 template <int W>
 struct Lanes {
-  using V = typename lanes_detail::VectorOf<W>::type;  // widths 2, 4, 8 (1 is plain double)
+  static_assert(W == 4, "the batch is 4 wide (1 is plain double)");
+  typedef double V __attribute__((vector_size(32)));
   V v;
 
   Lanes() = default;
@@ -52,9 +35,6 @@ struct Lanes {
   friend Lanes operator*(Lanes a, Lanes b) { return of(a.v * b.v); }
   friend Lanes operator/(Lanes a, Lanes b) { return of(a.v / b.v); }
   friend Lanes operator-(Lanes a) { return of(-a.v); }
-  Lanes& operator+=(Lanes b) { return v += b.v, *this; }
-  Lanes& operator-=(Lanes b) { return v -= b.v, *this; }
-  Lanes& operator*=(Lanes b) { return v *= b.v, *this; }
 };
 
 /// Lanes from W values at once (built in registers: setting lanes one at a time goes
@@ -67,7 +47,6 @@ template <int W>
 Lanes<W> lanes_of(const double (&a)[W]) {
   return lanes_of_impl<W>(a, std::make_index_sequence<W>{});
 }
-inline double lanes_of(const double (&a)[1]) { return a[0]; }
 
 /// a where on[i], else b: lane by lane, bit for bit.
 template <int W>
@@ -77,7 +56,6 @@ Lanes<W> select(const bool (&on)[W], const Lanes<W>& a, const Lanes<W>& b) {
     if (on[i]) r.set(i, a[i]);
   return r;
 }
-inline double select(const bool (&on)[1], double a, double b) { return on[0] ? a : b; }
 
 /// The lanes' width of a batch: double for W = 1 (the scalar code itself), else Lanes<W>.
 template <int W>
@@ -101,15 +79,6 @@ inline void set_lane(double& x, int, double v) { x = v; }
 template <int W>
 void set_lane(Lanes<W>& x, int i, double v) {
   x.set(i, v);
-}
-
-/// sin and cos lane by lane (vector_math.hpp's sin_cos_lanes: bitwise the scalar model's).
-template <int W>
-void sin_cos(const Lanes<W>& x, Lanes<W>& s, Lanes<W>& c) {
-  alignas(64) double in[W], so[W], co[W];
-  for (int i = 0; i < W; ++i) in[i] = x[i];
-  sin_cos_lanes(in, W, so, co);
-  for (int i = 0; i < W; ++i) s.set(i, so[i]), c.set(i, co[i]);
 }
 
 }  // namespace swingup
