@@ -34,6 +34,7 @@ struct CollocateOptions {
   int coarse = -1;  ///< a plant file's free solve on a grid this many times coarser; -1: the library's (ChainCollocationOptions)
   std::string objective = "effort";
   std::string hessian = "limited-memory", snap_hessian = "exact";
+  std::string robust_hessian = name_of(collocation::kEnsembleHessianNames, RobustNominalOptions{}.hessian);
   double smoothness = 0;
   double guess_noise = 0;
   bool guess_noise_set = false;  ///< a plant file's default differs (ChainCollocationOptions)
@@ -132,6 +133,7 @@ nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const
 nlohmann::json robust_json(const RobustNominalOptions& ro, const RobustNominalResult& rn) {
   nlohmann::json j = {{"scheme", "ensemble: members fly the nominal under its TVLQR (docs/collocation.md)"},
                       {"members", ro.members}, {"validation", ro.validation}, {"level", ro.level}, {"seed", ro.seed}, {"weight", ro.weight}, {"tolerance", ro.tolerance},
+                      {"hessian", name_of(collocation::kEnsembleHessianNames, ro.hessian)},
                       {"terminal_weight", ro.terminal_weight}, {"rounds", nlohmann::json::array()},
                       {"start_validation_median", rn.start_validation}, {"kept_round", rn.kept_round}};
   for (const RobustRound& r : rn.rounds)
@@ -295,6 +297,7 @@ int run_collocate(const CollocateOptions& o) {
   if (o.guess_noise > 0) perturb_guess(guess, o.common.seed, o.guess_noise);
   RobustNominalOptions ro = o.robust;
   ro.seed = o.common.seed;
+  ro.hessian = *parse_name(collocation::kEnsembleHessianNames, o.robust_hessian);
   ro.tvlqr = cfg.controllers.of<Tvlqr>();
   RobustNominalResult rn;
   const CollocationResult r = ro.members > 0 ? robust_from(cfg, guess, !o.from.empty(), co, ro, rn, o.common.quiet)
@@ -358,6 +361,10 @@ void add_robust_options(CLI::App& sub, CollocateOptions& o) {
       ->check(in_range(0.0, 1e6))->capture_default_str();
   sub.add_option("--robust-tolerance", o.robust.tolerance, "Ipopt's tol in the ensemble solves")
       ->check(in_range(1e-12, 1e-2))->capture_default_str();
+  sub.add_option("--robust-hessian", o.robust_hessian,
+                 "the ensemble solves' Hessian: limited-memory (Ipopt's L-BFGS over all variables) | exact (the members' "
+                 "segments differenced from their analytic Jacobians; slower on the APP: docs/collocation.md)")
+      ->check(CLI::IsMember(names_of(collocation::kEnsembleHessianNames)))->capture_default_str();
 }
 
 void add_options(CLI::App& sub, CollocateOptions& o) {

@@ -79,6 +79,74 @@ TEST_CASE("The ensemble's constraint Jacobian matches finite differences on the 
   CHECK((J - fd).norm() < 1e-6 * J.norm());
 }
 
+TEST_CASE("The ensemble's exact Hessian matches finite differences of its Lagrangian's gradient",
+          "[collocation][ensemble][hessian]") {
+  using namespace swingup;
+  const Config cfg = load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml");
+  const Samples6 full = guess_from_trajectory(cfg.problem, cfg.trajectory, 3000);
+  Samples6 s;  // the first 30 samples of the swing-up: 3 segments of 10
+  s.T = 30 * full.T / 3000;
+  s.x.assign(full.x.begin(), full.x.begin() + 31);
+  s.u.assign(full.u.begin(), full.u.begin() + 30);
+  const PlantCoefficients c = coefficients(cfg.problem.plant);
+  std::vector<PlantCoefficients> mc;
+  for (const PlantParams& p : perturbed_plants(cfg.problem.plant, 2, 0.1, 0.1, 7)) mc.push_back(coefficients(p));
+  std::vector<PlantModel> members{PlantModel{&mc[0]}, PlantModel{&mc[1]}};
+  EnsembleSetup<6> e;
+  for (int j = 0; j < 30; ++j) e.gains.push_back((Row6() << 30 + j, -40, 25, 5, -3, 2 + 0.1 * j).finished());
+  ShootingSetup setup;
+  setup.bounds = {186, s.T * 0.9, s.T * 1.1};  // T free: its rows and columns are tested too
+  setup.input_scale = 186;
+  setup.objective.smoothness = 0.01;
+  e.hessian = EnsembleHessian::Exact;
+  EnsembleShootingNlp<6, PlantModel> nlp(PlantModel{&c}, members, s.x.front(), s.x.back(), setup, e, s);
+  REQUIRE(nlp.provides_hessian());
+  Ipopt::Index n, m, nnz, nnzh;
+  Ipopt::TNLP::IndexStyleEnum style;
+  nlp.get_nlp_info(n, m, nnz, nnzh, style);
+  std::vector<double> z(n), lambda(m);
+  nlp.get_starting_point(n, true, z.data(), false, nullptr, nullptr, m, false, nullptr);
+  for (int i = 0; i < n; ++i) z[i] += 1e-3 * std::sin(1.0 + i);  // members off the nominal: a general point
+  for (int r = 0; r < m; ++r) lambda[r] = std::cos(0.7 * r + 0.3);  // multipliers of both signs
+  const double sigma = 0.8;
+  // The Lagrangian's gradient sigma grad f + J' lambda, from the program's own first derivatives.
+  std::vector<Ipopt::Index> jr(nnz), jc(nnz);
+  nlp.eval_jac_g(n, z.data(), true, m, nnz, jr.data(), jc.data(), nullptr);
+  auto gradient = [&](const std::vector<double>& x) {
+    std::vector<double> g(n), jv(nnz);
+    nlp.eval_grad_f(n, x.data(), true, g.data());
+    nlp.eval_jac_g(n, x.data(), true, m, nnz, nullptr, nullptr, jv.data());
+    Eigen::VectorXd out = sigma * Eigen::Map<Eigen::VectorXd>(g.data(), n);
+    for (int k = 0; k < nnz; ++k) out(jc[k]) += jv[k] * lambda[jr[k]];
+    return out;
+  };
+  Eigen::MatrixXd fd(n, n);
+  for (int i = 0; i < n; ++i) {
+    std::vector<double> zp = z, zm = z;
+    const double step = 1e-5 * std::max(1.0, std::abs(z[i]));
+    zp[i] += step, zm[i] -= step;
+    fd.col(i) = (gradient(zp) - gradient(zm)) / (2 * step);
+  }
+  std::vector<Ipopt::Index> hr(nnzh), hc(nnzh);
+  std::vector<double> hv(nnzh);
+  REQUIRE(nlp.eval_h(n, z.data(), true, sigma, m, lambda.data(), true, nnzh, hr.data(), hc.data(), nullptr));
+  gradient(z);  // the Jacobian at z, as Ipopt evaluates it before the Hessian
+  REQUIRE(nlp.eval_h(n, z.data(), false, sigma, m, lambda.data(), true, nnzh, nullptr, nullptr, hv.data()));
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 0; k < nnzh; ++k) {
+    CHECK(hr[k] >= hc[k]);  // the lower triangle, as Ipopt asks
+    H(hr[k], hc[k]) += hv[k];
+    if (hr[k] != hc[k]) H(hc[k], hr[k]) += hv[k];
+  }
+  // The members' part: the rows and columns of their states (the nominal's own Hessian
+  // is tested in test_collocation.cpp), which carry the curvature of their segments.
+  const int nb = n - 2 * 6 * 4;
+  INFO("largest difference " << (H - fd).cwiseAbs().maxCoeff() << " of " << fd.cwiseAbs().maxCoeff());
+  CHECK(H.bottomRows(n - nb).cwiseAbs().maxCoeff() > 1e-2);  // curvature, not only the deviations' constant
+  CHECK((H - fd).norm() < 1e-4 * fd.norm());
+  CHECK((H - fd).bottomRows(n - nb).norm() < 1e-4 * fd.bottomRows(n - nb).norm());
+}
+
 TEST_CASE("The ensemble trades effort for the members' deviation, and its members fly as the feedback law does",
           "[collocation][ensemble]") {
   // Linear dynamics and a quadratic objective: a convex program, so Ipopt's answers are

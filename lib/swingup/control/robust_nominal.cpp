@@ -92,7 +92,7 @@ RobustNominalResult robust_nominal(const SwingUpProblem& p, const Samples6& star
   for (int round = 0; round < ro.rounds; ++round) {
     const auto r0 = std::chrono::steady_clock::now();
     if (round > 0) gains = sample_gains(p, current, ro.tvlqr);
-    collocation::EnsembleSetup<6> e{gains, ro.deviation_weights, ro.weight, ro.terminal_weight};
+    collocation::EnsembleSetup<6> e{gains, ro.deviation_weights, ro.weight, ro.terminal_weight, ro.hessian};
     RobustRound rr;
     const std::vector<double> before = flight_errors(p, current, draws, gains, co.steps, co.torque_limit);
     for (double v : before) rr.member_error_before += v / before.size();

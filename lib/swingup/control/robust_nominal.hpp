@@ -11,6 +11,7 @@
 
 #include "swingup/control/tvlqr.hpp"
 #include "swingup/optimisation/collocation.hpp"
+#include "swingup/optimisation/ensemble_shooting.hpp"
 
 namespace swingup {
 
@@ -26,6 +27,8 @@ struct RobustNominalOptions {
   double terminal_weight = 10.0;
   Vec6 deviation_weights = (Vec6() << 1, 1, 1, 0.01, 0.01, 0.01).finished();  ///< [1/rad^2], [s^2/rad^2]
   double tolerance = 1e-6;    ///< Ipopt's tol for the ensemble solves (the defects keep the plain solve's)
+  /// The ensemble solves' Hessian (optimisation/ensemble_shooting.hpp).
+  collocation::EnsembleHessian hessian = collocation::EnsembleHessian::LimitedMemory;
   TvlqrParams tvlqr;          ///< the feedback the members fly (the case's [tvlqr])
   /// Throws InvalidOption naming the field, its value and range; robust_nominal calls it
   /// (the ranges of `swingup collocate --robust-*`).

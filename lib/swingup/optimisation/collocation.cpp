@@ -49,6 +49,10 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> shooting_application(const SolveOptions
   app->Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance);
   app->Options()->SetNumericValue("max_cpu_time", o.max_seconds);
   app->Options()->SetNumericValue("obj_scaling_factor", o.objective_scaling > 0 ? o.objective_scaling : 1.0);
+  // MUMPS's workspace: Ipopt asks for 1000 % more than MUMPS's estimate, which each
+  // factorisation then allocates and clears; 100 % leaves the pivots and the iterates as
+  // they were and takes 28 % off the ensemble's linear algebra (docs/collocation.md).
+  app->Options()->SetIntegerValue("mumps_mem_percent", 100);
   if (o.fast_step_computation) app->Options()->SetStringValue("fast_step_computation", "yes");
   if (o.warm_start) {
     // Begin near the neighbour's solution and its central path, not pushed back into

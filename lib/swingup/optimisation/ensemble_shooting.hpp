@@ -23,6 +23,13 @@
 
 namespace swingup::collocation {
 
+/// The ensemble solves' Hessian of the Lagrangian. LimitedMemory: Ipopt's L-BFGS over all
+/// variables. Exact: the nominal's exact Hessian (multiple_shooting.hpp), the deviations'
+/// (constant) and each member segment's block differenced from its analytic Jacobian.
+enum class EnsembleHessian { LimitedMemory, Exact };
+inline constexpr Named<EnsembleHessian> kEnsembleHessianNames[] = {{EnsembleHessian::LimitedMemory, "limited-memory"},
+                                                                   {EnsembleHessian::Exact, "exact"}};
+
 template <int NX>
 struct EnsembleSetup {
   using Gain = Eigen::Matrix<double, 1, NX>;
@@ -30,6 +37,7 @@ struct EnsembleSetup {
   Eigen::Matrix<double, NX, 1> deviation_weights = Eigen::Matrix<double, NX, 1>::Ones();  ///< W (diagonal)
   double weight = 1.0;           ///< of the mean weighted squared deviation
   double terminal_weight = 10.0; ///< the deviation at t_s counts as this many segment starts
+  EnsembleHessian hessian = EnsembleHessian::LimitedMemory;
 };
 
 template <int NX, class F>
@@ -45,17 +53,18 @@ class EnsembleShootingNlp : public Ipopt::TNLP {
 
   EnsembleShootingNlp(F nominal, std::vector<F> members, const Vec& x0, const Vec& xf, const ShootingSetup& s,
                       EnsembleSetup<NX> e, const Samples<NX>& guess)
-      : base_(nominal, x0, xf, limited_memory(s), guess), f_(nominal), members_(std::move(members)), x0_(x0), xf_(xf), s_(s),
+      : base_(nominal, x0, xf, nominal_setup(s, e.hessian), guess), f_(nominal), members_(std::move(members)), x0_(x0), xf_(xf), s_(s),
         e_(std::move(e)), K_(base_.segments()), N_(base_.samples()), nb_(base_.n()), mb_(base_.m()) {
     if (static_cast<int>(e_.gains.size()) != N_) throw std::invalid_argument("ensemble: one gain per sample is required");
   }
 
-  /// The ensemble leaves the Hessian to Ipopt's limited-memory approximation.
-  static ShootingSetup limited_memory(ShootingSetup s) {
-    s.hessian = Hessian::LimitedMemory;
+  /// The nominal's own transcription keeps its exact Hessian's structure unless Ipopt
+  /// approximates the whole Lagrangian's.
+  static ShootingSetup nominal_setup(ShootingSetup s, EnsembleHessian h) {
+    s.hessian = h == EnsembleHessian::LimitedMemory ? Hessian::LimitedMemory : Hessian::Exact;
     return s;
   }
-  bool provides_hessian() const { return false; }
+  bool provides_hessian() const { return e_.hessian != EnsembleHessian::LimitedMemory; }
 
   Samples<NX> solution;
   WarmStart warm;
@@ -74,6 +83,8 @@ class EnsembleShootingNlp : public Ipopt::TNLP {
     n = nb_ + M() * NX * (K_ + 1);
     m = mb_ + M() * NX * K_;
     nnz = nnz_base_ + M() * K_ * NX * (NX + 1 + PM - NX);  // y_i,k, the diagonal of y_i,k+1, x_k, v, v, T
+    nnz_h_base_ = nnz_h;
+    nnz_h = provides_hessian() ? nnz_h_base_ + M() * K_ * (3 * NX + kTriangle) : 0;
     return true;
   }
 
@@ -160,6 +171,29 @@ class EnsembleShootingNlp : public Ipopt::TNLP {
       }
     }
     }
+    return true;
+  }
+
+  /// The Lagrangian's Hessian (lower triangle; Ipopt sums entries that share a place):
+  /// the nominal's, then per member and node the deviation's sigma * 2 w_k W on
+  /// (y, y), (x, x) and -(y, x), then each member segment's block.
+  bool eval_h(Index, const Number* z, bool fresh, Number sigma, Index, const Number* lambda, bool lambda_fresh, Index,
+              Index* r, Index* c, Number* val) override {
+    if (!val) {
+      if (!r || !c) return false;
+      base_.eval_h(nb_, z, fresh, sigma, mb_, lambda, lambda_fresh, nnz_h_base_, r, c, nullptr);
+      hessian_structure(r + nnz_h_base_, c + nnz_h_base_);
+      return true;
+    }
+    base_.eval_h(nb_, z, fresh, sigma, mb_, lambda, lambda_fresh, nnz_h_base_, nullptr, nullptr, val);
+    Number* v = val + nnz_h_base_;
+    for (int i = 0; i < M(); ++i)
+      for (int k = 1; k <= K_; ++k)
+        for (int a = 0; a < NX; ++a) {
+          const double w = sigma * 2 * node_weight(k) * e_.deviation_weights(a);
+          *v++ = w, *v++ = w, *v++ = -w;
+        }
+    member_blocks(z, lambda, v);
     return true;
   }
 
@@ -251,6 +285,79 @@ class EnsembleShootingNlp : public Ipopt::TNLP {
     return S;
   }
 
+  // The exact Hessian (Hessian::Exact).
+  static constexpr int kTriangle = PM * (PM + 1) / 2;
+  /// Global index of member i's segment-k parameter a: y_i,k, x_k, v_k, v_k+1, T.
+  int member_global(int i, int k, int a) const {
+    return a < NX ? iy(i, k) + a : a < 2 * NX ? base_.ix(k) + a - NX : a == 2 * NX ? base_.iv(k) : a == 2 * NX + 1 ? base_.iv(k + 1) : base_.iT();
+  }
+  void hessian_structure(Index* r, Index* c) const {
+    for (int i = 0; i < M(); ++i)
+      for (int k = 1; k <= K_; ++k)
+        for (int a = 0; a < NX; ++a) {
+          const int y = iy(i, k) + a, x = base_.ix(k) + a;
+          *r++ = y, *c++ = y, *r++ = x, *c++ = x, *r++ = y, *c++ = x;
+        }
+    for (int i = 0; i < M(); ++i)
+      for (int k = 0; k < K_; ++k)
+        for (int a = 0; a < PM; ++a)
+          for (int b = 0; b <= a; ++b) {
+            const int ga = member_global(i, k, a), gb = member_global(i, k, b);
+            *r++ = std::max(ga, gb), *c++ = std::min(ga, gb);
+          }
+  }
+  /// Each member segment's block, -sum_a mu_i,k,a d^2 Psi_i,k,a / dp^2: forward
+  /// differences of its analytic gradient -S' mu over the parameters (T's column is zero
+  /// when T is fixed), symmetrised, into `v` in hessian_structure's order.
+  void member_blocks(const Number* z, const Number* lambda, Number* v) const {
+    const int n = nb_ + M() * NX * (K_ + 1);
+    const bool T_free = s_.bounds.T_min < s_.bounds.T_max;
+#pragma omp parallel
+    {
+      std::vector<Vec> xs, xp;  // per thread: the nominal's flight, unperturbed and perturbed
+      std::vector<Sens> Ss, Sp;
+      std::vector<Eigen::Matrix<double, PM, PM>> B(M());
+      std::vector<Eigen::Matrix<double, PM, 1>> g0(M());
+      std::vector<double> zw(z, z + n);
+#pragma omp for schedule(static)
+      for (int k = 0; k < K_; ++k) {
+        nominal_samples(k, z, xs, Ss);
+        auto gradient = [&](int i, const Number* zz, const std::vector<Vec>& x, const std::vector<Sens>& S) {
+          return Eigen::Matrix<double, PM, 1>(-member_sensitivity(i, k, zz, x, S).transpose() *
+                                              Eigen::Map<const Vec>(lambda + row(i, k)));
+        };
+        for (int i = 0; i < M(); ++i) g0[i] = gradient(i, z, xs, Ss);
+        for (int a = 0; a < PM; ++a) {
+          if (a == PM - 1 && !T_free) {
+            for (int i = 0; i < M(); ++i) B[i].col(a).setZero();
+            continue;
+          }
+          if (a < NX) {  // a member's own start: that member only
+            for (int i = 0; i < M(); ++i) {
+              const int g = member_global(i, k, a);
+              const double e = 1e-6 * std::max(1.0, std::abs(z[g]));  // about sqrt(machine epsilon)
+              zw[g] = z[g] + e;
+              B[i].col(a) = (gradient(i, zw.data(), xs, Ss) - g0[i]) / e;
+              zw[g] = z[g];
+            }
+          } else {  // the nominal's: its flight again, then every member
+            const int g = member_global(0, k, a);
+            const double e = 1e-6 * std::max(1.0, std::abs(z[g]));
+            zw[g] = z[g] + e;
+            nominal_samples(k, zw.data(), xp, Sp);
+            for (int i = 0; i < M(); ++i) B[i].col(a) = (gradient(i, zw.data(), xp, Sp) - g0[i]) / e;
+            zw[g] = z[g];
+          }
+        }
+        for (int i = 0; i < M(); ++i) {
+          Number* out = v + static_cast<long>(K_ * i + k) * kTriangle;
+          for (int a = 0; a < PM; ++a)
+            for (int b = 0; b <= a; ++b) *out++ = 0.5 * (B[i](a, b) + B[i](b, a));
+        }
+      }
+    }
+  }
+
   void structure(Index* r, Index* c) const {
     int e = 0;
     for (int i = 0; i < M(); ++i)
@@ -273,7 +380,7 @@ class EnsembleShootingNlp : public Ipopt::TNLP {
   ShootingSetup s_;
   EnsembleSetup<NX> e_;
   int K_, N_, nb_, mb_;
-  Index nnz_base_ = 0;
+  Index nnz_base_ = 0, nnz_h_base_ = 0;
   double max_defect_ = NAN;
 };
 
