@@ -34,7 +34,7 @@ struct CollocateOptions {
   int coarse = -1;  ///< a plant file's free solve on a grid this many times coarser; -1: the library's (ChainCollocationOptions)
   std::string objective = "effort";
   std::string hessian = "limited-memory", snap_hessian = "exact";
-  std::string robust_hessian = name_of(collocation::kEnsembleHessianNames, RobustNominalOptions{}.hessian);
+  std::string robust_hessian = name_of(collocation::kHessianNames, RobustNominalOptions{}.hessian);
   double smoothness = 0;
   double guess_noise = 0;
   bool guess_noise_set = false;  ///< a plant file's default differs (ChainCollocationOptions)
@@ -133,7 +133,7 @@ nlohmann::json meta_json(const Config& cfg, const TrajectoryParams& start, const
 nlohmann::json robust_json(const RobustNominalOptions& ro, const RobustNominalResult& rn) {
   nlohmann::json j = {{"scheme", "ensemble: members fly the nominal under its TVLQR (docs/collocation.md)"},
                       {"members", ro.members}, {"validation", ro.validation}, {"level", ro.level}, {"seed", ro.seed}, {"weight", ro.weight}, {"tolerance", ro.tolerance},
-                      {"hessian", name_of(collocation::kEnsembleHessianNames, ro.hessian)},
+                      {"hessian", name_of(collocation::kHessianNames, ro.hessian)},
                       {"terminal_weight", ro.terminal_weight}, {"rounds", nlohmann::json::array()},
                       {"start_validation_median", rn.start_validation}, {"kept_round", rn.kept_round}};
   for (const RobustRound& r : rn.rounds)
@@ -277,7 +277,17 @@ int run_plant_file(const CollocateOptions& o) {
   q.robust.members = o.robust.members, q.robust.validation = o.robust.validation, q.robust.spread = o.robust.level;
   q.robust.rounds = o.robust.rounds, q.robust.weight = o.robust.weight, q.robust.terminal_weight = o.robust.terminal_weight;
   q.robust.tolerance = o.robust.tolerance, q.robust.seed = o.common.seed;
+  q.robust.hessian = *parse_name(collocation::kHessianNames, o.robust_hessian);
   return run_collocate_chain(q);
+}
+
+// The ensemble's options: the --robust-* flags, the seed, and the feedback the case flies.
+RobustNominalOptions robust_options(const Config& cfg, const CollocateOptions& o) {
+  RobustNominalOptions ro = o.robust;
+  ro.seed = o.common.seed;
+  ro.hessian = *parse_name(collocation::kHessianNames, o.robust_hessian);
+  ro.tvlqr = cfg.controllers.of<Tvlqr>();
+  return ro;
 }
 
 int run_collocate(const CollocateOptions& o) {
@@ -295,10 +305,7 @@ int run_collocate(const CollocateOptions& o) {
   }
   Samples6 guess = o.from.empty() ? guess_from_trajectory(cfg.problem, start, samples) : from.samples;
   if (o.guess_noise > 0) perturb_guess(guess, o.common.seed, o.guess_noise);
-  RobustNominalOptions ro = o.robust;
-  ro.seed = o.common.seed;
-  ro.hessian = *parse_name(collocation::kEnsembleHessianNames, o.robust_hessian);
-  ro.tvlqr = cfg.controllers.of<Tvlqr>();
+  const RobustNominalOptions ro = robust_options(cfg, o);
   RobustNominalResult rn;
   const CollocationResult r = ro.members > 0 ? robust_from(cfg, guess, !o.from.empty(), co, ro, rn, o.common.quiet)
                                              : collocate_swing_up(cfg.problem, guess, co);
@@ -364,7 +371,7 @@ void add_robust_options(CLI::App& sub, CollocateOptions& o) {
   sub.add_option("--robust-hessian", o.robust_hessian,
                  "the ensemble solves' Hessian: limited-memory (Ipopt's L-BFGS over all variables) | exact (the members' "
                  "segments differenced from their analytic Jacobians; slower on the APP: docs/collocation.md)")
-      ->check(CLI::IsMember(names_of(collocation::kEnsembleHessianNames)))->capture_default_str();
+      ->check(CLI::IsMember(names_of(collocation::kHessianNames)))->capture_default_str();
 }
 
 void add_options(CLI::App& sub, CollocateOptions& o) {

@@ -115,6 +115,7 @@ RobustOutcome<N> robust(const Plant& c, const ChainPlantConfig& cfg, const Chain
   const ChainRobustResult<N> rr = robust_chain_nominal(c, cfg.chain_case, r.samples, eo, q.robust);
   nlohmann::json summary = {{"members", q.robust.members}, {"validation", q.robust.validation}, {"spread", q.robust.spread},
                          {"seed", q.robust.seed}, {"margin", q.robust.margin}, {"weight", q.robust.weight}, {"terminal_weight", q.robust.terminal_weight},
+                         {"hessian", name_of(collocation::kHessianNames, q.robust.hessian)},
                          {"plain_seconds", r.seconds}, {"plain_effort", r.solve.effort},
                          {"start_validation_median", rr.start_validation}, {"kept_round", rr.kept_round}};
   nlohmann::json rounds = nlohmann::json::array();

@@ -98,7 +98,7 @@ TEST_CASE("The ensemble's exact Hessian matches finite differences of its Lagran
   setup.bounds = {186, s.T * 0.9, s.T * 1.1};  // T free: its rows and columns are tested too
   setup.input_scale = 186;
   setup.objective.smoothness = 0.01;
-  e.hessian = EnsembleHessian::Exact;
+  e.hessian = Hessian::Exact;
   EnsembleShootingNlp<6, PlantModel> nlp(PlantModel{&c}, members, s.x.front(), s.x.back(), setup, e, s);
   REQUIRE(nlp.provides_hessian());
   Ipopt::Index n, m, nnz, nnzh;

@@ -52,6 +52,17 @@ rc=$?
 [ "$rc" -eq 1 ] && grep -q "collocation failed: Ipopt maximum time exceeded" "$tmp/err" \
   || { echo "FAIL ensemble time limit: exit $rc $(cat "$tmp/err")"; fail=1; }
 [ -e "$tmp/robust.json" ] && { echo "FAIL ensemble time limit: wrote a nominal"; fail=1; }
+# --robust-hessian reaches the ensemble's solve and its record; a name it does not know is exit 2.
+"$bin" collocate --config "$configs/case2.toml" --from "$configs/nominals/effort/case2.json" --out "$tmp/robust.json" \
+  --summary "$tmp/robust.summary.json" --quiet --robust-members 2 --robust-rounds 1 --robust-hessian exact \
+  --max-seconds 2 2>"$tmp/err"
+rc=$?
+[ "$rc" -eq 1 ] && python3 -c 'import json,sys; r = json.load(open(sys.argv[1]))["robust"]; assert r["hessian"] == "exact", r' \
+  "$tmp/robust.summary.json" || { echo "FAIL --robust-hessian exact: exit $rc $(cat "$tmp/err")"; fail=1; }
+"$bin" collocate --config "$configs/case2.toml" --from "$configs/nominals/effort/case2.json" --out "$tmp/robust.json" \
+  --quiet --robust-members 2 --robust-hessian newton 2>"$tmp/err"
+rc=$?
+[ "$rc" -eq 2 ] && grep -q -- "--robust-hessian" "$tmp/err" || { echo "FAIL --robust-hessian newton: exit $rc $(cat "$tmp/err")"; fail=1; }
 python3 - "$configs/nominals/case2.json" <<'PY' || fail=1
 import json, sys
 j = json.load(open(sys.argv[1]))

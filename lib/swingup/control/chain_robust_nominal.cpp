@@ -114,7 +114,7 @@ struct Ensemble {
     for (double v : chain_flight_errors(members, joint, current, gains, co.steps, limit)) rr.member_error_before += v / ro.members;
     std::vector<Eigen::Matrix<double, 2 * N, 1>> terminal;
     rr.solve = collocation::solve_ensemble_shooting<2 * N>(PlantInputModel<Plant>{&c, joint}, models, current.x.front(), current.x.back(),
-                                                           setup, {gains, W, ro.weight, ro.terminal_weight}, current, solver, next,
+                                                           setup, {gains, W, ro.weight, ro.terminal_weight, ro.hessian}, current, solver, next,
                                                            terminal);
     for (const auto& d : terminal) rr.member_error_after += d.template lpNorm<1>() / terminal.size();
     if (rr.solve.success && !next.x.empty()) {

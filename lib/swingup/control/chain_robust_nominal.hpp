@@ -24,6 +24,7 @@ struct ChainRobustOptions {
   double terminal_weight = 10.0;
   double angle_weight = 1.0, velocity_weight = 0.01;  ///< W's diagonal [1/rad^2], [s^2/rad^2]
   double tolerance = 1e-6;  ///< Ipopt's tol for the ensemble solves
+  collocation::Hessian hessian = collocation::Hessian::LimitedMemory;  ///< ensemble_shooting.hpp
   /// The share of the torque limit left to the feedback: the ensemble's nominal keeps
   /// |u| <= (1 - margin) limit (the transcription does not model the members' saturation;
   /// a nominal at the limit leaves the TVLQR nothing: docs/plants.md, 'Robust nominals').

@@ -11,7 +11,6 @@
 
 #include "swingup/control/tvlqr.hpp"
 #include "swingup/optimisation/collocation.hpp"
-#include "swingup/optimisation/ensemble_shooting.hpp"
 
 namespace swingup {
 
@@ -28,7 +27,7 @@ struct RobustNominalOptions {
   Vec6 deviation_weights = (Vec6() << 1, 1, 1, 0.01, 0.01, 0.01).finished();  ///< [1/rad^2], [s^2/rad^2]
   double tolerance = 1e-6;    ///< Ipopt's tol for the ensemble solves (the defects keep the plain solve's)
   /// The ensemble solves' Hessian (optimisation/ensemble_shooting.hpp).
-  collocation::EnsembleHessian hessian = collocation::EnsembleHessian::LimitedMemory;
+  collocation::Hessian hessian = collocation::Hessian::LimitedMemory;
   TvlqrParams tvlqr;          ///< the feedback the members fly (the case's [tvlqr])
   /// Throws InvalidOption naming the field, its value and range; robust_nominal calls it
   /// (the ranges of `swingup collocate --robust-*`).

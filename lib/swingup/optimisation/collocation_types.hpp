@@ -44,7 +44,8 @@ struct ObjectiveOptions {
 /// the second derivatives of its defects over its parameters (start state, two torque
 /// knots, T), by forward differences of the analytic segment Jacobian: about P = 9
 /// Jacobians per evaluation, for Newton's convergence near a solution
-/// (docs/collocation.md, 'Solve time').
+/// (docs/collocation.md, 'Solve time'). The ensemble's Exact adds each member segment's
+/// block the same way (ensemble_shooting.hpp).
 enum class Hessian { LimitedMemory, Exact };
 inline constexpr Named<Hessian> kHessianNames[] = {{Hessian::LimitedMemory, "limited-memory"},
                                                    {Hessian::Exact, "exact"}};

@@ -23,13 +23,6 @@
 
 namespace swingup::collocation {
 
-/// The ensemble solves' Hessian of the Lagrangian. LimitedMemory: Ipopt's L-BFGS over all
-/// variables. Exact: the nominal's exact Hessian (multiple_shooting.hpp), the deviations'
-/// (constant) and each member segment's block differenced from its analytic Jacobian.
-enum class EnsembleHessian { LimitedMemory, Exact };
-inline constexpr Named<EnsembleHessian> kEnsembleHessianNames[] = {{EnsembleHessian::LimitedMemory, "limited-memory"},
-                                                                   {EnsembleHessian::Exact, "exact"}};
-
 template <int NX>
 struct EnsembleSetup {
   using Gain = Eigen::Matrix<double, 1, NX>;
@@ -37,7 +30,7 @@ struct EnsembleSetup {
   Eigen::Matrix<double, NX, 1> deviation_weights = Eigen::Matrix<double, NX, 1>::Ones();  ///< W (diagonal)
   double weight = 1.0;           ///< of the mean weighted squared deviation
   double terminal_weight = 10.0; ///< the deviation at t_s counts as this many segment starts
-  EnsembleHessian hessian = EnsembleHessian::LimitedMemory;
+  Hessian hessian = Hessian::LimitedMemory;  ///< of the whole Lagrangian (provides_hessian)
 };
 
 template <int NX, class F>
@@ -58,13 +51,15 @@ class EnsembleShootingNlp : public Ipopt::TNLP {
     if (static_cast<int>(e_.gains.size()) != N_) throw std::invalid_argument("ensemble: one gain per sample is required");
   }
 
-  /// The nominal's own transcription keeps its exact Hessian's structure unless Ipopt
-  /// approximates the whole Lagrangian's.
-  static ShootingSetup nominal_setup(ShootingSetup s, EnsembleHessian h) {
-    s.hessian = h == EnsembleHessian::LimitedMemory ? Hessian::LimitedMemory : Hessian::Exact;
+  /// The nominal's transcription carries its own exact Hessian when the ensemble's is exact.
+  static ShootingSetup nominal_setup(ShootingSetup s, Hessian h) {
+    s.hessian = h;
     return s;
   }
-  bool provides_hessian() const { return e_.hessian != EnsembleHessian::LimitedMemory; }
+  /// Hessian::Exact: the nominal's exact Hessian (multiple_shooting.hpp), the deviations'
+  /// (constant) and each member segment's block, differenced from its analytic Jacobian;
+  /// LimitedMemory: Ipopt's L-BFGS over all variables.
+  bool provides_hessian() const { return e_.hessian != Hessian::LimitedMemory; }
 
   Samples<NX> solution;
   WarmStart warm;
