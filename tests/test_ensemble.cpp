@@ -32,26 +32,38 @@ V2 fly(const DoubleIntegrator& m, const Samples<2>& s, const Eigen::RowVector2d&
   }
   return y;
 }
+
+// The first 30 samples of case 2's swing-up (3 segments of 10) with two members at +-10 %
+// under a made-up gain schedule, T free within +-10 %: small enough to difference.
+struct ShortEnsemble {
+  swingup::Samples6 s;
+  swingup::PlantCoefficients c;
+  std::vector<swingup::PlantCoefficients> mc;
+  EnsembleSetup<6> e;
+  ShootingSetup setup;
+  ShortEnsemble() {
+    using namespace swingup;
+    const Config cfg = load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml");
+    const Samples6 full = guess_from_trajectory(cfg.problem, cfg.trajectory, 3000);
+    s.T = 30 * full.T / 3000;
+    s.x.assign(full.x.begin(), full.x.begin() + 31);
+    s.u.assign(full.u.begin(), full.u.begin() + 30);
+    c = coefficients(cfg.problem.plant);
+    for (const PlantParams& p : perturbed_plants(cfg.problem.plant, 2, 0.1, 0.1, 7)) mc.push_back(coefficients(p));
+    for (int j = 0; j < 30; ++j) e.gains.push_back((Row6() << 30 + j, -40, 25, 5, -3, 2 + 0.1 * j).finished());
+    setup.bounds = {186, s.T * 0.9, s.T * 1.1};
+    setup.input_scale = 186;
+  }
+  ShortEnsemble(const ShortEnsemble&) = delete;  // the models point into it
+  swingup::PlantModel nominal() const { return swingup::PlantModel{&c}; }
+  std::vector<swingup::PlantModel> members() const { return {swingup::PlantModel{&mc[0]}, swingup::PlantModel{&mc[1]}}; }
+};
 }  // namespace
 
 TEST_CASE("The ensemble's constraint Jacobian matches finite differences on the plant", "[collocation][ensemble]") {
   using namespace swingup;
-  const Config cfg = load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml");
-  const Samples6 full = guess_from_trajectory(cfg.problem, cfg.trajectory, 3000);
-  Samples6 s;  // the first 30 samples of the swing-up: 3 segments of 10
-  s.T = 30 * full.T / 3000;
-  s.x.assign(full.x.begin(), full.x.begin() + 31);
-  s.u.assign(full.u.begin(), full.u.begin() + 30);
-  const PlantCoefficients c = coefficients(cfg.problem.plant);
-  std::vector<PlantCoefficients> mc;
-  for (const PlantParams& p : perturbed_plants(cfg.problem.plant, 2, 0.1, 0.1, 7)) mc.push_back(coefficients(p));
-  std::vector<PlantModel> members{PlantModel{&mc[0]}, PlantModel{&mc[1]}};
-  EnsembleSetup<6> e;
-  for (int j = 0; j < 30; ++j) e.gains.push_back((Row6() << 30 + j, -40, 25, 5, -3, 2 + 0.1 * j).finished());
-  ShootingSetup setup;
-  setup.bounds = {186, s.T * 0.9, s.T * 1.1};
-  setup.input_scale = 186;
-  EnsembleShootingNlp<6, PlantModel> nlp(PlantModel{&c}, members, s.x.front(), s.x.back(), setup, e, s);
+  const ShortEnsemble f;
+  EnsembleShootingNlp<6, PlantModel> nlp(f.nominal(), f.members(), f.s.x.front(), f.s.x.back(), f.setup, f.e, f.s);
   Ipopt::Index n, m, nnz, nnzh;
   Ipopt::TNLP::IndexStyleEnum style;
   nlp.get_nlp_info(n, m, nnz, nnzh, style);
@@ -82,24 +94,10 @@ TEST_CASE("The ensemble's constraint Jacobian matches finite differences on the 
 TEST_CASE("The ensemble's exact Hessian matches finite differences of its Lagrangian's gradient",
           "[collocation][ensemble][hessian]") {
   using namespace swingup;
-  const Config cfg = load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/case2.toml");
-  const Samples6 full = guess_from_trajectory(cfg.problem, cfg.trajectory, 3000);
-  Samples6 s;  // the first 30 samples of the swing-up: 3 segments of 10
-  s.T = 30 * full.T / 3000;
-  s.x.assign(full.x.begin(), full.x.begin() + 31);
-  s.u.assign(full.u.begin(), full.u.begin() + 30);
-  const PlantCoefficients c = coefficients(cfg.problem.plant);
-  std::vector<PlantCoefficients> mc;
-  for (const PlantParams& p : perturbed_plants(cfg.problem.plant, 2, 0.1, 0.1, 7)) mc.push_back(coefficients(p));
-  std::vector<PlantModel> members{PlantModel{&mc[0]}, PlantModel{&mc[1]}};
-  EnsembleSetup<6> e;
-  for (int j = 0; j < 30; ++j) e.gains.push_back((Row6() << 30 + j, -40, 25, 5, -3, 2 + 0.1 * j).finished());
-  ShootingSetup setup;
-  setup.bounds = {186, s.T * 0.9, s.T * 1.1};  // T free: its rows and columns are tested too
-  setup.input_scale = 186;
-  setup.objective.smoothness = 0.01;
-  e.hessian = Hessian::Exact;
-  EnsembleShootingNlp<6, PlantModel> nlp(PlantModel{&c}, members, s.x.front(), s.x.back(), setup, e, s);
+  ShortEnsemble f;  // T free: its rows and columns are tested too
+  f.setup.objective.smoothness = 0.01;
+  f.e.hessian = Hessian::Exact;
+  EnsembleShootingNlp<6, PlantModel> nlp(f.nominal(), f.members(), f.s.x.front(), f.s.x.back(), f.setup, f.e, f.s);
   REQUIRE(nlp.provides_hessian());
   Ipopt::Index n, m, nnz, nnzh;
   Ipopt::TNLP::IndexStyleEnum style;
