@@ -5,6 +5,10 @@
 #include <chrono>
 #include <random>
 
+#include <boost/numeric/odeint/algebra/vector_space_algebra.hpp>
+#include <boost/numeric/odeint/external/eigen/eigen_algebra.hpp>
+#include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
+
 #include "swingup/control/balance_lqr.hpp"
 #include "swingup/simulation/closed_loop.hpp"
 #include "swingup/io/config.hpp"
@@ -127,6 +131,29 @@ static void BM_Exp4(benchmark::State& st) {
   });
 }
 BENCHMARK(BM_Exp4)->Arg(0)->Arg(1);
+
+// The joints' Coulomb friction, tanh(dq_j / width) for three joints: /0 three std::tanh,
+// /1 one tanh4.
+static void BM_Tanh4(benchmark::State& st) {
+  time_vector_math(st, [](const Vec6& x, bool library) {
+    if (!library) return std::tanh(x(3)) + std::tanh(x(4)) + std::tanh(x(5));
+    const Four r = tanh4(x(3), x(4), x(5), 0.0);
+    return r.v[0] + r.v[1] + r.v[2];
+  });
+}
+BENCHMARK(BM_Tanh4)->Arg(0)->Arg(1);
+
+// Box-Muller's log and cos for three normal draws (the angles' measurement noise): /0
+// std::log and std::cos three times, /1 one log_cos4.
+static void BM_LogCos4(benchmark::State& st) {
+  time_vector_math(st, [](const Vec6& x, bool library) {
+    const double u[4] = {0.5 + 0.07 * x(0), 0.5 + 0.07 * x(1), 0.5 + 0.07 * x(2), 1.0}, w[4] = {x(3), x(4), x(5), 0.0};
+    if (!library) return std::log(u[0]) * std::cos(w[0]) + std::log(u[1]) * std::cos(w[1]) + std::log(u[2]) * std::cos(w[2]);
+    const LogCos4 r = log_cos4(u[0], u[1], u[2], u[3], w[0], w[1], w[2], w[3]);
+    return r.log.v[0] * r.cos.v[0] + r.log.v[1] * r.cos.v[1] + r.log.v[2] * r.cos.v[2];
+  });
+}
+BENCHMARK(BM_LogCos4)->Arg(0)->Arg(1);
 
 TrajectoryParams bench::paper_vector_32() {
   TrajectoryParams p;
@@ -252,6 +279,32 @@ static void BM_ClosedLoopTrial(benchmark::State& st) {
   st.counters["rhs_equivalents"] = ns / static_cast<double>(st.iterations()) / rhs_ns;
 }
 BENCHMARK(BM_ClosedLoopTrial)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+
+// The floor under the balance canary (BM_ClosedLoopTrial/0/0): its 5,003 RK4 steps of the
+// plant (one a 1 ms sample; four in the first, before the switch) in a chain, each step
+// starting from the last, with nothing else: no controller, actuator, metrics or marks.
+// A trial's steps depend on each other, so they pay each right-hand side's latency, where
+// rhs_nanoseconds (independent states) measures its throughput; the canary less this
+// floor is the loop's own cost (docs/performance.md, 'The canary's floor').
+static void BM_Rk4Chain_Canary(benchmark::State& st) {
+  static const Config balance = load_config(SWINGUP_SOURCE_DIR "/configs/balance.toml");
+  const PlantCoefficients c = coefficients(balance.problem.plant);
+  const double rhs_ns = rhs_nanoseconds(c);
+  using Stepper = boost::numeric::odeint::runge_kutta4<Vec6, double, Vec6, double, boost::numeric::odeint::vector_space_algebra>;
+  const auto f = [&c](const Vec6& y, Vec6& dy, double) { dy = state_derivative(c, y, 0.0, Vec3::Zero()); };
+  constexpr int kSteps = 5003;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto _ : st) {
+    Stepper stepper;
+    Vec6 x = balance.problem.x0;
+    for (int k = 0; k < kSteps; ++k) stepper.do_step(f, x, k * 1e-3, 1e-3);
+    benchmark::DoNotOptimize(x);
+  }
+  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+  st.counters["rhs_equivalents"] = ns / static_cast<double>(st.iterations()) / rhs_ns;
+  st.counters["latency_over_throughput"] = ns / static_cast<double>(st.iterations()) / (4.0 * kSteps * rhs_ns);
+}
+BENCHMARK(BM_Rk4Chain_Canary)->Unit(benchmark::kMillisecond);
 
 // How a trial's cost grows (docs/performance.md, 'How the cost grows'): the limited case-2
 // TVLQR run (succeeds, so it runs to the end) at control rates of 1-10 kHz (arg 0, Hz)

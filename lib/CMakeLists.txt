@@ -60,17 +60,20 @@ target_compile_definitions(swingup_core PUBLIC SWINGUP_LANES=${SWINGUP_LANES})
 # the lanes and the scalar loop must round alike, operation for operation.
 target_compile_options(swingup_core PRIVATE -ffp-contract=off)
 
-# glibc's vector math library (part of libc6 on amd64) for the hot paths' sin, cos and exp
-# (swingup/numerics/vector_math.hpp); without it, or with -DSWINGUP_LIBMVEC=OFF, they use std::sin,
-# std::cos and std::exp (results then agree with another path's to a few ulp, not bitwise).
+# glibc's vector math library (part of libc6 on amd64) for the hot paths' sin, cos, exp, log
+# and tanh (swingup/numerics/vector_math.hpp); without it, or with -DSWINGUP_LIBMVEC=OFF, they use
+# the std:: functions (results then agree with another path's to a few ulp, not bitwise).
 option(SWINGUP_LIBMVEC "Use glibc's libmvec AVX2 kernels where the CPU has AVX2" ON)
 include(CheckCXXSourceCompiles)
 set(CMAKE_REQUIRED_LIBRARIES mvec)
 check_cxx_source_compiles([[
 #include <immintrin.h>
 extern "C" __m256d _ZGVdN4v_sin(__m256d);
+extern "C" __m256d _ZGVdN4v_tanh(__m256d);  // glibc 2.35 on
+extern "C" __m256d _ZGVdN4v_log(__m256d);
 __attribute__((target("avx2"))) int main() {
-  volatile double r = _mm256_cvtsd_f64(_ZGVdN4v_sin(_mm256_set1_pd(0.5)));
+  volatile double r = _mm256_cvtsd_f64(_ZGVdN4v_sin(_mm256_set1_pd(0.5))) +
+                      _mm256_cvtsd_f64(_ZGVdN4v_tanh(_mm256_set1_pd(0.5))) + _mm256_cvtsd_f64(_ZGVdN4v_log(_mm256_set1_pd(0.5)));
   return r > 1.0;
 }]] SWINGUP_HAVE_LIBMVEC)
 unset(CMAKE_REQUIRED_LIBRARIES)

@@ -4,7 +4,8 @@
 # adaptive pair at the cases' rtol), on the reference at a 100x tighter tolerance (how
 # much the reference itself decides, the floor), and on the fast path at each number
 # of RK4 steps per sample (S, or S/B: S before the switch, B after). Prints, per variant, how many trials it classifies as the
-# reference does (success / failure), overall and per pipeline, and writes
+# reference does (success / failure), overall and per pipeline, and, where both succeed,
+# how far its state at t_s and its final |q - q*|_1 are from the reference's, and writes
 # OUT/agreement.json and OUT/agreement.md. The fast path runs its trials in lanes (sweep
 # --lanes 4, the default; docs/performance.md, 'Trials in lanes'); its rows are also run one
 # at a time (--lanes 1) and must be the same bytes, or the script fails.
@@ -80,13 +81,26 @@ def rows(name):
     r = {}
     for line in gzip.open(os.path.join(out, name, "trials.jsonl.gz"), "rt"):
         j = json.loads(line)
-        r[(j["cell"], j["trial"])] = j["success"]
+        m = j["metrics"]
+        r[(j["cell"], j["trial"])] = (j["success"], m["state_error_at_switch"], m["final_error_l1"])
     return r
-ref = rows("reference")
+ref_rows = rows("reference")
+ref = {k: v[0] for k, v in ref_rows.items()}
+def apart(v):  # where both succeed: how far the state at t_s and the final |q - q*|_1 are from the reference's
+    both = [k for k in ref_rows if ref_rows[k][0] and v[k][0]]
+    at_switch = sorted(max(abs(a - b) for a, b in zip(v[k][1], ref_rows[k][1])) for k in both)
+    final = sorted(abs(v[k][2] - ref_rows[k][2]) for k in both)
+    if not both:
+        return {"trials": 0}
+    return {"trials": len(both), "state_at_switch_median": at_switch[len(both) // 2], "final_error_l1_median": final[len(both) // 2],
+            "final_error_l1_max": final[-1], "final_within_1e-6_percent": 100.0 * sum(f <= 1e-6 for f in final) / len(both)}
 result = {"trials": len(ref), "reference_successes": sum(ref.values()), "variants": {}}
-lines = ["| variant | agree | disagree | agreement | successes | per pipeline (agreement) |", "|---|---|---|---|---|---|"]
+lines = ["| variant | agree | disagree | agreement | successes | both succeed: final error within 1e-6 | median apart at t_s / at the end | per pipeline (agreement) |",
+         "|---|---|---|---|---|---|---|---|"]
 for n in names:
-    v = rows(n)
+    full = rows(n)
+    near = apart(full)
+    v = {k: x[0] for k, x in full.items()}
     assert v.keys() == ref.keys(), f"{n}: not the same trials as the reference"
     dis = [k for k in ref if v[k] != ref[k]]
     per = {}
@@ -98,9 +112,10 @@ for n in names:
     pct = 100.0 * (len(ref) - len(dis)) / len(ref)
     result["variants"][n] = {"agreement_percent": pct, "disagreements": len(dis), "successes": sum(v.values()),
                              "disagreeing_trials": [f"{c}#{t}" for c, t in sorted(dis)],
+                             "both_succeed": near,
                              "per_pipeline": {p: 100.0 * a[0] / a[1] for p, a in per.items()}}
     pp = ", ".join(f"{p} {100.0 * a[0] / a[1]:.2f} %" for p, a in sorted(per.items()))
-    lines.append(f"| {n} | {len(ref) - len(dis)} | {len(dis)} | {pct:.2f} % | {sum(v.values())} | {pp} |")
+    lines.append(f"| {n} | {len(ref) - len(dis)} | {len(dis)} | {pct:.2f} % | {sum(v.values())} | {near.get('final_within_1e-6_percent', 100.0):.2f} % | {near.get('state_at_switch_median', 0.0):.1e} / {near.get('final_error_l1_median', 0.0):.1e} | {pp} |")
 text = f"{len(ref)} trials; the reference (ARKODE, the cases' rtol) succeeds in {sum(ref.values())}.\n\n" + "\n".join(lines) + "\n"
 for name, body in (("agreement.json", json.dumps(result, indent=1)), ("agreement.md", text)):
     with open(os.path.join(out, name + ".tmp"), "w") as f:

@@ -12,6 +12,7 @@
 
 #include "swingup/numerics/integrator.hpp"
 #include "swingup/model/model.hpp"
+#include "swingup/numerics/counter_rng.hpp"
 #include "swingup/numerics/vector_math.hpp"
 #include "test_util.hpp"
 
@@ -336,17 +337,19 @@ TEST_CASE("The extended-precision model evaluates the same equations as the doub
   }
 }
 
+// |value - exact| in units of the last place of exact rounded to double.
+static double ulp_error(double value, long double exact) {
+  const double r = static_cast<double>(exact);
+  const double ulp = std::nextafter(std::fabs(r), INFINITY) - std::fabs(r);
+  return static_cast<double>(std::fabs(static_cast<long double>(value) - exact) / ulp);
+}
+
 TEST_CASE("sincos3 and exp4 are within 4 ulp of sin, cos and exp, whichever path the CPU takes", "[model]") {
   // The model's only transcendental calls (swingup/numerics/vector_math.hpp). The reference is
   // long double sinl/cosl rounded to double; the passive links tumble to hundreds of
   // radians, so the range reaches 1e4.
   INFO("vectorised: " << vector_math_is_vectorised());
   std::mt19937_64 rng(5);
-  const auto ulp_error = [](double value, long double exact) {
-    const double r = static_cast<double>(exact);
-    const double ulp = std::nextafter(std::fabs(r), INFINITY) - std::fabs(r);
-    return static_cast<double>(std::fabs(static_cast<long double>(value) - exact) / ulp);
-  };
   double worst = 0.0;
   for (const double scale : {1e-6, 1.0, kPi, 30.0, 1e4}) {
     std::uniform_real_distribution<double> u(-scale, scale);
@@ -382,4 +385,70 @@ TEST_CASE("sincos3 and exp4 are within 4 ulp of sin, cos and exp, whichever path
     CHECK(n.s[k] == -p.s[k]);
     CHECK(n.c[k] == p.c[k]);
   }
+}
+
+TEST_CASE("tanh4 and log_cos4 are within 4 ulp, lane by lane, whichever path the CPU takes", "[model]") {
+  // The friction's tanh (its argument dq / coulomb_width reaches 1e6 on a fast joint) and
+  // Box-Muller's log of (0, 1) and cos of [0, 2 pi): each lane's value must not depend on
+  // the other lanes, since a trial's friction is computed three joints a call alone and
+  // one joint of four trials a call in lanes.
+  INFO("vectorised: " << vector_math_is_vectorised());
+  std::mt19937_64 rng(6);
+  double worst_tanh = 0.0, worst_log = 0.0, worst_cos = 0.0;
+  long lane_dependent = 0;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const double scale : {1e-9, 1e-3, 0.5, 3.0, 30.0, 1e6}) {
+    std::uniform_real_distribution<double> t(-scale, scale);
+    for (int i = 0; i < 20000; ++i) {
+      const double x[4] = {t(rng), t(rng), t(rng), t(rng)};
+      const Four r = tanh4(x[0], x[1], x[2], x[3]);
+      const Four alone = tanh4(x[1], 0.0, 0.0, 0.0), moved = tanh4(-7.0, x[1], 1e6, 0.25);
+      lane_dependent += alone.v[0] != r.v[1] || moved.v[1] != r.v[1];
+      for (int k = 0; k < 4; ++k) worst_tanh = std::max(worst_tanh, ulp_error(r.v[k], std::tanh(static_cast<long double>(x[k]))));
+    }
+  }
+  for (int i = 0; i < 50000; ++i) {
+    const double u[4] = {unit(rng), unit(rng) * 1e-12, 1.0 - unit(rng) * 1e-9, 0x1.0p-53},
+                 w[4] = {6.283185307179586 * unit(rng), unit(rng), 6.28318530717958, 3.14159};
+    const LogCos4 r = log_cos4(u[0], u[1], u[2], u[3], w[0], w[1], w[2], w[3]);
+    const double u2[4] = {u[0], 0.5, 0.5, 0.5}, w2[4] = {w[0], 1.0, 1.0, 1.0};
+    const LogCos4 r2 = log_cos4(u2[0], u2[1], u2[2], u2[3], w2[0], w2[1], w2[2], w2[3]);
+    lane_dependent += r2.log.v[0] != r.log.v[0] || r2.cos.v[0] != r.cos.v[0];
+    for (int k = 0; k < 4; ++k) {
+      worst_log = std::max(worst_log, ulp_error(r.log.v[k], std::log(static_cast<long double>(u[k]))));
+      worst_cos = std::max(worst_cos, ulp_error(r.cos.v[k], std::cos(static_cast<long double>(w[k]))));
+    }
+  }
+  INFO("worst tanh " << worst_tanh << ", log " << worst_log << ", cos " << worst_cos << " ulp");
+  CHECK(worst_tanh <= 4.0);
+  CHECK(worst_log <= 4.0);
+  CHECK(worst_cos <= 4.0);
+  CHECK(lane_dependent == 0);
+  CHECK(tanh4(0.3, -0.3, 0.0, -0.0).v[1] == -tanh4(0.3, -0.3, 0.0, -0.0).v[0]);  // odd, exactly
+}
+
+TEST_CASE("CounterRng::normals are normal()'s draws to a few ulp, each a pure function of its counter", "[model]") {
+  CounterRng rng{123, 456};
+  const std::uint64_t channels[6] = {10, 11, 12, 13, 14, 15};
+  double worst = 0.0, sum = 0.0, sum_sq = 0.0;
+  long differ_by_n = 0;
+  const int draws = 20000;
+  for (std::uint64_t a = 0; a < draws; ++a) {
+    double z[4], one[4], shifted[4];
+    rng.normals(a, channels, 4, z);
+    rng.normals(a, channels + 2, 1, one);      // channel 12 alone
+    rng.normals(a, channels + 1, 3, shifted);  // channel 12 in another lane
+    differ_by_n += one[0] != z[2] || shifted[1] != z[2];
+    for (int k = 0; k < 4; ++k) {
+      const double ref = rng.normal(a, channels[k]);
+      worst = std::max(worst, std::fabs(z[k] - ref) / std::max(1.0, std::fabs(ref)));
+      sum += z[k], sum_sq += z[k] * z[k];
+    }
+  }
+  INFO("worst relative difference from normal(): " << worst);
+  CHECK(worst < 1e-14);  // a few ulp of log and cos, through sqrt
+  CHECK(differ_by_n == 0);
+  const double n = 4.0 * draws, mean = sum / n, var = sum_sq / n - mean * mean;
+  CHECK(std::fabs(mean) < 4.0 / std::sqrt(n));  // standard normal: mean 0, variance 1
+  CHECK(std::fabs(var - 1.0) < 0.03);
 }

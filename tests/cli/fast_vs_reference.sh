@@ -14,7 +14,15 @@ import json, sys
 a = json.load(open(sys.argv[1]))
 assert a["trials"] == 324, a["trials"]
 assert set(a["variants"]) == {"fixed-default"}, a["variants"].keys()
-print("fast path agreement:", a["variants"]["fixed-default"]["agreement_percent"], "%")
+v = a["variants"]["fixed-default"]
+print("fast path agreement:", v["agreement_percent"], "%")
+# Where both succeed, the typical trial ends where the reference's does: the median final
+# |q - q*|_1 within 1e-6 of the reference's (about 1e-8 measured; docs/performance.md).
+b = v["both_succeed"]
+assert b["trials"] > 20, b
+assert b["final_error_l1_median"] < 1e-6 and b["state_at_switch_median"] < 1e-4, b
+assert 0 <= b["final_within_1e-6_percent"] <= 100 and b["final_error_l1_max"] >= b["final_error_l1_median"], b
+print("where both succeed:", b)
 PY
 
 # simulate says which integrator ran; a case's [simulation] integrator picks it.

@@ -55,12 +55,18 @@ struct TrigThroughMemory {
   static auto of(const Q& q) {
     return detail::trig(q);
   }
+  /// tanh lane by lane (the joints' Coulomb friction): tanh4's kernel.
+  static Lanes<4> tanh(const Lanes<4>& x) {
+    const Four r = tanh4(x[0], x[1], x[2], x[3]);
+    return lanes_of(r.v);
+  }
 };
 
 #if defined(SWINGUP_HAVE_LIBMVEC) && defined(__x86_64__)
 }  // namespace swingup
 extern "C" __m256d _ZGVdN4v_sin(__m256d);  // libmvec (vector_math.cpp)
 extern "C" __m256d _ZGVdN4v_cos(__m256d);
+extern "C" __m256d _ZGVdN4v_tanh(__m256d);
 namespace swingup {
 /// The kernels on the lanes' registers, no round trip through memory. Only inside a
 /// function compiled for AVX2 (target("avx2")) and only on a CPU that has it, where
@@ -73,6 +79,9 @@ struct TrigInRegisters {
       c[j].v = (Lanes<4>::V)_ZGVdN4v_cos((__m256d)q(j).v);
     }
     return detail::trig_from(s, c);
+  }
+  __attribute__((target("avx2"))) static Lanes<4> tanh(const Lanes<4>& x) {
+    return Lanes<4>::of((Lanes<4>::V)_ZGVdN4v_tanh((__m256d)x.v));
   }
 };
 #endif

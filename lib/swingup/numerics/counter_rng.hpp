@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "swingup/numerics/vector_math.hpp"
+
 namespace swingup {
 
 struct CounterRng {
@@ -43,6 +45,21 @@ struct CounterRng {
     }
     return 0.0;
   }
+  /// Standard normals for the counters (a, b[i]), i < n <= 4: normal(a, b[i])'s
+  /// Box-Muller with its log and cos on four-lane kernels (vector_math.hpp), so within a
+  /// few ulp of normal(a, b[i]), not bitwise; each a pure function of (key, a, b[i]),
+  /// whatever n and its neighbours. The measurement noise's draws: several a sample.
+  void normals(std::uint64_t a, const std::uint64_t* b, int n, double* z) const {
+    double u[4] = {1.0, 1.0, 1.0, 1.0}, w[4] = {0.0, 0.0, 0.0, 0.0};
+    for (int i = 0; i < n; ++i) {
+      const auto r = words(a, b[i]);
+      u[i] = to_unit(r[0]);
+      w[i] = kTwoPi * to_unit(r[1]);
+    }
+    const LogCos4 lc = log_cos4(u[0], u[1], u[2], u[3], w[0], w[1], w[2], w[3]);
+    for (int i = 0; i < n; ++i) z[i] = std::sqrt(-2.0 * lc.log.v[i]) * lc.cos.v[i];
+  }
+  static constexpr double kTwoPi = 6.28318530717958647692;
   static double box_muller(std::uint64_t u, std::uint64_t v) {
     return std::sqrt(-2.0 * std::log(to_unit(u))) * std::cos(6.28318530717958647692 * to_unit(v));
   }

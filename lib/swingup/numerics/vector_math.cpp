@@ -9,6 +9,8 @@
 extern "C" __m256d _ZGVdN4v_sin(__m256d);
 extern "C" __m256d _ZGVdN4v_cos(__m256d);
 extern "C" __m256d _ZGVdN4v_exp(__m256d);
+extern "C" __m256d _ZGVdN4v_tanh(__m256d);
+extern "C" __m256d _ZGVdN4v_log(__m256d);
 #endif
 
 namespace swingup {
@@ -26,6 +28,20 @@ __attribute__((target("avx2"))) SinCos3 sincos3_avx2(double q0, double q1, doubl
 __attribute__((target("avx2"))) Exp4 exp4_avx2(double x0, double x1, double x2, double x3) {
   Exp4 r;
   _mm256_storeu_pd(r.e, _ZGVdN4v_exp(_mm256_setr_pd(x0, x1, x2, x3)));
+  return r;
+}
+
+__attribute__((target("avx2"))) Four tanh4_avx2(double x0, double x1, double x2, double x3) {
+  Four r;
+  _mm256_storeu_pd(r.v, _ZGVdN4v_tanh(_mm256_setr_pd(x0, x1, x2, x3)));
+  return r;
+}
+
+__attribute__((target("avx2"))) LogCos4 log_cos4_avx2(double u0, double u1, double u2, double u3, double w0, double w1,
+                                                      double w2, double w3) {
+  LogCos4 r;
+  _mm256_storeu_pd(r.log.v, _ZGVdN4v_log(_mm256_setr_pd(u0, u1, u2, u3)));
+  _mm256_storeu_pd(r.cos.v, _ZGVdN4v_cos(_mm256_setr_pd(w0, w1, w2, w3)));
   return r;
 }
 
@@ -72,6 +88,20 @@ Exp4 exp4(double x0, double x1, double x2, double x3) {
   if (vectorised()) return exp4_avx2(x0, x1, x2, x3);
 #endif
   return {{std::exp(x0), std::exp(x1), std::exp(x2), std::exp(x3)}};
+}
+
+Four tanh4(double x0, double x1, double x2, double x3) {
+#if defined(SWINGUP_HAVE_LIBMVEC)
+  if (vectorised()) return tanh4_avx2(x0, x1, x2, x3);
+#endif
+  return {{std::tanh(x0), std::tanh(x1), std::tanh(x2), std::tanh(x3)}};
+}
+
+LogCos4 log_cos4(double u0, double u1, double u2, double u3, double w0, double w1, double w2, double w3) {
+#if defined(SWINGUP_HAVE_LIBMVEC)
+  if (vectorised()) return log_cos4_avx2(u0, u1, u2, u3, w0, w1, w2, w3);
+#endif
+  return {{{std::log(u0), std::log(u1), std::log(u2), std::log(u3)}}, {{std::cos(w0), std::cos(w1), std::cos(w2), std::cos(w3)}}};
 }
 
 void sin_cos_lanes(const double* x, int n, double* s, double* c) {

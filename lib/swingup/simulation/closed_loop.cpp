@@ -51,15 +51,48 @@ struct Loop {
   }
   // The disturbance less the joints' friction at rates dq.
   Vec3 joint_torques(double dq1, double dq2, double dq3) const {
-    const Imperfections& im = o->imperfections;
     const double dq[3] = {dq1, dq2, dq3};
-    Vec3 dist = d;
-    for (int j = 0; j < 3; ++j) {
-      dist(j) -= im.viscous(j) * dq[j];
-      if (im.coulomb(j) != 0) dist(j) -= im.coulomb(j) * std::tanh(dq[j] / im.coulomb_width);  // tanh is costly
+    double dist[3], arg[3];
+    viscous_part(dq, dist, arg);
+    if (rough) {  // the three joints' tanh in one call, when one is not saturated (tanh is costly)
+      double th[3];
+      bool saturated = true;
+      for (int j = 0; j < 3; ++j) th[j] = saturated_tanh(arg[j], saturated);
+      if (!saturated) {
+        const Four k = tanh4(arg[0], arg[1], arg[2], 0.0);
+        for (int j = 0; j < 3; ++j) th[j] = unsaturated(arg[j]) ? k.v[j] : th[j];
+      }
+      coulomb_part(th, dist);
     }
-    return dist;
+    return Vec3(dist[0], dist[1], dist[2]);
   }
+  // tanh(x) is 1 to the last bit from |x| = 19.1 on (1 - 2 e^(-2x) rounds to 1), and the
+  // kernel returns exactly +-1 there; most friction arguments dq / width (width 1e-3 rad/s)
+  // are far beyond, so the kernel is called only when an argument is below 20. Both the
+  // trial alone and the lanes apply this one rule per value, so they agree bit for bit.
+  static bool unsaturated(double x) { return std::abs(x) < 20.0; }
+  static double saturated_tanh(double x, bool& all_saturated) {
+    all_saturated = all_saturated && !unsaturated(x);
+    return std::copysign(1.0, x);
+  }
+  // The two halves of the friction, shared with the trials in lanes (which call tanh for
+  // a joint of four trials at once): the disturbance less the viscous friction, with the
+  // Coulomb terms' tanh arguments (0 where a joint has none) ...
+  void viscous_part(const double (&dq)[3], double (&dist)[3], double (&arg)[3]) const {
+    const Imperfections& im = o->imperfections;
+    for (int j = 0; j < 3; ++j) {
+      dist[j] = d(j) - im.viscous(j) * dq[j];
+      arg[j] = im.coulomb(j) != 0 ? dq[j] / im.coulomb_width : 0.0;
+    }
+  }
+  // ... and the Coulomb terms c_j tanh(dq_j / width) taken off, given the tanh.
+  template <class Tanh>
+  void coulomb_part(const Tanh& th, double (&dist)[3]) const {
+    const Imperfections& im = o->imperfections;
+    for (int j = 0; j < 3; ++j)
+      if (im.coulomb(j) != 0) dist[j] -= im.coulomb(j) * th[j];
+  }
+  bool rough = false;  // some joint has Coulomb friction
 
   static int rhs(double t, const double* y, double* dy, void* self) {
     Eigen::Map<Vec6> dx(dy);
@@ -87,40 +120,49 @@ bool in_region(const Vec6& x, const Vec6& x_star, const ClosedLoopOptions& o) {
 
 struct Mark {
   double t;
+  int k = -1;    // the control grid's sample index; -1 for an event between two samples
   bool sample;   // the controller acts (digital) or is observed (continuous)
   bool restart;  // a known discontinuity: restart the integrator
-  long k = -1;   // the control grid's sample index; -1 for an event between two samples
 };
 
-std::vector<Mark> event_marks(const ClosedLoopOptions& o, double ts, double t_end) {
+// The trial's marks in time order: the control grid (its last sample cut short by t_end is
+// off the grid), the switch (time rule: an event of its own) and the disturbances' edges,
+// marks closer than 1e-12 s merged into the first. One pass into `out`, the grid made as
+// it is merged with the few events: a trial is thousands of samples, and building the grid
+// and merging copies of it cost 4 % of the balance canary in memory traffic.
+void event_marks(const ClosedLoopOptions& o, double ts, double t_end, std::vector<Mark>& out) {
   const bool continuous = o.rate_hz <= 0;
   const double h = continuous ? 1e-3 : 1.0 / o.rate_hz;
   const long n = static_cast<long>(std::ceil(t_end / h - 1e-9));
-  std::vector<Mark> grid, events;
-  grid.reserve(n + 1);
-  for (long k = 0; k <= n; ++k) {  // already in order; a last sample cut short by t_end is off the grid
-    const double t = k * h;
-    grid.push_back({std::min(t, t_end), true, !continuous, t - t_end < 1e-6 * h ? k : -1});
-  }
-  events.push_back({ts, true, true});  // the switch (time rule) is an event of its own
+  std::vector<Mark> events;
+  events.push_back({ts, -1, true, true});
   for (const StepDisturbance& s : o.disturbances)
     for (double e : {s.t_on, s.t_off})
-      if (e > 0 && e < t_end) events.push_back({e, false, true});
+      if (e > 0 && e < t_end) events.push_back({e, -1, false, true});
   const auto earlier = [](const Mark& a, const Mark& b) { return a.t < b.t; };
-  std::sort(events.begin(), events.end(), earlier);  // a few: sorting the grid too cost 3 % of a trial
-  std::vector<Mark> m(grid.size() + events.size());
-  std::merge(grid.begin(), grid.end(), events.begin(), events.end(), m.begin(), earlier);
-  std::vector<Mark> out;  // merge marks closer than 1e-12 s
-  for (const Mark& k : m) {
-    if (!out.empty() && k.t - out.back().t < 1e-12) {
-      out.back().sample = out.back().sample || k.sample;
-      out.back().restart = out.back().restart || k.restart;
-      out.back().k = std::max(out.back().k, k.k);
+  std::stable_sort(events.begin(), events.end(), earlier);
+  out.clear();
+  out.reserve(static_cast<size_t>(n + 1) + events.size());
+  double first = -INFINITY;  // the last mark's time, kept out of memory (the loop's critical path)
+  const auto add = [&out, &first](const Mark& m) {
+    if (m.t - first < 1e-12) {
+      Mark& b = out.back();
+      b.sample = b.sample || m.sample;
+      b.restart = b.restart || m.restart;
+      b.k = std::max(b.k, m.k);
     } else {
-      out.push_back(k);
+      out.push_back(m);
+      first = m.t;
     }
+  };
+  size_t e = 0;
+  for (long k = 0; k <= n; ++k) {
+    const double t = k * h;
+    const Mark g{std::min(t, t_end), t - t_end < 1e-6 * h ? static_cast<int>(k) : -1, true, !continuous};
+    for (; e < events.size() && earlier(events[e], g); ++e) add(events[e]);  // a grid mark first on a tie, as std::merge
+    add(g);
   }
-  return out;
+  for (; e < events.size(); ++e) add(events[e]);
 }
 
 // The metrics, accumulated row by row as the trial runs (no trace needed): tracking-phase
@@ -265,9 +307,17 @@ struct Run {
     const Imperfections& im = L.o->imperfections;
     Vec6 xm = x;
     // A channel without noise draws nothing (its normal would be multiplied by 0): each
-    // draw is keyed by (sample, channel), so the others' values do not move.
+    // draw is keyed by (sample, channel), so the others' values do not move. The noisy
+    // channels' normals come four at a time (CounterRng::normals).
+    std::uint64_t channel[6];
+    int noisy[6], n = 0;
     for (int j = 0; j < 6; ++j)
-      if (const double sigma = j < 3 ? im.q_noise : im.dq_noise; sigma > 0) xm(j) += sigma * im.noise.normal(sample, 10 + j);
+      if ((j < 3 ? im.q_noise : im.dq_noise) > 0) channel[n] = 10 + j, noisy[n++] = j;
+    for (int i = 0; i < n; i += 4) {
+      double z[4];
+      im.noise.normals(sample, channel + i, std::min(4, n - i), z);
+      for (int k = 0; k < 4 && i + k < n; ++k) xm(noisy[i + k]) += (noisy[i + k] < 3 ? im.q_noise : im.dq_noise) * z[k];
+    }
     const EstimatorDesign& e = L.pipe->estimator;
     if (!e.p.active()) return xm;
     if (k < 0) return seen;
@@ -395,18 +445,21 @@ struct Trial {
     L.pipe = &pipeline;
     L.o = &o;
     L.continuous = o.rate_hz <= 0;
+    L.rough = (o.imperfections.coulomb.array() != 0.0).any();
     for (const AnyController* c : {&pipeline.swing_up, &pipeline.balance})
-      require_option(!L.continuous || !keeps_state(*c), "ClosedLoopOptions", "rate_hz", o.rate_hz,
-                     std::string("> 0 Hz: the controller \"") + controller_name(*c) +
-                         "\" keeps a per-run state, updated once per control sample");
+      if (L.continuous && keeps_state(*c))  // (the message is built only when it is thrown)
+        require_option(false, "ClosedLoopOptions", "rate_hz", o.rate_hz,
+                       std::string("> 0 Hz: the controller \"") + controller_name(*c) +
+                           "\" keeps a per-run state, updated once per control sample");
     L.data = {make_data(pipeline.swing_up), make_data(pipeline.balance)};  // fresh for this run
     const double t_end = pipeline.ts() + o.t_after;
-    require_option(L.continuous || o.rate_hz * t_end <= kMaxSamplesPerTrial, "ClosedLoopOptions", "rate_hz", o.rate_hz,
-                   "at most 1e6 control samples per trial: rate_hz x (t_s + t_after) <= 1e6 with t_s + t_after = " +
-                       std::to_string(t_end) + " s");
+    if (!L.continuous && o.rate_hz * t_end > kMaxSamplesPerTrial)
+      require_option(false, "ClosedLoopOptions", "rate_hz", o.rate_hz,
+                     "at most 1e6 control samples per trial: rate_hz x (t_s + t_after) <= 1e6 with t_s + t_after = " +
+                         std::to_string(t_end) + " s");
     run.pending.assign(static_cast<size_t>(o.imperfections.delay_samples) + 1, 0.0);
     run.start_sensing();
-    marks = event_marks(o, pipeline.ts(), t_end);
+    event_marks(o, pipeline.ts(), t_end, marks);
     run.metrics.emplace(pipeline.x_star, o, marks.back().t);
     if (o.record_trace) run.r.trace.reserve(marks.size());
     if (!fixed()) solver.emplace(6, o.integrator, &Loop::rhs, &run.L);
@@ -602,15 +655,38 @@ class LaneBatch {
   // then the model lane-wise.
   template <class Trig>
   void derivative(const X& y, X& dy, S t) const {
-    double tau[W], dist[3][W];
+    double tau[W], dist[W][3], arg[3][W];
+    bool rough = false;
     for (int l = 0; l < W; ++l) {
-      const Loop& L = (lane_[l] ? lane_[l] : lane_[first_])->run.L;
+      const Loop& L = loop(l);
       tau[l] = L.act.at(lane(t, l));
-      const Vec3 e = L.joint_torques(lane(y(3), l), lane(y(4), l), lane(y(5), l));
-      for (int j = 0; j < 3; ++j) dist[j][l] = e(j);
+      const double dq[3] = {lane(y(3), l), lane(y(4), l), lane(y(5), l)};
+      double a[3];
+      L.viscous_part(dq, dist[l], a);
+      for (int j = 0; j < 3; ++j) arg[j][l] = a[j];
+      rough = rough || L.rough;
     }
-    dy = state_derivative<W, Trig>(plant_, y, lanes_of(tau), Vec3Lanes<W>(lanes_of(dist[0]), lanes_of(dist[1]), lanes_of(dist[2])));
+    if (rough) {  // each joint's tanh for the four trials in one call, unless all are saturated
+      double th[3][W];
+      for (int j = 0; j < 3; ++j) {
+        bool saturated = true;
+        for (int l = 0; l < W; ++l) th[j][l] = Loop::saturated_tanh(arg[j][l], saturated);
+        if (saturated) continue;
+        const S k = Trig::tanh(lanes_of(arg[j]));
+        for (int l = 0; l < W; ++l) th[j][l] = Loop::unsaturated(arg[j][l]) ? lane(k, l) : th[j][l];
+      }
+      for (int l = 0; l < W; ++l) {
+        const double tl[3] = {th[0][l], th[1][l], th[2][l]};
+        loop(l).coulomb_part(tl, dist[l]);
+      }
+    }
+    double d[3][W];
+    for (int l = 0; l < W; ++l)
+      for (int j = 0; j < 3; ++j) d[j][l] = dist[l][j];
+    dy = state_derivative<W, Trig>(plant_, y, lanes_of(tau), Vec3Lanes<W>(lanes_of(d[0]), lanes_of(d[1]), lanes_of(d[2])));
   }
+  // Lane l's trial's loop (an empty lane computes with the first trial's, and is ignored).
+  const Loop& loop(int l) const { return (lane_[l] ? lane_[l] : lane_[first_])->run.L; }
 
   // (Public for advance_in_registers, which compiles it for AVX2.)
  public:
