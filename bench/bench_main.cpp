@@ -280,8 +280,9 @@ static void BM_ClosedLoopTrial(benchmark::State& st) {
 }
 BENCHMARK(BM_ClosedLoopTrial)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 
-// The floor under the balance canary (BM_ClosedLoopTrial/0/0): its 5,003 RK4 steps of the
-// plant (one a 1 ms sample; four in the first, before the switch) in a chain, each step
+// The floor under the balance canary (BM_ClosedLoopTrial/0/0): its 5,004 RK4 steps of the
+// plant (5,001 intervals of 1 ms: four steps in the first, before the switch, one in each
+// other) in a chain, each step
 // starting from the last, with nothing else: no controller, actuator, metrics or marks.
 // A trial's steps depend on each other, so they pay each right-hand side's latency, where
 // rhs_nanoseconds (independent states) measures its throughput; the canary less this
@@ -292,7 +293,7 @@ static void BM_Rk4Chain_Canary(benchmark::State& st) {
   const double rhs_ns = rhs_nanoseconds(c);
   using Stepper = boost::numeric::odeint::runge_kutta4<Vec6, double, Vec6, double, boost::numeric::odeint::vector_space_algebra>;
   const auto f = [&c](const Vec6& y, Vec6& dy, double) { dy = state_derivative(c, y, 0.0, Vec3::Zero()); };
-  constexpr int kSteps = 5003;
+  constexpr int kSteps = 5004;
   const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : st) {
     Stepper stepper;

@@ -77,6 +77,10 @@ __attribute__((target("avx2"))) int main() {
   return r > 1.0;
 }]] SWINGUP_HAVE_LIBMVEC)
 unset(CMAKE_REQUIRED_LIBRARIES)
+if(SWINGUP_LIBMVEC AND NOT SWINGUP_HAVE_LIBMVEC)
+  message(STATUS "libmvec's AVX2 sin, tanh or log not found (glibc 2.35 or later has all three): the std:: path, "
+                 "whose results differ from the vectorised one's in the last bits")
+endif()
 if(SWINGUP_LIBMVEC AND SWINGUP_HAVE_LIBMVEC)
   target_compile_definitions(swingup_core PRIVATE SWINGUP_HAVE_LIBMVEC)
   target_link_libraries(swingup_core PRIVATE mvec)

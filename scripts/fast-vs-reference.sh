@@ -94,14 +94,18 @@ def apart(v):  # where both succeed: how far the state at t_s and the final |q -
         return {"trials": 0}
     return {"trials": len(both), "state_at_switch_median": at_switch[len(both) // 2], "final_error_l1_median": final[len(both) // 2],
             "final_error_l1_max": final[-1], "final_within_1e-6_percent": 100.0 * sum(f <= 1e-6 for f in final) / len(both)}
+def close_cells(a):  # the table's two both-succeed columns ("-" where no trial succeeds on both sides)
+    if not a["trials"]:
+        return "- | -"
+    return f"{a['final_within_1e-6_percent']:.2f} % | {a['state_at_switch_median']:.1e} / {a['final_error_l1_median']:.1e}"
 result = {"trials": len(ref), "reference_successes": sum(ref.values()), "variants": {}}
 lines = ["| variant | agree | disagree | agreement | successes | both succeed: final error within 1e-6 | median apart at t_s / at the end | per pipeline (agreement) |",
          "|---|---|---|---|---|---|---|---|"]
 for n in names:
     full = rows(n)
+    assert full.keys() == ref.keys(), f"{n}: not the same trials as the reference"
     near = apart(full)
     v = {k: x[0] for k, x in full.items()}
-    assert v.keys() == ref.keys(), f"{n}: not the same trials as the reference"
     dis = [k for k in ref if v[k] != ref[k]]
     per = {}
     for k in ref:
@@ -115,7 +119,7 @@ for n in names:
                              "both_succeed": near,
                              "per_pipeline": {p: 100.0 * a[0] / a[1] for p, a in per.items()}}
     pp = ", ".join(f"{p} {100.0 * a[0] / a[1]:.2f} %" for p, a in sorted(per.items()))
-    lines.append(f"| {n} | {len(ref) - len(dis)} | {len(dis)} | {pct:.2f} % | {sum(v.values())} | {near.get('final_within_1e-6_percent', 100.0):.2f} % | {near.get('state_at_switch_median', 0.0):.1e} / {near.get('final_error_l1_median', 0.0):.1e} | {pp} |")
+    lines.append(f"| {n} | {len(ref) - len(dis)} | {len(dis)} | {pct:.2f} % | {sum(v.values())} | {close_cells(near)} | {pp} |")
 text = f"{len(ref)} trials; the reference (ARKODE, the cases' rtol) succeeds in {sum(ref.values())}.\n\n" + "\n".join(lines) + "\n"
 for name, body in (("agreement.json", json.dumps(result, indent=1)), ("agreement.md", text)):
     with open(os.path.join(out, name + ".tmp"), "w") as f:

@@ -190,3 +190,35 @@ TEST_CASE("Table 3 and Fig. 8 on the shipped case-2 nominal: NFTSMC fluctuates l
   CHECK(nd.success);
   CHECK_FALSE(sd.success);
 }
+
+// The measurement noise reaches the channel it is drawn for: each sample's x_seen - x is
+// sigma_j times the standard normal keyed by (sample, channel 10 + j), angles and rates
+// with their own sigma (CounterRng::normals draws them four at a time, within a few ulp
+// of normal()). A swapped channel, a wrong sigma or a draw shifted by a sample fails.
+TEST_CASE("Measurement noise: each sample's and channel's draw, with its own sigma", "[closed_loop]") {
+  const Config cfg = load_config(std::string(SWINGUP_SOURCE_DIR) + "/configs/balance.toml");
+  ClosedLoopOptions o = cfg.closed_loop;
+  o.imperfections.q_noise = 1e-3;
+  o.imperfections.dq_noise = 5e-3;
+  o.imperfections.noise = CounterRng{77, 5};
+  o.record_trace = true;
+  o.t_after = o.success_window = 0.5;
+  const ClosedLoopResult r = run(cfg, o, cfg.problem.x0);
+  REQUIRE(r.trace.size() > 400);
+  double worst = 0.0, sum_sq[2] = {0.0, 0.0};
+  for (size_t k = 0; k < r.trace.size(); ++k) {
+    const TraceRow& row = r.trace[k];
+    for (int j = 0; j < 6; ++j) {
+      const double sigma = j < 3 ? o.imperfections.q_noise : o.imperfections.dq_noise;
+      const double drawn = sigma * o.imperfections.noise.normal(k, 10 + j);
+      const double seen = row.x_seen(j) - row.x(j);
+      worst = std::max(worst, std::abs(seen - drawn) / sigma);
+      sum_sq[j < 3 ? 0 : 1] += seen * seen;
+    }
+  }
+  INFO("worst |x_seen - x - sigma z| / sigma: " << worst);
+  CHECK(worst < 1e-9);  // the draw to a few ulp, less x's rounding in x + noise - x
+  const double n = 3.0 * static_cast<double>(r.trace.size());
+  CHECK(std::sqrt(sum_sq[0] / n) == Approx(1e-3).epsilon(0.1));  // each channel's own sigma
+  CHECK(std::sqrt(sum_sq[1] / n) == Approx(5e-3).epsilon(0.1));
+}

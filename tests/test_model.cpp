@@ -425,6 +425,16 @@ TEST_CASE("tanh4 and log_cos4 are within 4 ulp, lane by lane, whichever path the
   CHECK(worst_cos <= 4.0);
   CHECK(lane_dependent == 0);
   CHECK(tanh4(0.3, -0.3, 0.0, -0.0).v[1] == -tanh4(0.3, -0.3, 0.0, -0.0).v[0]);  // odd, exactly
+  // The closed loop calls no kernel where every argument has |x| >= 20 and takes +-1
+  // (Loop::saturated_tanh): the kernel's own value there, so skipping it moves no bit.
+  long not_one = 0;
+  std::uniform_real_distribution<double> log_big(std::log(20.0), std::log(1e9));
+  for (int i = 0; i < 100000; ++i) {
+    const double x = std::exp(log_big(rng));
+    const Four r = tanh4(x, -x, 20.0, -20.0);
+    not_one += r.v[0] != 1.0 || r.v[1] != -1.0 || r.v[2] != 1.0 || r.v[3] != -1.0;
+  }
+  CHECK(not_one == 0);
 }
 
 TEST_CASE("CounterRng::normals are normal()'s draws to a few ulp, each a pure function of its counter", "[model]") {

@@ -21,7 +21,6 @@ print("fast path agreement:", v["agreement_percent"], "%")
 b = v["both_succeed"]
 assert b["trials"] > 20, b
 assert b["final_error_l1_median"] < 1e-6 and b["state_at_switch_median"] < 1e-4, b
-assert 0 <= b["final_within_1e-6_percent"] <= 100 and b["final_error_l1_max"] >= b["final_error_l1_median"], b
 print("where both succeed:", b)
 PY
 

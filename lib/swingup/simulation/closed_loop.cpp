@@ -77,12 +77,13 @@ struct Loop {
   }
   // The two halves of the friction, shared with the trials in lanes (which call tanh for
   // a joint of four trials at once): the disturbance less the viscous friction, with the
-  // Coulomb terms' tanh arguments (0 where a joint has none) ...
+  // Coulomb terms' tanh arguments (kNoCoulomb where a joint has none: saturated, so it
+  // calls no kernel, and its value is never used) ...
   void viscous_part(const double (&dq)[3], double (&dist)[3], double (&arg)[3]) const {
     const Imperfections& im = o->imperfections;
     for (int j = 0; j < 3; ++j) {
       dist[j] = d(j) - im.viscous(j) * dq[j];
-      arg[j] = im.coulomb(j) != 0 ? dq[j] / im.coulomb_width : 0.0;
+      arg[j] = im.coulomb(j) != 0 ? dq[j] / im.coulomb_width : kNoCoulomb;
     }
   }
   // ... and the Coulomb terms c_j tanh(dq_j / width) taken off, given the tanh.
@@ -92,6 +93,7 @@ struct Loop {
     for (int j = 0; j < 3; ++j)
       if (im.coulomb(j) != 0) dist[j] -= im.coulomb(j) * th[j];
   }
+  static constexpr double kNoCoulomb = 1e3;
   bool rough = false;  // some joint has Coulomb friction
 
   static int rhs(double t, const double* y, double* dy, void* self) {
@@ -143,16 +145,16 @@ void event_marks(const ClosedLoopOptions& o, double ts, double t_end, std::vecto
   std::stable_sort(events.begin(), events.end(), earlier);
   out.clear();
   out.reserve(static_cast<size_t>(n + 1) + events.size());
-  double first = -INFINITY;  // the last mark's time, kept out of memory (the loop's critical path)
-  const auto add = [&out, &first](const Mark& m) {
-    if (m.t - first < 1e-12) {
+  double cluster_t = -INFINITY;  // out.back().t, kept out of memory (the loop's critical path)
+  const auto add = [&out, &cluster_t](const Mark& m) {
+    if (m.t - cluster_t < 1e-12) {
       Mark& b = out.back();
       b.sample = b.sample || m.sample;
       b.restart = b.restart || m.restart;
       b.k = std::max(b.k, m.k);
     } else {
       out.push_back(m);
-      first = m.t;
+      cluster_t = m.t;
     }
   };
   size_t e = 0;
@@ -316,7 +318,7 @@ struct Run {
     for (int i = 0; i < n; i += 4) {
       double z[4];
       im.noise.normals(sample, channel + i, std::min(4, n - i), z);
-      for (int k = 0; k < 4 && i + k < n; ++k) xm(noisy[i + k]) += (noisy[i + k] < 3 ? im.q_noise : im.dq_noise) * z[k];
+      for (int c = 0; c < 4 && i + c < n; ++c) xm(noisy[i + c]) += (noisy[i + c] < 3 ? im.q_noise : im.dq_noise) * z[c];
     }
     const EstimatorDesign& e = L.pipe->estimator;
     if (!e.p.active()) return xm;
@@ -453,7 +455,7 @@ struct Trial {
                            "\" keeps a per-run state, updated once per control sample");
     L.data = {make_data(pipeline.swing_up), make_data(pipeline.balance)};  // fresh for this run
     const double t_end = pipeline.ts() + o.t_after;
-    if (!L.continuous && o.rate_hz * t_end > kMaxSamplesPerTrial)
+    if (!L.continuous && !(o.rate_hz * t_end <= kMaxSamplesPerTrial))
       require_option(false, "ClosedLoopOptions", "rate_hz", o.rate_hz,
                      "at most 1e6 control samples per trial: rate_hz x (t_s + t_after) <= 1e6 with t_s + t_after = " +
                          std::to_string(t_end) + " s");
