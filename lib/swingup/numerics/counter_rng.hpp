@@ -57,12 +57,14 @@ struct CounterRng {
       w[i] = kTwoPi * to_unit(r[1]);
     }
     const LogCos4 lc = log_cos4(u[0], u[1], u[2], u[3], w[0], w[1], w[2], w[3]);
-    for (int i = 0; i < n; ++i) z[i] = std::sqrt(-2.0 * lc.log.v[i]) * lc.cos.v[i];
+    for (int i = 0; i < n; ++i) z[i] = box_muller_of(lc.log.v[i], lc.cos.v[i]);
   }
   static constexpr double kTwoPi = 6.28318530717958647692;
   static double box_muller(std::uint64_t u, std::uint64_t v) {
-    return std::sqrt(-2.0 * std::log(to_unit(u))) * std::cos(6.28318530717958647692 * to_unit(v));
+    return box_muller_of(std::log(to_unit(u)), std::cos(kTwoPi * to_unit(v)));
   }
+  /// Box-Muller's normal from log(u) and cos(2 pi v): one formula for normal and normals.
+  static double box_muller_of(double log_u, double cos_w) { return std::sqrt(-2.0 * log_u) * cos_w; }
 };
 
 }  // namespace swingup
